@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.16)
+project(p3dx VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(P3DX_WERROR "Treat warnings as errors" OFF)
+option(P3DX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(P3DX_BUILD_TESTS "Build the tests" ON)
+option(P3DX_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings are set once, here, and every target links this.
+add_library(p3dx_warnings INTERFACE)
+target_compile_options(p3dx_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${P3DX_WERROR}>:-Werror>)
+if(P3DX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(ompl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+
+include(cmake/P3dxHelpers.cmake)
+
+# Modules in dependency order (see README, "Architecture").
+foreach(module geometry map trajectory planning robot control localization sim arcos telemetry daemon)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lcmtypes/CMakeLists.txt)
+  add_subdirectory(lcmtypes)
+endif()
+add_subdirectory(apps)
+
+if(P3DX_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(test)
+endif()
+if(P3DX_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

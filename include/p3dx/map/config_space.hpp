@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// The configuration space of a disc robot over an occupancy grid: obstacles and unknown cells
+/// inflated by robot radius + margin, computed once with a Euclidean distance transform.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "p3dx/map/occupancy_grid.hpp"
+
+namespace p3dx::map {
+
+/// Parameters of the configuration space.
+struct ConfigSpaceParams {
+  double robot_radius = 0.25;  ///< m (P3-DX)
+  double margin = 0.05;        ///< m of extra clearance kept by the planner
+};
+
+/// Distance field and free/blocked mask. Immutable after construction; thread-safe to read.
+class ConfigSpace {
+ public:
+  /// @throws MapError for a negative radius or margin.
+  ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params);
+
+  const OccupancyGrid& grid() const { return grid_; }
+  const ConfigSpaceParams& params() const { return params_; }
+  /// robot_radius + margin, metres.
+  double inflation() const { return params_.robot_radius + params_.margin; }
+
+  /// Distance (m) from the centre of a cell to the nearest non-free (occupied or unknown) cell
+  /// centre; 0 for a non-free cell. Cells outside the map count as non-free.
+  double clearance(int col, int row) const;
+  /// Clearance at a world point (of the cell holding it); 0 outside the map.
+  double clearanceAt(const Eigen::Vector2d& p_world) const;
+  /// Bilinearly interpolated clearance at a world point (smooth; used by localization).
+  double clearanceInterpolated(const Eigen::Vector2d& p_world) const;
+
+  /// True when the cell's clearance >= inflation(): the robot centre may be there.
+  bool isFree(int col, int row) const;
+  bool isFreeAt(const Eigen::Vector2d& p_world) const;
+  /// True when every point of the segment (sampled at least every half cell) is free.
+  bool segmentFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+
+  /// Row-major free mask (1 free, 0 blocked), row 0 at the top, for the quadtree.
+  const std::vector<std::uint8_t>& freeMask() const { return free_; }
+
+ private:
+  OccupancyGrid grid_;
+  ConfigSpaceParams params_;
+  std::vector<float> clearance_m_;  // row-major
+  std::vector<std::uint8_t> free_;  // row-major
+};
+
+}  // namespace p3dx::map

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The whole planning pipeline used by p3plan and the daemon: waypoints -> collision-free
+/// path (quadtree A* or an OMPL planner) -> shortened path -> interpolated, time-parameterised
+/// reference trajectory that keeps clearance at every sample.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "p3dx/map/config_space.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
+
+namespace p3dx::planning {
+
+enum class PlannerKind { kQuadtree, kRrtStar, kPrm, kBitStar };
+enum class InterpKind { kPchip, kSpline };
+
+/// Everything a user may choose about a mission plan.
+struct MissionOptions {
+  PlannerKind planner = PlannerKind::kQuadtree;
+  InterpKind interp = InterpKind::kPchip;
+  int min_cell_px = 10;          ///< quadtree minimum cell side, pixels
+  bool shorten = true;           ///< false = the original centroid path (--raw)
+  double ompl_time_limit = 1.0;  ///< s per leg for OMPL planners
+  unsigned ompl_seed = 1;
+  double speed = 0.3;            ///< cruise speed, m/s
+  double max_omega = 0.8;        ///< rad/s; speed is lowered where curvature demands it
+  double max_accel = 0.3;        ///< m/s^2; start and end ramps
+  double dt = 0.1;               ///< s, sample period
+};
+
+/// Result of planMission; on failure `ok` is false and `error` is one line naming the leg or
+/// waypoint (e.g. "waypoint 3 (12.00, 4.50) is 0.12 m from free space").
+struct MissionResult {
+  bool ok = false;
+  std::string error;
+  std::vector<Eigen::Vector2d> raw_path;  ///< planner output, waypoints included
+  std::vector<Eigen::Vector2d> path;      ///< after shortening (== raw_path with shorten=false)
+  trajectory::Trajectory trajectory;
+  // Diagnostics.
+  int quadtree_leaves = 0;
+  int quadtree_free_leaves = 0;
+  double plan_time_s = 0.0;
+  double path_length_m = 0.0;
+};
+
+/// Plans through `waypoints` in order. Never throws for planning failures (returns ok=false);
+/// throws std::invalid_argument for invalid options.
+MissionResult planMission(const map::ConfigSpace& cspace,
+                          const std::vector<Eigen::Vector2d>& waypoints,
+                          const MissionOptions& options);
+
+/// Reads a waypoints file: `x y` per line, metres, `#` comments and blank lines ignored.
+/// @throws std::runtime_error naming the file and line number for a malformed line, or when
+/// fewer than two waypoints are given.
+std::vector<Eigen::Vector2d> readWaypoints(const std::string& path);
+
+}  // namespace p3dx::planning

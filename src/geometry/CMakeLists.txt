@@ -1,0 +1,1 @@
+p3dx_add_library(geometry SOURCES pose2.cpp PUBLIC_DEPS Eigen3::Eigen)
