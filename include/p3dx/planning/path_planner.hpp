@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// Point-to-point planners over a configuration space. planMission (mission.hpp) chains them.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "p3dx/map/config_space.hpp"
+#include "p3dx/planning/mission.hpp"
+
+namespace p3dx::planning {
+
+/// Outcome of one leg (OMPL's PlannerStatus in spirit).
+enum class PlanStatus { kOk, kStartInvalid, kGoalInvalid, kNoPath, kTimeout };
+
+/// One leg: on kOk, `points` runs from exactly `start` to exactly `goal`; `message` says why not.
+struct LegResult {
+  PlanStatus status = PlanStatus::kNoPath;
+  std::vector<Eigen::Vector2d> points;
+  std::string message;
+};
+
+/// A planner bound to one configuration space. Not thread-safe; one per thread.
+class PathPlanner {
+ public:
+  virtual ~PathPlanner() = default;
+  virtual LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) = 0;
+};
+
+/// Quadtree decomposition + A* through free-leaf centroids (the original method).
+/// @throws std::invalid_argument for min_cell_px < 1.
+std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px);
+
+/// An OMPL geometric planner (RRT*, PRM, BIT*) in the same configuration space, time-limited,
+/// seeded. The result is simplified by OMPL and checked against the configuration space.
+/// @throws std::invalid_argument for kQuadtree or a non-positive time limit.
+std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind,
+                                             double time_limit_s, unsigned seed);
+
+/// Greedy line-of-sight shortening: keeps the first point, then repeatedly jumps to the
+/// farthest later point whose straight segment stays free. Endpoints are kept exactly.
+std::vector<Eigen::Vector2d> shortenPath(const map::ConfigSpace& cspace,
+                                         const std::vector<Eigen::Vector2d>& path);
+
+}  // namespace p3dx::planning
