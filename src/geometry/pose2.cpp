@@ -20,6 +20,8 @@ Pose2 inverse(const Pose2& p) {
   return {-c * p.x - s * p.y, s * p.x - c * p.y, wrapAngle(-p.theta)};
 }
 
-Pose2 between(const Pose2& a, const Pose2& b) { return compose(inverse(a), b); }
+Pose2 between(const Pose2& a, const Pose2& b) {
+  return compose(inverse(a), b);
+}
 
 }  // namespace p3dx::geometry

@@ -29,6 +29,8 @@ Pose2 inverse(const Pose2& p);
 Pose2 between(const Pose2& a, const Pose2& b);
 
 /// Euclidean distance between the positions of two poses, metres.
-inline double distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+inline double distance(const Pose2& a, const Pose2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 }  // namespace p3dx::geometry

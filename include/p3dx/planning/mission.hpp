@@ -25,10 +25,10 @@ struct MissionOptions {
   bool shorten = true;           ///< false = the original centroid path (--raw)
   double ompl_time_limit = 1.0;  ///< s per leg for OMPL planners
   unsigned ompl_seed = 1;
-  double speed = 0.3;            ///< cruise speed, m/s
-  double max_omega = 0.8;        ///< rad/s; speed is lowered where curvature demands it
-  double max_accel = 0.3;        ///< m/s^2; start and end ramps
-  double dt = 0.1;               ///< s, sample period
+  double speed = 0.3;      ///< cruise speed, m/s
+  double max_omega = 0.8;  ///< rad/s; speed is lowered where curvature demands it
+  double max_accel = 0.3;  ///< m/s^2; start and end ramps
+  double dt = 0.1;         ///< s, sample period
 };
 
 /// Result of planMission; on failure `ok` is false and `error` is one line naming the leg or

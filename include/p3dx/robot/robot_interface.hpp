@@ -29,10 +29,10 @@ struct SonarReading {
 
 /// What the robot reports.
 struct RobotState {
-  double stamp_s = 0.0;     ///< time of the odometry sample, s (the loop's clock)
-  geometry::Pose2 odom;     ///< pose in the odometry frame (0, 0, 0 at power-up / connect)
-  double v = 0.0;           ///< measured forward velocity, m/s
-  double omega = 0.0;       ///< measured yaw rate, rad/s
+  double stamp_s = 0.0;  ///< time of the odometry sample, s (the loop's clock)
+  geometry::Pose2 odom;  ///< pose in the odometry frame (0, 0, 0 at power-up / connect)
+  double v = 0.0;        ///< measured forward velocity, m/s
+  double omega = 0.0;    ///< measured yaw rate, rad/s
   std::array<SonarReading, kNumFrontSonars> sonar{};  ///< front ring, index 0 = +90 deg
   bool motors_enabled = true;
   bool stop_button = false;  ///< latched red STOP button

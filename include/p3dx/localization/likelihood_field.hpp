@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The likelihood field of a range sensor over an occupancy grid (Thrun, Burgard, Fox,
+/// "Probabilistic Robotics", 2005, sec. 6.4): for every cell, the distance to the nearest
+/// OCCUPIED cell (unknown cells are not obstacles here: sonars echo off walls, not off unexplored
+/// space), computed once with a Euclidean distance transform, and the Gaussian hit likelihood of
+/// that distance.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "p3dx/map/occupancy_grid.hpp"
+
+namespace p3dx::localization {
+
+/// Parameters of the likelihood field.
+struct LikelihoodFieldParams {
+  double sigma_hit = 0.08;  ///< m, std of the hit Gaussian around the nearest wall
+  double max_dist = 1.0;    ///< m, distances are clamped to this (AMCL laser_likelihood_max_dist)
+};
+
+/// Distance to the nearest occupied cell and hit likelihood per cell. Immutable after
+/// construction; thread-safe to read; lookups are O(1), allocation-free and real-time safe.
+class LikelihoodField {
+ public:
+  /// Builds the field (one distance transform). A grid without occupied cells gives max_dist
+  /// everywhere.
+  /// @throws std::invalid_argument for an empty grid or non-positive sigma_hit / max_dist.
+  LikelihoodField(const map::OccupancyGrid& grid, const LikelihoodFieldParams& params);
+
+  const LikelihoodFieldParams& params() const { return params_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution() const { return resolution_; }
+
+  /// Distance (m) from the cell centre to the nearest occupied cell centre, clamped to
+  /// max_dist; 0 for an occupied cell; max_dist outside the map.
+  double distance(int col, int row) const;
+  /// distance() of the cell holding a world point (nearest-cell lookup).
+  double distanceAt(const Eigen::Vector2d& p_world) const;
+  /// exp(-d^2 / (2 sigma_hit^2)) of the cell holding a world point (x, y in metres); 0 when
+  /// d = max_dist (outside the map, or far from any wall). Hot path of the particle filter.
+  double hitLikelihoodAt(double x, double y) const {
+    const int idx = cellIndex(x, y);
+    return idx < 0 ? 0.0 : static_cast<double>(hit_[static_cast<std::size_t>(idx)]);
+  }
+  /// True when the cell holding the world point is in the map and free (not occupied, not
+  /// unknown): where a robot centre can be.
+  bool isFreeAt(double x, double y) const {
+    const int idx = cellIndex(x, y);
+    return idx >= 0 && free_[static_cast<std::size_t>(idx)] != 0;
+  }
+
+  /// Row-major index of the cell holding (x, y) (row 0 at the top, as OccupancyGrid), or -1
+  /// outside the map.
+  int cellIndex(double x, double y) const {
+    const double dx = x - origin_x_;
+    const double dy = y - origin_y_;
+    const double u = (cos_ * dx + sin_ * dy) * inv_res_;
+    const double v = static_cast<double>(height_) - (-sin_ * dx + cos_ * dy) * inv_res_;
+    if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return -1;
+    return static_cast<int>(v) * width_ + static_cast<int>(u);
+  }
+
+ private:
+  LikelihoodFieldParams params_;
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_ = 0.05;
+  double inv_res_ = 20.0;
+  double origin_x_ = 0.0;
+  double origin_y_ = 0.0;
+  double cos_ = 1.0;
+  double sin_ = 0.0;
+  std::vector<float> dist_m_;        // row-major, clamped
+  std::vector<float> hit_;           // row-major, Gaussian of dist
+  std::vector<std::uint8_t> free_;   // row-major, 1 = free cell
+};
+
+}  // namespace p3dx::localization

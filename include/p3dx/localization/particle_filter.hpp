@@ -1,0 +1,151 @@
+#pragma once
+/// @file
+/// Monte Carlo localization with the 8 front sonars of a P3-DX (Thrun, Burgard, Fox,
+/// "Probabilistic Robotics", 2005, table 8.2; Dellaert, Fox, Burgard, Thrun 1999): the odometry
+/// motion model (motion_model.hpp), a sonar likelihood field (likelihood_field.hpp) with a cone
+/// of rays per beam, low-variance resampling when the effective sample size drops, optional
+/// KLD-sampling of the particle count (Fox 2003). Updates only after the robot moved
+/// (AMCL update_min_d / update_min_a) so that a standing robot does not collapse its set.
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "p3dx/geometry/pose2.hpp"
+#include "p3dx/localization/likelihood_field.hpp"
+#include "p3dx/localization/localizer.hpp"
+#include "p3dx/localization/motion_model.hpp"
+#include "p3dx/map/occupancy_grid.hpp"
+
+namespace p3dx::localization {
+
+/// Parameters of the particle filter. Defaults tuned for the P3-DX's 8 front sonars in 1.6-2 m
+/// corridors with the simulator's `field` odometry error (see docs/readme/localization.md).
+struct McLParams {
+  int num_particles = 500;  ///< fixed particle count (when kld is off); also the initial count
+
+  // Initial distribution around the initial pose (Gaussian), m, m, rad.
+  double init_std_x = 0.10;
+  double init_std_y = 0.10;
+  double init_std_theta = 0.05;
+
+  MotionNoise motion;          ///< odometry motion model noise (AMCL alpha1..4)
+  double update_min_d = 0.05;  ///< m of odometry translation before a filter update
+  double update_min_a = 5.0 * geometry::kPi / 180.0;  ///< rad of rotation before an update
+
+  // Sonar measurement model: p = z_hit * max_ray N(d; sigma_hit) + z_rand / sonar_max_range.
+  // The max-range term is the same for every particle, so no-echo readings carry no
+  // information and are skipped (equivalent, cheaper).
+  LikelihoodFieldParams field;  ///< sigma_hit, max_dist
+  double z_hit = 0.7;
+  double z_rand = 0.3;
+  double sonar_max_range = 5.0;  ///< m, the robot's no-echo value
+  double max_usable_range = 3.0; ///< m, readings at or beyond are treated as no echo
+  double min_range = 0.1;        ///< m, readings below are ignored (ringing, own body)
+  double cone_half_angle = 12.5 * geometry::kPi / 180.0;  ///< rad, sonar cone half-width
+  int cone_rays = 5;             ///< rays across the cone (odd; 1 = the axis only)
+  double max_reading_age = 0.5;  ///< s, older readings are ignored
+  int max_beams = 8;             ///< beams used per update at most (subsampled evenly)
+  /// Exponent on each beam's likelihood (< 1 tempers the correlated, weak sonar evidence).
+  double beam_exponent = 0.5;
+  /// Weight factor of a particle whose cell is not free (inside a wall or outside the map).
+  double non_free_weight = 0.05;
+
+  /// Resample when n_eff < resample_threshold * particle count.
+  double resample_threshold = 0.5;
+
+  // KLD-sampling (Fox 2003) of the particle count at each resampling (AMCL pf_err, pf_z).
+  bool kld = false;
+  int min_particles = 200;
+  int max_particles = 2000;
+  double kld_epsilon = 0.02;
+  double kld_z = 2.33;  ///< upper 0.99 quantile of N(0, 1)
+  double kld_bin_xy = 0.10;  ///< m
+  double kld_bin_theta = 10.0 * geometry::kPi / 180.0;  ///< rad
+};
+
+/// Checks a parameter set. @throws std::invalid_argument naming the bad field and value.
+void validate(const McLParams& params);
+
+/// One hypothesis: a world pose and its normalised weight.
+struct Particle {
+  geometry::Pose2 pose;
+  double weight = 0.0;
+};
+
+/// The particle filter. Not thread-safe (one thread calls update(); see LocalizationRunner).
+/// update() does not allocate once the particle set has reached its largest size.
+class ParticleFilter final : public Localizer {
+ public:
+  /// @param grid the map (the likelihood field is computed from it once, here).
+  /// @param initial_world the world pose of the odometry frame's origin (the robot's pose when
+  ///        the odometry reads (0, 0, 0)); the particles start around it.
+  /// @param seed seed of the filter's own random generator (runs are deterministic for it).
+  /// @throws std::invalid_argument for bad parameters or an empty map.
+  ParticleFilter(const map::OccupancyGrid& grid, const McLParams& params,
+                 const geometry::Pose2& initial_world, std::uint64_t seed);
+
+  void update(const geometry::Pose2& odom_pose, const SonarArray& sonar, double now_s) override;
+  geometry::Pose2 estimate() const override { return geometry::compose(correction_, odom_); }
+  geometry::Pose2 correction() const override { return correction_; }
+  Spread spread() const override { return spread_; }
+  std::uint64_t filterUpdates() const override { return filter_updates_; }
+  std::string name() const override { return "mcl"; }
+
+  /// Re-initialises the particles around a world pose of the robot (at the current odometry
+  /// pose) with the given standard deviations.
+  void reset(const geometry::Pose2& robot_world, double std_x, double std_y, double std_theta);
+
+  /// The current particle set (world poses, normalised weights).
+  const std::vector<Particle>& particles() const { return particles_; }
+  const McLParams& params() const { return params_; }
+  const LikelihoodField& field() const { return field_; }
+  /// Number of resamplings done.
+  std::uint64_t resamplings() const { return resamplings_; }
+
+  /// Log-likelihood (with beam_exponent) of the given beams for a robot at world pose `pose`.
+  /// `beams` are sensor poses in the robot frame with their ranges. For tests and tools.
+  struct Beam {
+    geometry::Pose2 sensor_robot;  ///< sensor pose in the robot frame at the particle's pose
+    double range = 0.0;            ///< m
+  };
+  double logLikelihood(const geometry::Pose2& pose, const std::vector<Beam>& beams) const;
+
+ private:
+  void collectBeams(const SonarArray& sonar, double now_s);
+  geometry::Pose2 odomAt(double t) const;
+  void weigh();
+  void resample();
+  void computeEstimate();
+
+  McLParams params_;
+  LikelihoodField field_;
+  std::mt19937_64 rng_;
+  std::vector<Particle> particles_;
+  std::vector<Particle> scratch_;
+  std::vector<double> weights_scratch_;
+  std::vector<double> log_w_;
+  std::vector<std::size_t> indices_;
+  std::vector<Beam> beams_;
+  std::vector<double> cone_cos_;
+  std::vector<double> cone_sin_;
+
+  // Odometry history (ring) for the sonar time compensation.
+  static constexpr std::size_t kHistory = 64;
+  std::array<double, kHistory> hist_t_{};
+  std::array<geometry::Pose2, kHistory> hist_pose_{};
+  std::size_t hist_count_ = 0;
+  std::size_t hist_head_ = 0;  // next write position
+
+  std::array<double, robot::kNumFrontSonars> last_used_stamp_{};
+  geometry::Pose2 odom_;          // latest odometry pose
+  geometry::Pose2 odom_at_update_;  // odometry pose at the last filter update
+  geometry::Pose2 correction_;
+  Spread spread_;
+  std::uint64_t filter_updates_ = 0;
+  std::uint64_t resamplings_ = 0;
+  std::size_t beam_cursor_ = 0;  // rotates the subsampled beams
+};
+
+}  // namespace p3dx::localization

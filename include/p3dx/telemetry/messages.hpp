@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The telemetry messages: the lcm-gen'd types of lcmtypes/*.lcm (package p3dx, so the C++ types
+/// are p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t), their channel names, a
+/// variant that holds any of them, and encode/decode helpers.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "p3dx/plan_t.hpp"    // generated at build time from lcmtypes/plan_t.lcm
+#include "p3dx/sonar_t.hpp"   // generated from lcmtypes/sonar_t.lcm
+#include "p3dx/state_t.hpp"   // generated from lcmtypes/state_t.lcm
+#include "p3dx/status_t.hpp"  // generated from lcmtypes/status_t.lcm
+
+namespace p3dx::telemetry {
+
+/// Channel of p3dx::state_t (one a control cycle).
+inline constexpr const char* kStateChannel = "P3DX_STATE";
+/// Channel of p3dx::sonar_t.
+inline constexpr const char* kSonarChannel = "P3DX_SONAR";
+/// Channel of p3dx::plan_t (at start and on request).
+inline constexpr const char* kPlanChannel = "P3DX_PLAN";
+/// Channel of p3dx::status_t.
+inline constexpr const char* kStatusChannel = "P3DX_STATUS";
+
+/// Default LCM URL: UDP multicast with ttl=0, so nothing leaves the host.
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+/// Any telemetry message: the snapshot the control loop hands to the TelemetryWorker.
+using Message = std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t>;
+
+/// The default channel of the message held by @p message (kStateChannel for a state_t, ...).
+const char* defaultChannel(const Message& message) noexcept;
+
+/// Encodes @p msg (any lcm-gen'd type) into @p out (resized to the encoded size).
+/// Returns false when the message cannot be encoded (e.g. an array length field that is
+/// negative). Allocates only when @p out is too small. Does not throw except std::bad_alloc.
+template <class Msg>
+bool encode(const Msg& msg, std::vector<std::uint8_t>& out) {
+  const int size = msg.getEncodedSize();
+  if (size < 0) return false;
+  out.resize(static_cast<std::size_t>(size));
+  return msg.encode(out.data(), 0, size) == size;
+}
+
+/// Encodes @p msg; an empty vector when it cannot be encoded.
+template <class Msg>
+std::vector<std::uint8_t> encode(const Msg& msg) {
+  std::vector<std::uint8_t> out;
+  if (!encode(msg, out)) out.clear();
+  return out;
+}
+
+/// Encodes whichever message @p message holds. Returns false when it cannot be encoded.
+bool encode(const Message& message, std::vector<std::uint8_t>& out);
+
+/// Decodes @p size bytes at @p data into @p msg. Returns false when the bytes are not a
+/// complete message of type Msg (wrong fingerprint, truncated). Never throws.
+template <class Msg>
+bool decode(const void* data, std::size_t size, Msg& msg) {
+  if (size > static_cast<std::size_t>(INT32_MAX)) return false;
+  return msg.decode(data, 0, static_cast<int>(size)) >= 0;
+}
+
+/// Decodes @p bytes into @p msg; see decode(const void*, std::size_t, Msg&).
+template <class Msg>
+bool decode(const std::vector<std::uint8_t>& bytes, Msg& msg) {
+  return decode(bytes.data(), bytes.size(), msg);
+}
+
+/// The 8-byte fingerprint at the start of an encoded LCM message (big-endian), or 0 when
+/// @p size < 8.
+std::int64_t fingerprintOf(const void* data, std::size_t size) noexcept;
+
+/// Human name of a status_t mode ("idle", "tracking", "stopped", "done", "fault", "unknown").
+const char* modeName(std::int8_t mode) noexcept;
+
+}  // namespace p3dx::telemetry

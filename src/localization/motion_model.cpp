@@ -1,0 +1,51 @@
+#include "p3dx/localization/motion_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace p3dx::localization {
+
+using geometry::kPi;
+using geometry::Pose2;
+using geometry::wrapAngle;
+
+OdometryDelta decomposeOdometry(const Pose2& from, const Pose2& to) {
+  OdometryDelta d;
+  const double dx = to.x - from.x;
+  const double dy = to.y - from.y;
+  d.trans = std::hypot(dx, dy);
+  d.rot1 = d.trans < 0.01 ? 0.0 : wrapAngle(std::atan2(dy, dx) - from.theta);
+  d.rot2 = wrapAngle(to.theta - from.theta - d.rot1);
+  return d;
+}
+
+namespace {
+// Smallest rotation magnitude, treating a rotation of ~pi as driving backwards (AMCL).
+double rotMagnitude(double r) {
+  const double a = std::abs(r);
+  return std::min(a, std::abs(kPi - a));
+}
+double gaussian(double stddev, std::mt19937_64& rng) {
+  if (!(stddev > 0.0)) return 0.0;
+  std::normal_distribution<double> n(0.0, stddev);
+  return n(rng);
+}
+}  // namespace
+
+Pose2 sampleMotionOdometry(const Pose2& pose, const OdometryDelta& delta,
+                           const MotionNoise& noise, std::mt19937_64& rng) {
+  const double r1 = rotMagnitude(delta.rot1);
+  const double r2 = rotMagnitude(delta.rot2);
+  const double t = delta.trans;
+  const double rot1 = delta.rot1 - gaussian(std::sqrt(noise.alpha1 * r1 * r1 +
+                                                      noise.alpha2 * t * t), rng);
+  const double trans = delta.trans - gaussian(std::sqrt(noise.alpha3 * t * t +
+                                                        noise.alpha4 * (r1 * r1 + r2 * r2)), rng);
+  const double rot2 = delta.rot2 - gaussian(std::sqrt(noise.alpha1 * r2 * r2 +
+                                                      noise.alpha2 * t * t), rng);
+  const double heading = pose.theta + rot1;
+  return {pose.x + trans * std::cos(heading), pose.y + trans * std::sin(heading),
+          wrapAngle(pose.theta + rot1 + rot2)};
+}
+
+}  // namespace p3dx::localization

@@ -1,0 +1,347 @@
+// Map loading in the ROS map_server / Nav2 convention.
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "p3dx/map/occupancy_grid.hpp"
+
+namespace p3dx::map {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class Mode { kTrinary, kScale, kRaw };
+
+struct MapMeta {
+  std::string image;
+  double resolution = 0.05;
+  geometry::Pose2 origin;
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  Mode mode = Mode::kTrinary;
+};
+
+// Grey levels 0..255 (and an alpha channel when the image has one), row 0 at the top.
+struct GreyImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> grey;
+  std::vector<std::uint8_t> alpha;  // empty: opaque
+};
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) {
+  throw MapError(file + ": " + what);
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void checkSize(const std::string& file, long long w, long long h, const LoadOptions& opt) {
+  if (w <= 0 || h <= 0) {
+    fail(file, "image size " + std::to_string(w) + " x " + std::to_string(h) + " px is empty");
+  }
+  if (w > opt.max_side_px || h > opt.max_side_px) {
+    fail(file, "image size " + std::to_string(w) + " x " + std::to_string(h) +
+                   " px exceeds the limit of " + std::to_string(opt.max_side_px) + " px a side");
+  }
+}
+
+// Reads the next header token of a PNM file, skipping whitespace and '#' comments.
+bool pnmToken(std::istream& in, std::string& tok) {
+  tok.clear();
+  int c = in.get();
+  while (c != EOF) {
+    if (c == '#') {
+      while (c != EOF && c != '\n') c = in.get();
+    } else if (std::isspace(c)) {
+      c = in.get();
+    } else {
+      break;
+    }
+  }
+  while (c != EOF && !std::isspace(c) && c != '#') {
+    tok.push_back(static_cast<char>(c));
+    c = in.get();
+  }
+  if (c == '#') in.unget();
+  return !tok.empty();
+}
+
+long long pnmNumber(std::istream& in, const std::string& file, const char* what) {
+  std::string tok;
+  if (!pnmToken(in, tok)) fail(file, std::string("truncated PGM header (no ") + what + ")");
+  long long v = 0;
+  for (char c : tok) {
+    if (!std::isdigit(static_cast<unsigned char>(c)) || v > 1000000000LL) {
+      fail(file, std::string("bad PGM ") + what + " '" + tok + "'");
+    }
+    v = v * 10 + (c - '0');
+  }
+  return v;
+}
+
+GreyImage readPgm(const std::string& file, const LoadOptions& opt) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot open the image");
+  std::string magic;
+  if (!pnmToken(in, magic) || (magic != "P5" && magic != "P2")) {
+    fail(file, "not a PGM image (expected P5 or P2)");
+  }
+  const long long w = pnmNumber(in, file, "width");
+  const long long h = pnmNumber(in, file, "height");
+  const long long maxval = pnmNumber(in, file, "maxval");
+  checkSize(file, w, h, opt);
+  if (maxval < 1 || maxval > 65535)
+    fail(file, "PGM maxval " + std::to_string(maxval) + " is invalid");
+  GreyImage img;
+  img.width = static_cast<int>(w);
+  img.height = static_cast<int>(h);
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  img.grey.resize(n);
+  auto scale = [maxval](long long v) {
+    return static_cast<std::uint8_t>(std::lround(255.0 * static_cast<double>(v) / maxval));
+  };
+  if (magic == "P5") {
+    // The header ends with exactly one whitespace byte, already consumed by pnmToken.
+    const std::size_t bpp = maxval < 256 ? 1 : 2;
+    std::vector<char> raw(n * bpp);
+    in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got != raw.size()) {
+      fail(file, "truncated PGM: " + std::to_string(got) + " of " + std::to_string(raw.size()) +
+                     " pixel bytes");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      long long v = static_cast<unsigned char>(raw[i * bpp]);
+      if (bpp == 2) v = (v << 8) | static_cast<unsigned char>(raw[i * bpp + 1]);
+      if (v > maxval) fail(file, "PGM pixel value " + std::to_string(v) + " exceeds maxval");
+      img.grey[i] = scale(v);
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::string tok;
+      if (!pnmToken(in, tok)) {
+        fail(file, "truncated PGM: " + std::to_string(i) + " of " + std::to_string(n) + " pixels");
+      }
+      char* end = nullptr;
+      const long long v = std::strtoll(tok.c_str(), &end, 10);
+      if (*end != '\0' || v < 0 || v > maxval) fail(file, "bad PGM pixel value '" + tok + "'");
+      img.grey[i] = scale(v);
+    }
+  }
+  return img;
+}
+
+GreyImage readImage(const std::string& file, const LoadOptions& opt) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) fail(file, "no such image file");
+  const std::string ext = lower(fs::path(file).extension().string());
+  if (ext == ".pgm") return readPgm(file, opt);
+  {
+    // Check the size before decoding so an absurd image is refused without allocating it.
+    std::ifstream probe(file, std::ios::binary);
+    char sig[8] = {};
+    probe.read(sig, 8);
+    if (probe.gcount() == 8 && static_cast<unsigned char>(sig[0]) == 0x89 && sig[1] == 'P' &&
+        sig[2] == 'N' && sig[3] == 'G') {
+      unsigned char ihdr[16] = {};
+      probe.read(reinterpret_cast<char*>(ihdr), 16);
+      if (probe.gcount() == 16) {
+        auto be32 = [](const unsigned char* p) {
+          return (static_cast<long long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
+        };
+        checkSize(file, be32(ihdr + 8), be32(ihdr + 12), opt);
+      }
+    }
+  }
+  cv::Mat m;
+  try {
+    m = cv::imread(file, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    m = cv::Mat();
+  }
+  if (m.empty()) fail(file, "not a readable image (PGM or PNG expected)");
+  checkSize(file, m.cols, m.rows, opt);
+  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257.0);
+  if (m.depth() != CV_8U) fail(file, "unsupported image depth");
+  GreyImage img;
+  img.width = m.cols;
+  img.height = m.rows;
+  const int ch = m.channels();
+  img.grey.resize(static_cast<std::size_t>(m.cols) * m.rows);
+  if (ch == 4 || ch == 2) img.alpha.resize(img.grey.size());
+  for (int r = 0; r < m.rows; ++r) {
+    const std::uint8_t* p = m.ptr<std::uint8_t>(r);
+    for (int c = 0; c < m.cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * m.cols + c;
+      const int colour = ch >= 3 ? 3 : 1;
+      int sum = 0;
+      for (int k = 0; k < colour; ++k) sum += p[c * ch + k];
+      // Nav2 averages the colour channels.
+      img.grey[i] = static_cast<std::uint8_t>((sum + colour / 2) / colour);
+      if (!img.alpha.empty()) img.alpha[i] = p[c * ch + ch - 1];
+    }
+  }
+  return img;
+}
+
+template <typename T>
+T yamlValue(const YAML::Node& root, const std::string& key, const std::string& file,
+            const char* type_name) {
+  const YAML::Node n = root[key];
+  if (!n) fail(file, "missing key '" + key + "'");
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(file,
+         "key '" + key + "' (line " + std::to_string(n.Mark().line + 1) + ") must be " + type_name);
+  }
+}
+
+MapMeta readYaml(const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    fail(file, "cannot open the map YAML");
+  } catch (const YAML::Exception& e) {
+    fail(file, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) fail(file, "the map YAML is not a mapping of keys");
+  MapMeta m;
+  m.image = yamlValue<std::string>(root, "image", file, "a file name");
+  m.resolution = yamlValue<double>(root, "resolution", file, "a number");
+  if (!(m.resolution > 0.0) || !std::isfinite(m.resolution)) {
+    fail(file, "resolution " + std::to_string(m.resolution) + " must be positive");
+  }
+  const auto origin = yamlValue<std::vector<double>>(root, "origin", file, "a list [x, y, yaw]");
+  if (origin.size() != 3) fail(file, "origin must have 3 values [x, y, yaw]");
+  for (double v : origin) {
+    if (!std::isfinite(v)) fail(file, "origin must be finite");
+  }
+  m.origin = {origin[0], origin[1], origin[2]};
+  const YAML::Node neg = root["negate"];
+  if (!neg) fail(file, "missing key 'negate'");
+  try {
+    m.negate = neg.as<int>() != 0;
+  } catch (const YAML::Exception&) {
+    try {
+      m.negate = neg.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(file, "key 'negate' must be 0 or 1");
+    }
+  }
+  m.occupied_thresh = yamlValue<double>(root, "occupied_thresh", file, "a number");
+  m.free_thresh = yamlValue<double>(root, "free_thresh", file, "a number");
+  if (!(m.free_thresh >= 0.0 && m.occupied_thresh <= 1.0 && m.free_thresh <= m.occupied_thresh)) {
+    fail(file, "thresholds must satisfy 0 <= free_thresh (" + std::to_string(m.free_thresh) +
+                   ") <= occupied_thresh (" + std::to_string(m.occupied_thresh) + ") <= 1");
+  }
+  if (root["mode"]) {
+    const std::string mode = lower(yamlValue<std::string>(root, "mode", file, "a string"));
+    if (mode == "trinary") {
+      m.mode = Mode::kTrinary;
+    } else if (mode == "scale") {
+      m.mode = Mode::kScale;
+    } else if (mode == "raw") {
+      m.mode = Mode::kRaw;
+    } else {
+      fail(file, "mode '" + mode + "' is not trinary, scale or raw");
+    }
+  }
+  return m;
+}
+
+CellState classify(const MapMeta& m, std::uint8_t v, std::uint8_t alpha) {
+  if (m.mode == Mode::kRaw) {
+    // Raw: the pixel value is the occupancy in percent; above 100 is unknown.
+    if (v > 100) return CellState::kUnknown;
+    const double p = v / 100.0;
+    if (p > m.occupied_thresh) return CellState::kOccupied;
+    if (p < m.free_thresh) return CellState::kFree;
+    return CellState::kUnknown;
+  }
+  if (alpha == 0) return CellState::kUnknown;  // Nav2: transparent pixels are unknown
+  const double shade = v / 255.0;
+  const double p = m.negate ? shade : 1.0 - shade;
+  if (p > m.occupied_thresh) return CellState::kOccupied;
+  if (p < m.free_thresh) return CellState::kFree;
+  // Scale mode gives intermediate costs in Nav2; a tri-state grid keeps them unknown, i.e.
+  // not navigable, which is the safe reading.
+  return CellState::kUnknown;
+}
+
+}  // namespace
+
+OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) fail(path, "no such file");
+  const fs::path p(path);
+  const std::string ext = lower(p.extension().string());
+  MapMeta meta;
+  std::string image_path;
+  if (ext == ".yaml" || ext == ".yml") {
+    meta = readYaml(path);
+    const fs::path img(meta.image);
+    image_path = img.is_absolute() ? img.string() : (p.parent_path() / img).string();
+  } else {
+    fs::path yaml = p;
+    yaml.replace_extension(".yaml");
+    if (fs::exists(yaml, ec)) {
+      meta = readYaml(yaml.string());
+      image_path = path;  // the image given wins over the YAML's image key
+    } else {
+      meta.resolution = options.default_resolution;
+      if (!(meta.resolution > 0.0)) fail(path, "resolution must be positive");
+      image_path = path;
+    }
+  }
+  const GreyImage img = readImage(image_path, options);
+  OccupancyGrid grid(img.width, img.height, meta.resolution, meta.origin, CellState::kUnknown);
+  for (int r = 0; r < img.height; ++r) {
+    for (int c = 0; c < img.width; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * img.width + c;
+      grid.set(c, r, classify(meta, img.grey[i], img.alpha.empty() ? 255 : img.alpha[i]));
+    }
+  }
+  return grid;
+}
+
+void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {
+  fs::path yaml(yaml_path);
+  fs::path pgm = yaml;
+  pgm.replace_extension(".pgm");
+  {
+    std::ofstream out(pgm, std::ios::binary);
+    if (!out) throw MapError(pgm.string() + ": cannot write");
+    out << "P5\n" << grid.width() << " " << grid.height() << "\n255\n";
+    std::vector<char> row(static_cast<std::size_t>(grid.width()));
+    for (int r = 0; r < grid.height(); ++r) {
+      for (int c = 0; c < grid.width(); ++c) {
+        const CellState s = grid.at(c, r);
+        row[c] = static_cast<char>(s == CellState::kFree       ? 254
+                                   : s == CellState::kOccupied ? 0
+                                                               : 205);
+      }
+      out.write(row.data(), static_cast<std::streamsize>(row.size()));
+    }
+    if (!out) throw MapError(pgm.string() + ": write failed");
+  }
+  std::ofstream out(yaml);
+  if (!out) throw MapError(yaml.string() + ": cannot write");
+  out.precision(10);
+  out << "image: " << pgm.filename().string() << "\nresolution: " << grid.resolution()
+      << "\norigin: [" << grid.origin().x << ", " << grid.origin().y << ", " << grid.origin().theta
+      << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
+  if (!out) throw MapError(yaml.string() + ": write failed");
+}
+
+}  // namespace p3dx::map

@@ -1,0 +1,196 @@
+// OMPL adapters. OMPL headers stay in this file; the public header only names PlannerKind.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "p3dx/planning/path_planner.hpp"
+#include "waypoint_check.hpp"
+
+namespace p3dx::planning {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// Motion checks every half cell (as ConfigSpace::segmentFree).
+constexpr double kCheckResolutionCells = 0.5;
+// The simplified path is interpolated so that consecutive points are at most this far apart (m).
+constexpr double kMaxPointSpacing = 0.5;
+
+const char* kindName(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::kRrtStar:
+      return "rrtstar";
+    case PlannerKind::kPrm:
+      return "prm";
+    case PlannerKind::kBitStar:
+      return "bitstar";
+    case PlannerKind::kQuadtree:
+      break;
+  }
+  return "quadtree";
+}
+
+std::vector<Eigen::Vector2d> toPoints(const og::PathGeometric& path) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+    const auto* s = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
+    out.emplace_back(s->values[0], s->values[1]);
+  }
+  return out;
+}
+
+class OmplPlanner final : public PathPlanner {
+ public:
+  OmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind, double time_limit_s)
+      : cspace_(cspace), kind_(kind), time_limit_s_(time_limit_s) {
+    const map::OccupancyGrid& grid = cspace.grid();
+    const double w = grid.width();
+    const double h = grid.height();
+    // World bounding box of the map (the origin may carry a yaw).
+    Eigen::Vector2d lo(1e300, 1e300);
+    Eigen::Vector2d hi(-1e300, -1e300);
+    for (const Eigen::Vector2d& uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(w, 0),
+                                      Eigen::Vector2d(0, h), Eigen::Vector2d(w, h)}) {
+      const Eigen::Vector2d p = grid.gridToWorld(uv);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+    ob::RealVectorBounds bounds(2);
+    bounds.setLow(0, lo.x());
+    bounds.setLow(1, lo.y());
+    bounds.setHigh(0, hi.x());
+    bounds.setHigh(1, hi.y());
+    space->setBounds(bounds);
+    space->setLongestValidSegmentFraction(kCheckResolutionCells * grid.resolution() /
+                                          space->getMaximumExtent());
+    setup_ = std::make_unique<og::SimpleSetup>(space);
+    const map::ConfigSpace* cs = &cspace_;
+    setup_->setStateValidityChecker([cs](const ob::State* s) {
+      const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+      return cs->isFreeAt(Eigen::Vector2d(v->values[0], v->values[1]));
+    });
+    const ob::SpaceInformationPtr& si = setup_->getSpaceInformation();
+    switch (kind) {
+      case PlannerKind::kRrtStar:
+        setup_->setPlanner(std::make_shared<og::RRTstar>(si));
+        break;
+      case PlannerKind::kPrm:
+        setup_->setPlanner(std::make_shared<og::PRM>(si));
+        break;
+      case PlannerKind::kBitStar:
+        setup_->setPlanner(std::make_shared<og::BITstar>(si));
+        break;
+      case PlannerKind::kQuadtree:
+        break;
+    }
+    setup_->setup();
+  }
+
+  LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) override {
+    LegResult r;
+    r.message = detail::waypointProblem(cspace_, start, "start");
+    if (!r.message.empty()) {
+      r.status = PlanStatus::kStartInvalid;
+      return r;
+    }
+    r.message = detail::waypointProblem(cspace_, goal, "goal");
+    if (!r.message.empty()) {
+      r.status = PlanStatus::kGoalInvalid;
+      return r;
+    }
+    const std::string leg = detail::formatPoint(start) + " to " + detail::formatPoint(goal);
+    setup_->clear();
+    ob::ScopedState<> s(setup_->getStateSpace());
+    ob::ScopedState<> g(setup_->getStateSpace());
+    s[0] = start.x();
+    s[1] = start.y();
+    g[0] = goal.x();
+    g[1] = goal.y();
+    setup_->setStartAndGoalStates(s, g);
+    const ob::PlannerStatus status = setup_->solve(time_limit_s_);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f s", time_limit_s_);
+      r.status =
+          status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
+              ? PlanStatus::kTimeout
+              : PlanStatus::kNoPath;
+      r.message = std::string(kindName(kind_)) + " found no path from " + leg + " within " + buf +
+                  " (" + status.asString() + ")";
+      return r;
+    }
+    const std::vector<Eigen::Vector2d> unsimplified = toPoints(setup_->getSolutionPath());
+    setup_->simplifySolution();
+    og::PathGeometric& path = setup_->getSolutionPath();
+    const double length = path.length();
+    path.interpolate(static_cast<unsigned>(std::ceil(length / kMaxPointSpacing)) + 1);
+    // OMPL checks motions by sampling; check again with the configuration space's own test,
+    // falling back to the unsimplified path.
+    for (std::vector<Eigen::Vector2d> points : {toPoints(path), unsimplified}) {
+      points.front() = start;
+      if ((points.back() - goal).norm() > 1e-9) points.push_back(goal);
+      points.back() = goal;
+      if (allSegmentsFree(points)) {
+        r.status = PlanStatus::kOk;
+        r.points = std::move(points);
+        r.message.clear();
+        return r;
+      }
+    }
+    r.status = PlanStatus::kNoPath;
+    r.message = std::string(kindName(kind_)) + " path from " + leg +
+                " crosses an obstacle of the configuration space";
+    return r;
+  }
+
+ private:
+  bool allSegmentsFree(const std::vector<Eigen::Vector2d>& points) const {
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      if (!cspace_.segmentFree(points[i - 1], points[i])) return false;
+    }
+    return true;
+  }
+
+  const map::ConfigSpace& cspace_;
+  PlannerKind kind_;
+  double time_limit_s_;
+  std::unique_ptr<og::SimpleSetup> setup_;
+};
+
+}  // namespace
+
+std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind,
+                                             double time_limit_s, unsigned seed) {
+  if (kind == PlannerKind::kQuadtree) {
+    throw std::invalid_argument("makeOmplPlanner: kQuadtree is not an OMPL planner");
+  }
+  if (!(time_limit_s > 0.0)) {
+    throw std::invalid_argument("makeOmplPlanner: time limit must be > 0 s, got " +
+                                std::to_string(time_limit_s));
+  }
+  // OMPL's informational output would flood the diagnostics on stderr.
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  // Takes effect only before OMPL's first random generator is created in this process (OMPL
+  // ignores it afterwards); and a time-limited run is not reproducible anyway, since the number
+  // of iterations depends on the machine's speed.
+  ompl::RNG::setSeed(seed);
+  return std::make_unique<OmplPlanner>(cspace, kind, time_limit_s);
+}
+
+}  // namespace p3dx::planning

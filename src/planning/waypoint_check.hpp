@@ -1,0 +1,21 @@
+#pragma once
+// Private to the planning library: why a waypoint is not a valid robot position.
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "p3dx/map/config_space.hpp"
+
+namespace p3dx::planning::detail {
+
+/// "(12.00, 4.50)".
+std::string formatPoint(const Eigen::Vector2d& p);
+
+/// Empty when the robot centre may be at `p`; otherwise one phrase starting with `what` and
+/// the point, saying why not: outside the map, inside an obstacle, in unknown space, or how far
+/// from free space it is (clearance vs the configuration space's inflation).
+std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
+                            const std::string& what);
+
+}  // namespace p3dx::planning::detail

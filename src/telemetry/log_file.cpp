@@ -1,0 +1,152 @@
+#include "p3dx/telemetry/log_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <stdexcept>
+
+namespace p3dx::telemetry {
+
+namespace {
+
+void putU32(std::uint8_t* p, std::uint32_t v) {
+  for (int i = 3; i >= 0; --i) {
+    p[i] = static_cast<std::uint8_t>(v & 0xFFu);
+    v >>= 8;
+  }
+}
+
+void putI64(std::uint8_t* p, std::int64_t value) {
+  auto v = static_cast<std::uint64_t>(value);
+  for (int i = 7; i >= 0; --i) {
+    p[i] = static_cast<std::uint8_t>(v & 0xFFu);
+    v >>= 8;
+  }
+}
+
+std::uint32_t getU32(const std::uint8_t* p) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
+std::int64_t getI64(const std::uint8_t* p) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
+  return static_cast<std::int64_t>(v);
+}
+
+}  // namespace
+
+LogWriter::LogWriter(const std::string& path) : header_(kLogHeaderSize) {
+  file_ = std::fopen(path.c_str(), "wb");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot create log file '" + path + "': " + std::strerror(errno));
+  }
+}
+
+LogWriter::~LogWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+bool LogWriter::write(std::int64_t timestamp_us, const std::string& channel, const void* data,
+                      std::size_t size) {
+  if (channel.size() > kLogMaxChannelLength || size > kLogMaxDataLength) return false;
+  std::uint8_t* h = header_.data();
+  putU32(h, kLogSyncWord);
+  putI64(h + 4, next_event_);
+  putI64(h + 12, timestamp_us);
+  putU32(h + 20, static_cast<std::uint32_t>(channel.size()));
+  putU32(h + 24, static_cast<std::uint32_t>(size));
+  if (std::fwrite(h, 1, kLogHeaderSize, file_) != kLogHeaderSize) return false;
+  if (std::fwrite(channel.data(), 1, channel.size(), file_) != channel.size()) return false;
+  if (size > 0 && std::fwrite(data, 1, size, file_) != size) return false;
+  ++next_event_;
+  return true;
+}
+
+bool LogWriter::flush() { return std::fflush(file_) == 0; }
+
+LogReader::LogReader(const std::string& path) {
+  file_ = std::fopen(path.c_str(), "rb");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot open log file '" + path + "': " + std::strerror(errno));
+  }
+}
+
+LogReader::~LogReader() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+LogStatus LogReader::fail(LogStatus status, std::string message) {
+  sticky_ = status;
+  error_ = std::move(message);
+  return status;
+}
+
+LogStatus LogReader::next(LogEvent& event) {
+  if (sticky_ != LogStatus::kOk) return sticky_;
+  std::uint8_t h[kLogHeaderSize];
+  const std::size_t got = std::fread(h, 1, kLogHeaderSize, file_);
+  if (got == 0 && std::feof(file_)) {
+    sticky_ = LogStatus::kEnd;
+    return sticky_;
+  }
+  const std::string at = " at byte " + std::to_string(offset_);
+  if (got < 4) {
+    return fail(LogStatus::kTruncated, "log truncated inside an event header" + at);
+  }
+  const std::uint32_t sync = getU32(h);
+  if (sync != kLogSyncWord) {
+    char buf[16];
+    std::snprintf(buf, sizeof(buf), "0x%08X", static_cast<unsigned>(sync));
+    return fail(LogStatus::kCorrupt,
+                std::string("log corrupt: bad sync word ") + buf + at + " (not an LCM log?)");
+  }
+  if (got < kLogHeaderSize) {
+    return fail(LogStatus::kTruncated, "log truncated inside an event header" + at);
+  }
+  const std::uint32_t channel_len = getU32(h + 20);
+  const std::uint32_t data_len = getU32(h + 24);
+  if (channel_len == 0 || channel_len > kLogMaxChannelLength) {
+    return fail(LogStatus::kCorrupt,
+                "log corrupt: impossible channel length " + std::to_string(channel_len) + at);
+  }
+  if (data_len > kLogMaxDataLength) {
+    return fail(LogStatus::kCorrupt,
+                "log corrupt: impossible message length " + std::to_string(data_len) + at);
+  }
+  event.event_number = getI64(h + 4);
+  event.timestamp_us = getI64(h + 12);
+  event.channel.resize(channel_len);
+  event.data.resize(data_len);
+  if (std::fread(event.channel.data(), 1, channel_len, file_) != channel_len ||
+      (data_len > 0 && std::fread(event.data.data(), 1, data_len, file_) != data_len)) {
+    return fail(LogStatus::kTruncated, "log truncated inside event " +
+                                           std::to_string(event.event_number) + " on channel '" +
+                                           event.channel.c_str() + "'" + at);
+  }
+  offset_ += static_cast<std::int64_t>(kLogHeaderSize + channel_len + data_len);
+  return LogStatus::kOk;
+}
+
+LogPublisher::LogPublisher(const std::string& path, ClockUs clock_us)
+    : writer_(path), clock_us_(clock_us ? std::move(clock_us) : ClockUs(&wallClockUs)) {}
+
+bool LogPublisher::publish(const std::string& channel, const void* data, std::size_t size) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return writer_.write(clock_us_(), channel, data, size);
+}
+
+bool LogPublisher::flush() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return writer_.flush();
+}
+
+std::int64_t wallClockUs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+}  // namespace p3dx::telemetry

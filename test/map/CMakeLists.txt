@@ -1,0 +1,2 @@
+p3dx_add_test(map_test SOURCES occupancy_grid_test.cpp map_io_test.cpp config_space_test.cpp
+              LIBS p3dx::map)
