@@ -68,33 +68,65 @@ std::string resolvePath(Section& s, const std::string& key, const std::string& b
   return fp.string();
 }
 
-void readLimits(Section s, LimitsConfig& c) {
+void readLimits(Section s, control::VelocityLimits& c) {
   s.number("v_max", c.v_max, 0.01, 2.2);
   s.number("omega_max", c.omega_max, 0.01, 8.7);
   s.number("accel_max", c.accel_max, 0.01, 10.0);
   s.number("alpha_max", c.alpha_max, 0.01, 50.0);
+  s.flag("preserve_curvature", c.preserve_curvature);
   s.finish();
+}
+
+void readPosture(Section s, control::PostureParams& p) {
+  s.number("k_rho", p.k_rho, 0.001, 100.0);
+  s.number("k_alpha", p.k_alpha, 0.001, 100.0);
+  s.number("k_phi", p.k_phi, 0.0, 100.0);
+  s.number("v_max", p.v_max, 0.01, 2.2);
+  s.flag("allow_reverse", p.allow_reverse);
+  s.number("position_tolerance", p.position_tolerance, 0.0, 1.0);
+  s.number("heading_gain", p.heading_gain, 0.0, 100.0);
+  s.finish();
+  if (p.k_alpha <= p.k_rho) {
+    throw ConfigError(s.keyPath("k_alpha") + ": " + render(YAML::Node(p.k_alpha)) +
+                      " must exceed k_rho (" + render(YAML::Node(p.k_rho)) + ") for stability");
+  }
 }
 
 void readControl(Section s, ControlConfig& c) {
   s.number("rate_hz", c.rate_hz, 1, 100);
   s.number("v_ref", c.v_ref, 0.01, 2.2);
-  s.number("b", c.b, 0.0, 1000.0);
-  s.number("xi", c.xi, 0.0, 10.0);
-  s.choice("law", c.law, {{"linear", LawKind::kLinear}, {"nonlinear", LawKind::kNonlinear}});
-  s.flag("use_k1", c.use_k1);
-  s.number("max_e_x", c.max_e_x, 0.0, 100.0);
-  s.number("max_e_y", c.max_e_y, 0.0, 100.0);
-  s.number("max_e_theta", c.max_e_theta, 0.0, geometry::kPi);
-  s.number("turn_slowdown_omega", c.turn_slowdown_omega, 0.0, 10.0);
-  s.number("turn_min_scale", c.turn_min_scale, 0.0, 1.0);
-  s.number("omega_compensation", c.omega_compensation, 0.0, 2.0);
-  s.integer("search_window", c.search_window, 1, 100000);
+  control::TrackingLawParams& law = c.law;
+  s.number("b", law.b, 1e-6, 1000.0);
+  s.number("xi", law.xi, 1e-6, 0.999999);
+  s.choice("law", law.form,
+           {{"linear", control::LawForm::kLinear}, {"nonlinear", control::LawForm::kNonlinear}});
+  s.flag("use_k1", law.k1_enabled);
+  s.number("max_e_x", law.max_e_x, 0.0, 100.0);
+  s.number("max_e_y", law.max_e_y, 0.0, 100.0);
+  s.number("max_e_theta", law.max_e_theta, 0.0, geometry::kPi);
+  s.number("turn_slowdown_omega", law.turn_slowdown_omega, 0.0, 10.0);
+  s.number("turn_min_scale", law.turn_min_scale, 0.01, 1.0);
+  s.number("omega_compensation", law.omega_compensation, 0.0, 2.0);
+  s.number("omega_compensation_min", law.omega_compensation_min, 0.0, 10.0);
+  int window = static_cast<int>(c.search.window_samples);
+  s.integer("search_window", window, 1, 100000);
+  c.search.window_samples = static_cast<std::size_t>(window);
+  s.number("search_distance", c.search.window_distance, 0.0, 1000.0);
   s.number("goal_tolerance", c.goal_tolerance, 0.01, 5.0);
+  s.number("stop_tolerance", c.stop_tolerance, 0.001, 5.0);
+  s.number("settle_time", c.settle_time, 0.0, 600.0);
+  s.number("end_decel", c.end_decel, 0.01, 10.0);
+  s.number("v_min", c.v_min, 0.0, 1.0);
   s.flag("posture_regulation", c.posture_regulation);
   s.number("no_progress_timeout", c.no_progress_timeout, 0.1, 3600.0);
+  s.number("link_timeout", c.link_timeout, 0.05, 3600.0);
   readLimits(s.child("limits"), c.limits);
+  readPosture(s.child("posture"), c.posture);
   s.finish();
+  if (c.stop_tolerance > c.goal_tolerance) {
+    throw ConfigError(s.keyPath("stop_tolerance") + ": " + render(YAML::Node(c.stop_tolerance)) +
+                      " exceeds goal_tolerance (" + render(YAML::Node(c.goal_tolerance)) + ")");
+  }
 }
 
 void readPlanner(Section s, planning::MissionOptions& m, map::ConfigSpaceParams& cs) {
@@ -119,16 +151,20 @@ void readPlanner(Section s, planning::MissionOptions& m, map::ConfigSpaceParams&
 }
 
 void readSonar(Section s, SonarConfig& c) {
+  control::SonarParams& p = c.params;
   s.flag("enabled", c.enabled);
-  s.number("level1_mm", c.level1_mm, 100.0, 5000.0);
-  s.number("level2_side_mm", c.level2_side_mm, 100.0, 5000.0);
-  s.number("level2_front_mm", c.level2_front_mm, 100.0, 5000.0);
-  s.number("gain", c.gain, 0.0, 1.0);
+  s.number("level1_mm", p.level1_mm, 100.0, 5000.0);
+  s.number("level2_side_mm", p.level2_side_mm, 100.0, 5000.0);
+  s.number("level2_front_mm", p.level2_front_mm, 100.0, 5000.0);
+  s.number("gain", p.gain, 0.0, 1.0);
+  s.number("level1_v_factor", p.level1_v_factor, 0.0, 1.0);
+  s.number("level2_v_factor", p.level2_v_factor, 0.0, 1.0);
+  s.number("max_age", c.max_age, 0.01, 10.0);
   s.finish();
-  if (c.level2_side_mm > c.level1_mm || c.level2_front_mm > c.level1_mm) {
-    throw ConfigError(s.path() + ": level-2 distances (" + render(YAML::Node(c.level2_side_mm)) +
-                      ", " + render(YAML::Node(c.level2_front_mm)) +
-                      " mm) must not exceed level1_mm (" + render(YAML::Node(c.level1_mm)) +
+  if (p.level2_side_mm > p.level1_mm || p.level2_front_mm > p.level1_mm) {
+    throw ConfigError(s.path() + ": level-2 distances (" + render(YAML::Node(p.level2_side_mm)) +
+                      ", " + render(YAML::Node(p.level2_front_mm)) +
+                      " mm) must not exceed level1_mm (" + render(YAML::Node(p.level1_mm)) +
                       " mm)");
   }
 }
@@ -179,72 +215,89 @@ void readLocalization(Section s, LocalizationConfig& c) {
   s.finish();
 }
 
-void readObstacle(Section s, ObstacleConfig& o) {
-  s.number("x", o.x, -kInf, kInf);
-  s.number("y", o.y, -kInf, kInf);
-  s.number("yaw", o.yaw, -10.0, 10.0);
-  s.number("width", o.width, 0.0, 100.0);
-  s.number("depth", o.depth, 0.0, 100.0);
-  s.number("radius", o.radius, 0.0, 100.0);
-  s.finish();
-  if (o.radius <= 0.0 && (o.width <= 0.0 || o.depth <= 0.0)) {
-    throw ConfigError(s.path() + ": needs radius > 0 (disc) or width and depth > 0 (box)");
-  }
+Eigen::Vector2d readPoint(Section& s, const std::string& key, bool required) {
+  std::vector<double> p;
+  if (required && !s.has(key)) s.fail(key, "missing (an [x, y] point, m)");
+  s.numbers(key, p, 2);
+  return p.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(p[0], p[1]);
 }
 
-void readPerson(Section s, PersonConfig& p) {
-  const YAML::Node path = s.take("path");
-  const std::string key = s.keyPath("path");
-  if (!path) throw ConfigError(key + ": missing (a list of [x, y] points)");
-  if (!path.IsSequence() || path.size() < 2) {
-    throw ConfigError(key + ": " + render(path) + " is not a list of at least 2 [x, y] points");
+void readObstacle(Section s, sim::SimParams& c) {
+  const Eigen::Vector2d at = readPoint(s, "at", true);
+  if (s.has("radius")) {
+    sim::DiscObstacle d;
+    d.center = at;
+    s.number("radius", d.radius, 0.01, 100.0);
+    s.finish();
+    c.discs.push_back(d);
+    return;
   }
-  for (const auto& pt : path) {
-    if (!pt.IsSequence() || pt.size() != 2) {
-      throw ConfigError(key + ": " + render(pt) + " is not an [x, y] point");
-    }
-    try {
-      p.path.push_back({pt[0].as<double>(), pt[1].as<double>(), 0.0});
-    } catch (const YAML::Exception&) {
-      throw ConfigError(key + ": " + render(pt) + " is not an [x, y] point");
-    }
+  sim::BoxObstacle b;
+  b.pose = {at.x(), at.y(), 0.0};
+  s.number("yaw", b.pose.theta, -10.0, 10.0);
+  if (!s.has("length") || !s.has("width")) {
+    throw ConfigError(s.path() + ": needs radius (a disc) or length and width (a box), m");
   }
-  s.number("speed", p.speed, 0.0, 5.0);
+  s.number("length", b.length, 0.01, 100.0);
+  s.number("width", b.width, 0.01, 100.0);
+  s.finish();
+  c.boxes.push_back(b);
+}
+
+void readPerson(Section s, sim::Person& p) {
+  p.a = readPoint(s, "from", true);
+  p.b = readPoint(s, "to", true);
+  s.number("speed", p.speed, 0.01, 5.0);
   s.number("radius", p.radius, 0.05, 2.0);
-  s.number("start_time", p.start_time, 0.0, 1e6);
-  s.flag("loop", p.loop);
+  s.number("start_delay", p.start_delay, 0.0, 1e6);
+  s.flag("back_and_forth", p.back_and_forth);
+  s.finish();
+}
+
+void readSimSonar(Section s, sim::SonarParams& p) {
+  s.number("half_angle", p.half_angle, 0.0, 1.5);
+  s.integer("rays", p.rays, 1, 101);
+  s.number("noise_sigma", p.noise_sigma, 0.0, 1.0);
+  s.number("noise_relative", p.noise_relative, 0.0, 1.0);
+  s.number("max_incidence", p.max_incidence, 0.0, geometry::kPi / 2.0);
+  s.number("dropout", p.dropout, 0.0, 1.0);
   s.finish();
 }
 
 void readSim(Section s, SimConfig& c) {
+  sim::SimParams& p = c.params;
   s.flag("realtime", c.realtime);
-  int seed = static_cast<int>(c.seed);
+  int seed = static_cast<int>(p.seed);
   s.integer("seed", seed, 0, 2000000000);
-  c.seed = static_cast<unsigned>(seed);
+  p.seed = static_cast<std::uint64_t>(seed);
   s.choice("odometry_error", c.odometry_error,
-           {{"none", OdometryError::kNone},
-            {"nominal", OdometryError::kNominal},
-            {"field", OdometryError::kField}});
-  s.flag("sonar_noise", c.sonar_noise);
+           {{"none", sim::OdometryErrorKind::kNone},
+            {"nominal", sim::OdometryErrorKind::kNominal},
+            {"field", sim::OdometryErrorKind::kField}});
+  p.odometry = sim::odometryErrorPreset(c.odometry_error);
+  if (s.has("initial_pose_offset")) {
+    std::vector<double> o;
+    s.numbers("initial_pose_offset", o, 3);
+    c.initial_pose_offset = {o[0], o[1], o[2]};
+  } else {
+    s.take("initial_pose_offset");
+  }
+  readSimSonar(s.child("sonar"), p.sonar);
   const YAML::Node obstacles = s.take("obstacles");
   if (obstacles) {
-    if (!obstacles.IsSequence()) {
-      s.fail("obstacles", render(obstacles) + " is not a list");
-    }
+    if (!obstacles.IsSequence()) s.fail("obstacles", render(obstacles) + " is not a list");
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
-      ObstacleConfig o;
       readObstacle(Section(obstacles[i], s.keyPath("obstacles") + "[" + std::to_string(i) + "]"),
-                   o);
-      c.obstacles.push_back(o);
+                   p);
     }
   }
   const YAML::Node people = s.take("people");
   if (people) {
     if (!people.IsSequence()) s.fail("people", render(people) + " is not a list");
     for (std::size_t i = 0; i < people.size(); ++i) {
-      PersonConfig p;
-      readPerson(Section(people[i], s.keyPath("people") + "[" + std::to_string(i) + "]"), p);
-      c.people.push_back(p);
+      sim::Person person;
+      readPerson(Section(people[i], s.keyPath("people") + "[" + std::to_string(i) + "]"), person);
+      p.people.push_back(person);
     }
   }
   s.finish();

@@ -51,15 +51,19 @@ void Section::fail(const std::string& key, const std::string& what) const {
 
 YAML::Node Section::take(const std::string& key) {
   known_.push_back(key);
-  if (!node_ || !node_.IsMap()) return YAML::Node();
-  YAML::Node n = node_[key];
-  if (!n || n.IsNull()) return YAML::Node();
+  // Absent and null keys both read as an undefined node (false in a boolean context); const
+  // access so that looking up a missing key does not add it.
+  const YAML::Node& map = node_;
+  if (!map || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  YAML::Node n = map[key];
+  if (!n || n.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
   return n;
 }
 
 bool Section::has(const std::string& key) {
-  if (!node_ || !node_.IsMap()) return false;
-  const YAML::Node n = node_[key];
+  const YAML::Node& map = node_;
+  if (!map || !map.IsMap()) return false;
+  const YAML::Node n = map[key];
   return n && !n.IsNull();
 }
 

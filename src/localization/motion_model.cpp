@@ -32,17 +32,18 @@ double gaussian(double stddev, std::mt19937_64& rng) {
 }
 }  // namespace
 
-Pose2 sampleMotionOdometry(const Pose2& pose, const OdometryDelta& delta,
-                           const MotionNoise& noise, std::mt19937_64& rng) {
+Pose2 sampleMotionOdometry(const Pose2& pose, const OdometryDelta& delta, const MotionNoise& noise,
+                           std::mt19937_64& rng) {
   const double r1 = rotMagnitude(delta.rot1);
   const double r2 = rotMagnitude(delta.rot2);
   const double t = delta.trans;
-  const double rot1 = delta.rot1 - gaussian(std::sqrt(noise.alpha1 * r1 * r1 +
-                                                      noise.alpha2 * t * t), rng);
-  const double trans = delta.trans - gaussian(std::sqrt(noise.alpha3 * t * t +
-                                                        noise.alpha4 * (r1 * r1 + r2 * r2)), rng);
-  const double rot2 = delta.rot2 - gaussian(std::sqrt(noise.alpha1 * r2 * r2 +
-                                                      noise.alpha2 * t * t), rng);
+  const double rot1 =
+      delta.rot1 - gaussian(std::sqrt(noise.alpha1 * r1 * r1 + noise.alpha2 * t * t), rng);
+  const double trans =
+      delta.trans -
+      gaussian(std::sqrt(noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)), rng);
+  const double rot2 =
+      delta.rot2 - gaussian(std::sqrt(noise.alpha1 * r2 * r2 + noise.alpha2 * t * t), rng);
   const double heading = pose.theta + rot1;
   return {pose.x + trans * std::cos(heading), pose.y + trans * std::sin(heading),
           wrapAngle(pose.theta + rot1 + rot2)};

@@ -54,6 +54,21 @@ std::vector<Eigen::Vector2d> toPoints(const og::PathGeometric& path) {
   return out;
 }
 
+// Sets OMPL's (process-wide) console level for a scope; OMPL's informational output would
+// flood the diagnostics on stderr.
+class ScopedOmplLogLevel {
+ public:
+  explicit ScopedOmplLogLevel(ompl::msg::LogLevel level) : saved_(ompl::msg::getLogLevel()) {
+    ompl::msg::setLogLevel(level);
+  }
+  ~ScopedOmplLogLevel() { ompl::msg::setLogLevel(saved_); }
+  ScopedOmplLogLevel(const ScopedOmplLogLevel&) = delete;
+  ScopedOmplLogLevel& operator=(const ScopedOmplLogLevel&) = delete;
+
+ private:
+  ompl::msg::LogLevel saved_;
+};
+
 class OmplPlanner final : public PathPlanner {
  public:
   OmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind, double time_limit_s)
@@ -115,6 +130,7 @@ class OmplPlanner final : public PathPlanner {
       return r;
     }
     const std::string leg = detail::formatPoint(start) + " to " + detail::formatPoint(goal);
+    const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
     setup_->clear();
     ob::ScopedState<> s(setup_->getStateSpace());
     ob::ScopedState<> g(setup_->getStateSpace());
@@ -184,12 +200,15 @@ std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, Pla
     throw std::invalid_argument("makeOmplPlanner: time limit must be > 0 s, got " +
                                 std::to_string(time_limit_s));
   }
-  // OMPL's informational output would flood the diagnostics on stderr.
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  // Takes effect only before OMPL's first random generator is created in this process (OMPL
-  // ignores it afterwards); and a time-limited run is not reproducible anyway, since the number
-  // of iterations depends on the machine's speed.
-  ompl::RNG::setSeed(seed);
+  {
+    // OMPL's seed is process-wide and takes effect only before OMPL's first random generator is
+    // created (later calls are ignored, with an error message we silence). Even when it takes
+    // effect a time-limited run is not reproducible: the number of iterations depends on the
+    // machine's speed (and PRM grows its roadmap in a second thread).
+    const ScopedOmplLogLevel quiet(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(seed);
+  }
+  const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
   return std::make_unique<OmplPlanner>(cspace, kind, time_limit_s);
 }
 

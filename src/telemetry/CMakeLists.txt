@@ -66,4 +66,5 @@ p3dx_add_library(telemetry
     fanout_publisher.cpp
     log_file.cpp
     telemetry_worker.cpp
+    message_json.cpp
   PUBLIC_DEPS p3dx::lcmtypes PkgConfig::LCM Threads::Threads)

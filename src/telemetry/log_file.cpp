@@ -1,5 +1,7 @@
 #include "p3dx/telemetry/log_file.hpp"
 
+#include "p3dx/telemetry/messages.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -36,6 +38,14 @@ std::int64_t getI64(const std::uint8_t* p) {
   return static_cast<std::int64_t>(v);
 }
 
+/// True when the bytes start with the fingerprint of a p3dx type and hold its utime.
+bool p3dxMessage(const void* data, std::size_t size) {
+  if (size < 16) return false;
+  const std::int64_t fp = fingerprintOf(data, size);
+  return fp == p3dx::state_t::getHash() || fp == p3dx::sonar_t::getHash() ||
+         fp == p3dx::plan_t::getHash() || fp == p3dx::status_t::getHash();
+}
+
 }  // namespace
 
 LogWriter::LogWriter(const std::string& path) : header_(kLogHeaderSize) {
@@ -65,7 +75,9 @@ bool LogWriter::write(std::int64_t timestamp_us, const std::string& channel, con
   return true;
 }
 
-bool LogWriter::flush() { return std::fflush(file_) == 0; }
+bool LogWriter::flush() {
+  return std::fflush(file_) == 0;
+}
 
 LogReader::LogReader(const std::string& path) {
   file_ = std::fopen(path.c_str(), "rb");
@@ -130,12 +142,25 @@ LogStatus LogReader::next(LogEvent& event) {
   return LogStatus::kOk;
 }
 
-LogPublisher::LogPublisher(const std::string& path, ClockUs clock_us)
-    : writer_(path), clock_us_(clock_us ? std::move(clock_us) : ClockUs(&wallClockUs)) {}
+LogPublisher::LogPublisher(const std::string& path, LogStamp stamp, ClockUs clock_us)
+    : writer_(path),
+      stamp_(stamp),
+      clock_us_(clock_us ? std::move(clock_us) : ClockUs(&wallClockUs)) {}
 
 bool LogPublisher::publish(const std::string& channel, const void* data, std::size_t size) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return writer_.write(clock_us_(), channel, data, size);
+  std::int64_t t_us = 0;
+  if (stamp_ == LogStamp::kMessageUtime && p3dxMessage(data, size)) {
+    t_us = getI64(static_cast<const std::uint8_t*>(data) + 8);
+  } else {
+    t_us = clock_us_();
+  }
+  return writer_.write(t_us, channel, data, size);
+}
+
+std::int64_t messageUtime(const void* data, std::size_t size, std::int64_t fallback) noexcept {
+  if (!p3dxMessage(data, size)) return fallback;
+  return getI64(static_cast<const std::uint8_t*>(data) + 8);
 }
 
 bool LogPublisher::flush() {

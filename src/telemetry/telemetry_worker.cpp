@@ -15,7 +15,9 @@ TelemetryWorker::TelemetryWorker(Publisher& publisher, TelemetryWorkerOptions op
   thread_ = std::thread([this] { run(); });
 }
 
-TelemetryWorker::~TelemetryWorker() { stop(); }
+TelemetryWorker::~TelemetryWorker() {
+  stop();
+}
 
 bool TelemetryWorker::offer(Message message) noexcept {
   offered_.fetch_add(1, std::memory_order_relaxed);

@@ -10,10 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "p3dx/control/limits.hpp"
+#include "p3dx/control/nearest_point.hpp"
+#include "p3dx/control/posture_regulation.hpp"
+#include "p3dx/control/sonar_reaction.hpp"
+#include "p3dx/control/tracking_law.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/planning/mission.hpp"
+#include "p3dx/sim/sim_params.hpp"
 
 namespace p3dx::daemon {
 
@@ -27,11 +33,6 @@ class ConfigError : public std::runtime_error {
 enum class DriverKind { kSim, kSerial, kTcp };
 /// Which pose the controller uses.
 enum class LocalizationMode { kOdometry, kMcl };
-/// Tracking law form.
-enum class LawKind { kLinear, kNonlinear };
-/// Simulated odometry error profile.
-enum class OdometryError { kNone, kNominal, kField };
-
 /// `serial`: the ARCOS serial link.
 struct SerialConfig {
   std::string port = "/dev/ttyUSB0";
@@ -44,42 +45,29 @@ struct TcpConfig {
   int port = 8101;
 };
 
-/// `control.limits`: what the loop may command.
-struct LimitsConfig {
-  double v_max = 0.6;       ///< m/s
-  double omega_max = 1.2;   ///< rad/s
-  double accel_max = 0.5;   ///< m/s^2
-  double alpha_max = 2.5;   ///< rad/s^2
-};
-
-/// `control`: the tracking loop.
+/// `control`: the loop rate, the cruise speed, and the control module's parameter structs.
 struct ControlConfig {
-  double rate_hz = 10.0;               ///< loop rate, Hz, [1, 100]
-  double v_ref = 0.3;                  ///< cruise speed, m/s
-  double b = 8.0;                      ///< law gain b, 1/m^2
-  double xi = 0.7;                     ///< law damping
-  LawKind law = LawKind::kLinear;
-  bool use_k1 = false;                 ///< the along-track K1 term (off in the original)
-  double max_e_x = 0.5;                ///< m, cap of the along-track error fed to the law
-  double max_e_y = 0.5;                ///< m, cap of the cross-track error
-  double max_e_theta = 0.8;            ///< rad, cap of the heading error
-  double turn_slowdown_omega = 0.5;    ///< rad/s of |omega_ref| above which v slows down
-  double turn_min_scale = 0.5;         ///< lowest speed factor in turns
-  double omega_compensation = 0.0;     ///< extra fraction of omega_ref added in turns
-  int search_window = 40;              ///< samples searched ahead of the last nearest point
-  double goal_tolerance = 0.15;        ///< m
-  bool posture_regulation = true;      ///< regulate into the goal after the last sample
-  double no_progress_timeout = 30.0;   ///< s without progress = failure
-  LimitsConfig limits;
+  double rate_hz = 10.0;  ///< loop rate, Hz, [1, 100]
+  double v_ref = 0.3;     ///< cruise speed, m/s (also the planner's speed)
+  control::TrackingLawParams law;      ///< b, xi, form, K1, error caps, turn handling
+  control::NearestPointParams search;  ///< the forward search window
+  control::VelocityLimits limits;      ///< v, omega and their accelerations
+  control::PostureParams posture;      ///< the regulator into the goal
+  bool posture_regulation = true;  ///< regulate into the goal after the last sample
+  double goal_tolerance = 0.15;    ///< m: the run succeeds within this of the last waypoint
+  double stop_tolerance = 0.05;    ///< m: the regulator stops here at once
+  double settle_time = 3.0;        ///< s inside goal_tolerance before the run ends anyway
+  double end_decel = 0.25;         ///< m/s^2: speed ramp into the last sample
+  double v_min = 0.05;             ///< m/s: the ramp never goes below this
+  double no_progress_timeout = 30.0;  ///< s without progress = failure
+  double link_timeout = 5.0;          ///< s of lost link before the run fails
 };
 
 /// `sonar`: the reactions of table 1 (distances in mm as in the original).
 struct SonarConfig {
   bool enabled = true;
-  double level1_mm = 450.0;       ///< every front sonar
-  double level2_side_mm = 250.0;  ///< the +-90 deg sonars
-  double level2_front_mm = 350.0; ///< the others
-  double gain = 2.0e-5;           ///< rad/s per (deg * mm) of averaged sonar_adjust
+  control::SonarParams params;  ///< levels (mm), v factors, turn-away gain
+  double max_age = 0.5;         ///< s: older readings count as no echo
 };
 
 /// `localization`: the mode and the particle filter's own parameter struct.
@@ -91,31 +79,15 @@ struct LocalizationConfig {
   bool threaded = true;
 };
 
-/// A static obstacle the planner does not know: an oriented box or a disc (radius > 0).
-struct ObstacleConfig {
-  double x = 0.0, y = 0.0;        ///< centre, m
-  double width = 0.0, depth = 0.0;  ///< box sides, m (along / across yaw)
-  double yaw = 0.0;               ///< rad
-  double radius = 0.0;            ///< m; > 0: a disc
-};
-
-/// A person: a disc walking back and forth along a polyline.
-struct PersonConfig {
-  std::vector<geometry::Pose2> path;  ///< waypoints (theta unused), m
-  double speed = 1.0;                 ///< m/s
-  double radius = 0.25;               ///< m
-  double start_time = 0.0;            ///< s before which the person waits at the first point
-  bool loop = true;                   ///< back and forth (else stop at the end)
-};
-
-/// `sim`.
+/// `sim`: the simulator's own parameter struct and how it runs.
 struct SimConfig {
-  bool realtime = true;
-  unsigned seed = 1;
-  OdometryError odometry_error = OdometryError::kNominal;
-  std::vector<ObstacleConfig> obstacles;
-  std::vector<PersonConfig> people;
-  bool sonar_noise = true;
+  bool realtime = true;  ///< false (or --fast): simulated time, as fast as the CPU goes
+  sim::OdometryErrorKind odometry_error = sim::OdometryErrorKind::kNominal;
+  /// World-frame offset of the TRUE start pose from initial_pose (what the daemon believes).
+  geometry::Pose2 initial_pose_offset;
+  /// seed, odometry (from odometry_error), sonar, limits, obstacles, people; initial_pose is
+  /// set by the daemon from initial_pose + initial_pose_offset.
+  sim::SimParams params;
 };
 
 /// `telemetry`.

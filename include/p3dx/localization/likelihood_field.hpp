@@ -73,9 +73,9 @@ class LikelihoodField {
   double origin_y_ = 0.0;
   double cos_ = 1.0;
   double sin_ = 0.0;
-  std::vector<float> dist_m_;        // row-major, clamped
-  std::vector<float> hit_;           // row-major, Gaussian of dist
-  std::vector<std::uint8_t> free_;   // row-major, 1 = free cell
+  std::vector<float> dist_m_;       // row-major, clamped
+  std::vector<float> hit_;          // row-major, Gaussian of dist
+  std::vector<std::uint8_t> free_;  // row-major, 1 = free cell
 };
 
 }  // namespace p3dx::localization

@@ -37,10 +37,10 @@ struct LocalizationSnapshot {
   geometry::Pose2 correction;  ///< world <- odom
   geometry::Pose2 estimate;    ///< world pose at stamp_s
   Spread spread;
-  double stamp_s = -1.0;       ///< stamp of the input it was computed from; < 0: none yet
-  std::uint64_t inputs = 0;    ///< inputs processed
+  double stamp_s = -1.0;     ///< stamp of the input it was computed from; < 0: none yet
+  std::uint64_t inputs = 0;  ///< inputs processed
   std::uint64_t filter_updates = 0;
-  std::uint64_t dropped = 0;   ///< inputs overwritten in the mailbox before the worker took them
+  std::uint64_t dropped = 0;  ///< inputs overwritten in the mailbox before the worker took them
 };
 
 /// Owns a localizer and runs it.

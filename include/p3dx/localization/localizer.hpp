@@ -27,8 +27,8 @@ struct Spread {
   double std_theta = 0.0;  ///< rad
   /// Square root of the largest eigenvalue of the xy covariance, m (1-sigma position radius).
   double position_radius = 0.0;
-  int particles = 0;       ///< particle count (0 for OdometryOnly)
-  double n_eff = 0.0;      ///< effective sample size after the last update
+  int particles = 0;   ///< particle count (0 for OdometryOnly)
+  double n_eff = 0.0;  ///< effective sample size after the last update
 };
 
 /// A localizer. Not thread-safe: one thread calls update(), or wrap it in LocalizationRunner.

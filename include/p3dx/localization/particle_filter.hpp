@@ -40,9 +40,9 @@ struct McLParams {
   LikelihoodFieldParams field;  ///< sigma_hit, max_dist
   double z_hit = 0.7;
   double z_rand = 0.3;
-  double sonar_max_range = 5.0;  ///< m, the robot's no-echo value
-  double max_usable_range = 3.0; ///< m, readings at or beyond are treated as no echo
-  double min_range = 0.1;        ///< m, readings below are ignored (ringing, own body)
+  double sonar_max_range = 5.0;   ///< m, the robot's no-echo value
+  double max_usable_range = 3.0;  ///< m, readings at or beyond are treated as no echo
+  double min_range = 0.1;         ///< m, readings below are ignored (ringing, own body)
   double cone_half_angle = 12.5 * geometry::kPi / 180.0;  ///< rad, sonar cone half-width
   int cone_rays = 5;             ///< rays across the cone (odd; 1 = the axis only)
   double max_reading_age = 0.5;  ///< s, older readings are ignored
@@ -60,8 +60,8 @@ struct McLParams {
   int min_particles = 200;
   int max_particles = 2000;
   double kld_epsilon = 0.02;
-  double kld_z = 2.33;  ///< upper 0.99 quantile of N(0, 1)
-  double kld_bin_xy = 0.10;  ///< m
+  double kld_z = 2.33;                                  ///< upper 0.99 quantile of N(0, 1)
+  double kld_bin_xy = 0.10;                             ///< m
   double kld_bin_theta = 10.0 * geometry::kPi / 180.0;  ///< rad
 };
 
@@ -113,8 +113,15 @@ class ParticleFilter final : public Localizer {
   double logLikelihood(const geometry::Pose2& pose, const std::vector<Beam>& beams) const;
 
  private:
+  // A ray end point in the robot frame (m).
+  struct RayPoint {
+    double x = 0.0;
+    double y = 0.0;
+  };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
+  double pointsLogLikelihood(const geometry::Pose2& pose,
+                             const std::vector<RayPoint>& points) const;
   void weigh();
   void resample();
   void computeEstimate();
@@ -127,7 +134,8 @@ class ParticleFilter final : public Localizer {
   std::vector<double> weights_scratch_;
   std::vector<double> log_w_;
   std::vector<std::size_t> indices_;
-  std::vector<Beam> beams_;
+  std::vector<RayPoint> ray_points_;  // cone_rays consecutive points per beam
+  std::vector<std::uint64_t> kld_bins_;
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;
 
@@ -139,9 +147,10 @@ class ParticleFilter final : public Localizer {
   std::size_t hist_head_ = 0;  // next write position
 
   std::array<double, robot::kNumFrontSonars> last_used_stamp_{};
-  geometry::Pose2 odom_;          // latest odometry pose
+  geometry::Pose2 odom_;            // latest odometry pose
   geometry::Pose2 odom_at_update_;  // odometry pose at the last filter update
   geometry::Pose2 correction_;
+  geometry::Pose2 estimate_at_update_;
   Spread spread_;
   std::uint64_t filter_updates_ = 0;
   std::uint64_t resamplings_ = 0;

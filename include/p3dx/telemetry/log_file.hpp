@@ -29,10 +29,10 @@ inline constexpr std::uint32_t kLogMaxDataLength = 256u * 1024u * 1024u;
 
 /// One event of an LCM log.
 struct LogEvent {
-  std::int64_t event_number = 0;    ///< sequence number in the file
-  std::int64_t timestamp_us = 0;    ///< when it was received / written, us (wall clock usually)
-  std::string channel;              ///< channel name
-  std::vector<std::uint8_t> data;   ///< the encoded message
+  std::int64_t event_number = 0;   ///< sequence number in the file
+  std::int64_t timestamp_us = 0;   ///< when it was received / written, us (wall clock usually)
+  std::string channel;             ///< channel name
+  std::vector<std::uint8_t> data;  ///< the encoded message
 };
 
 /// Appends events to an LCM log file. Not thread-safe (LogPublisher adds a lock).
@@ -96,16 +96,24 @@ class LogReader {
   std::string error_;
 };
 
+/// How LogPublisher stamps its events.
+enum class LogStamp {
+  kClock,         ///< the clock given (default the wall clock, as lcm-logger does)
+  kMessageUtime,  ///< the message's own utime field for p3dx types (the clock for others):
+                  ///< deterministic, and simulated time in a fast simulation
+};
+
 /// A Publisher that records every message into an LCM log file (the daemon's `--record FILE`):
 /// the file reads back with lcm-logplayer, lcm-spy, p3spy --log and p3report.
 class LogPublisher final : public Publisher {
  public:
-  /// Clock giving the timestamp of each event, us.
+  /// Clock giving the timestamp of each event, us. Called from the publishing thread.
   using ClockUs = std::function<std::int64_t()>;
 
-  /// Creates @p path. Events are stamped by @p clock_us (default: the wall clock, as
-  /// lcm-logger does). Throws std::runtime_error naming the path on failure.
-  explicit LogPublisher(const std::string& path, ClockUs clock_us = {});
+  /// Creates @p path. Events are stamped as @p stamp says; @p clock_us defaults to
+  /// wallClockUs(). Throws std::runtime_error naming the path on failure.
+  explicit LogPublisher(const std::string& path, LogStamp stamp = LogStamp::kClock,
+                        ClockUs clock_us = {});
 
   /// Writes one event (thread-safe). Returns false on a write error.
   bool publish(const std::string& channel, const void* data, std::size_t size) override;
@@ -117,8 +125,13 @@ class LogPublisher final : public Publisher {
  private:
   std::mutex mutex_;
   LogWriter writer_;
+  LogStamp stamp_;
   ClockUs clock_us_;
 };
+
+/// The utime field of an encoded p3dx message (every p3dx type starts with it); @p fallback
+/// when the bytes are not a p3dx type.
+std::int64_t messageUtime(const void* data, std::size_t size, std::int64_t fallback) noexcept;
 
 /// Microseconds since the Unix epoch (CLOCK_REALTIME), as LCM timestamps are.
 std::int64_t wallClockUs() noexcept;

@@ -45,7 +45,7 @@ class MemoryPublisher final : public Publisher {
     std::vector<Msg> out;
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& m : messages_) {
-      Msg msg;
+      Msg msg{};
       if (m.channel == channel && decode(m.bytes, msg)) out.push_back(msg);
     }
     return out;

@@ -1,0 +1,145 @@
+// p3dxd: the P3-DX navigation daemon. Thin main: parses the command line, loads the
+// configuration, sets up signal handling, runs the daemon, writes the summary.
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/daemon.hpp"
+#include "p3dx/daemon/run_summary.hpp"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitConfig = 2;
+
+// SIGINT/SIGTERM: blocked in every thread (the mask is inherited by the threads main starts
+// afterwards) and taken synchronously by one watcher thread with sigtimedwait, which sets the
+// loop's atomic stop flag. No global state and no async-signal handler are needed at all: the
+// flag lives in main's frame and the watcher polls a `done` flag to end with the run.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(std::atomic<bool>& stop) : stop_(stop) {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~SignalWatcher() {
+    done_.store(true);
+    thread_.join();
+  }
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+  int signal() const { return signal_.load(); }
+
+ private:
+  void run() {
+    const timespec timeout{0, 100'000'000};
+    while (!done_.load()) {
+      const int sig = sigtimedwait(&set_, nullptr, &timeout);
+      if (sig == SIGINT || sig == SIGTERM) {
+        signal_.store(sig);
+        stop_.store(true);
+      }
+    }
+  }
+
+  std::atomic<bool>& stop_;
+  sigset_t set_{};
+  std::atomic<bool> done_{false};
+  std::atomic<int> signal_{0};
+  std::thread thread_;
+};
+
+std::string absolute(const std::string& path) {
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"p3dxd: drives a Pioneer P3-DX (or its simulator) along a planned mission"};
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string map_path, waypoints_path, summary_path, record_path, log_level = "info";
+  bool fast = false;
+  long long seed = -1;
+  app.add_option("--config", config_path, "configuration file (YAML)")->required();
+  app.add_option("--set", overrides, "override a config key: key.path=value (repeatable)")
+      ->take_all();
+  app.add_option("--map", map_path, "occupancy map (overrides `map`)");
+  app.add_option("--waypoints", waypoints_path, "waypoints file (overrides `waypoints`)");
+  app.add_flag("--fast", fast, "simulated time, as fast as the CPU goes (driver: sim only)");
+  app.add_option("--seed", seed, "simulation seed (overrides sim.seed)")->check(CLI::NonNegativeNumber);
+  app.add_option("--summary", summary_path, "write the JSON run summary to FILE");
+  app.add_option("--record", record_path, "record the telemetry into an LCM log FILE");
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  if (!map_path.empty()) overrides.push_back("map=" + absolute(map_path));
+  if (!waypoints_path.empty()) {
+    overrides.push_back("waypoints=" + absolute(waypoints_path));
+    overrides.push_back("trajectory=~");
+  }
+  if (seed >= 0) overrides.push_back("sim.seed=" + std::to_string(seed));
+
+  p3dx::daemon::DaemonConfig config;
+  try {
+    config = p3dx::daemon::loadConfig(config_path, overrides);
+  } catch (const p3dx::daemon::ConfigError& e) {
+    std::cerr << "p3dxd: " << e.what() << "\n";
+    return kExitConfig;
+  }
+
+  std::atomic<bool> stop{false};
+  SignalWatcher signals(stop);  // before any other thread starts
+
+  p3dx::daemon::RunOptions options;
+  options.fast = fast;
+  options.record_path = record_path;
+  options.stop = &stop;
+  spdlog::info("p3dxd: map {}, {} {}, {}", config.map,
+               config.waypoints.empty() ? "trajectory" : "waypoints",
+               config.waypoints.empty() ? config.trajectory : config.waypoints,
+               fast ? "fast (simulated time)" : "real time");
+  p3dx::daemon::RunSummary summary;
+  try {
+    summary = p3dx::daemon::runDaemon(config, options);
+  } catch (const std::exception& e) {
+    std::cerr << "p3dxd: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  if (!summary_path.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(summary_path).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    std::ofstream out(summary_path);
+    out << p3dx::daemon::toJson(summary);
+    if (!out) {
+      std::cerr << "p3dxd: --summary: cannot write '" << summary_path << "'\n";
+      return kExitFailure;
+    }
+  }
+  std::cerr << p3dx::daemon::toHuman(summary);
+  const bool ok = summary.outcome == p3dx::daemon::RunOutcome::kGoalReached ||
+                  summary.outcome == p3dx::daemon::RunOutcome::kStopped;
+  return ok ? 0 : kExitFailure;
+}

@@ -1,0 +1,263 @@
+/// p3spy: a terminal inspector of LCM traffic in the style of lcm-spy.
+///
+///   p3spy [--url URL]                     live table; arrows / j k select, q or Ctrl-C quits
+///   p3spy --log FILE [--channel CH]       the same over an LCM log, no real-time waiting
+///   p3spy --follow REGEX [--log FILE]     each matching message as one JSON line on stdout
+///
+/// Exit status: 0 on success; 1 on a usage error or a file / URL that cannot be opened; 2 when a
+/// log is truncated or corrupt (what could be read is still printed).
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <regex>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
+
+#include "channel_table.hpp"
+#include "p3dx/telemetry/log_file.hpp"
+#include "p3dx/telemetry/message_json.hpp"
+#include "p3dx/telemetry/messages.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;  // set by SIGINT / SIGTERM; the only global, for signals
+
+void onSignal(int) {
+  g_stop = 1;
+}
+
+void installSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::int64_t nowUs() {
+  return p3dx::telemetry::wallClockUs();
+}
+
+/// One JSON line for a message.
+std::string jsonLine(const std::string& channel, std::int64_t t_us, const void* data,
+                     std::size_t size) {
+  using namespace p3dx::telemetry;
+  std::string line = "{\"channel\":" + jsonString(channel) +
+                     ",\"timestamp_us\":" + std::to_string(t_us) + ",\"type\":";
+  DecodedMessage decoded;
+  if (decodeFields(data, size, decoded)) {
+    line += jsonString(decoded.type) + ",\"msg\":" + fieldsToJson(decoded.fields);
+  } else if (const char* type = p3dxTypeName(data, size)) {
+    line += jsonString(type) + ",\"error\":\"does not decode\",\"size\":" + std::to_string(size);
+  } else {
+    char fp[24];
+    std::snprintf(fp, sizeof(fp), "0x%016llx",
+                  static_cast<unsigned long long>(fingerprintOf(data, size)));
+    line += "null,\"fingerprint\":\"" + std::string(fp) + "\",\"size\":" + std::to_string(size);
+  }
+  line += '}';
+  return line;
+}
+
+/// The terminal in non-canonical, no-echo mode for the lifetime of the object (Ctrl-C still
+/// raises SIGINT), in the alternate screen with the cursor hidden; restored on destruction.
+class RawTerminal {
+ public:
+  RawTerminal() {
+    if (tcgetattr(STDIN_FILENO, &saved_) != 0) return;
+    termios raw = saved_;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    if (tcsetattr(STDIN_FILENO, TCSANOW, &raw) != 0) return;
+    active_ = true;
+    std::fputs("\x1b[?1049h\x1b[?25l", stdout);
+    std::fflush(stdout);
+  }
+  ~RawTerminal() {
+    if (!active_) return;
+    std::fputs("\x1b[?25h\x1b[?1049l", stdout);
+    std::fflush(stdout);
+    tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  RawTerminal(const RawTerminal&) = delete;
+  RawTerminal& operator=(const RawTerminal&) = delete;
+
+ private:
+  termios saved_{};
+  bool active_ = false;
+};
+
+int terminalWidth() {
+  winsize ws{};
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+  return 100;
+}
+
+/// Moves @p selected by @p delta through @p names (wrapping); picks the first when empty.
+std::string moveSelection(const std::vector<std::string>& names, const std::string& selected,
+                          int delta) {
+  if (names.empty()) return selected;
+  int index = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == selected) index = static_cast<int>(i) + delta;
+  }
+  const int n = static_cast<int>(names.size());
+  return names[static_cast<std::size_t>(((index % n) + n) % n)];
+}
+
+std::string defaultSelection(const p3dx::spy::ChannelTable& table, const std::string& wanted) {
+  if (!wanted.empty()) return wanted;
+  if (table.find(p3dx::telemetry::kStateChannel) != nullptr) {
+    return p3dx::telemetry::kStateChannel;
+  }
+  const auto names = table.names();
+  return names.empty() ? std::string() : names.front();
+}
+
+/// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged.
+int readLog(const std::string& path, const std::optional<std::regex>& follow,
+            p3dx::spy::ChannelTable& table) {
+  using namespace p3dx::telemetry;
+  LogReader reader(path);  // throws when it cannot be opened
+  LogEvent event;
+  LogStatus status;
+  while ((status = reader.next(event)) == LogStatus::kOk) {
+    table.add(event.channel, event.timestamp_us, event.data.data(), event.data.size());
+    if (follow && std::regex_match(event.channel, *follow)) {
+      std::cout << jsonLine(event.channel, event.timestamp_us, event.data.data(), event.data.size())
+                << '\n';
+    }
+  }
+  std::cout.flush();
+  if (status != LogStatus::kEnd) {
+    std::cerr << "p3spy: " << path << ": " << reader.error() << '\n';
+    return 2;
+  }
+  return 0;
+}
+
+/// Live subscriber state.
+struct Live {
+  p3dx::spy::ChannelTable table;
+  std::optional<std::regex> follow;
+  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    table.add(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size);
+    if (follow && std::regex_match(channel, *follow)) {
+      std::cout << jsonLine(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size) << std::endl;
+    }
+  }
+};
+
+int runLive(const std::string& url, const std::optional<std::regex>& follow, double duration_s,
+            const std::string& wanted_channel) {
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::cerr << "p3spy: cannot open LCM at '" << url << "'\n";
+    return 1;
+  }
+  Live live;
+  live.follow = follow;
+  lcm.subscribe(".*", &Live::onMessage, &live);
+
+  const bool interactive = !follow && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
+  std::optional<RawTerminal> terminal;
+  if (interactive) terminal.emplace();
+  std::string selected = wanted_channel;
+  const std::int64_t start_us = nowUs();
+  std::int64_t next_draw_us = 0;
+  while (g_stop == 0) {
+    if (duration_s > 0 && nowUs() - start_us >= static_cast<std::int64_t>(duration_s * 1e6)) {
+      break;
+    }
+    pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {STDIN_FILENO, POLLIN, 0}};
+    const int n = poll(fds, interactive ? 2 : 1, 100);
+    if (n < 0) continue;  // EINTR: g_stop is checked above
+    if (fds[0].revents & POLLIN) lcm.handleTimeout(0);
+    if (interactive && (fds[1].revents & POLLIN)) {
+      char keys[16];
+      const ssize_t got = read(STDIN_FILENO, keys, sizeof(keys));
+      for (ssize_t i = 0; i < got; ++i) {
+        const char k = keys[i];
+        if (k == 'q' || k == 'Q') g_stop = 1;
+        const bool up = k == 'k' || (k == 'A' && i >= 2 && keys[i - 1] == '[');
+        const bool down = k == 'j' || (k == 'B' && i >= 2 && keys[i - 1] == '[');
+        if (up || down) selected = moveSelection(live.table.names(), selected, up ? -1 : 1);
+      }
+    }
+    const std::int64_t now = nowUs();
+    if (interactive && now >= next_draw_us) {
+      next_draw_us = now + 250000;
+      if (selected.empty()) selected = defaultSelection(live.table, "");
+      std::string screen = "\x1b[H\x1b[2Jp3spy  " + url + "   (j/k or arrows: select, q: quit)\n\n";
+      screen += live.table.renderTable(selected, true, now) + "\n";
+      screen += live.table.renderLatest(selected, terminalWidth());
+      std::fputs(screen.c_str(), stdout);
+      std::fflush(stdout);
+    }
+  }
+  terminal.reset();
+  if (!follow) {
+    const std::string sel = defaultSelection(live.table, selected);
+    std::cout << live.table.renderTable(sel, true, nowUs()) << '\n'
+              << live.table.renderLatest(sel, terminalWidth());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"p3spy: inspect p3dx LCM traffic, live or from an LCM log"};
+  std::string url = p3dx::telemetry::kDefaultLcmUrl;
+  std::string log_path;
+  std::string follow_regex;
+  std::string channel;
+  double duration_s = 0.0;
+  app.add_option("--url", url, "LCM URL to listen on (live mode)")->capture_default_str();
+  app.add_option("--log", log_path, "read an LCM log (lcm-logger, p3dxd --record) instead");
+  app.add_option("--follow", follow_regex,
+                 "print each message of the channels matching this regex as one JSON line");
+  app.add_option("--channel", channel, "channel whose latest fields are shown");
+  app.add_option("--duration", duration_s, "live mode: stop after this many seconds (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  std::optional<std::regex> follow;
+  if (!follow_regex.empty()) {
+    try {
+      follow.emplace(follow_regex);
+    } catch (const std::regex_error& e) {
+      std::cerr << "p3spy: --follow: bad regex '" << follow_regex << "': " << e.what() << '\n';
+      return 1;
+    }
+  }
+  installSignalHandlers();
+  try {
+    if (log_path.empty()) return runLive(url, follow, duration_s, channel);
+    p3dx::spy::ChannelTable table;
+    const int rc = readLog(log_path, follow, table);
+    if (!follow) {
+      const std::string sel = defaultSelection(table, channel);
+      std::cout << "p3spy  " << log_path << "\n\n"
+                << table.renderTable(sel, false, 0) << '\n'
+                << table.renderLatest(sel, 100);
+    }
+    return rc;
+  } catch (const std::exception& e) {
+    std::cerr << "p3spy: " << e.what() << '\n';
+    return 1;
+  }
+}

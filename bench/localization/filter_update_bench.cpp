@@ -1,0 +1,81 @@
+// One particle-filter update (motion + 8 sonar beams x cone rays + resampling when due) on a
+// corridor map, for several particle counts.
+//   build-<you>/bench/localization/localization_bench
+
+#include <benchmark/benchmark.h>
+
+#include "p3dx/localization/particle_filter.hpp"
+#include "p3dx/map/occupancy_grid.hpp"
+
+namespace p3dx::localization {
+namespace {
+
+using geometry::Pose2;
+using map::CellState;
+
+// A 60 m x 20 m floor of 5 cm cells: a rectangular loop of 1.8 m corridors.
+map::OccupancyGrid floorGrid() {
+  map::OccupancyGrid g(1200, 400, 0.05, Pose2{}, CellState::kUnknown);
+  auto carve = [&](double x0, double y0, double x1, double y1) {
+    for (int r = 0; r < g.height(); ++r)
+      for (int c = 0; c < g.width(); ++c) {
+        const auto p = g.cellCenter(c, r);
+        if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) g.set(c, r, CellState::kFree);
+      }
+  };
+  carve(1.0, 1.0, 59.0, 2.8);
+  carve(1.0, 17.2, 59.0, 19.0);
+  carve(1.0, 1.0, 2.8, 19.0);
+  carve(57.2, 1.0, 59.0, 19.0);
+  map::OccupancyGrid out = g;
+  for (int r = 1; r + 1 < g.height(); ++r)
+    for (int c = 1; c + 1 < g.width(); ++c)
+      if (g.at(c, r) != CellState::kFree)
+        for (int k = -1; k <= 1; ++k)
+          if (g.at(c + k, r) == CellState::kFree || g.at(c, r + k) == CellState::kFree)
+            out.set(c, r, CellState::kOccupied);
+  return out;
+}
+
+void BM_FilterUpdate(benchmark::State& state) {
+  static const map::OccupancyGrid grid = floorGrid();
+  McLParams p;
+  p.num_particles = static_cast<int>(state.range(0));
+  p.max_beams = static_cast<int>(state.range(1));
+  ParticleFilter pf(grid, p, Pose2{5.0, 1.9, 0.0}, 1);
+  SonarArray sonar{};
+  const double ranges[8] = {0.85, 1.2, 1.8, 2.5, 2.5, 1.8, 1.2, 0.85};
+  double t = 0.0;
+  double x = 0.0;
+  for (auto _ : state) {
+    t += 0.1;
+    x += 0.06;  // above update_min_d: every call is a full filter update
+    for (int i = 0; i < 8; ++i) sonar[static_cast<std::size_t>(i)] = {ranges[i], t};
+    pf.update(Pose2{x, 0.0, 0.0}, sonar, t);
+    if (x > 40.0) {
+      state.PauseTiming();
+      pf.reset(Pose2{5.0, 1.9, 0.0}, 0.1, 0.1, 0.05);
+      x = 0.0;
+      state.ResumeTiming();
+    }
+  }
+  state.counters["resamplings"] = static_cast<double>(pf.resamplings());
+}
+BENCHMARK(BM_FilterUpdate)
+    ->Args({500, 8})
+    ->Args({1000, 8})
+    ->Args({2000, 8})
+    ->Args({1000, 3})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_LikelihoodFieldBuild(benchmark::State& state) {
+  static const map::OccupancyGrid grid = floorGrid();
+  for (auto _ : state) {
+    LikelihoodField f(grid, LikelihoodFieldParams{});
+    benchmark::DoNotOptimize(f.distance(10, 10));
+  }
+}
+BENCHMARK(BM_LikelihoodFieldBuild)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace p3dx::localization

@@ -1,0 +1,217 @@
+// Trials of the particle filter outside the test suite.
+//   mcl_trials lap [seeds=5] [particles=500] [key=value ...] [trace=FILE.csv]
+//       the fifth-floor lap, `field` odometry error, driven on the estimate; per-seed figures.
+//   mcl_trials maps [MAP.yaml ...]
+//       a look at the sonar model on real building maps (default: /work/shared/maps/*.yaml).
+// Keys: sigma_hit, max_dist, z_hit, z_rand, beam_exponent, alpha1..4, max_usable_range,
+// cone_rays, cone_half_deg, update_min_d, non_free_weight, resample_threshold, cruise, kld.
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "p3dx/localization/odometry_only.hpp"
+#include "p3dx/localization/particle_filter.hpp"
+#include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/sim/sonar_model.hpp"
+#include "p3dx/sim/world.hpp"
+#include "sim_lap.hpp"
+
+using namespace p3dx;
+using localization::McLParams;
+
+namespace {
+
+std::map<std::string, std::string> parseKeys(int argc, char** argv, int first) {
+  std::map<std::string, std::string> kv;
+  for (int i = first; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    if (eq == std::string::npos) {
+      kv["_" + std::to_string(i)] = a;
+    } else {
+      kv[a.substr(0, eq)] = a.substr(eq + 1);
+    }
+  }
+  return kv;
+}
+
+double get(const std::map<std::string, std::string>& kv, const std::string& k, double def) {
+  const auto it = kv.find(k);
+  return it == kv.end() ? def : std::atof(it->second.c_str());
+}
+
+McLParams paramsFrom(const std::map<std::string, std::string>& kv) {
+  McLParams p;
+  p.num_particles = static_cast<int>(get(kv, "particles", p.num_particles));
+  p.field.sigma_hit = get(kv, "sigma_hit", p.field.sigma_hit);
+  p.field.max_dist = get(kv, "max_dist", p.field.max_dist);
+  p.z_hit = get(kv, "z_hit", p.z_hit);
+  p.z_rand = get(kv, "z_rand", p.z_rand);
+  p.beam_exponent = get(kv, "beam_exponent", p.beam_exponent);
+  p.motion.alpha1 = get(kv, "alpha1", p.motion.alpha1);
+  p.motion.alpha2 = get(kv, "alpha2", p.motion.alpha2);
+  p.motion.alpha3 = get(kv, "alpha3", p.motion.alpha3);
+  p.motion.alpha4 = get(kv, "alpha4", p.motion.alpha4);
+  p.max_usable_range = get(kv, "max_usable_range", p.max_usable_range);
+  p.cone_rays = static_cast<int>(get(kv, "cone_rays", p.cone_rays));
+  p.cone_half_angle =
+      get(kv, "cone_half_deg", p.cone_half_angle * 180.0 / geometry::kPi) * geometry::kPi / 180.0;
+  p.update_min_d = get(kv, "update_min_d", p.update_min_d);
+  p.non_free_weight = get(kv, "non_free_weight", p.non_free_weight);
+  p.resample_threshold = get(kv, "resample_threshold", p.resample_threshold);
+  p.kld = get(kv, "kld", 0.0) != 0.0;
+  return p;
+}
+
+int lap(const std::map<std::string, std::string>& kv) {
+  const std::string root = P3DX_SOURCE_DIR;
+  const map::OccupancyGrid grid = map::loadMap(root + "/maps/fifth_floor.yaml");
+  const auto wp = localization::testing::readWaypoints(root + "/maps/fifth_floor_mission.txt");
+  const geometry::Pose2 start = localization::testing::startPose(wp);
+  const int seeds = static_cast<int>(get(kv, "seeds", 5));
+  const McLParams p = paramsFrom(kv);
+  localization::testing::LapOptions opt;
+  opt.cruise = get(kv, "cruise", opt.cruise);
+  const bool odometry = get(kv, "odometry", 0.0) != 0.0;
+  std::ofstream trace;
+  if (kv.count("trace")) {
+    trace.open(kv.at("trace"));
+    trace << "seed,t,true_x,true_y,true_theta,est_x,est_y,est_theta,odo_x,odo_y,odo_theta\n";
+  }
+  int ok = 0;
+  double worst_rms = 0.0, worst_max = 0.0;
+  for (int s = 1; s <= seeds; ++s) {
+    sim::SimParams sp;
+    sp.seed = static_cast<std::uint64_t>(s);
+    sim::OdometryErrorKind kind = sim::OdometryErrorKind::kField;
+    if (kv.count("odometry_error")) sim::parseOdometryErrorKind(kv.at("odometry_error"), kind);
+    sp.odometry = sim::odometryErrorPreset(kind);
+    sp.initial_pose = start;
+    if (trace.is_open()) {
+      opt.trace = [&](double t, const geometry::Pose2& a, const geometry::Pose2& b,
+                      const geometry::Pose2& c) {
+        trace << s << ',' << t << ',' << a.x << ',' << a.y << ',' << a.theta << ',' << b.x << ','
+              << b.y << ',' << b.theta << ',' << c.x << ',' << c.y << ',' << c.theta << '\n';
+      };
+    }
+    localization::testing::LapResult r;
+    if (odometry) {
+      localization::OdometryOnly odo(start);
+      r = localization::testing::runLap(grid, wp, sp, odo, opt);
+    } else {
+      localization::ParticleFilter pf(grid, p, start, 1000 + static_cast<std::uint64_t>(s));
+      r = localization::testing::runLap(grid, wp, sp, pf, opt);
+    }
+    const bool good = r.reached && r.final_error_m < 0.15 && r.collisions == 0;
+    ok += good ? 1 : 0;
+    worst_rms = std::max(worst_rms, r.estimate_rms_m);
+    worst_max = std::max(worst_max, r.estimate_max_m);
+    std::printf(
+        "seed %2d %s final %.3f rms %.3f max %.3f drift %.3f coll %d travel %.1f m "
+        "time %.0f s\n",
+        s, good ? "ok  " : "FAIL", r.final_error_m, r.estimate_rms_m, r.estimate_max_m,
+        r.odometry_drift_m, r.collisions, r.travelled_m, r.duration_s);
+  }
+  std::printf("%d/%d in the lab within 0.15 m; worst rms %.3f, worst max %.3f\n", ok, seeds,
+              worst_rms, worst_max);
+  return 0;
+}
+
+// A look at the sonar model on a real map: random free poses, simulated sonar readings (the
+// simulator's cone model on the same map), then the filter's log-likelihood of the true pose
+// against poses offset by 0.2 m laterally / along / 5 degrees.
+int maps(const std::map<std::string, std::string>& kv) {
+  std::vector<std::string> files;
+  for (const auto& [k, v] : kv) {
+    if (k[0] == '_') files.push_back(v);
+  }
+  if (files.empty()) {
+    for (const char* f : {"intel_lab", "mit_stata_basement", "utexas_gdc3", "willow_garage"}) {
+      files.push_back(std::string("/work/shared/maps/") + f + ".yaml");
+    }
+  }
+  const McLParams p = paramsFrom(kv);
+  for (const auto& file : files) {
+    map::OccupancyGrid grid;
+    try {
+      grid = map::loadMap(file);
+    } catch (const std::exception& e) {
+      std::printf("%s: %s\n", file.c_str(), e.what());
+      continue;
+    }
+    const sim::World world(grid, {}, {}, {}, true);
+    localization::ParticleFilter pf(grid, p, geometry::Pose2{}, 1);
+    const localization::LikelihoodField& field = pf.field();
+    std::mt19937_64 rng(5);
+    std::uniform_int_distribution<int> uc(0, grid.width() - 1), ur(0, grid.height() - 1);
+    std::uniform_real_distribution<double> ut(-geometry::kPi, geometry::kPi);
+    sim::SonarParams sonar;
+    int poses = 0, beams = 0, echoes = 0, usable = 0;
+    double sum_d = 0.0;
+    std::vector<double> endpoint_d;
+    int better[4] = {0, 0, 0, 0};
+    const geometry::Pose2 offsets[4] = {
+        {0.2, 0.0, 0.0}, {0.0, 0.2, 0.0}, {0.0, 0.0, 5.0 * geometry::kPi / 180.0}, {0.5, 0.0, 0.0}};
+    for (int tries = 0; tries < 200000 && poses < 400; ++tries) {
+      const int c = uc(rng), r = ur(rng);
+      if (grid.at(c, r) != map::CellState::kFree) continue;
+      const Eigen::Vector2d xy = grid.cellCenter(c, r);
+      if (!field.isFreeAt(xy.x(), xy.y()) || field.distanceAt(xy) < 0.35) continue;
+      const geometry::Pose2 pose{xy.x(), xy.y(), ut(rng)};
+      std::vector<localization::ParticleFilter::Beam> bs;
+      for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+        const double z =
+            sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+        ++beams;
+        if (z < sonar.max_range) ++echoes;
+        if (z >= p.min_range && z < p.max_usable_range) {
+          ++usable;
+          const geometry::Pose2 sp = geometry::compose(pose, robot::kFrontSonarMounts[i]);
+          const double d =
+              field.distanceAt({sp.x + z * std::cos(sp.theta), sp.y + z * std::sin(sp.theta)});
+          sum_d += d;
+          endpoint_d.push_back(d);
+          bs.push_back({robot::kFrontSonarMounts[i], z});
+        }
+      }
+      if (bs.empty()) continue;
+      ++poses;
+      const double ll = pf.logLikelihood(pose, bs);
+      for (int k = 0; k < 4; ++k) {
+        if (ll > pf.logLikelihood(geometry::compose(pose, offsets[k]), bs)) ++better[k];
+      }
+    }
+    std::sort(endpoint_d.begin(), endpoint_d.end());
+    auto pct = [&](double q) {
+      return endpoint_d.empty() ? 0.0
+                                : endpoint_d[static_cast<std::size_t>(q * (endpoint_d.size() - 1))];
+    };
+    std::printf(
+        "%s: %dx%d @ %.3f m; %d poses: echoes %.0f%%, usable (< %.1f m) %.0f%%; axis end point "
+        "to wall: median %.3f p90 %.3f mean %.3f m; true pose beats +0.2 m along %.0f%%, "
+        "+0.2 m lateral %.0f%%, +5 deg %.0f%%, +0.5 m along %.0f%%\n",
+        file.c_str(), grid.width(), grid.height(), grid.resolution(), poses,
+        100.0 * echoes / std::max(beams, 1), p.max_usable_range,
+        100.0 * usable / std::max(beams, 1), pct(0.5), pct(0.9),
+        sum_d / std::max<std::size_t>(endpoint_d.size(), 1), 100.0 * better[0] / std::max(poses, 1),
+        100.0 * better[1] / std::max(poses, 1), 100.0 * better[2] / std::max(poses, 1),
+        100.0 * better[3] / std::max(poses, 1));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "lap";
+  const auto kv = parseKeys(argc, argv, 2);
+  if (mode == "lap") return lap(kv);
+  if (mode == "maps") return maps(kv);
+  std::fprintf(stderr, "usage: mcl_trials lap|maps [key=value ...]\n");
+  return 2;
+}

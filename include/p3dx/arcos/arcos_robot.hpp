@@ -1,0 +1,166 @@
+#pragma once
+/// @file
+/// The Pioneer P3-DX over ARCOS: robot::RobotInterface on a serial port or TCP
+/// (reference §2-§6). An I/O thread owns the link; read()/write() only exchange snapshots
+/// under a mutex and never block on the port.
+///
+/// Construction (the daemon's `driver: serial` / `driver: tcp`):
+/// @code
+///   p3dx::arcos::DriverParams p;           // defaults: serial /dev/ttyUSB0 @ 9600
+///   p.link = p3dx::arcos::LinkKind::kTcp;  // or kSerial with p.serial_port / p.serial_baud
+///   p.tcp_host = "127.0.0.1"; p.tcp_port = 8101;
+///   p3dx::robot::SteadyClock clock;
+///   p3dx::arcos::ArcosRobot robot(p, clock);  // clock must outlive robot
+///   robot.configure(); robot.activate(); ... robot.deactivate();
+/// @endcode
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "p3dx/arcos/sip.hpp"
+#include "p3dx/arcos/transport.hpp"
+#include "p3dx/robot/clock.hpp"
+#include "p3dx/robot/robot_interface.hpp"
+
+namespace p3dx::arcos {
+
+/// Which byte link the driver uses.
+enum class LinkKind { kSerial, kTcp };
+
+/// Driver configuration (daemon keys: serial.port, serial.baud, tcp.host, tcp.port).
+struct DriverParams {
+  LinkKind link = LinkKind::kSerial;
+  std::string serial_port = "/dev/ttyUSB0";  ///< serial.port
+  int serial_baud = 9600;                    ///< serial.baud: the robot's start rate
+  /// After CONFIGpac, switch to this rate via HOSTBAUD when AUTOBAUD == 2 (serial only,
+  /// 0 = never). Reverts when the robot is silent 0.9 s after the switch.
+  int switch_baud = 38400;
+  std::string tcp_host = "127.0.0.1";  ///< tcp.host
+  int tcp_port = 8101;                 ///< tcp.port
+  double sync_timeout_s = 1.0;         ///< wait per handshake step (ARIA: 1 s)
+  int sync_attempts = 8;               ///< handshake packets before one connect attempt fails
+  double config_timeout_s = 1.0;       ///< wait for CONFIGpac (missing CONFIGpac is not fatal)
+  double sip_timeout_s = 0.3;          ///< no SIP for this long -> read() returns kError
+  /// No SIP for this long -> the link is closed and re-established in the background.
+  double link_timeout_s = 1.0;
+  double reconnect_delay_s = 0.25;  ///< pause between background connect attempts
+  bool auto_reconnect = true;       ///< reconnect in the background after a link loss
+  double refresh_period_s = 0.4;    ///< resend VEL+RVEL at least this often (< 2 s watchdog)
+  double min_send_period_s = 0.05;  ///< at most one VEL+RVEL pair per this period
+  /// No write() for this long -> the I/O thread commands zero velocity (hung loop guard).
+  double command_timeout_s = 1.0;
+  bool enable_sonar = true;  ///< send SONAR 1 after ENABLE
+  double max_v = 1.5;        ///< m/s, commands are clamped to this
+  double max_omega = 5.2;    ///< rad/s (~300 deg/s), commands are clamped to this
+};
+
+/// Checks the parameters. @throws std::invalid_argument naming the key and the bad value.
+void validate(const DriverParams& params);
+
+/// Link and protocol counters, for logs and tests.
+struct DriverDiagnostics {
+  bool connected = false;  ///< handshake done and SIPs flowing
+  int connects = 0;        ///< successful handshakes (1 after activate)
+  std::size_t sips = 0;    ///< SIPs parsed
+  std::size_t checksum_failures = 0;
+  std::size_t bytes_skipped = 0;
+  std::size_t stale_sessions_closed = 0;  ///< SYNC0 answered by a SIP -> CLOSE sent
+  int baud = 0;                           ///< current line speed (serial), 0 for TCP
+  RobotIdentity identity;                 ///< from SYNC2
+  std::optional<ConfigPac> config;
+  std::string last_error;  ///< last connect / link failure, "" when none
+};
+
+/// The ARCOS driver. Thread model: one internal I/O thread (started by activate, joined by
+/// deactivate / the destructor); every public method may be called from any one other thread.
+class ArcosRobot final : public robot::RobotInterface {
+ public:
+  /// Uses the transport DriverParams selects. `clock` stamps the state (the loop's clock) and
+  /// must outlive the robot; time-outs use CLOCK_MONOTONIC. @throws std::invalid_argument.
+  ArcosRobot(DriverParams params, const robot::Clock& clock);
+  /// As above with an explicit transport (tests, exotic links).
+  ArcosRobot(DriverParams params, const robot::Clock& clock, std::unique_ptr<Transport> transport);
+  ~ArcosRobot() override;
+  ArcosRobot(const ArcosRobot&) = delete;
+  ArcosRobot& operator=(const ArcosRobot&) = delete;
+
+  /// Opens the link. kError (message in diagnostics().last_error) when it cannot be opened.
+  robot::Status configure() override;
+  /// SYNC0/1/2 (closing a stale session), subclass check, OPEN, ENABLE 1, SONAR 1, CONFIG,
+  /// optional baud switch; starts the I/O thread. Blocks until connected or failed.
+  /// kError for an unknown subclass ("refusing to drive it") or when the robot does not answer.
+  robot::Status activate() override;
+  /// Latest state. kNotReady before the first SIP, kError when the last SIP is older than
+  /// sip_timeout_s or the link is down (the state then holds the last known values).
+  /// Non-blocking, real-time safe.
+  robot::Status read(robot::RobotState& state) override;
+  /// Stores the command for the I/O thread (clamped to max_v / max_omega). kError while the
+  /// link is down (the robot is being stopped). Non-blocking, real-time safe.
+  robot::Status write(const robot::VelocityCommand& command) override;
+  /// VEL 0 + RVEL 0, STOP, ENABLE 0, CLOSE, then closes the link and joins the thread.
+  robot::Status deactivate() override;
+  /// "serial:/dev/ttyUSB0@9600" or "tcp:127.0.0.1:8101".
+  std::string name() const override;
+
+  /// Counters and identity (copy under the mutex).
+  DriverDiagnostics diagnostics() const;
+
+ private:
+  enum class ConnectResult { kOk, kRetry, kFatal, kStopped };
+
+  void ioThread();
+  ConnectResult connect();
+  ConnectResult handshake();
+  void runSession();
+  void shutdownSession();
+  void maybeSwitchBaud(const ConfigPac& config);
+  bool send(const std::vector<std::uint8_t>& bytes);
+  /// Reads for up to timeout_s, handling every packet (SIPs update the state); returns the
+  /// first packet matching `want` (if given) in `match`.
+  bool pump(double timeout_s, int want, Packet* match);
+  void handlePacket(const Packet& packet);
+  void sendCommand(double v, double omega);
+  double monotonic() const;
+  void setError(const std::string& message);
+  bool stopping() const { return stop_.load(); }
+
+  const DriverParams params_;
+  const robot::Clock& clock_;
+  std::unique_ptr<Transport> transport_;
+  const int start_baud_;
+
+  // I/O thread only.
+  PacketReceiver receiver_;
+  SipOdometry odometry_;
+  ConversionFactors factors_;
+  std::vector<Packet> packets_;
+  double last_sent_s_ = -1e9;
+  double last_any_sent_s_ = -1e9;
+  int last_v_mm_s_ = 0, last_rvel_deg_s_ = 0;
+  bool sent_once_ = false;
+
+  // Shared, under mutex_.
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  robot::RobotState state_;
+  bool have_sip_ = false;
+  double last_sip_mono_s_ = 0.0;
+  bool link_up_ = false;
+  robot::VelocityCommand command_;
+  double command_mono_s_ = -1e9;
+  DriverDiagnostics diag_;
+  enum class Phase { kIdle, kConnecting, kRunning, kFailed };
+  Phase phase_ = Phase::kIdle;
+
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  bool configured_ = false;
+};
+
+}  // namespace p3dx::arcos

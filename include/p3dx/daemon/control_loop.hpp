@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// The fixed-rate control loop. It owns the robot while it runs (one thread: the caller's),
+/// wakes on absolute deadlines of a robot::Clock, and each cycle reads the robot, maps its
+/// odometry into the world (through the initial pose or the localization estimate), asks the
+/// Tracker for a command, writes it, and hands telemetry snapshots to the telemetry thread
+/// without waiting. It never throws and never logs: what happened is in its RunSummary.
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/loop_stats.hpp"
+#include "p3dx/daemon/run_summary.hpp"
+#include "p3dx/daemon/tracker.hpp"
+#include "p3dx/geometry/pose2.hpp"
+#include "p3dx/robot/clock.hpp"
+#include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
+
+namespace p3dx::localization {
+class LocalizationRunner;
+}
+namespace p3dx::telemetry {
+class TelemetryWorker;
+}
+
+namespace p3dx::daemon {
+
+/// What only a simulator knows. Called from the loop thread only, between read() and write().
+class GroundTruth {
+ public:
+  virtual ~GroundTruth() = default;
+  /// True world pose of the robot now.
+  virtual geometry::Pose2 truePose() const = 0;
+  /// Collisions (contacts begun) so far.
+  virtual std::uint64_t collisions() const = 0;
+  /// Smallest footprint clearance seen so far, m.
+  virtual double minClearance() const = 0;
+};
+
+/// What the loop is wired to. References must outlive run(); optional parts may be null.
+struct LoopWiring {
+  robot::RobotInterface* robot = nullptr;                ///< required; activated already
+  robot::Clock* clock = nullptr;                         ///< required
+  const trajectory::Trajectory* reference = nullptr;     ///< required, world frame
+  Eigen::Vector2d goal{0.0, 0.0};                        ///< the last waypoint, world
+  geometry::Pose2 initial_pose;                          ///< world pose of the odometry origin
+  localization::LocalizationRunner* localization = nullptr;  ///< null: odometry only
+  telemetry::TelemetryWorker* telemetry = nullptr;       ///< null: no telemetry
+  const GroundTruth* truth = nullptr;                    ///< null: not simulated
+  const std::atomic<bool>* stop = nullptr;               ///< set by the signal thread
+};
+
+/// Loop options beyond the control section.
+struct LoopOptions {
+  double link_timeout_s = 5.0;     ///< a lost link for this long ends the run (fault: link)
+  double status_period_s = 1.0;    ///< P3DX_STATUS period (and on every mode change)
+  double convergence_e_y = 0.05;   ///< m: cross-track figures count after |e_y| first drops below
+  double max_duration_s = 3600.0;  ///< hard cap on a run (loop clock)
+};
+
+/// Runs the loop until the goal, a failure, or a stop request. Not copyable.
+class ControlLoop {
+ public:
+  /// @throws std::invalid_argument when a required part is missing or the reference is short.
+  ControlLoop(const LoopWiring& wiring, const ControlConfig& control, const SonarConfig& sonar,
+              const LoopOptions& options = {});
+
+  /// Runs on the calling thread until the run ends; the robot is commanded to stop (zero) at
+  /// the end. Never throws. The summary's truth figures are filled when a GroundTruth is wired.
+  RunSummary run();
+
+ private:
+  LoopWiring w_;
+  ControlConfig control_;
+  SonarConfig sonar_;
+  LoopOptions options_;
+  Tracker tracker_;
+};
+
+}  // namespace p3dx::daemon

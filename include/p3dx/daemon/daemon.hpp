@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Wires a daemon run from a validated configuration: loads the map, plans the mission (or
+/// reads a trajectory), builds the robot (simulator or ARCOS driver), the localization, the
+/// telemetry thread, and runs the control loop on its own thread until the run ends.
+///
+/// Threads of a run: the caller's (it builds and joins), the control loop (owns the robot),
+/// the telemetry worker (publishes snapshots), the localization worker (real-time MCL only),
+/// the ARCOS I/O thread (serial/tcp drivers only). Signals are the caller's business: it sets
+/// the `stop` flag (p3dxd does it from a sigwait thread).
+
+#include <atomic>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/run_summary.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
+
+namespace p3dx::telemetry {
+class Publisher;
+}
+
+namespace p3dx::daemon {
+
+/// A start-up failure (map, plan, robot); what() names the part and the problem.
+class DaemonError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// How to run, beyond the configuration.
+struct RunOptions {
+  /// Simulated time (robot::ManualClock) instead of real time; only with driver: sim.
+  bool fast = false;
+  /// Also record every telemetry message into this LCM log file (`--record`); empty: no.
+  std::string record_path;
+  /// Publish here instead of LCM (tests: a MemoryPublisher); not owned; null: from config.
+  telemetry::Publisher* publisher = nullptr;
+  /// Set by a signal thread: the loop stops the robot and the run ends as kStopped.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// The mission's reference and its goal.
+struct Mission {
+  trajectory::Trajectory reference;     ///< world frame
+  std::vector<Eigen::Vector2d> waypoints;  ///< empty for a trajectory file (goal only)
+  Eigen::Vector2d goal{0.0, 0.0};       ///< the last waypoint (or the last sample)
+  geometry::Pose2 initial_pose;         ///< the configured one, or derived from the mission
+};
+
+/// Plans (or reads) the mission of a configuration. @throws DaemonError naming the problem.
+Mission prepareMission(const DaemonConfig& config);
+
+/// Runs the whole thing; blocks until the run ends. @throws DaemonError for start-up failures
+/// (never once the loop runs: then failures are in the summary).
+RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options);
+
+}  // namespace p3dx::daemon

@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// The result of one daemon run: written as JSON (`--summary FILE`) and as a short human
+/// summary on stderr.
+
+#include <cstdint>
+#include <string>
+
+#include "p3dx/daemon/loop_stats.hpp"
+
+namespace p3dx::daemon {
+
+/// How a run ended.
+enum class RunOutcome {
+  kGoalReached,  ///< within the goal tolerance of the last waypoint
+  kStopped,      ///< asked to stop (SIGINT / SIGTERM)
+  kNoProgress,   ///< no progress for control.no_progress_timeout
+  kFault,        ///< link lost, robot fault, bad start
+};
+
+/// "goal_reached", "stopped", "no_progress", "fault".
+const char* outcomeName(RunOutcome outcome);
+
+/// Figures of one run. Distances in m, times in s. "true" figures need the simulator's truth;
+/// without it (a real robot) they are negative (-1: unknown).
+struct RunSummary {
+  RunOutcome outcome = RunOutcome::kFault;
+  std::string fault;               ///< why it failed (empty on success)
+  bool goal_reached = false;
+  double final_error_m = -1.0;     ///< true pose to the last waypoint
+  double final_pose_error_m = 0.0; ///< controller's pose to the last waypoint
+  double odometry_drift_m = -1.0;  ///< true vs odometry (world) pose at the end
+  double estimate_rms_m = -1.0;    ///< true vs controller pose, RMS over the run
+  double estimate_max_m = -1.0;
+  double rms_cross_track_m = 0.0;  ///< after the first convergence
+  double max_cross_track_m = 0.0;
+  std::uint64_t collisions = 0;
+  double min_clearance_m = -1.0;
+  double duration_s = 0.0;         ///< loop clock (simulated time when fast)
+  double distance_m = 0.0;         ///< driven (odometry)
+  double progress = 0.0;           ///< fraction of the reference's arc length covered
+  std::string localization = "odometry";
+  std::string driver = "sim";
+  std::uint64_t telemetry_dropped = 0;
+  std::uint64_t sonar_level1_cycles = 0;
+  std::uint64_t sonar_level2_cycles = 0;
+  LoopFigures loop;
+};
+
+/// The summary as a JSON object (one line per key, stable key order).
+std::string toJson(const RunSummary& summary);
+/// A few lines for a human.
+std::string toHuman(const RunSummary& summary);
+
+}  // namespace p3dx::daemon

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// The per-cycle decision of the daemon: from the robot's world pose and sonar to a velocity
+/// command, following a reference trajectory into its goal. It composes the control module's
+/// pure functions (windowed nearest point, tracking law, odometry handling, sonar reactions,
+/// posture regulation, limits) and keeps the only state they need between cycles.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/geometry/pose2.hpp"
+#include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
+
+namespace p3dx::daemon {
+
+/// Where the tracker is in the run.
+enum class TrackPhase {
+  kTracking,    ///< following the reference
+  kRegulating,  ///< past the last sample, regulating into the goal
+  kDone,        ///< within the goal tolerance: the command is zero
+};
+
+/// Everything the tracker decided in one cycle (also what telemetry shows).
+struct TrackOutput {
+  robot::VelocityCommand command;  ///< after every reaction and limit
+  TrackPhase phase = TrackPhase::kTracking;
+  std::size_t ref_index = 0;       ///< nearest reference sample
+  trajectory::Sample ref;          ///< that sample
+  double e_x = 0.0, e_y = 0.0, e_theta = 0.0;  ///< robot-frame errors (before the caps)
+  double v_ref = 0.0;              ///< after the sonar and turn reductions, m/s
+  double omega_ref = 0.0;          ///< rad/s
+  int danger_level = 0;            ///< 0, 1, 2
+  std::array<std::int8_t, robot::kNumFrontSonars> danger{};  ///< per sonar
+  double sonar_adjust = 0.0;       ///< rad/s added to omega (the turn-away correction)
+  double goal_distance = 0.0;      ///< m, pose to the goal
+  double progress = 0.0;           ///< arc length of the nearest sample / total, 0..1
+};
+
+/// The tracker. Construction validates; step() is real-time safe (no allocation, no throw).
+class Tracker {
+ public:
+  /// @param reference at least two samples, in the world frame.
+  /// @param goal the last waypoint (world, m).
+  /// @param period_s the loop period (for the acceleration limits).
+  /// @throws std::invalid_argument for a reference with fewer than two samples.
+  Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d& goal,
+          const ControlConfig& control, const SonarConfig& sonar, double period_s);
+
+  /// One cycle: `pose` the world pose the controller trusts; `state` the robot's report (sonar,
+  /// measured velocities); `now_s` the loop clock (for the sonar ages).
+  TrackOutput step(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
+
+  /// Tells the tracker the command really sent (e.g. a safe stop), for the acceleration limits.
+  void setLastCommand(const robot::VelocityCommand& command) { last_command_ = command; }
+
+  const trajectory::Trajectory& reference() const { return reference_; }
+
+ private:
+  const trajectory::Trajectory& reference_;
+  Eigen::Vector2d goal_;
+  ControlConfig control_;
+  SonarConfig sonar_;
+  double period_s_;
+  double total_length_ = 0.0;
+  control::NearestPointState search_;
+  TrackPhase phase_ = TrackPhase::kTracking;
+  double regulating_since_ = 0.0;
+  robot::VelocityCommand last_command_;
+};
+
+}  // namespace p3dx::daemon

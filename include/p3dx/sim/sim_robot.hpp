@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// The physics core of the simulated P3-DX, usable without the robot interface (the ARCOS
+/// emulator drives it with its own clock): true pose, limited velocities, encoders and the
+/// firmware-style odometry, sequential sonar firing, collision counting. Time advances on a
+/// fixed grid of `SimParams::step` from the power-up time, so a run is deterministic for a
+/// seed whatever the pattern of advanceTo() calls; a command takes effect at the next step.
+
+#include <array>
+#include <random>
+
+#include "p3dx/geometry/pose2.hpp"
+#include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/sim/odometry_model.hpp"
+#include "p3dx/sim/sim_params.hpp"
+#include "p3dx/sim/world.hpp"
+
+namespace p3dx::sim {
+
+/// One odometry sample, as the robot reports it each cycle.
+struct OdometrySample {
+  double stamp_s = 0.0;       ///< time of the sample, s (same time base as advanceTo)
+  geometry::Pose2 pose;       ///< odometry frame, (0, 0, 0) at power-up
+  double v = 0.0;             ///< m/s measured by the encoders
+  double omega = 0.0;         ///< rad/s measured by the encoders
+  double left_travel = 0.0;   ///< m, accumulated encoder travel of the left wheel
+  double right_travel = 0.0;  ///< m, accumulated encoder travel of the right wheel
+};
+
+/// The simulated robot in its world.
+class SimRobot {
+ public:
+  /// Powers up at `start_time` (s) at params.initial_pose. The first odometry sample and the
+  /// first sonar firing (sonar 0) happen at start_time.
+  /// @throws std::invalid_argument for invalid params (see validate()).
+  SimRobot(World world, const SimParams& params, double start_time = 0.0);
+
+  /// Sets the target velocities; the limits and accelerations apply from the next step.
+  /// Real-time safe.
+  void setCommand(const robot::VelocityCommand& command);
+  /// Immediate stop (ESTOP): target and current velocities to zero.
+  void emergencyStop();
+  /// Replaces the limits (SETV, SETA, SETRA...).
+  void setLimits(const VelocityLimits& limits) { params_.limits = limits; }
+
+  /// Runs every whole step that ends at or before t (s). Real-time safe, no allocation.
+  void advanceTo(double t);
+
+  /// Time of the physics state, s (the last step boundary reached).
+  double time() const { return start_time_ + steps_ * params_.step; }
+  const geometry::Pose2& truePose() const { return true_pose_; }
+  /// Current (limited) velocities actually driven.
+  const robot::VelocityCommand& trueVelocity() const { return velocity_; }
+  const robot::VelocityCommand& command() const { return command_; }
+  /// Latest odometry sample (updated every odometry_period).
+  const OdometrySample& odometry() const { return odom_sample_; }
+  /// The odometry pose mapped into the world by the initial true pose.
+  geometry::Pose2 odometryInWorld() const;
+  /// Latest reading of each front sonar, stamped with its firing time.
+  const std::array<robot::SonarReading, robot::kNumFrontSonars>& sonar() const { return sonar_; }
+  /// Total sonar firings so far (sonar (n mod 8) is the n-th firing).
+  long sonarFirings() const { return firings_; }
+  /// Number of collision events (contact starting), not steps in contact.
+  int collisions() const { return collisions_; }
+  /// True while the footprint touches something.
+  bool inContact() const { return in_contact_; }
+  /// Smallest footprint clearance seen so far, m (capped at params.clearance_cap).
+  double minClearance() const { return min_clearance_; }
+  const World& world() const { return world_; }
+  const SimParams& params() const { return params_; }
+
+ private:
+  void step();
+  void fireSonar();
+
+  World world_;
+  SimParams params_;
+  double start_time_;
+  long steps_ = 0;
+  int odom_every_ = 10;
+  int sonar_every_ = 4;
+  std::mt19937_64 sonar_rng_;
+  Odometer odometer_;
+  geometry::Pose2 true_pose_;
+  robot::VelocityCommand velocity_;
+  robot::VelocityCommand command_;
+  OdometrySample odom_sample_;
+  std::array<robot::SonarReading, robot::kNumFrontSonars> sonar_{};
+  long firings_ = 0;
+  int collisions_ = 0;
+  bool in_contact_ = false;
+  double min_clearance_;
+};
+
+}  // namespace p3dx::sim

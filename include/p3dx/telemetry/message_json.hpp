@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Introspection of encoded telemetry messages for tools (p3spy, scripts): the p3dx type of a
+/// message by its fingerprint, its fields by name, and JSON.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace p3dx::telemetry {
+
+/// One decoded field: its name and its value as JSON (a number, true/false, a string or an
+/// array; a NaN or infinite number is written as null).
+struct DecodedField {
+  std::string name;  ///< field name as in the .lcm file
+  std::string json;  ///< value as JSON text
+};
+
+/// A decoded message.
+struct DecodedMessage {
+  std::string type;                  ///< LCM type name, "p3dx.state_t"
+  std::vector<DecodedField> fields;  ///< in .lcm order
+};
+
+/// The LCM type name ("p3dx.state_t", ...) of the p3dx message whose fingerprint starts the
+/// @p size bytes at @p data; nullptr when it is not one of ours (a foreign type) or too short.
+const char* p3dxTypeName(const void* data, std::size_t size) noexcept;
+
+/// Decodes a p3dx message into its fields. Returns false when the bytes are not a complete
+/// message of a p3dx type (foreign fingerprint, truncated or malformed). Does not throw except
+/// std::bad_alloc.
+bool decodeFields(const void* data, std::size_t size, DecodedMessage& out);
+
+/// The fields as a JSON object, {"utime":1,...}.
+std::string fieldsToJson(const std::vector<DecodedField>& fields);
+
+/// @p text as a JSON string literal (quoted, escaped).
+std::string jsonString(const std::string& text);
+
+/// @p value as a JSON number (shortest round-trip form; null for NaN and infinities).
+std::string jsonNumber(double value);
+
+}  // namespace p3dx::telemetry

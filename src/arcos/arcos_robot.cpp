@@ -1,0 +1,501 @@
+#include "p3dx/arcos/arcos_robot.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <spdlog/spdlog.h>
+
+#include "p3dx/arcos/commands.hpp"
+
+namespace p3dx::arcos {
+namespace {
+
+constexpr int kWantSip = 0x100;  // pump(): any SIP type
+constexpr double kRadToDeg = 180.0 / geometry::kPi;
+
+std::unique_ptr<Transport> makeTransport(const DriverParams& p) {
+  if (p.link == LinkKind::kTcp) return std::make_unique<TcpTransport>(p.tcp_host, p.tcp_port);
+  return std::make_unique<SerialTransport>(p.serial_port, p.serial_baud);
+}
+
+}  // namespace
+
+void validate(const DriverParams& p) {
+  auto bad = [](const std::string& key, const std::string& value, const std::string& why) {
+    throw std::invalid_argument("arcos driver: " + key + " = " + value + ": " + why);
+  };
+  if (p.link == LinkKind::kSerial) {
+    if (p.serial_port.empty()) bad("serial.port", "''", "must name a device");
+    if (hostBaudCode(p.serial_baud) < 0) {
+      bad("serial.baud", std::to_string(p.serial_baud),
+          "must be 9600, 19200, 38400, 57600 or 115200");
+    }
+    if (p.switch_baud != 0 && hostBaudCode(p.switch_baud) < 0) {
+      bad("switch_baud", std::to_string(p.switch_baud), "must be 0 or a HOSTBAUD rate");
+    }
+  } else {
+    if (p.tcp_host.empty()) bad("tcp.host", "''", "must name a host");
+    if (p.tcp_port <= 0 || p.tcp_port > 65535) {
+      bad("tcp.port", std::to_string(p.tcp_port), "must be in 1..65535");
+    }
+  }
+  auto positive = [&](const char* key, double v) {
+    if (!(v > 0.0)) bad(key, std::to_string(v), "must be > 0");
+  };
+  positive("sync_timeout_s", p.sync_timeout_s);
+  positive("config_timeout_s", p.config_timeout_s);
+  positive("sip_timeout_s", p.sip_timeout_s);
+  positive("link_timeout_s", p.link_timeout_s);
+  positive("reconnect_delay_s", p.reconnect_delay_s);
+  positive("min_send_period_s", p.min_send_period_s);
+  positive("command_timeout_s", p.command_timeout_s);
+  positive("max_v", p.max_v);
+  positive("max_omega", p.max_omega);
+  if (p.sync_attempts < 3) bad("sync_attempts", std::to_string(p.sync_attempts), "must be >= 3");
+  if (!(p.refresh_period_s > 0.0 && p.refresh_period_s <= 0.5)) {
+    bad("refresh_period_s", std::to_string(p.refresh_period_s),
+        "must be in (0, 0.5] to keep the robot's 2 s watchdog fed");
+  }
+  if (p.link_timeout_s < p.sip_timeout_s) {
+    bad("link_timeout_s", std::to_string(p.link_timeout_s), "must be >= sip_timeout_s");
+  }
+}
+
+ArcosRobot::ArcosRobot(DriverParams params, const robot::Clock& clock)
+    : ArcosRobot(params, clock, makeTransport(params)) {}
+
+ArcosRobot::ArcosRobot(DriverParams params, const robot::Clock& clock,
+                       std::unique_ptr<Transport> transport)
+    : params_((validate(params), std::move(params))),
+      clock_(clock),
+      transport_(std::move(transport)),
+      start_baud_(params_.link == LinkKind::kSerial ? params_.serial_baud : 0) {
+  if (!transport_) throw std::invalid_argument("arcos driver: null transport");
+}
+
+ArcosRobot::~ArcosRobot() {
+  deactivate();
+}
+
+std::string ArcosRobot::name() const {
+  return transport_->describe();
+}
+
+double ArcosRobot::monotonic() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void ArcosRobot::setError(const std::string& message) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  diag_.last_error = message;
+}
+
+DriverDiagnostics ArcosRobot::diagnostics() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return diag_;
+}
+
+robot::Status ArcosRobot::configure() {
+  if (thread_.joinable()) return robot::Status::kError;
+  std::string error;
+  if (!transport_->open(error)) {
+    setError(error);
+    spdlog::error("arcos: {}", error);
+    return robot::Status::kError;
+  }
+  configured_ = true;
+  return robot::Status::kOk;
+}
+
+robot::Status ArcosRobot::activate() {
+  if (!configured_ || thread_.joinable()) return robot::Status::kError;
+  stop_ = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    phase_ = Phase::kConnecting;
+  }
+  thread_ = std::thread([this] { ioThread(); });
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return phase_ != Phase::kConnecting; });
+  if (phase_ == Phase::kRunning) return robot::Status::kOk;
+  lock.unlock();
+  thread_.join();
+  return robot::Status::kError;
+}
+
+robot::Status ArcosRobot::deactivate() {
+  if (!thread_.joinable()) {
+    if (transport_->isOpen() && configured_) transport_->close();
+    return robot::Status::kOk;
+  }
+  stop_ = true;
+  thread_.join();
+  std::lock_guard<std::mutex> lock(mutex_);
+  phase_ = Phase::kIdle;
+  link_up_ = false;
+  diag_.connected = false;
+  return robot::Status::kOk;
+}
+
+robot::Status ArcosRobot::read(robot::RobotState& state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (phase_ != Phase::kRunning) return robot::Status::kNotReady;
+  if (!have_sip_) return link_up_ ? robot::Status::kNotReady : robot::Status::kError;
+  state = state_;
+  if (!link_up_ || monotonic() - last_sip_mono_s_ > params_.sip_timeout_s) {
+    return robot::Status::kError;
+  }
+  return robot::Status::kOk;
+}
+
+robot::Status ArcosRobot::write(const robot::VelocityCommand& command) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double v = std::isfinite(command.v) ? command.v : 0.0;
+  const double w = std::isfinite(command.omega) ? command.omega : 0.0;
+  command_.v = std::clamp(v, -params_.max_v, params_.max_v);
+  command_.omega = std::clamp(w, -params_.max_omega, params_.max_omega);
+  command_mono_s_ = monotonic();
+  if (phase_ != Phase::kRunning || !link_up_) return robot::Status::kError;
+  return robot::Status::kOk;
+}
+
+bool ArcosRobot::send(const std::vector<std::uint8_t>& bytes) {
+  last_any_sent_s_ = monotonic();
+  return transport_->write(bytes.data(), bytes.size());
+}
+
+bool ArcosRobot::pump(double timeout_s, int want, Packet* match) {
+  const double deadline = monotonic() + timeout_s;
+  std::uint8_t buf[512];
+  for (;;) {
+    const double left = deadline - monotonic();
+    const long n = transport_->read(buf, sizeof(buf), std::max(0.0, std::min(left, 0.02)));
+    if (n < 0) return false;
+    packets_.clear();
+    receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
+    bool found = false;
+    for (const Packet& p : packets_) {
+      handlePacket(p);
+      if (!found && want >= 0 && (p.type == want || (want == kWantSip && pkt::isSip(p.type)))) {
+        if (match) *match = p;
+        found = true;
+      }
+    }
+    if (found) return true;
+    if (monotonic() >= deadline || stopping()) return false;
+  }
+}
+
+void ArcosRobot::handlePacket(const Packet& packet) {
+  if (packet.type == pkt::kConfigPac) {
+    ConfigPac config;
+    if (parseConfigPac(packet, config)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      diag_.config = config;
+    }
+    return;
+  }
+  Sip sip;
+  if (!parseSip(packet, sip)) return;
+  const geometry::Pose2 pose = odometry_.update(sip, factors_);
+  const double stamp = clock_.now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  state_.stamp_s = stamp;
+  state_.odom = pose;
+  state_.v = 0.5 * (sip.left_vel + sip.right_vel) * factors_.vel_mm_s_per_unit * 1e-3;
+  state_.omega = sip.has_rotvel ? sip.rotvel * 0.1 / kRadToDeg
+                                : 0.5 * (sip.right_vel - sip.left_vel) *
+                                      factors_.vel_mm_s_per_unit * factors_.diff_rad_s_per_mm_s;
+  for (std::size_t i = 0; i < sip.sonar_count; ++i) {
+    const SipSonar& s = sip.sonar[i];
+    if (s.number >= robot::kNumFrontSonars) continue;  // rear ring: not in RobotState
+    const double range_m = s.range * factors_.range_mm_per_unit * 1e-3;
+    state_.sonar[s.number].range_m = std::min(range_m, robot::kSonarMaxRange);
+    state_.sonar[s.number].stamp_s = stamp;
+  }
+  state_.motors_enabled = sip.motorsEnabled();
+  state_.stop_button = sip.stopButton();
+  state_.stalled = sip.stalled();
+  state_.bumped = sip.bumped();
+  have_sip_ = true;
+  last_sip_mono_s_ = monotonic();
+  ++diag_.sips;
+  diag_.checksum_failures = receiver_.stats().checksum_failures;
+  diag_.bytes_skipped = receiver_.stats().bytes_skipped;
+}
+
+void ArcosRobot::sendCommand(double v, double omega) {
+  const int v_mm = static_cast<int>(std::lround(v * 1000.0));
+  const int rvel = static_cast<int>(std::lround(omega * kRadToDeg));
+  send(encodeCommand(cmd::kVel, v_mm));
+  send(encodeCommand(cmd::kRVel, rvel));
+  last_v_mm_s_ = v_mm;
+  last_rvel_deg_s_ = rvel;
+  last_sent_s_ = monotonic();
+  sent_once_ = true;
+}
+
+ArcosRobot::ConnectResult ArcosRobot::handshake() {
+  int step = 0;
+  int failures = 0;
+  int silent = 0;
+  std::uint8_t buf[512];
+  while (failures < params_.sync_attempts) {
+    if (stopping()) return ConnectResult::kStopped;
+    if (!send(encodeCommand(static_cast<std::uint8_t>(step)))) {
+      setError("write failed on " + transport_->describe());
+      return ConnectResult::kRetry;
+    }
+    bool matched = false, stale = false;
+    Packet reply;
+    const double deadline = monotonic() + params_.sync_timeout_s;
+    while (!matched && !stale && monotonic() < deadline && !stopping()) {
+      const long n = transport_->read(buf, sizeof(buf), 0.02);
+      if (n < 0) {
+        setError("link failed during the handshake on " + transport_->describe());
+        return ConnectResult::kRetry;
+      }
+      packets_.clear();
+      receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
+      for (const Packet& p : packets_) {
+        if (pkt::isSip(p.type)) {
+          stale = true;
+        } else if (p.type == step) {
+          matched = true;
+          reply = p;
+          break;
+        }
+      }
+    }
+    if (matched) {
+      silent = 0;
+      if (step < 2) {
+        ++step;
+        continue;
+      }
+      RobotIdentity id;
+      if (!parseSync2(reply, id)) {
+        ++failures;
+        step = 0;
+        continue;
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        diag_.identity = id;
+      }
+      const auto factors = factorsForSubclass(id.subclass);
+      if (!factors) {
+        send(encodeCommand(cmd::kClose));
+        setError("robot '" + id.name + "' reports class '" + id.robot_class + "' subclass '" +
+                 id.subclass +
+                 "': not a P3-DX (known subclasses: p3dx-sh, p3dx); refusing to drive it");
+        return ConnectResult::kFatal;
+      }
+      factors_ = *factors;
+      return ConnectResult::kOk;
+    }
+    ++failures;
+    step = 0;
+    if (stale) {
+      // A previous session is still open (it answered with SIPs): close it and resync.
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++diag_.stale_sessions_closed;
+      }
+      spdlog::warn("arcos: {} is still in an open session; sending CLOSE and resyncing",
+                   transport_->describe());
+      send(encodeCommand(cmd::kClose));
+      const double drain_until = monotonic() + 0.2;
+      while (monotonic() < drain_until && transport_->read(buf, sizeof(buf), 0.02) >= 0) {
+      }
+      receiver_.reset();
+      continue;
+    }
+    if (++silent >= 2) {
+      // Perhaps a session at another speed: close it at every rate (ARIA does the same).
+      if (transport_->baud() > 0) {
+        for (int rate : {9600, 38400, 115200, 19200, 57600}) {
+          if (transport_->setBaud(rate)) send(encodeCommand(cmd::kClose));
+        }
+        transport_->setBaud(start_baud_);
+      } else {
+        send(encodeCommand(cmd::kClose));
+      }
+      silent = 0;
+    }
+  }
+  setError("no answer to the SYNC handshake on " + transport_->describe() + " after " +
+           std::to_string(params_.sync_attempts) + " tries");
+  return ConnectResult::kRetry;
+}
+
+void ArcosRobot::maybeSwitchBaud(const ConfigPac& config) {
+  const int current = transport_->baud();
+  if (current <= 0 || params_.switch_baud <= current || !config.has_autobaud ||
+      config.autobaud != 2) {
+    return;
+  }
+  const int code = hostBaudCode(params_.switch_baud);
+  if (code < 0) return;
+  send(encodeCommand(cmd::kHostBaud, code));
+  if (!transport_->setBaud(params_.switch_baud)) return;
+  send(encodeCommand(cmd::kPulse));
+  if (pump(0.9, kWantSip, nullptr) || stopping()) {
+    spdlog::info("arcos: switched {} to {} baud", transport_->describe(), params_.switch_baud);
+  } else {
+    spdlog::warn("arcos: robot silent after HOSTBAUD {}; back to {} baud", params_.switch_baud,
+                 current);
+    transport_->setBaud(current);
+    send(encodeCommand(cmd::kPulse));
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  diag_.baud = transport_->baud();
+}
+
+ArcosRobot::ConnectResult ArcosRobot::connect() {
+  if (transport_->baud() > 0 && transport_->baud() != start_baud_) {
+    transport_->setBaud(start_baud_);
+  }
+  if (!transport_->isOpen()) {
+    std::string error;
+    if (!transport_->open(error)) {
+      setError(error);
+      return ConnectResult::kRetry;
+    }
+  }
+  receiver_.reset();
+  const ConnectResult hs = handshake();
+  if (hs != ConnectResult::kOk) return hs;
+
+  // The session: OPEN (bare, as p2os sends it; ARCOS accepts both), PULSE, first SIP.
+  odometry_.rebase(odometry_.pose());
+  send(encodeCommand(cmd::kOpen));
+  send(encodeCommand(cmd::kPulse));
+  if (!pump(params_.sync_timeout_s, kWantSip, nullptr)) {
+    setError("robot sent no SIP after OPEN on " + transport_->describe());
+    return ConnectResult::kRetry;
+  }
+  send(encodeCommand(cmd::kEnable, 1));
+  if (params_.enable_sonar) send(encodeCommand(cmd::kSonar, 1));
+  send(encodeCommand(cmd::kConfig, 1));
+  sent_once_ = false;
+  Packet config_packet;
+  if (pump(params_.config_timeout_s, pkt::kConfigPac, &config_packet)) {
+    ConfigPac config;
+    if (parseConfigPac(config_packet, config)) maybeSwitchBaud(config);
+  } else {
+    spdlog::warn("arcos: no CONFIGpac from {}", transport_->describe());
+  }
+  if (stopping()) return ConnectResult::kStopped;
+  std::lock_guard<std::mutex> lock(mutex_);
+  link_up_ = true;  // read() / write() report kOk from here on
+  ++diag_.connects;
+  diag_.connected = true;
+  diag_.baud = transport_->baud();
+  diag_.last_error.clear();
+  if (state_.stop_button) spdlog::warn("arcos: the robot's STOP button is latched");
+  return ConnectResult::kOk;
+}
+
+void ArcosRobot::runSession() {
+  std::uint8_t buf[512];
+  for (;;) {
+    if (stopping()) return;
+    const long n = transport_->read(buf, sizeof(buf), 0.01);
+    if (n < 0) {
+      setError("link failed on " + transport_->describe());
+      break;
+    }
+    packets_.clear();
+    receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
+    for (const Packet& p : packets_) handlePacket(p);
+
+    const double now = monotonic();
+    robot::VelocityCommand target;
+    double since_sip = 0.0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      since_sip = now - last_sip_mono_s_;
+      if (since_sip <= params_.sip_timeout_s &&
+          now - command_mono_s_ <= params_.command_timeout_s) {
+        target = command_;
+      }
+    }
+    if (since_sip > params_.link_timeout_s) {
+      setError("no SIP for " + std::to_string(since_sip) + " s on " + transport_->describe());
+      break;
+    }
+    const int v_mm = static_cast<int>(std::lround(target.v * 1000.0));
+    const int rvel = static_cast<int>(std::lround(target.omega * kRadToDeg));
+    const bool changed = !sent_once_ || v_mm != last_v_mm_s_ || rvel != last_rvel_deg_s_;
+    if ((changed && now - last_sent_s_ >= params_.min_send_period_s) ||
+        now - last_sent_s_ >= params_.refresh_period_s) {
+      sendCommand(target.v, target.omega);
+    }
+  }
+  // Link lost: stop using it; the caller reconnects.
+  spdlog::warn("arcos: link lost: {}", diagnostics().last_error);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    link_up_ = false;
+    diag_.connected = false;
+    command_ = {};
+  }
+  transport_->close();
+}
+
+void ArcosRobot::shutdownSession() {
+  if (!transport_->isOpen()) return;
+  sendCommand(0.0, 0.0);
+  send(encodeCommand(cmd::kStop));
+  send(encodeCommand(cmd::kEnable, 0));
+  pump(0.1, -1, nullptr);
+  send(encodeCommand(cmd::kClose));
+  pump(0.05, -1, nullptr);
+}
+
+void ArcosRobot::ioThread() {
+  bool first = true;
+  while (!stopping()) {
+    const ConnectResult r = connect();
+    if (first) {
+      first = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        phase_ = r == ConnectResult::kOk ? Phase::kRunning : Phase::kFailed;
+      }
+      cv_.notify_all();
+      if (r != ConnectResult::kOk) {
+        spdlog::error("arcos: {}", diagnostics().last_error);
+        if (r == ConnectResult::kStopped || r == ConnectResult::kRetry) {
+          transport_->close();
+        }
+        return;
+      }
+    }
+    if (r == ConnectResult::kOk) {
+      spdlog::info("arcos: connected to '{}' ({}) on {}", diagnostics().identity.name,
+                   diagnostics().identity.subclass, transport_->describe());
+      runSession();
+      if (stopping()) break;
+      if (!params_.auto_reconnect) return;
+    } else if (r == ConnectResult::kFatal) {
+      spdlog::error("arcos: {}", diagnostics().last_error);
+      return;
+    } else if (r == ConnectResult::kStopped) {
+      break;
+    } else {
+      transport_->close();
+    }
+    const double until = monotonic() + params_.reconnect_delay_s;
+    while (!stopping() && monotonic() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  shutdownSession();  // best effort; harmless to a robot that is not in a session
+  transport_->close();
+}
+
+}  // namespace p3dx::arcos

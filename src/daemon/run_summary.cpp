@@ -1,0 +1,107 @@
+#include "p3dx/daemon/run_summary.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace p3dx::daemon {
+
+const char* outcomeName(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::kGoalReached:
+      return "goal_reached";
+    case RunOutcome::kStopped:
+      return "stopped";
+    case RunOutcome::kNoProgress:
+      return "no_progress";
+    case RunOutcome::kFault:
+      return "fault";
+  }
+  return "fault";
+}
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string toJson(const RunSummary& s) {
+  std::ostringstream o;
+  o << "{\n"
+    << "  \"outcome\": " << quoted(outcomeName(s.outcome)) << ",\n"
+    << "  \"fault\": " << quoted(s.fault) << ",\n"
+    << "  \"goal_reached\": " << (s.goal_reached ? "true" : "false") << ",\n"
+    << "  \"final_error_m\": " << num(s.final_error_m) << ",\n"
+    << "  \"final_pose_error_m\": " << num(s.final_pose_error_m) << ",\n"
+    << "  \"odometry_drift_m\": " << num(s.odometry_drift_m) << ",\n"
+    << "  \"estimate_rms_m\": " << num(s.estimate_rms_m) << ",\n"
+    << "  \"estimate_max_m\": " << num(s.estimate_max_m) << ",\n"
+    << "  \"rms_cross_track_m\": " << num(s.rms_cross_track_m) << ",\n"
+    << "  \"max_cross_track_m\": " << num(s.max_cross_track_m) << ",\n"
+    << "  \"collisions\": " << s.collisions << ",\n"
+    << "  \"min_clearance_m\": " << num(s.min_clearance_m) << ",\n"
+    << "  \"duration_s\": " << num(s.duration_s) << ",\n"
+    << "  \"distance_m\": " << num(s.distance_m) << ",\n"
+    << "  \"progress\": " << num(s.progress) << ",\n"
+    << "  \"cycles\": " << s.loop.cycles << ",\n"
+    << "  \"localization\": " << quoted(s.localization) << ",\n"
+    << "  \"driver\": " << quoted(s.driver) << ",\n"
+    << "  \"telemetry_dropped\": " << s.telemetry_dropped << ",\n"
+    << "  \"sonar_level1_cycles\": " << s.sonar_level1_cycles << ",\n"
+    << "  \"sonar_level2_cycles\": " << s.sonar_level2_cycles << ",\n"
+    << "  \"loop\": {\n"
+    << "    \"period_s\": " << num(s.loop.period_s) << ",\n"
+    << "    \"period_mean_s\": " << num(s.loop.period_mean_s) << ",\n"
+    << "    \"lateness_p50_s\": " << num(s.loop.lateness_p50_s) << ",\n"
+    << "    \"lateness_p99_s\": " << num(s.loop.lateness_p99_s) << ",\n"
+    << "    \"lateness_max_s\": " << num(s.loop.lateness_max_s) << ",\n"
+    << "    \"compute_p50_s\": " << num(s.loop.compute_p50_s) << ",\n"
+    << "    \"compute_p99_s\": " << num(s.loop.compute_p99_s) << ",\n"
+    << "    \"compute_max_s\": " << num(s.loop.compute_max_s) << ",\n"
+    << "    \"overruns\": " << s.loop.overruns << "\n"
+    << "  }\n"
+    << "}\n";
+  return o.str();
+}
+
+std::string toHuman(const RunSummary& s) {
+  char buf[1024];
+  std::snprintf(
+      buf, sizeof buf,
+      "p3dxd: %s%s%s (%s, %s)\n"
+      "  final error %.3f m, odometry drift %.3f m, estimate rms %.3f / max %.3f m\n"
+      "  cross-track rms %.3f / max %.3f m, collisions %llu, min clearance %.3f m\n"
+      "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
+      "compute p99 %.1f us, overruns %llu\n",
+      outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(), s.driver.c_str(),
+      s.localization.c_str(), s.final_error_m, s.odometry_drift_m, s.estimate_rms_m,
+      s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
+      static_cast<unsigned long long>(s.collisions), s.min_clearance_m, s.duration_s,
+      s.distance_m, static_cast<unsigned long long>(s.loop.cycles), s.loop.lateness_p50_s * 1e6,
+      s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6, s.loop.compute_p99_s * 1e6,
+      static_cast<unsigned long long>(s.loop.overruns));
+  return buf;
+}
+
+}  // namespace p3dx::daemon

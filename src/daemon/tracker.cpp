@@ -1,0 +1,122 @@
+#include "p3dx/daemon/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace p3dx::daemon {
+
+namespace {
+
+control::Twist toTwist(const robot::VelocityCommand& c) { return {c.v, c.omega}; }
+robot::VelocityCommand toCommand(const control::Twist& t) { return {t.v, t.omega}; }
+
+}  // namespace
+
+Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d& goal,
+                 const ControlConfig& control, const SonarConfig& sonar, double period_s)
+    : reference_(reference), goal_(goal), control_(control), sonar_(sonar), period_s_(period_s) {
+  if (reference_.size() < 2) {
+    throw std::invalid_argument("Tracker: the reference needs at least two samples, got " +
+                                std::to_string(reference_.size()));
+  }
+  total_length_ = reference_.back().s - reference_.front().s;
+}
+
+TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& state,
+                          double now_s) {
+  TrackOutput out;
+  const std::size_t last = reference_.size() - 1;
+
+  // (2) The nearest reference sample, searched forward from the last one.
+  const control::NearestPointResult near =
+      control::nearestPoint(search_, reference_, pose, control_.search);
+  search_ = near.state;
+  out.ref_index = search_.index;
+  out.ref = reference_[search_.index];
+  out.goal_distance = (Eigen::Vector2d(pose.x, pose.y) - goal_).norm();
+  out.progress =
+      total_length_ > 0.0 ? std::clamp((out.ref.s - reference_.front().s) / total_length_, 0.0, 1.0)
+                          : 1.0;
+
+  // (6) Sonar reactions on fresh readings (stale ones count as no echo).
+  control::SonarRanges ranges{};
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    const robot::SonarReading& r = state.sonar[i];
+    const bool fresh = r.stamp_s >= 0.0 && now_s - r.stamp_s <= sonar_.max_age;
+    ranges[i] = fresh ? r.range_m : robot::kSonarMaxRange;
+  }
+  control::SonarReaction reaction;
+  if (sonar_.enabled) reaction = control::sonarReaction(ranges, sonar_.params);
+  out.danger_level = reaction.overall;
+  out.danger = reaction.level;
+  out.sonar_adjust = sonar_.enabled ? reaction.omega_correction : 0.0;
+
+  // Phase: past the last sample the regulator (or nothing) takes over.
+  const double remaining = reference_.back().s - out.ref.s;
+  if (phase_ == TrackPhase::kTracking && search_.index >= last) {
+    phase_ = control_.posture_regulation ? TrackPhase::kRegulating : TrackPhase::kDone;
+    regulating_since_ = now_s;
+  }
+  if (phase_ == TrackPhase::kTracking && remaining < control_.goal_tolerance &&
+      out.goal_distance < control_.stop_tolerance) {
+    phase_ = TrackPhase::kDone;  // already on the goal before the last sample
+  }
+  if (phase_ == TrackPhase::kRegulating) {
+    if (out.goal_distance < control_.stop_tolerance ||
+        (out.goal_distance < control_.goal_tolerance &&
+         now_s - regulating_since_ > control_.settle_time)) {
+      phase_ = TrackPhase::kDone;
+    }
+  }
+  out.phase = phase_;
+
+  control::Twist desired;
+  if (phase_ == TrackPhase::kDone) {
+    desired = {};
+  } else if (phase_ == TrackPhase::kRegulating) {
+    // Into the goal position; the heading of the last sample (the lab's direction).
+    const geometry::Pose2 goal_pose{goal_.x(), goal_.y(), reference_.back().theta};
+    control::PostureOutput reg = control::postureRegulation(goal_pose, pose, control_.posture);
+    desired = reg.command;
+    desired.v *= reaction.v_scale;
+    const control::TrackingErrors e =
+        control::trackingErrors(control::referenceFromSample(reference_.back()), pose);
+    out.e_x = e.e_x;
+    out.e_y = e.e_y;
+    out.e_theta = e.e_theta;
+    out.v_ref = desired.v;
+    out.omega_ref = 0.0;
+  } else {
+    // (3)-(5) Constant cruise speed, ramped down into the last sample; omega_ref from the
+    // path's curvature at that speed (the same path whatever the speed).
+    double v_ref = control_.v_ref;
+    const double ramp = std::sqrt(2.0 * control_.end_decel * std::max(0.0, remaining));
+    v_ref = std::max(std::min(v_ref, ramp), std::min(control_.v_min, control_.v_ref));
+    control::Reference ref = control::referenceFromSample(out.ref);
+    ref.v = v_ref;
+    ref.omega = out.ref.curvature * v_ref;
+    ref = control::scaleReference(ref, reaction.v_scale);
+    const control::TrackingOutput law =
+        control::trackingLaw(ref, pose, control_.law, sonar_.enabled ? reaction.inhibit
+                                                                      : control::TurnInhibit{});
+    desired = law.command;
+    out.e_x = law.errors.e_x;
+    out.e_y = law.errors.e_y;
+    out.e_theta = law.errors.e_theta;
+    out.v_ref = ref.v * law.turn_scale;
+    out.omega_ref = law.omega_feedforward;
+  }
+  if (phase_ != TrackPhase::kDone) desired.omega += out.sonar_adjust;
+
+  // (7) Limits on v, omega and their rates of change.
+  const control::Twist limited =
+      phase_ == TrackPhase::kDone
+          ? control::Twist{}
+          : control::applyLimits(desired, toTwist(last_command_), period_s_, control_.limits);
+  out.command = toCommand(limited);
+  last_command_ = out.command;
+  return out;
+}
+
+}  // namespace p3dx::daemon

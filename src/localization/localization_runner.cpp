@@ -1,0 +1,96 @@
+#include "p3dx/localization/localization_runner.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace p3dx::localization {
+
+LocalizationRunner::LocalizationRunner(std::unique_ptr<Localizer> localizer, RunMode mode)
+    : localizer_(std::move(localizer)), mode_(mode) {
+  if (!localizer_) throw std::invalid_argument("LocalizationRunner: null localizer");
+  snapshot_.correction = localizer_->correction();
+  snapshot_.estimate = localizer_->estimate();
+  snapshot_.spread = localizer_->spread();
+}
+
+LocalizationRunner::~LocalizationRunner() {
+  stop();
+}
+
+void LocalizationRunner::start() {
+  if (mode_ != RunMode::kThreaded || worker_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mailbox_mutex_);
+    stop_requested_ = false;
+    mailbox_full_ = false;
+  }
+  worker_ = std::thread([this] { run(); });
+}
+
+void LocalizationRunner::stop() {
+  if (!worker_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mailbox_mutex_);
+    stop_requested_ = true;
+  }
+  mailbox_cv_.notify_one();
+  worker_.join();
+}
+
+void LocalizationRunner::push(const LocalizationInput& input) {
+  if (mode_ == RunMode::kSynchronous) {
+    localizer_->update(input.odom, input.sonar, input.stamp_s);
+    publish(input);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mailbox_mutex_);
+    if (mailbox_full_) ++dropped_;
+    mailbox_ = input;
+    mailbox_full_ = true;
+  }
+  mailbox_cv_.notify_one();
+}
+
+LocalizationSnapshot LocalizationRunner::latest() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+geometry::Pose2 LocalizationRunner::worldPose(const geometry::Pose2& odom) const {
+  return geometry::compose(latest().correction, odom);
+}
+
+void LocalizationRunner::publish(const LocalizationInput& input) {
+  LocalizationSnapshot s;
+  s.correction = localizer_->correction();
+  s.estimate = localizer_->estimate();
+  s.spread = localizer_->spread();
+  s.stamp_s = input.stamp_s;
+  s.filter_updates = localizer_->filterUpdates();
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  s.inputs = snapshot_.inputs + 1;
+  s.dropped = snapshot_.dropped;
+  snapshot_ = s;
+}
+
+void LocalizationRunner::run() {
+  LocalizationInput input;
+  for (;;) {
+    std::uint64_t dropped = 0;
+    {
+      std::unique_lock<std::mutex> lock(mailbox_mutex_);
+      mailbox_cv_.wait(lock, [this] { return mailbox_full_ || stop_requested_; });
+      if (stop_requested_) return;
+      input = mailbox_;
+      mailbox_full_ = false;
+      dropped = dropped_;
+    }
+    localizer_->update(input.odom, input.sonar, input.stamp_s);
+    publish(input);
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    snapshot_.dropped = dropped;
+  }
+}
+
+}  // namespace p3dx::localization

@@ -1,0 +1,336 @@
+#include "p3dx/localization/particle_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "p3dx/localization/resampling.hpp"
+#include "p3dx/robot/p3dx_params.hpp"
+
+namespace p3dx::localization {
+
+using geometry::Pose2;
+using geometry::wrapAngle;
+
+namespace {
+
+constexpr int kMaxConeRays = 9;
+
+void require(bool ok, const char* field, double value, const char* what) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("McLParams.") + field + " " + what + ", got " +
+                                std::to_string(value));
+  }
+}
+
+}  // namespace
+
+void validate(const McLParams& p) {
+  require(p.num_particles >= 1, "num_particles", p.num_particles, "must be >= 1");
+  require(p.init_std_x >= 0.0, "init_std_x", p.init_std_x, "must be >= 0");
+  require(p.init_std_y >= 0.0, "init_std_y", p.init_std_y, "must be >= 0");
+  require(p.init_std_theta >= 0.0, "init_std_theta", p.init_std_theta, "must be >= 0");
+  require(p.motion.alpha1 >= 0.0, "motion.alpha1", p.motion.alpha1, "must be >= 0");
+  require(p.motion.alpha2 >= 0.0, "motion.alpha2", p.motion.alpha2, "must be >= 0");
+  require(p.motion.alpha3 >= 0.0, "motion.alpha3", p.motion.alpha3, "must be >= 0");
+  require(p.motion.alpha4 >= 0.0, "motion.alpha4", p.motion.alpha4, "must be >= 0");
+  require(p.update_min_d >= 0.0, "update_min_d", p.update_min_d, "must be >= 0");
+  require(p.update_min_a >= 0.0, "update_min_a", p.update_min_a, "must be >= 0");
+  require(p.field.sigma_hit > 0.0, "field.sigma_hit", p.field.sigma_hit, "must be > 0");
+  require(p.field.max_dist > 0.0, "field.max_dist", p.field.max_dist, "must be > 0");
+  require(p.z_hit >= 0.0, "z_hit", p.z_hit, "must be >= 0");
+  require(p.z_rand > 0.0, "z_rand", p.z_rand, "must be > 0 (keeps every beam finite)");
+  require(p.sonar_max_range > 0.0, "sonar_max_range", p.sonar_max_range, "must be > 0");
+  require(p.max_usable_range > p.min_range, "max_usable_range", p.max_usable_range,
+          "must be > min_range");
+  require(p.cone_half_angle >= 0.0 && p.cone_half_angle < geometry::kPi / 2.0, "cone_half_angle",
+          p.cone_half_angle, "must be in [0, pi/2)");
+  require(p.cone_rays >= 1 && p.cone_rays <= kMaxConeRays, "cone_rays", p.cone_rays,
+          "must be in [1, 9]");
+  require(p.max_reading_age > 0.0, "max_reading_age", p.max_reading_age, "must be > 0");
+  require(p.max_beams >= 0, "max_beams", p.max_beams, "must be >= 0");
+  require(p.beam_exponent > 0.0, "beam_exponent", p.beam_exponent, "must be > 0");
+  require(p.non_free_weight > 0.0 && p.non_free_weight <= 1.0, "non_free_weight", p.non_free_weight,
+          "must be in (0, 1]");
+  require(p.resample_threshold >= 0.0 && p.resample_threshold <= 1.0, "resample_threshold",
+          p.resample_threshold, "must be in [0, 1]");
+  if (p.kld) {
+    require(p.min_particles >= 1, "min_particles", p.min_particles, "must be >= 1");
+    require(p.max_particles >= p.min_particles, "max_particles", p.max_particles,
+            "must be >= min_particles");
+    require(p.kld_epsilon > 0.0, "kld_epsilon", p.kld_epsilon, "must be > 0");
+    require(p.kld_z > 0.0, "kld_z", p.kld_z, "must be > 0");
+    require(p.kld_bin_xy > 0.0, "kld_bin_xy", p.kld_bin_xy, "must be > 0");
+    require(p.kld_bin_theta > 0.0, "kld_bin_theta", p.kld_bin_theta, "must be > 0");
+  }
+}
+
+ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& params,
+                               const Pose2& initial_world, std::uint64_t seed)
+    : params_((validate(params), params)), field_(grid, params.field), rng_(seed) {
+  const int n_rays = params_.cone_rays;
+  for (int k = 0; k < n_rays; ++k) {
+    const double a =
+        n_rays == 1 ? 0.0
+                    : -params_.cone_half_angle + 2.0 * params_.cone_half_angle * k / (n_rays - 1);
+    cone_cos_.push_back(std::cos(a));
+    cone_sin_.push_back(std::sin(a));
+  }
+  const std::size_t capacity = static_cast<std::size_t>(
+      params_.kld ? std::max(params_.max_particles, params_.num_particles) : params_.num_particles);
+  particles_.reserve(capacity);
+  scratch_.reserve(capacity);
+  weights_scratch_.reserve(capacity);
+  log_w_.reserve(capacity);
+  indices_.reserve(capacity);
+  kld_bins_.reserve(capacity);
+  ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
+  last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
+  correction_ = initial_world;
+  odom_ = Pose2{};
+  odom_at_update_ = Pose2{};
+  hist_count_ = 0;
+  reset(initial_world, params_.init_std_x, params_.init_std_y, params_.init_std_theta);
+}
+
+void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y, double std_theta) {
+  std::normal_distribution<double> nx(0.0, std::max(std_x, 1e-12));
+  std::normal_distribution<double> ny(0.0, std::max(std_y, 1e-12));
+  std::normal_distribution<double> nt(0.0, std::max(std_theta, 1e-12));
+  const std::size_t n = static_cast<std::size_t>(params_.num_particles);
+  particles_.resize(n);
+  const double w = 1.0 / static_cast<double>(n);
+  for (auto& p : particles_) {
+    p.pose = {robot_world.x + nx(rng_), robot_world.y + ny(rng_),
+              wrapAngle(robot_world.theta + nt(rng_))};
+    p.weight = w;
+  }
+  odom_at_update_ = odom_;
+  computeEstimate();
+  correction_ = geometry::compose(robot_world, geometry::inverse(odom_));
+}
+
+void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, double now_s) {
+  // Odometry history for the time compensation of the sequentially fired sonars.
+  hist_t_[hist_head_] = now_s;
+  hist_pose_[hist_head_] = odom_pose;
+  hist_head_ = (hist_head_ + 1) % kHistory;
+  hist_count_ = std::min(hist_count_ + 1, kHistory);
+  odom_ = odom_pose;
+
+  const OdometryDelta delta = decomposeOdometry(odom_at_update_, odom_pose);
+  const double dtheta = std::abs(wrapAngle(odom_pose.theta - odom_at_update_.theta));
+  if (delta.trans < params_.update_min_d && dtheta < params_.update_min_a) return;
+
+  for (auto& p : particles_) p.pose = sampleMotionOdometry(p.pose, delta, params_.motion, rng_);
+  collectBeams(sonar, now_s);
+  if (!ray_points_.empty()) {
+    weigh();
+    if (spread_.n_eff < params_.resample_threshold * static_cast<double>(particles_.size())) {
+      resample();
+    }
+  }
+  computeEstimate();
+  odom_at_update_ = odom_pose;
+  correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_pose));
+  ++filter_updates_;
+}
+
+Pose2 ParticleFilter::odomAt(double t) const {
+  // Newest first.
+  Pose2 newer = hist_pose_[(hist_head_ + kHistory - 1) % kHistory];
+  double t_newer = hist_t_[(hist_head_ + kHistory - 1) % kHistory];
+  if (t >= t_newer) return newer;
+  for (std::size_t k = 2; k <= hist_count_; ++k) {
+    const std::size_t i = (hist_head_ + kHistory - k) % kHistory;
+    const double t_older = hist_t_[i];
+    const Pose2& older = hist_pose_[i];
+    if (t >= t_older) {
+      const double span = t_newer - t_older;
+      const double a = span > 0.0 ? (t - t_older) / span : 0.0;
+      return {older.x + a * (newer.x - older.x), older.y + a * (newer.y - older.y),
+              wrapAngle(older.theta + a * wrapAngle(newer.theta - older.theta))};
+    }
+    newer = older;
+    t_newer = t_older;
+  }
+  return newer;  // older than the history: its oldest pose
+}
+
+void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
+  ray_points_.clear();
+  // Candidate sonars: new, recent, in range.
+  std::array<int, robot::kNumFrontSonars> candidates{};
+  int n_candidates = 0;
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    const robot::SonarReading& s = sonar[static_cast<std::size_t>(i)];
+    if (s.stamp_s < 0.0 || !(s.stamp_s > last_used_stamp_[static_cast<std::size_t>(i)])) continue;
+    if (now_s - s.stamp_s > params_.max_reading_age) continue;
+    last_used_stamp_[static_cast<std::size_t>(i)] = s.stamp_s;
+    if (!(s.range_m >= params_.min_range) || s.range_m >= params_.max_usable_range) continue;
+    candidates[static_cast<std::size_t>(n_candidates++)] = i;
+  }
+  const int n_beams = std::min(n_candidates, params_.max_beams);
+  const std::size_t start = n_candidates > 0 ? beam_cursor_ % n_candidates : 0;
+  if (n_beams < n_candidates) ++beam_cursor_;
+  const double c0 = std::cos(odom_.theta);
+  const double s0 = std::sin(odom_.theta);
+  for (int b = 0; b < n_beams; ++b) {
+    // Evenly spread subsample of the candidates, rotating from update to update.
+    const std::size_t ci =
+        (start + static_cast<std::size_t>(b) * static_cast<std::size_t>(n_candidates) /
+                     static_cast<std::size_t>(n_beams)) %
+        static_cast<std::size_t>(n_candidates);
+    const int i = candidates[ci];
+    const robot::SonarReading& s = sonar[static_cast<std::size_t>(i)];
+    // Robot pose when the sonar fired, in the current robot frame (from odometry).
+    const Pose2 then = odomAt(s.stamp_s);
+    const double dx = then.x - odom_.x;
+    const double dy = then.y - odom_.y;
+    const Pose2 rel{c0 * dx + s0 * dy, -s0 * dx + c0 * dy, wrapAngle(then.theta - odom_.theta)};
+    const Pose2 sensor =
+        geometry::compose(rel, robot::kFrontSonarMounts[static_cast<std::size_t>(i)]);
+    const double cs = std::cos(sensor.theta);
+    const double ss = std::sin(sensor.theta);
+    for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
+      const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
+      const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
+      ray_points_.push_back({sensor.x + s.range_m * ux, sensor.y + s.range_m * uy});
+    }
+  }
+}
+
+double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
+                                           const std::vector<RayPoint>& points) const {
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  const std::size_t rays = cone_cos_.size();
+  const double p_rand = params_.z_rand / params_.sonar_max_range;
+  double ll = 0.0;
+  for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
+    double best = 0.0;
+    for (std::size_t k = b; k < b + rays; ++k) {
+      const RayPoint& q = points[k];
+      const double h =
+          field_.hitLikelihoodAt(pose.x + c * q.x - s * q.y, pose.y + s * q.x + c * q.y);
+      best = std::max(best, h);
+    }
+    ll += std::log(params_.z_hit * best + p_rand);
+  }
+  ll *= params_.beam_exponent;
+  if (!field_.isFreeAt(pose.x, pose.y)) ll += std::log(params_.non_free_weight);
+  return ll;
+}
+
+double ParticleFilter::logLikelihood(const Pose2& pose, const std::vector<Beam>& beams) const {
+  // Same maths as the filter's hot path, on explicit beams.
+  std::vector<RayPoint> points;
+  for (const Beam& beam : beams) {
+    const double cs = std::cos(beam.sensor_robot.theta);
+    const double ss = std::sin(beam.sensor_robot.theta);
+    for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
+      const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
+      const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
+      points.push_back(
+          {beam.sensor_robot.x + beam.range * ux, beam.sensor_robot.y + beam.range * uy});
+    }
+  }
+  return pointsLogLikelihood(pose, points);
+}
+
+void ParticleFilter::weigh() {
+  const std::size_t n = particles_.size();
+  log_w_.resize(n);
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double prior = particles_[i].weight > 0.0 ? std::log(particles_[i].weight) : -1e300;
+    log_w_[i] = prior + pointsLogLikelihood(particles_[i].pose, ray_points_);
+    max_lw = std::max(max_lw, log_w_[i]);
+  }
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    particles_[i].weight = std::exp(log_w_[i] - max_lw);
+    total += particles_[i].weight;
+  }
+  double sum_sq = 0.0;
+  for (auto& p : particles_) {
+    p.weight /= total;
+    sum_sq += p.weight * p.weight;
+  }
+  spread_.n_eff = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+}
+
+void ParticleFilter::resample() {
+  const std::size_t n = particles_.size();
+  weights_scratch_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) weights_scratch_[i] = particles_[i].weight;
+  std::size_t count = n;
+  if (params_.kld) count = static_cast<std::size_t>(params_.max_particles);
+  lowVarianceResample(weights_scratch_, count, rng_, indices_);
+  if (params_.kld) {
+    // KLD-sampling (Fox 2003) over a systematic sample visited in random order: keep drawing
+    // until the bound for the occupied (x, y, theta) bins is met.
+    std::shuffle(indices_.begin(), indices_.end(), rng_);
+    kld_bins_.clear();
+    std::size_t needed = static_cast<std::size_t>(params_.min_particles);
+    std::size_t m = 0;
+    for (; m < indices_.size() && m < needed; ++m) {
+      const Pose2& q = particles_[indices_[m]].pose;
+      const auto bx = static_cast<std::int64_t>(std::floor(q.x / params_.kld_bin_xy));
+      const auto by = static_cast<std::int64_t>(std::floor(q.y / params_.kld_bin_xy));
+      const auto bt = static_cast<std::int64_t>(std::floor(q.theta / params_.kld_bin_theta));
+      const std::uint64_t key = (static_cast<std::uint64_t>(bx & 0x1FFFFF) << 42) |
+                                (static_cast<std::uint64_t>(by & 0x1FFFFF) << 21) |
+                                static_cast<std::uint64_t>(bt & 0x1FFFFF);
+      if (std::find(kld_bins_.begin(), kld_bins_.end(), key) == kld_bins_.end()) {
+        kld_bins_.push_back(key);
+        needed = std::max(needed, kldBound(kld_bins_.size(), params_.kld_epsilon, params_.kld_z));
+      }
+    }
+    indices_.resize(m);
+  }
+  scratch_.resize(indices_.size());
+  const double w = 1.0 / static_cast<double>(indices_.size());
+  for (std::size_t i = 0; i < indices_.size(); ++i) {
+    scratch_[i].pose = particles_[indices_[i]].pose;
+    scratch_[i].weight = w;
+  }
+  particles_.swap(scratch_);
+  spread_.n_eff = static_cast<double>(particles_.size());
+  ++resamplings_;
+}
+
+void ParticleFilter::computeEstimate() {
+  double sx = 0.0, sy = 0.0, sc = 0.0, ss = 0.0, sw = 0.0;
+  for (const auto& p : particles_) {
+    sx += p.weight * p.pose.x;
+    sy += p.weight * p.pose.y;
+    sc += p.weight * std::cos(p.pose.theta);
+    ss += p.weight * std::sin(p.pose.theta);
+    sw += p.weight;
+  }
+  if (!(sw > 0.0)) return;
+  const Pose2 mean{sx / sw, sy / sw, std::atan2(ss, sc)};
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  double sum_sq = 0.0;
+  for (const auto& p : particles_) {
+    const Eigen::Vector3d d(p.pose.x - mean.x, p.pose.y - mean.y,
+                            wrapAngle(p.pose.theta - mean.theta));
+    cov += (p.weight / sw) * d * d.transpose();
+    sum_sq += (p.weight / sw) * (p.weight / sw);
+  }
+  estimate_at_update_ = mean;
+  spread_.covariance = cov;
+  spread_.std_x = std::sqrt(cov(0, 0));
+  spread_.std_y = std::sqrt(cov(1, 1));
+  spread_.std_theta = std::sqrt(cov(2, 2));
+  const double a = cov(0, 0), b = cov(0, 1), d = cov(1, 1);
+  const double l_max = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  spread_.position_radius = std::sqrt(std::max(l_max, 0.0));
+  spread_.particles = static_cast<int>(particles_.size());
+  spread_.n_eff = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+}
+
+}  // namespace p3dx::localization

@@ -1,0 +1,301 @@
+// planMission (include/p3dx/planning/mission.hpp): waypoints -> legs -> shortened path ->
+// interpolated, time-parameterised trajectory whose every sample keeps clearance.
+
+#include "p3dx/planning/mission.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "p3dx/planning/path_planner.hpp"
+#include "p3dx/planning/quadtree.hpp"
+#include "p3dx/trajectory/path_curve.hpp"
+#include "p3dx/trajectory/time_parameterization.hpp"
+
+namespace p3dx::planning {
+namespace {
+
+// Rounds of knot refinement before an interpolation that leaves free space is given up.
+constexpr int kMaxRefinements = 12;
+
+std::string fmt(const char* format, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+std::string fmtPoint(const Eigen::Vector2d& p) {
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
+
+std::string waypointName(std::size_t i, const Eigen::Vector2d& p) {
+  return "waypoint " + std::to_string(i + 1) + " " + fmtPoint(p);
+}
+
+// Distance (m) from cell (col, row) to the nearest cell where the robot centre may be; < 0
+// when there is none.
+double distanceToFreeSpace(const map::ConfigSpace& cspace, int col, int row) {
+  const map::OccupancyGrid& grid = cspace.grid();
+  const std::vector<std::uint8_t>& free = cspace.freeMask();
+  long best = std::numeric_limits<long>::max();
+  for (int r = 0; r < grid.height(); ++r) {
+    const long dr = r - row;
+    if (dr * dr >= best) continue;
+    const std::size_t base = static_cast<std::size_t>(r) * static_cast<std::size_t>(grid.width());
+    for (int c = 0; c < grid.width(); ++c) {
+      if (free[base + static_cast<std::size_t>(c)] == 0) continue;
+      const long dc = c - col;
+      best = std::min(best, dr * dr + dc * dc);
+    }
+  }
+  if (best == std::numeric_limits<long>::max()) return -1.0;
+  return std::sqrt(static_cast<double>(best)) * grid.resolution();
+}
+
+// Empty when the robot centre may be at waypoint i; else one phrase saying why not.
+std::string waypointProblem(const map::ConfigSpace& cspace, std::size_t i,
+                            const Eigen::Vector2d& p) {
+  const map::OccupancyGrid& grid = cspace.grid();
+  const std::string name = waypointName(i, p);
+  int col = 0;
+  int row = 0;
+  if (!p.allFinite() || !grid.worldToCell(p, col, row)) {
+    double x0 = std::numeric_limits<double>::infinity();
+    double y0 = x0;
+    double x1 = -x0;
+    double y1 = -x0;
+    for (const Eigen::Vector2d& uv :
+         {Eigen::Vector2d(0, 0), Eigen::Vector2d(grid.width(), 0),
+          Eigen::Vector2d(0, grid.height()), Eigen::Vector2d(grid.width(), grid.height())}) {
+      const Eigen::Vector2d w = grid.gridToWorld(uv);
+      x0 = std::min(x0, w.x());
+      x1 = std::max(x1, w.x());
+      y0 = std::min(y0, w.y());
+      y1 = std::max(y1, w.y());
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, " is outside the map (x %.2f..%.2f m, y %.2f..%.2f m)", x0, x1,
+                  y0, y1);
+    return name + buf;
+  }
+  if (cspace.isFree(col, row)) return {};
+  const double away = distanceToFreeSpace(cspace, col, row);
+  const std::string from_free = away < 0.0 ? "the map has no free space for the robot at all"
+                                           : fmt("%.2f m from free space", away);
+  switch (grid.at(col, row)) {
+    case map::CellState::kOccupied:
+      return name + " is inside an obstacle, " + from_free;
+    case map::CellState::kUnknown:
+      return name + " is in unknown space, " + from_free;
+    case map::CellState::kFree:
+      break;
+  }
+  return name + " is " + from_free + ": clearance " + fmt("%.2f m", cspace.clearance(col, row)) +
+         " is less than robot radius " + fmt("%.2f m", cspace.params().robot_radius) +
+         " + margin " + fmt("%.2f m", cspace.params().margin);
+}
+
+std::string statusText(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kStartInvalid:
+      return "start is not in free space";
+    case PlanStatus::kGoalInvalid:
+      return "goal is not in free space";
+    case PlanStatus::kNoPath:
+      return "no path";
+    case PlanStatus::kTimeout:
+      return "no path found within the time limit";
+  }
+  return "unknown status";
+}
+
+double polylineLength(const std::vector<Eigen::Vector2d>& path) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) l += (path[i] - path[i - 1]).norm();
+  return l;
+}
+
+void appendLeg(std::vector<Eigen::Vector2d>& path, const std::vector<Eigen::Vector2d>& leg) {
+  for (std::size_t i = 0; i < leg.size(); ++i) {
+    if (i == 0 && !path.empty() && (path.back() - leg[0]).norm() < 1e-9) continue;
+    path.push_back(leg[i]);
+  }
+}
+
+void validateOptions(const MissionOptions& o) {
+  if (o.min_cell_px < 1) {
+    throw std::invalid_argument("min_cell_px must be >= 1, got " + std::to_string(o.min_cell_px));
+  }
+  if (o.planner != PlannerKind::kQuadtree &&
+      !(o.ompl_time_limit > 0.0 && std::isfinite(o.ompl_time_limit))) {
+    throw std::invalid_argument("ompl_time_limit must be > 0 s, got " +
+                                fmt("%g", o.ompl_time_limit));
+  }
+}
+
+trajectory::TimingParams timingOf(const MissionOptions& o) {
+  trajectory::TimingParams t;
+  t.speed = o.speed;
+  t.max_omega = o.max_omega;
+  t.max_accel = o.max_accel;
+  t.dt = o.dt;
+  return t;
+}
+
+// Where the curve or the trajectory comes closer to an obstacle than `required`.
+struct ClearanceViolations {
+  std::vector<char> bad_piece;  // per curve piece
+  int count = 0;
+  Eigen::Vector2d worst_point = Eigen::Vector2d::Zero();
+  double worst_clearance = std::numeric_limits<double>::infinity();
+
+  void add(int piece, const Eigen::Vector2d& p, double clearance) {
+    bad_piece[static_cast<std::size_t>(piece)] = 1;
+    ++count;
+    if (clearance < worst_clearance) {
+      worst_clearance = clearance;
+      worst_point = p;
+    }
+  }
+};
+
+// Splits every flagged piece at its midpoint (on the planned straight segment, which is free).
+std::vector<Eigen::Vector2d> refine(const trajectory::PathCurve& curve,
+                                    const std::vector<char>& bad_piece) {
+  const std::vector<Eigen::Vector2d>& k = curve.knots();
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+    out.push_back(k[i]);
+    if (bad_piece[i]) out.push_back(0.5 * (k[i] + k[i + 1]));
+  }
+  out.push_back(k.back());
+  return out;
+}
+
+// Interpolates and time-parameterises `path`, refining the knots where the curve leaves the
+// required clearance. On failure returns false with a message in `error`.
+bool buildTrajectory(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& path,
+                     const MissionOptions& options, trajectory::Trajectory& out,
+                     std::string& error) {
+  const trajectory::InterpMethod method = options.interp == InterpKind::kPchip
+                                              ? trajectory::InterpMethod::kPchip
+                                              : trajectory::InterpMethod::kSpline;
+  const char* method_name = options.interp == InterpKind::kPchip ? "pchip" : "spline";
+  const double required = cspace.params().robot_radius;
+  const double step = 0.25 * cspace.grid().resolution();
+  const trajectory::TimingParams timing = timingOf(options);
+  std::vector<Eigen::Vector2d> knots = path;
+  for (int round = 0;; ++round) {
+    const trajectory::PathCurve curve(knots, method);
+    const std::vector<trajectory::CurvePoint> dense = curve.sample(step);
+    ClearanceViolations v;
+    v.bad_piece.assign(static_cast<std::size_t>(curve.pieces()), 0);
+    for (const trajectory::CurvePoint& cp : dense) {
+      const double c = cspace.clearanceAt(cp.p);
+      if (c < required) v.add(cp.piece, cp.p, c);
+    }
+    if (v.count == 0) {
+      try {
+        out = trajectory::timeParameterize(curve, timing);
+      } catch (const trajectory::TrajectoryError& e) {
+        error = e.what();
+        return false;
+      }
+      // The samples lie on the checked curve; check them anyway, against the nearest piece.
+      for (const trajectory::Sample& s : out) {
+        const Eigen::Vector2d p(s.x, s.y);
+        const double c = cspace.clearanceAt(p);
+        if (c >= required) continue;
+        std::size_t nearest = 0;
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < dense.size(); ++i) {
+          const double d = (dense[i].p - p).squaredNorm();
+          if (d < best) {
+            best = d;
+            nearest = i;
+          }
+        }
+        v.add(dense[nearest].piece, p, c);
+      }
+      if (v.count == 0) return true;
+    }
+    if (round == kMaxRefinements) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "the %s interpolation still leaves free space near (%.2f, %.2f) (clearance "
+                    "%.2f m < robot radius %.2f m) after %d refinements",
+                    method_name, v.worst_point.x(), v.worst_point.y(), v.worst_clearance, required,
+                    kMaxRefinements);
+      error = buf;
+      return false;
+    }
+    knots = refine(curve, v.bad_piece);
+  }
+}
+
+}  // namespace
+
+MissionResult planMission(const map::ConfigSpace& cspace,
+                          const std::vector<Eigen::Vector2d>& waypoints,
+                          const MissionOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validateOptions(options);
+  trajectory::validate(timingOf(options));
+  MissionResult res;
+  auto finish = [&](std::string error) {
+    res.ok = error.empty();
+    res.error = std::move(error);
+    res.plan_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+  if (waypoints.size() < 2) {
+    return finish("a mission needs at least 2 waypoints, got " + std::to_string(waypoints.size()));
+  }
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    std::string problem = waypointProblem(cspace, i, waypoints[i]);
+    if (!problem.empty()) return finish(problem);
+  }
+
+  std::unique_ptr<PathPlanner> planner;
+  if (options.planner == PlannerKind::kQuadtree) {
+    planner = makeQuadtreePlanner(cspace, options.min_cell_px);
+    // The planner keeps its tree private; one more decomposition gives the counts.
+    const Quadtree tree(cspace.freeMask(), cspace.grid().width(), cspace.grid().height(),
+                        options.min_cell_px);
+    res.quadtree_leaves = tree.leafCount();
+    res.quadtree_free_leaves = tree.freeLeafCount();
+  } else {
+    planner = makeOmplPlanner(cspace, options.planner, options.ompl_time_limit, options.ompl_seed);
+  }
+
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const LegResult leg = planner->plan(waypoints[i], waypoints[i + 1]);
+    if (leg.status != PlanStatus::kOk || leg.points.size() < 2) {
+      const std::string why = leg.message.empty() ? statusText(leg.status) : leg.message;
+      return finish("no path for leg " + std::to_string(i + 1) + ", " +
+                    waypointName(i, waypoints[i]) + " -> " + waypointName(i + 1, waypoints[i + 1]) +
+                    ": " + why);
+    }
+    appendLeg(res.raw_path, leg.points);
+    // Shortened leg by leg, so that every waypoint stays on the path.
+    appendLeg(res.path, options.shorten ? shortenPath(cspace, leg.points) : leg.points);
+  }
+  res.path_length_m = polylineLength(res.path);
+
+  std::string error;
+  if (!buildTrajectory(cspace, res.path, options, res.trajectory, error)) {
+    res.trajectory.clear();
+    return finish(error);
+  }
+  return finish({});
+}
+
+}  // namespace p3dx::planning

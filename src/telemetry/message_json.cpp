@@ -1,0 +1,213 @@
+#include "p3dx/telemetry/message_json.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "p3dx/telemetry/messages.hpp"
+
+namespace p3dx::telemetry {
+
+namespace {
+
+/// Collects fields in order.
+class Fields {
+ public:
+  explicit Fields(std::vector<DecodedField>& out) : out_(out) {}
+  void num(const char* name, double v) { out_.push_back({name, jsonNumber(v)}); }
+  void integer(const char* name, std::int64_t v) { out_.push_back({name, std::to_string(v)}); }
+  void boolean(const char* name, bool v) { out_.push_back({name, v ? "true" : "false"}); }
+  void str(const char* name, const std::string& v) { out_.push_back({name, jsonString(v)}); }
+  template <class T>
+  void numArray(const char* name, const T* v, std::size_t n) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) s += ',';
+      s += jsonNumber(static_cast<double>(v[i]));
+    }
+    s += ']';
+    out_.push_back({name, std::move(s)});
+  }
+  template <class T>
+  void intArray(const char* name, const T* v, std::size_t n) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) s += ',';
+      s += std::to_string(static_cast<std::int64_t>(v[i]));
+    }
+    s += ']';
+    out_.push_back({name, std::move(s)});
+  }
+  void vec(const char* name, const std::vector<double>& v) { numArray(name, v.data(), v.size()); }
+
+ private:
+  std::vector<DecodedField>& out_;
+};
+
+void fieldsOf(const p3dx::state_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.num("odom_x", m.odom_x);
+  f.num("odom_y", m.odom_y);
+  f.num("odom_theta", m.odom_theta);
+  f.num("pose_x", m.pose_x);
+  f.num("pose_y", m.pose_y);
+  f.num("pose_theta", m.pose_theta);
+  f.boolean("has_truth", m.has_truth);
+  f.num("true_x", m.true_x);
+  f.num("true_y", m.true_y);
+  f.num("true_theta", m.true_theta);
+  f.boolean("has_estimate", m.has_estimate);
+  f.num("est_std_x", m.est_std_x);
+  f.num("est_std_y", m.est_std_y);
+  f.num("est_std_theta", m.est_std_theta);
+  f.num("ref_x", m.ref_x);
+  f.num("ref_y", m.ref_y);
+  f.num("ref_theta", m.ref_theta);
+  f.integer("ref_index", m.ref_index);
+  f.num("ref_s", m.ref_s);
+  f.num("ref_t", m.ref_t);
+  f.num("e_x", m.e_x);
+  f.num("e_y", m.e_y);
+  f.num("e_theta", m.e_theta);
+  f.num("v_ref", m.v_ref);
+  f.num("omega_ref", m.omega_ref);
+  f.num("v_cmd", m.v_cmd);
+  f.num("omega_cmd", m.omega_cmd);
+  f.num("v_meas", m.v_meas);
+  f.num("omega_meas", m.omega_meas);
+  f.integer("danger_level", m.danger_level);
+  f.num("sonar_adjust", m.sonar_adjust);
+}
+
+void fieldsOf(const p3dx::sonar_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.numArray("range", m.range, 8);
+  f.intArray("range_utime", m.range_utime, 8);
+  f.numArray("angle", m.angle, 8);
+  f.intArray("danger", m.danger, 8);
+  f.integer("danger_level", m.danger_level);
+}
+
+void fieldsOf(const p3dx::plan_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.integer("n", m.n);
+  f.vec("t", m.t);
+  f.vec("x", m.x);
+  f.vec("y", m.y);
+  f.vec("theta", m.theta);
+  f.vec("v", m.v);
+  f.vec("omega", m.omega);
+  f.vec("s", m.s);
+  f.integer("n_waypoints", m.n_waypoints);
+  f.vec("waypoint_x", m.waypoint_x);
+  f.vec("waypoint_y", m.waypoint_y);
+}
+
+void fieldsOf(const p3dx::status_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.integer("mode", m.mode);
+  f.str("mode_name", modeName(m.mode));  // derived, for readers
+  f.str("fault", m.fault);
+  f.num("progress", m.progress);
+  f.num("period", m.period);
+  f.num("lateness_p50", m.lateness_p50);
+  f.num("lateness_p99", m.lateness_p99);
+  f.num("lateness_max", m.lateness_max);
+  f.num("compute_p99", m.compute_p99);
+  f.integer("overruns", m.overruns);
+  f.integer("telemetry_dropped", m.telemetry_dropped);
+  f.integer("telemetry_errors", m.telemetry_errors);
+  f.integer("cycles", m.cycles);
+}
+
+template <class Msg>
+bool decodeAs(const void* data, std::size_t size, DecodedMessage& out) {
+  Msg msg{};
+  if (!decode(data, size, msg)) return false;
+  out.type = Msg::getTypeName();
+  out.type.insert(0, "p3dx.");
+  out.fields.clear();
+  Fields f(out.fields);
+  fieldsOf(msg, f);
+  return true;
+}
+
+}  // namespace
+
+const char* p3dxTypeName(const void* data, std::size_t size) noexcept {
+  const std::int64_t fp = fingerprintOf(data, size);
+  if (size < 8) return nullptr;
+  if (fp == p3dx::state_t::getHash()) return "p3dx.state_t";
+  if (fp == p3dx::sonar_t::getHash()) return "p3dx.sonar_t";
+  if (fp == p3dx::plan_t::getHash()) return "p3dx.plan_t";
+  if (fp == p3dx::status_t::getHash()) return "p3dx.status_t";
+  return nullptr;
+}
+
+bool decodeFields(const void* data, std::size_t size, DecodedMessage& out) {
+  const std::int64_t fp = fingerprintOf(data, size);
+  if (size < 8) return false;
+  if (fp == p3dx::state_t::getHash()) return decodeAs<p3dx::state_t>(data, size, out);
+  if (fp == p3dx::sonar_t::getHash()) return decodeAs<p3dx::sonar_t>(data, size, out);
+  if (fp == p3dx::plan_t::getHash()) return decodeAs<p3dx::plan_t>(data, size, out);
+  if (fp == p3dx::status_t::getHash()) return decodeAs<p3dx::status_t>(data, size, out);
+  return false;
+}
+
+std::string fieldsToJson(const std::vector<DecodedField>& fields) {
+  std::string s = "{";
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i > 0) s += ',';
+    s += jsonString(fields[i].name);
+    s += ':';
+    s += fields[i].json;
+  }
+  s += '}';
+  return s;
+}
+
+std::string jsonString(const std::string& text) {
+  std::string s = "\"";
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"':
+        s += "\\\"";
+        break;
+      case '\\':
+        s += "\\\\";
+        break;
+      case '\n':
+        s += "\\n";
+        break;
+      case '\r':
+        s += "\\r";
+        break;
+      case '\t':
+        s += "\\t";
+        break;
+      default:
+        if (u < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof(buf), "\\u%04x", u);
+          s += buf;
+        } else {
+          s += c;
+        }
+    }
+  }
+  s += '"';
+  return s;
+}
+
+std::string jsonNumber(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buf[32];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof(buf), "%.*g", precision, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
+}  // namespace p3dx::telemetry

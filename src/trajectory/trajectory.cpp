@@ -1,0 +1,117 @@
+#include "p3dx/trajectory/trajectory.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+namespace p3dx::trajectory {
+namespace {
+
+std::vector<std::string> splitCommas(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream is(line);
+  while (std::getline(is, field, ',')) out.push_back(field);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
+  throw TrajectoryError(path + ":" + std::to_string(line) + ": " + what);
+}
+
+}  // namespace
+
+void writeCsv(std::ostream& out, const Trajectory& trajectory) {
+  out << "t,x,y,theta,v,omega,curvature,s\n";
+  char buf[256];
+  for (const Sample& s : trajectory) {
+    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y,
+                  s.theta, s.v, s.omega, s.curvature, s.s);
+    out << buf;
+  }
+}
+
+Trajectory readCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw TrajectoryError(path + ": cannot open trajectory file");
+  std::string line;
+  int line_no = 0;
+  if (!std::getline(in, line)) throw TrajectoryError(path + ":1: empty file, expected a header");
+  ++line_no;
+  const std::vector<std::string> header = splitCommas(line);
+  static const char* kRequired[] = {"t", "x", "y", "theta", "v", "omega"};
+  if (header.size() < 6) fail(path, line_no, "header needs columns t,x,y,theta,v,omega");
+  for (std::size_t i = 0; i < 6; ++i) {
+    if (trim(header[i]) != kRequired[i]) {
+      fail(path, line_no,
+           "header column " + std::to_string(i + 1) + " is '" + trim(header[i]) + "', expected '" +
+               kRequired[i] + "'");
+    }
+  }
+  int curvature_col = -1;
+  int s_col = -1;
+  for (std::size_t i = 6; i < header.size(); ++i) {
+    if (trim(header[i]) == "curvature") curvature_col = static_cast<int>(i);
+    if (trim(header[i]) == "s") s_col = static_cast<int>(i);
+  }
+  Trajectory traj;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = splitCommas(line);
+    if (fields.size() != header.size()) {
+      fail(path, line_no,
+           std::to_string(fields.size()) + " fields, the header has " +
+               std::to_string(header.size()));
+    }
+    std::vector<double> v(fields.size());
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const std::string f = trim(fields[i]);
+      char* end = nullptr;
+      errno = 0;
+      v[i] = std::strtod(f.c_str(), &end);
+      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE || !std::isfinite(v[i])) {
+        fail(path, line_no, "column '" + trim(header[i]) + "': '" + f + "' is not a finite number");
+      }
+    }
+    Sample s;
+    s.t = v[0];
+    s.x = v[1];
+    s.y = v[2];
+    s.theta = v[3];
+    s.v = v[4];
+    s.omega = v[5];
+    if (!traj.empty() && !(s.t > traj.back().t)) {
+      std::ostringstream os;
+      os << "t = " << s.t << " does not increase (previous " << traj.back().t << ")";
+      fail(path, line_no, os.str());
+    }
+    s.curvature = curvature_col >= 0 ? v[static_cast<std::size_t>(curvature_col)]
+                                     : (s.v > 0.0 ? s.omega / s.v : 0.0);
+    if (s_col >= 0) {
+      s.s = v[static_cast<std::size_t>(s_col)];
+    } else if (!traj.empty()) {
+      s.s = traj.back().s + std::hypot(s.x - traj.back().x, s.y - traj.back().y);
+    }
+    traj.push_back(s);
+  }
+  if (traj.size() < 2) {
+    throw TrajectoryError(path + ": " + std::to_string(traj.size()) +
+                          " sample(s), a trajectory needs at least two");
+  }
+  return traj;
+}
+
+}  // namespace p3dx::trajectory

@@ -1,0 +1,315 @@
+// The ARCOS driver against the emulator over a pseudo-terminal (and once over TCP), in real
+// time. Each test is a few seconds at most.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <thread>
+
+#include "p3dx/arcos/arcos_robot.hpp"
+#include "p3dx/arcos/commands.hpp"
+#include "p3dx/arcos/emulator.hpp"
+
+namespace p3dx::arcos {
+namespace {
+
+using robot::Status;
+
+double monoNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool waitFor(const std::function<bool()>& pred, double timeout_s) {
+  const double until = monoNow() + timeout_s;
+  while (monoNow() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return pred();
+}
+
+EmulatorParams snappyRobot() {
+  EmulatorParams p;
+  p.trans_accel = p.trans_decel = 5.0;  // near-instant, so the path is a clean arc
+  p.rot_accel = p.rot_decel = 20.0;
+  return p;
+}
+
+DriverParams testDriver() {
+  DriverParams d;
+  d.sync_timeout_s = 0.3;
+  d.reconnect_delay_s = 0.1;
+  d.config_timeout_s = 0.5;
+  return d;
+}
+
+/// An emulator on a pty and a driver on its slave side.
+struct Rig {
+  explicit Rig(EmulatorParams ep = snappyRobot(), DriverParams dp = testDriver()) : emu(ep) {
+    dp.link = LinkKind::kSerial;
+    dp.serial_port = emu.openPty();
+    emu.start();
+    driver = std::make_unique<ArcosRobot>(dp, clock);
+  }
+  bool up() {
+    return driver->configure() == Status::kOk && driver->activate() == Status::kOk &&
+           waitFor([&] { return driver->read(state) == Status::kOk; }, 1.0);
+  }
+  /// Commands `cmd` at 20 Hz for duration_s like the daemon's loop (stop on kError);
+  /// returns the number of kError reads.
+  int drive(const robot::VelocityCommand& cmd, double duration_s,
+            const std::function<bool()>& done = nullptr) {
+    int errors = 0;
+    const double until = monoNow() + duration_s;
+    while (monoNow() < until) {
+      if (driver->read(state) == Status::kOk) {
+        driver->write(cmd);
+      } else {
+        ++errors;
+        driver->write({});
+      }
+      if (done && done()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return errors;
+  }
+
+  robot::SteadyClock clock;
+  Emulator emu;
+  std::unique_ptr<ArcosRobot> driver;
+  robot::RobotState state;
+};
+
+TEST(ArcosDriver, HandshakeEnablesMotorsAndReadsTheRobot) {
+  Rig rig;
+  ASSERT_TRUE(rig.up()) << rig.driver->diagnostics().last_error;
+  const EmulatorStatus st = rig.emu.status();
+  EXPECT_EQ(st.state, EmuState::kOpen);
+  EXPECT_EQ(st.syncs_completed, 1);
+  EXPECT_EQ(st.opens, 1);
+  EXPECT_EQ(st.last_enable, 1);
+  EXPECT_TRUE(st.motors_enabled);
+  EXPECT_EQ(st.host_baud_code, 2);  // AUTOBAUD 2 -> switched to 38400
+  const DriverDiagnostics d = rig.driver->diagnostics();
+  EXPECT_TRUE(d.connected);
+  EXPECT_EQ(d.identity.robot_class, "Pioneer");
+  EXPECT_EQ(d.identity.subclass, "p3dx-sh");
+  ASSERT_TRUE(d.config.has_value());
+  EXPECT_EQ(d.config->watchdog_ms, 2000);
+  EXPECT_EQ(d.baud, 38400);
+  EXPECT_TRUE(rig.state.motors_enabled);
+  EXPECT_FALSE(rig.state.stop_button);
+  EXPECT_NEAR(rig.state.odom.x, 0.0, 1e-9);
+  // Sonar: a few discs per SIP, all eight within 0.32 s + a SIP; no walls -> no echo.
+  ASSERT_TRUE(waitFor(
+      [&] {
+        rig.driver->read(rig.state);
+        for (const auto& s : rig.state.sonar)
+          if (s.stamp_s < 0) return false;
+        return true;
+      },
+      1.0));
+  EXPECT_DOUBLE_EQ(rig.state.sonar[3].range_m, robot::kSonarMaxRange);
+  // Bumper bits reach the state.
+  rig.emu.setStallBumpers(0x0200);
+  EXPECT_TRUE(
+      waitFor([&] { return rig.driver->read(rig.state) == Status::kOk && rig.state.bumped; }, 0.5));
+  EXPECT_FALSE(rig.state.stalled);
+  rig.emu.setStallBumpers(0x0001);
+  EXPECT_TRUE(waitFor(
+      [&] { return rig.driver->read(rig.state) == Status::kOk && rig.state.stalled; }, 0.5));
+}
+
+TEST(ArcosDriver, ShortDriveFollowsTheCommandedArcAndShutsDownCleanly) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  const robot::VelocityCommand cmd{0.3, 0.2};
+  EXPECT_EQ(rig.drive(cmd, 2.0), 0);
+  const robot::RobotState moving = rig.state;
+  EXPECT_NEAR(moving.v, 0.3, 0.01);
+  EXPECT_NEAR(moving.omega, 11.0 * geometry::kPi / 180.0, 0.01);  // RVEL is whole deg/s
+  EXPECT_EQ(rig.emu.status().last_vel_mm_s, 300);
+  EXPECT_EQ(rig.emu.status().last_rvel_deg_s, 11);
+  rig.drive({}, 0.4);
+  ASSERT_TRUE(waitFor([&] { return std::abs(rig.emu.status().v) < 1e-9; }, 1.0));
+  rig.drive({}, 0.2);  // the last SIP after the stop
+
+  // The emulator's true pose lies on the arc of radius v / omega through the origin.
+  const EmulatorStatus st = rig.emu.status();
+  const double w = 11.0 * geometry::kPi / 180.0;
+  const double th = st.true_pose.theta;
+  EXPECT_NEAR(th / w, 2.0, 0.3);  // about the 2 s commanded
+  EXPECT_NEAR(st.true_pose.x, 0.3 / w * std::sin(th), 0.02);
+  EXPECT_NEAR(st.true_pose.y, 0.3 / w * (1.0 - std::cos(th)), 0.02);
+  // The driver's odometry (from differenced XPOS/YPOS/THPOS) agrees with the truth.
+  EXPECT_NEAR(rig.state.odom.x, st.true_pose.x, 0.005);
+  EXPECT_NEAR(rig.state.odom.y, st.true_pose.y, 0.005);
+  EXPECT_NEAR(rig.state.odom.theta, th, 0.005);
+
+  EXPECT_EQ(rig.driver->deactivate(), Status::kOk);
+  const EmulatorStatus end = rig.emu.status();
+  EXPECT_EQ(end.state, EmuState::kWait);  // saw CLOSE
+  EXPECT_EQ(end.closes, 1);
+  EXPECT_GE(end.stop_commands, 1);
+  EXPECT_EQ(end.last_enable, 0);
+  EXPECT_EQ(end.last_vel_mm_s, 0);
+  EXPECT_FALSE(end.motors_enabled);
+  EXPECT_EQ(end.watchdog_trips, 0);  // the refresh kept it fed
+}
+
+TEST(ArcosDriver, ReadReportsErrorSoonAfterASipStallAndRecovers) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  rig.drive({0.2, 0.0}, 0.5);
+  rig.emu.stallSips(1.5);
+  const double t0 = monoNow();
+  double t_error = -1.0;
+  while (monoNow() - t0 < 1.0) {
+    if (rig.driver->read(rig.state) == Status::kError) {
+      t_error = monoNow() - t0;
+      break;
+    }
+    rig.driver->write({0.2, 0.0});
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(t_error, 0.0) << "no kError during a SIP stall";
+  // 300 ms after the last SIP; the last SIP is at most one cycle (100 ms) before the stall.
+  EXPECT_LT(t_error, 0.3 + 0.1 + 0.25);
+  // The driver zeroes the robot's setpoint itself while the data is stale.
+  EXPECT_TRUE(waitFor([&] { return rig.emu.status().last_vel_mm_s == 0; }, 0.5));
+  // Recovery: a fresh session (the stale one is closed) and data again.
+  EXPECT_TRUE(waitFor([&] { return rig.driver->read(rig.state) == Status::kOk; }, 6.0));
+  EXPECT_GE(rig.driver->diagnostics().connects, 2);
+}
+
+TEST(ArcosDriver, ReconnectsAfterADroppedLinkAndTheWatchdogStopsTheRobot) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  rig.drive({0.2, 0.0}, 0.5);
+  rig.emu.dropLink(2.4);  // longer than the 2 s watchdog
+  EXPECT_TRUE(waitFor([&] { return rig.driver->read(rig.state) == Status::kError; }, 0.6));
+  EXPECT_TRUE(waitFor([&] { return rig.emu.status().watchdog_trips == 1; }, 2.6));
+  // Stopped by its own watchdog (decelerating at 5 m/s^2 from 0.2 m/s).
+  EXPECT_TRUE(waitFor([&] { return rig.emu.status().v == 0.0; }, 0.2));
+  EXPECT_TRUE(waitFor([&] { return rig.driver->read(rig.state) == Status::kOk; }, 6.0));
+  const DriverDiagnostics d = rig.driver->diagnostics();
+  EXPECT_GE(d.connects, 2);
+  EXPECT_GE(d.stale_sessions_closed, 1u);  // the cut left the robot's session open
+  EXPECT_EQ(rig.emu.status().syncs_completed, 2);
+  // Driving works again on the new session.
+  rig.drive({0.2, 0.0}, 0.5);
+  EXPECT_EQ(rig.emu.status().last_vel_mm_s, 200);
+}
+
+TEST(ArcosDriver, ClosesAStaleSessionLeftByACrashedClient) {
+  Emulator emu(snappyRobot());
+  const std::string path = emu.openPty();
+  emu.start();
+  {  // A client that opens a session and vanishes without CLOSE.
+    SerialTransport raw(path, 9600);
+    std::string err;
+    ASSERT_TRUE(raw.open(err)) << err;
+    for (std::uint8_t c : {cmd::kSync0, cmd::kSync1, cmd::kSync2, cmd::kOpen}) {
+      const auto b = encodeCommand(c);
+      ASSERT_TRUE(raw.write(b.data(), b.size()));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  ASSERT_TRUE(waitFor([&] { return emu.status().state == EmuState::kOpen; }, 1.0));
+  robot::SteadyClock clock;
+  DriverParams dp = testDriver();
+  dp.serial_port = path;
+  ArcosRobot driver(dp, clock);
+  ASSERT_EQ(driver.configure(), Status::kOk);
+  ASSERT_EQ(driver.activate(), Status::kOk) << driver.diagnostics().last_error;
+  EXPECT_GE(driver.diagnostics().stale_sessions_closed, 1u);
+  EXPECT_EQ(emu.status().syncs_completed, 2);
+}
+
+TEST(ArcosDriver, DriveCompletesWithTenPercentCorruptedPackets) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  FaultConfig f;
+  f.corrupt_fraction = 0.10;
+  f.input_corrupt_fraction = 0.10;
+  f.garbage_fraction = 0.05;
+  f.seed = 7;
+  rig.emu.setFaults(f);
+  rig.drive({0.3, 0.0}, 6.0, [&] { return rig.state.odom.x >= 0.6; });
+  rig.drive({}, 0.5);
+  ASSERT_TRUE(waitFor([&] { return std::abs(rig.emu.status().v) < 1e-9; }, 1.0));
+  rig.drive({}, 0.3);
+  const EmulatorStatus st = rig.emu.status();
+  EXPECT_GE(st.true_pose.x, 0.6);
+  EXPECT_LT(st.true_pose.x, 0.8);
+  EXPECT_NEAR(rig.state.odom.x, st.true_pose.x, 0.01);
+  EXPECT_GT(rig.driver->diagnostics().checksum_failures, 0u);
+  EXPECT_GT(st.checksum_failures, 0u);
+  EXPECT_EQ(rig.driver->read(rig.state), Status::kOk);
+}
+
+TEST(ArcosDriver, RefusesAnUnknownSubclass) {
+  EmulatorParams ep = snappyRobot();
+  ep.identity.subclass = "box";
+  Rig rig(ep);
+  ASSERT_EQ(rig.driver->configure(), Status::kOk);
+  EXPECT_EQ(rig.driver->activate(), Status::kError);
+  const std::string err = rig.driver->diagnostics().last_error;
+  EXPECT_NE(err.find("'box'"), std::string::npos) << err;
+  EXPECT_NE(err.find("refusing"), std::string::npos) << err;
+  EXPECT_EQ(rig.emu.status().opens, 0);
+}
+
+TEST(ArcosDriver, ReportsALatchedStopButton) {
+  Rig rig;
+  rig.emu.setStopButton(true);
+  ASSERT_TRUE(rig.up());
+  EXPECT_TRUE(rig.state.stop_button);
+  EXPECT_FALSE(rig.state.motors_enabled);
+  rig.drive({0.3, 0.0}, 0.3);
+  EXPECT_FALSE(rig.emu.status().motors_enabled);
+  EXPECT_DOUBLE_EQ(rig.emu.status().v, 0.0);
+}
+
+TEST(ArcosDriver, SpeaksTcpLikeMobileSim) {
+  Emulator emu(snappyRobot());
+  const int port = emu.listenTcp(0);
+  emu.start();
+  robot::SteadyClock clock;
+  DriverParams dp = testDriver();
+  dp.link = LinkKind::kTcp;
+  dp.tcp_port = port;
+  ArcosRobot driver(dp, clock);
+  EXPECT_EQ(driver.name(), "tcp:127.0.0.1:" + std::to_string(port));
+  ASSERT_EQ(driver.configure(), Status::kOk);
+  ASSERT_EQ(driver.activate(), Status::kOk) << driver.diagnostics().last_error;
+  robot::RobotState s;
+  EXPECT_TRUE(waitFor([&] { return driver.read(s) == Status::kOk; }, 1.0));
+  EXPECT_EQ(driver.diagnostics().baud, 0);
+  // A dropped TCP link ends the session; the driver reconnects.
+  emu.dropLink(0.3);
+  EXPECT_TRUE(waitFor([&] { return driver.read(s) == Status::kError; }, 0.6));
+  EXPECT_TRUE(waitFor([&] { return driver.read(s) == Status::kOk; }, 4.0));
+  EXPECT_GE(driver.diagnostics().connects, 2);
+  driver.deactivate();
+  EXPECT_TRUE(waitFor([&] { return emu.status().closes == 1; }, 0.5));
+}
+
+TEST(ArcosDriver, RejectsBadParameters) {
+  robot::SteadyClock clock;
+  DriverParams dp;
+  dp.serial_baud = 1234;
+  EXPECT_THROW(ArcosRobot(dp, clock), std::invalid_argument);
+  dp = DriverParams{};
+  dp.refresh_period_s = 3.0;
+  EXPECT_THROW(ArcosRobot(dp, clock), std::invalid_argument);
+  dp = DriverParams{};
+  dp.serial_port = "/nonexistent/tty";
+  ArcosRobot r(dp, clock);
+  EXPECT_EQ(r.configure(), Status::kError);
+  EXPECT_NE(r.diagnostics().last_error.find("/nonexistent/tty"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace p3dx::arcos

@@ -1,0 +1,5 @@
+p3dx_add_test(control_test
+  SOURCES tracking_law_test.cpp nearest_point_test.cpp sonar_reaction_test.cpp limits_test.cpp
+          posture_regulation_test.cpp
+  LIBS p3dx::control
+  TIMEOUT 60)

@@ -1,0 +1,13 @@
+p3dx_add_test(localization_motion_model_test SOURCES motion_model_test.cpp
+              LIBS p3dx::localization)
+p3dx_add_test(localization_likelihood_field_test SOURCES likelihood_field_test.cpp
+              LIBS p3dx::localization)
+p3dx_add_test(localization_resampling_test SOURCES resampling_test.cpp LIBS p3dx::localization)
+p3dx_add_test(localization_particle_filter_test SOURCES particle_filter_test.cpp
+              LIBS p3dx::localization)
+p3dx_add_test(localization_runner_test SOURCES localization_runner_test.cpp
+              LIBS p3dx::localization)
+if(TARGET p3dx::sim AND EXISTS ${PROJECT_SOURCE_DIR}/maps/fifth_floor.yaml)
+  p3dx_add_test(localization_fifth_floor_lap_test SOURCES fifth_floor_lap_test.cpp
+                LIBS p3dx::localization p3dx::sim)
+endif()

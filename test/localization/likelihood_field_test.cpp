@@ -1,0 +1,86 @@
+#include "p3dx/localization/likelihood_field.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace p3dx::localization {
+namespace {
+
+using map::CellState;
+using map::OccupancyGrid;
+
+// 100 x 60 cells of 5 cm, a vertical wall in column 40, unknown cells in columns 80+.
+OccupancyGrid wallGrid() {
+  OccupancyGrid g(100, 60, 0.05, geometry::Pose2{-1.0, 2.0, 0.0}, CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    g.set(40, r, CellState::kOccupied);
+    for (int c = 80; c < g.width(); ++c) g.set(c, r, CellState::kUnknown);
+  }
+  return g;
+}
+
+TEST(LikelihoodField, DistanceToAKnownWall) {
+  const OccupancyGrid g = wallGrid();
+  const LikelihoodField f(g, LikelihoodFieldParams{0.08, 1.0});
+  EXPECT_DOUBLE_EQ(f.distance(40, 30), 0.0);
+  for (int k = 1; k <= 19; ++k) {
+    EXPECT_NEAR(f.distance(40 + k, 30), 0.05 * k, 1e-4) << k;
+    EXPECT_NEAR(f.distance(40 - k, 30), 0.05 * k, 1e-4) << k;
+  }
+  // Clamped at max_dist; unknown cells are not obstacles for the sonar model.
+  EXPECT_DOUBLE_EQ(f.distance(70, 30), 1.0);
+  EXPECT_DOUBLE_EQ(f.distance(90, 30), 1.0);
+  EXPECT_DOUBLE_EQ(f.distance(-1, 30), 1.0);
+  // World lookups: the wall column's centre is at x = -1 + 40.5 * 0.05.
+  const double wall_x = -1.0 + 40.5 * 0.05;
+  EXPECT_NEAR(f.distanceAt({wall_x + 0.30, 3.0}), 0.30, 1e-4);
+  EXPECT_NEAR(f.distanceAt({wall_x - 0.30, 3.0}), 0.30, 1e-4);
+}
+
+TEST(LikelihoodField, HitLikelihoodIsTheGaussianOfTheDistance) {
+  const OccupancyGrid g = wallGrid();
+  const double sigma = 0.1;
+  const LikelihoodField f(g, LikelihoodFieldParams{sigma, 1.0});
+  const double wall_x = -1.0 + 40.5 * 0.05;
+  EXPECT_NEAR(f.hitLikelihoodAt(wall_x, 3.0), 1.0, 1e-6);
+  EXPECT_NEAR(f.hitLikelihoodAt(wall_x + 0.2, 3.0), std::exp(-0.04 / (2 * sigma * sigma)), 1e-5);
+  EXPECT_EQ(f.hitLikelihoodAt(wall_x + 1.5, 3.0), 0.0);  // beyond max_dist
+  EXPECT_EQ(f.hitLikelihoodAt(-50.0, 3.0), 0.0);         // outside the map
+}
+
+TEST(LikelihoodField, CellIndexMatchesTheGridForARotatedOrigin) {
+  OccupancyGrid g(50, 30, 0.1, geometry::Pose2{2.0, -1.0, 0.7}, CellState::kFree);
+  const LikelihoodField f(g, LikelihoodFieldParams{});
+  for (double x = -3.0; x < 8.0; x += 0.37) {
+    for (double y = -3.0; y < 8.0; y += 0.41) {
+      int c = 0, r = 0;
+      const bool in = g.worldToCell({x, y}, c, r);
+      const int idx = f.cellIndex(x, y);
+      if (in) {
+        EXPECT_EQ(idx, r * g.width() + c);
+      } else {
+        EXPECT_EQ(idx, -1);
+      }
+    }
+  }
+}
+
+TEST(LikelihoodField, FreeMaskAndErrors) {
+  const OccupancyGrid g = wallGrid();
+  const LikelihoodField f(g, LikelihoodFieldParams{});
+  EXPECT_TRUE(f.isFreeAt(-0.5, 3.0));
+  EXPECT_FALSE(f.isFreeAt(-1.0 + 40.5 * 0.05, 3.0));  // the wall
+  EXPECT_FALSE(f.isFreeAt(-1.0 + 90.5 * 0.05, 3.0));  // unknown
+  EXPECT_FALSE(f.isFreeAt(100.0, 3.0));               // outside
+  EXPECT_THROW(LikelihoodField(g, LikelihoodFieldParams{0.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(LikelihoodField(g, LikelihoodFieldParams{0.1, -1.0}), std::invalid_argument);
+  // No occupied cell at all: max_dist everywhere.
+  const OccupancyGrid empty(10, 10, 0.05, geometry::Pose2{}, CellState::kFree);
+  const LikelihoodField fe(empty, LikelihoodFieldParams{0.08, 2.0});
+  EXPECT_DOUBLE_EQ(fe.distance(5, 5), 2.0);
+}
+
+}  // namespace
+}  // namespace p3dx::localization

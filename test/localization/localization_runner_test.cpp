@@ -1,0 +1,90 @@
+#include "p3dx/localization/localization_runner.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/localization/odometry_only.hpp"
+#include "p3dx/localization/particle_filter.hpp"
+#include "synthetic_world.hpp"
+
+namespace p3dx::localization {
+namespace {
+
+using geometry::Pose2;
+
+TEST(LocalizationRunner, SynchronousEqualsTheLocalizerItself) {
+  const auto grid = testing::corridor(8.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  ParticleFilter direct(grid, McLParams{}, start, 5);
+  LocalizationRunner runner(std::make_unique<ParticleFilter>(grid, McLParams{}, start, 5),
+                            RunMode::kSynchronous);
+  testing::Drive drive(grid, start, testing::OdometryError{}, 2);
+  drive.driveTo(
+      6.0, 1.9,
+      [&](const Pose2& odom, const SonarArray& s, double t) {
+        direct.update(odom, s, t);
+        runner.push(LocalizationInput{odom, s, t});
+      },
+      [](const Pose2&) {});
+  const LocalizationSnapshot snap = runner.latest();
+  EXPECT_EQ(snap.correction.x, direct.correction().x);
+  EXPECT_EQ(snap.correction.theta, direct.correction().theta);
+  EXPECT_EQ(snap.estimate.y, direct.estimate().y);
+  EXPECT_EQ(snap.filter_updates, direct.filterUpdates());
+  EXPECT_GT(snap.filter_updates, 10u);
+  EXPECT_DOUBLE_EQ(snap.stamp_s, drive.time());
+  const Pose2 later{drive.odom().x + 0.1, drive.odom().y, drive.odom().theta};
+  EXPECT_DOUBLE_EQ(runner.worldPose(later).x, geometry::compose(snap.correction, later).x);
+}
+
+TEST(LocalizationRunner, ThreadedProcessesTheLatestInput) {
+  const Pose2 initial{1.0, 2.0, 0.5};
+  LocalizationRunner runner(std::make_unique<OdometryOnly>(initial), RunMode::kThreaded);
+  EXPECT_LT(runner.latest().stamp_s, 0.0);  // nothing yet
+  runner.start();
+  runner.start();  // idempotent
+  for (int k = 1; k <= 200; ++k) {
+    runner.push(LocalizationInput{Pose2{0.01 * k, 0.0, 0.0}, SonarArray{}, 0.1 * k});
+  }
+  // Wait (no timing assertion) until the worker has seen the last input.
+  LocalizationSnapshot snap;
+  for (int spin = 0; spin < 200000; ++spin) {
+    snap = runner.latest();
+    if (snap.stamp_s >= 20.0 - 1e-9) break;
+    std::this_thread::yield();
+  }
+  EXPECT_NEAR(snap.stamp_s, 20.0, 1e-9);
+  EXPECT_NEAR(snap.estimate.x, geometry::compose(initial, Pose2{2.0, 0.0, 0.0}).x, 1e-9);
+  EXPECT_EQ(snap.inputs + snap.dropped, 200u) << "every input either processed or overwritten";
+  runner.stop();
+  runner.stop();
+}
+
+TEST(LocalizationRunner, ThreadedParticleFilterStopsCleanly) {
+  const auto grid = testing::corridor(8.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  LocalizationRunner runner(std::make_unique<ParticleFilter>(grid, McLParams{}, start, 5),
+                            RunMode::kThreaded);
+  runner.start();
+  testing::Drive drive(grid, start, testing::OdometryError{}, 2);
+  drive.driveTo(
+      5.0, 1.9,
+      [&](const Pose2& odom, const SonarArray& s, double t) {
+        runner.push(LocalizationInput{odom, s, t});
+        const Pose2 w = runner.worldPose(odom);
+        EXPECT_NEAR(w.y, 1.9, 0.3);
+      },
+      [](const Pose2&) {});
+  runner.stop();
+  EXPECT_NEAR(runner.localizer().estimate().y, 1.9, 0.1);
+}
+
+TEST(LocalizationRunner, RejectsANullLocalizer) {
+  EXPECT_THROW(LocalizationRunner(nullptr, RunMode::kSynchronous), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace p3dx::localization

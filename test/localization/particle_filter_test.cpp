@@ -1,0 +1,209 @@
+#include "p3dx/localization/particle_filter.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/localization/odometry_only.hpp"
+#include "synthetic_world.hpp"
+
+namespace p3dx::localization {
+namespace {
+
+using geometry::kPi;
+using geometry::Pose2;
+using testing::Drive;
+using testing::OdometryError;
+
+// Field-like drift: ~2 m over ~110 m (scale 1 %, heading drift, rotation scale 1 %).
+OdometryError fieldError() {
+  OdometryError e;
+  e.scale = 1.01;
+  e.rot_scale = 1.01;
+  e.drift_per_m = 0.003;
+  e.noise_trans = 0.005;
+  e.noise_rot = 0.005;
+  return e;
+}
+
+struct Errors {
+  double rms = 0.0;
+  double max = 0.0;
+  double max_lateral = 0.0;
+  double final_err = 0.0;
+  int n = 0;
+  double sum_sq = 0.0;
+  void add(double e) {
+    sum_sq += e * e;
+    ++n;
+    max = std::max(max, e);
+    rms = std::sqrt(sum_sq / n);
+    final_err = e;
+  }
+};
+
+TEST(ParticleFilter, StandingRobotDoesNotUpdate) {
+  const auto grid = testing::corridor(10.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  ParticleFilter pf(grid, McLParams{}, start, 7);
+  const auto before = pf.particles();
+  SonarArray sonar{};
+  for (int i = 0; i < 8; ++i) sonar[i] = {0.9, 0.0};
+  for (int k = 0; k < 100; ++k) {
+    for (auto& s : sonar) s.stamp_s = 0.1 * k;
+    pf.update(Pose2{0.01, 0.0, 0.01}, sonar, 0.1 * k);
+  }
+  EXPECT_EQ(pf.filterUpdates(), 0u);
+  ASSERT_EQ(pf.particles().size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(pf.particles()[i].pose.x, before[i].pose.x);
+  }
+  // The estimate follows the odometry between updates.
+  EXPECT_NEAR(pf.estimate().x, pf.correction().x + 0.01, 0.02);
+}
+
+TEST(ParticleFilter, StraightCorridorLateralErrorBounded) {
+  const auto grid = testing::corridor(40.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  Drive drive(grid, start, fieldError(), 11);
+  ParticleFilter pf(grid, McLParams{}, start, 3);
+  OdometryOnly odo(start);
+  Errors lateral, odo_lateral, heading;
+  drive.driveTo(
+      39.0, 1.9,
+      [&](const Pose2& odom, const SonarArray& s, double t) {
+        pf.update(odom, s, t);
+        odo.update(odom, s, t);
+      },
+      [&](const Pose2& truth) {
+        lateral.add(std::abs(pf.estimate().y - truth.y));
+        odo_lateral.add(std::abs(odo.estimate().y - truth.y));
+        heading.add(std::abs(geometry::wrapAngle(pf.estimate().theta - truth.theta)));
+      });
+  std::printf(
+      "corridor: lateral rms %.3f max %.3f (odometry max %.3f), heading max %.3f, "
+      "along-track %.3f\n",
+      lateral.rms, lateral.max, odo_lateral.max, heading.max, pf.estimate().x - drive.truth().x);
+  EXPECT_LT(lateral.max, 0.15);
+  EXPECT_LT(lateral.rms, 0.06);
+  EXPECT_LT(heading.max, 0.1);
+  EXPECT_GT(odo_lateral.max, 3.0 * lateral.max);  // the drift is real and the filter removes it
+}
+
+TEST(ParticleFilter, LCorridorAlongTrackErrorShrinksAtTheCorner) {
+  const auto grid = testing::lCorridor(25.0, 12.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  Drive drive(grid, start, fieldError(), 5);
+  ParticleFilter pf(grid, McLParams{}, start, 9);
+  Errors err;
+  double before_corner = 0.0;
+  auto feed = [&](const Pose2& odom, const SonarArray& s, double t) { pf.update(odom, s, t); };
+  auto track = [&](const Pose2& truth) { err.add(geometry::distance(pf.estimate(), truth)); };
+  drive.driveTo(26.9, 1.9, feed, track);
+  before_corner = std::abs(pf.estimate().x - drive.truth().x);
+  drive.driveTo(26.9, 12.0, feed, track);
+  const double after_x = std::abs(pf.estimate().x - drive.truth().x);
+  std::printf("L: along-track before corner %.3f, x error after %.3f, rms %.3f max %.3f\n",
+              before_corner, after_x, err.rms, err.max);
+  EXPECT_LT(after_x, 0.1);
+  EXPECT_LT(err.max, 0.3);
+  EXPECT_LT(err.rms, 0.12);
+}
+
+TEST(ParticleFilter, ConvergesFromAnOffsetInitialPose) {
+  // A corridor with door recesses (along-track features) on the left.
+  const auto grid = testing::corridor(14.0, 1.8, {3.5, 6.0, 9.0, 12.0});
+  const Pose2 truth_start{2.0, 1.9, 0.0};
+  // The filter believes the robot 0.3 m off (diagonal) and 10 degrees off.
+  const Pose2 believed{2.0 + 0.3 / std::sqrt(2.0), 1.9 + 0.3 / std::sqrt(2.0), 10.0 * kPi / 180.0};
+  Drive drive(grid, truth_start, fieldError(), 21);
+  McLParams p;
+  p.init_std_x = 0.25;
+  p.init_std_y = 0.25;
+  p.init_std_theta = 0.2;
+  ParticleFilter pf(grid, p, believed, 4);
+  double err_at_5m = 1e9;
+  double max_after_5m = 0.0;
+  auto feed = [&](const Pose2& odom, const SonarArray& s, double t) { pf.update(odom, s, t); };
+  auto track = [&](const Pose2& truth) {
+    const double e = geometry::distance(pf.estimate(), truth);
+    if (drive.travelled() >= 5.0) {
+      if (err_at_5m > 1e8) err_at_5m = e;
+      max_after_5m = std::max(max_after_5m, e);
+    }
+  };
+  drive.driveTo(13.0, 1.9, feed, track);
+  std::printf("offset start: error at 5 m %.3f, max after %.3f, final %.3f %.3f %.3f\n", err_at_5m,
+              max_after_5m, pf.estimate().x - drive.truth().x, pf.estimate().y - drive.truth().y,
+              geometry::wrapAngle(pf.estimate().theta - drive.truth().theta));
+  EXPECT_LT(err_at_5m, 0.15);
+  EXPECT_LT(max_after_5m, 0.25);
+}
+
+TEST(ParticleFilter, DeterministicForASeed) {
+  const auto grid = testing::corridor(8.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  auto run = [&](std::uint64_t seed) {
+    Drive drive(grid, start, fieldError(), 1);
+    ParticleFilter pf(grid, McLParams{}, start, seed);
+    drive.driveTo(
+        7.0, 1.9, [&](const Pose2& o, const SonarArray& s, double t) { pf.update(o, s, t); },
+        [](const Pose2&) {});
+    return pf.estimate();
+  };
+  const Pose2 a = run(42), b = run(42), c = run(43);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_NE(a.x, c.x);
+}
+
+TEST(ParticleFilter, RobustToPeopleAndSpecularMisses) {
+  const auto grid = testing::corridor(30.0, 1.8, {6.0, 12.0, 20.0});
+  const Pose2 start{2.0, 1.9, 0.0};
+  Drive drive(grid, start, fieldError(), 13);
+  drive.clutter_probability = 0.15;  // people walking by: spurious short echoes
+  drive.caster.specular_deg = 45.0;  // many oblique misses
+  ParticleFilter pf(grid, McLParams{}, start, 8);
+  Errors err;
+  drive.driveTo(
+      29.0, 1.9, [&](const Pose2& o, const SonarArray& s, double t) { pf.update(o, s, t); },
+      [&](const Pose2& truth) { err.add(std::abs(pf.estimate().y - truth.y)); });
+  std::printf("clutter: lateral rms %.3f max %.3f\n", err.rms, err.max);
+  EXPECT_LT(err.max, 0.2);
+}
+
+TEST(ParticleFilter, OdometryOnlyIsTheIdentity) {
+  const Pose2 initial{3.0, -1.0, 0.5};
+  OdometryOnly odo(initial);
+  odo.update(Pose2{1.0, 2.0, 0.3}, SonarArray{}, 0.0);
+  const Pose2 expected = geometry::compose(initial, Pose2{1.0, 2.0, 0.3});
+  EXPECT_DOUBLE_EQ(odo.estimate().x, expected.x);
+  EXPECT_DOUBLE_EQ(odo.estimate().y, expected.y);
+  EXPECT_DOUBLE_EQ(odo.estimate().theta, expected.theta);
+  EXPECT_DOUBLE_EQ(odo.correction().x, initial.x);
+  EXPECT_EQ(odo.name(), "odometry");
+}
+
+TEST(ParticleFilter, ValidateNamesTheBadField) {
+  McLParams p;
+  p.num_particles = 0;
+  try {
+    validate(p);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("num_particles"), std::string::npos);
+  }
+  p = McLParams{};
+  p.cone_rays = 12;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = McLParams{};
+  p.z_rand = 0.0;
+  EXPECT_THROW(ParticleFilter(testing::corridor(4.0, 1.8), p, Pose2{}, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace p3dx::localization

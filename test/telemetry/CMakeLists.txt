@@ -1,0 +1,10 @@
+p3dx_add_test(telemetry_messages_test SOURCES messages_test.cpp LIBS p3dx::telemetry TIMEOUT 60)
+p3dx_add_test(telemetry_worker_test SOURCES telemetry_worker_test.cpp LIBS p3dx::telemetry
+              TIMEOUT 60)
+p3dx_add_test(telemetry_log_file_test SOURCES log_file_test.cpp LIBS p3dx::telemetry TIMEOUT 60)
+p3dx_add_test(telemetry_lcm_publisher_test SOURCES lcm_publisher_test.cpp LIBS p3dx::telemetry
+              TIMEOUT 60)
+
+# A synthetic run published through the telemetry library, for the tool tests.
+add_executable(p3dx_fake_run fake_run.cpp)
+target_link_libraries(p3dx_fake_run PRIVATE p3dx::telemetry p3dx_warnings)

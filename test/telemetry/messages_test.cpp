@@ -1,0 +1,201 @@
+#include "p3dx/telemetry/messages.hpp"
+
+#include <gtest/gtest.h>
+
+namespace p3dx::telemetry {
+namespace {
+
+p3dx::state_t makeState() {
+  p3dx::state_t s{};
+  s.utime = 1234567;
+  s.odom_x = 1.5;
+  s.odom_y = -2.25;
+  s.odom_theta = 0.5;
+  s.pose_x = 1.6;
+  s.pose_y = -2.2;
+  s.pose_theta = 0.45;
+  s.has_truth = true;
+  s.true_x = 1.55;
+  s.true_y = -2.3;
+  s.true_theta = 0.48;
+  s.has_estimate = true;
+  s.est_std_x = 0.05;
+  s.est_std_y = 0.04;
+  s.est_std_theta = 0.01;
+  s.ref_x = 1.7;
+  s.ref_y = -2.1;
+  s.ref_theta = 0.4;
+  s.ref_index = 42;
+  s.ref_s = 12.5;
+  s.ref_t = 25.0;
+  s.e_x = 0.1;
+  s.e_y = -0.02;
+  s.e_theta = -0.05;
+  s.v_ref = 0.5;
+  s.omega_ref = 0.1;
+  s.v_cmd = 0.45;
+  s.omega_cmd = 0.12;
+  s.v_meas = 0.44;
+  s.omega_meas = 0.11;
+  s.danger_level = 2;
+  s.sonar_adjust = -0.3;
+  return s;
+}
+
+TEST(Messages, StateRoundTripsWithEveryField) {
+  const p3dx::state_t in = makeState();
+  const std::vector<std::uint8_t> bytes = encode(in);
+  ASSERT_FALSE(bytes.empty());
+  p3dx::state_t out{};
+  ASSERT_TRUE(decode(bytes, out));
+  EXPECT_EQ(out.utime, in.utime);
+  EXPECT_EQ(out.odom_x, in.odom_x);
+  EXPECT_EQ(out.odom_y, in.odom_y);
+  EXPECT_EQ(out.odom_theta, in.odom_theta);
+  EXPECT_EQ(out.pose_x, in.pose_x);
+  EXPECT_EQ(out.pose_y, in.pose_y);
+  EXPECT_EQ(out.pose_theta, in.pose_theta);
+  EXPECT_EQ(out.has_truth, in.has_truth);
+  EXPECT_EQ(out.true_x, in.true_x);
+  EXPECT_EQ(out.true_y, in.true_y);
+  EXPECT_EQ(out.true_theta, in.true_theta);
+  EXPECT_EQ(out.has_estimate, in.has_estimate);
+  EXPECT_EQ(out.est_std_x, in.est_std_x);
+  EXPECT_EQ(out.est_std_y, in.est_std_y);
+  EXPECT_EQ(out.est_std_theta, in.est_std_theta);
+  EXPECT_EQ(out.ref_x, in.ref_x);
+  EXPECT_EQ(out.ref_y, in.ref_y);
+  EXPECT_EQ(out.ref_theta, in.ref_theta);
+  EXPECT_EQ(out.ref_index, in.ref_index);
+  EXPECT_EQ(out.ref_s, in.ref_s);
+  EXPECT_EQ(out.ref_t, in.ref_t);
+  EXPECT_EQ(out.e_x, in.e_x);
+  EXPECT_EQ(out.e_y, in.e_y);
+  EXPECT_EQ(out.e_theta, in.e_theta);
+  EXPECT_EQ(out.v_ref, in.v_ref);
+  EXPECT_EQ(out.omega_ref, in.omega_ref);
+  EXPECT_EQ(out.v_cmd, in.v_cmd);
+  EXPECT_EQ(out.omega_cmd, in.omega_cmd);
+  EXPECT_EQ(out.v_meas, in.v_meas);
+  EXPECT_EQ(out.omega_meas, in.omega_meas);
+  EXPECT_EQ(out.danger_level, in.danger_level);
+  EXPECT_EQ(out.sonar_adjust, in.sonar_adjust);
+}
+
+TEST(Messages, SonarRoundTrips) {
+  p3dx::sonar_t in{};
+  in.utime = 99;
+  for (int i = 0; i < 8; ++i) {
+    in.range[i] = 0.3 + 0.5 * i;
+    in.range_utime[i] = 1000 * i - 1;
+    in.angle[i] = 1.57 - 0.4 * i;
+    in.danger[i] = static_cast<std::int8_t>(i % 3);
+  }
+  in.danger_level = 2;
+  p3dx::sonar_t out{};
+  ASSERT_TRUE(decode(encode(in), out));
+  EXPECT_EQ(out.utime, 99);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(out.range[i], in.range[i]) << i;
+    EXPECT_EQ(out.range_utime[i], in.range_utime[i]) << i;
+    EXPECT_EQ(out.angle[i], in.angle[i]) << i;
+    EXPECT_EQ(out.danger[i], in.danger[i]) << i;
+  }
+  EXPECT_EQ(out.danger_level, 2);
+}
+
+TEST(Messages, PlanRoundTripsWithItsArrays) {
+  p3dx::plan_t in{};
+  in.utime = 5;
+  in.n = 3;
+  in.t = {0.0, 1.0, 2.0};
+  in.x = {0.0, 0.5, 1.0};
+  in.y = {0.0, 0.1, 0.2};
+  in.theta = {0.0, 0.1, 0.2};
+  in.v = {0.5, 0.5, 0.0};
+  in.omega = {0.0, 0.1, 0.0};
+  in.s = {0.0, 0.51, 1.02};
+  in.n_waypoints = 2;
+  in.waypoint_x = {0.0, 1.0};
+  in.waypoint_y = {0.0, 0.2};
+  p3dx::plan_t out{};
+  ASSERT_TRUE(decode(encode(in), out));
+  EXPECT_EQ(out.utime, 5);
+  EXPECT_EQ(out.n, 3);
+  EXPECT_EQ(out.t, in.t);
+  EXPECT_EQ(out.x, in.x);
+  EXPECT_EQ(out.y, in.y);
+  EXPECT_EQ(out.theta, in.theta);
+  EXPECT_EQ(out.v, in.v);
+  EXPECT_EQ(out.omega, in.omega);
+  EXPECT_EQ(out.s, in.s);
+  EXPECT_EQ(out.n_waypoints, 2);
+  EXPECT_EQ(out.waypoint_x, in.waypoint_x);
+  EXPECT_EQ(out.waypoint_y, in.waypoint_y);
+}
+
+TEST(Messages, StatusRoundTripsWithItsFaultString) {
+  p3dx::status_t in{};
+  in.utime = 77;
+  in.mode = p3dx::status_t::MODE_FAULT;
+  in.fault = "no progress for 10 s";
+  in.progress = 0.75;
+  in.period = 0.1;
+  in.lateness_p50 = 1e-5;
+  in.lateness_p99 = 2e-4;
+  in.lateness_max = 3e-3;
+  in.compute_p99 = 1.5e-5;
+  in.overruns = 3;
+  in.telemetry_dropped = 4;
+  in.telemetry_errors = 5;
+  in.cycles = 6000;
+  p3dx::status_t out{};
+  ASSERT_TRUE(decode(encode(in), out));
+  EXPECT_EQ(out.utime, 77);
+  EXPECT_EQ(out.mode, p3dx::status_t::MODE_FAULT);
+  EXPECT_EQ(out.fault, in.fault);
+  EXPECT_EQ(out.progress, 0.75);
+  EXPECT_EQ(out.period, 0.1);
+  EXPECT_EQ(out.lateness_p50, in.lateness_p50);
+  EXPECT_EQ(out.lateness_p99, in.lateness_p99);
+  EXPECT_EQ(out.lateness_max, in.lateness_max);
+  EXPECT_EQ(out.compute_p99, in.compute_p99);
+  EXPECT_EQ(out.overruns, 3);
+  EXPECT_EQ(out.telemetry_dropped, 4);
+  EXPECT_EQ(out.telemetry_errors, 5);
+  EXPECT_EQ(out.cycles, 6000);
+  EXPECT_STREQ(modeName(out.mode), "fault");
+}
+
+TEST(Messages, DecodeRejectsAnotherTypeAndTruncatedBytes) {
+  const std::vector<std::uint8_t> bytes = encode(makeState());
+  p3dx::sonar_t sonar{};
+  EXPECT_FALSE(decode(bytes, sonar));  // fingerprint differs
+  p3dx::state_t state{};
+  EXPECT_FALSE(decode(bytes.data(), bytes.size() - 1, state));
+  EXPECT_FALSE(decode(bytes.data(), 4, state));
+}
+
+TEST(Messages, PlanWithInconsistentLengthDoesNotEncode) {
+  p3dx::plan_t plan{};
+  plan.n = -1;
+  std::vector<std::uint8_t> bytes;
+  EXPECT_FALSE(encode(plan, bytes));
+}
+
+TEST(Messages, FingerprintMatchesTheGeneratedHash) {
+  const std::vector<std::uint8_t> bytes = encode(makeState());
+  EXPECT_EQ(fingerprintOf(bytes.data(), bytes.size()), p3dx::state_t::getHash());
+  EXPECT_EQ(fingerprintOf(bytes.data(), 7), 0);
+  EXPECT_NE(p3dx::state_t::getHash(), p3dx::sonar_t::getHash());
+}
+
+TEST(Messages, DefaultChannels) {
+  EXPECT_STREQ(defaultChannel(Message{p3dx::state_t{}}), "P3DX_STATE");
+  EXPECT_STREQ(defaultChannel(Message{p3dx::sonar_t{}}), "P3DX_SONAR");
+  EXPECT_STREQ(defaultChannel(Message{p3dx::plan_t{}}), "P3DX_PLAN");
+  EXPECT_STREQ(defaultChannel(Message{p3dx::status_t{}}), "P3DX_STATUS");
+}
+
+}  // namespace
+}  // namespace p3dx::telemetry

@@ -1,0 +1,3 @@
+p3dx_add_test(trajectory_test
+              SOURCES interpolation_test.cpp time_parameterization_test.cpp trajectory_csv_test.cpp
+              LIBS p3dx::trajectory)

@@ -1,0 +1,90 @@
+#include "p3dx/trajectory/trajectory.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace p3dx::trajectory {
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& content) {
+  const std::string path = testing::TempDir() + "p3dx_traj_" + name;
+  std::ofstream(path) << content;
+  return path;
+}
+
+// The error message of readCsv on `content`, or "" if it did not throw.
+std::string readError(const std::string& name, const std::string& content) {
+  try {
+    readCsv(writeTemp(name, content));
+  } catch (const TrajectoryError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrajectoryCsv, RoundTrips) {
+  Trajectory traj;
+  for (int i = 0; i < 5; ++i) {
+    Sample s;
+    s.t = 0.1 * i;
+    s.x = 1.0 + 0.0123456 * i;
+    s.y = -2.0 + 0.5 * i;
+    s.theta = -3.0 + i;
+    s.v = 0.05 * i;
+    s.omega = 0.01 * i;
+    s.curvature = i > 0 ? s.omega / s.v : 0.0;
+    s.s = 0.2 * i;
+    traj.push_back(s);
+  }
+  std::ostringstream os;
+  writeCsv(os, traj);
+  EXPECT_EQ(os.str().substr(0, os.str().find('\n')), "t,x,y,theta,v,omega,curvature,s");
+  const Trajectory back = readCsv(writeTemp("roundtrip.csv", os.str()));
+  ASSERT_EQ(back.size(), traj.size());
+  for (std::size_t i = 0; i < traj.size(); ++i) {
+    EXPECT_NEAR(back[i].t, traj[i].t, 1e-6);
+    EXPECT_NEAR(back[i].x, traj[i].x, 1e-6);
+    EXPECT_NEAR(back[i].y, traj[i].y, 1e-6);
+    EXPECT_NEAR(back[i].theta, traj[i].theta, 1e-6);
+    EXPECT_NEAR(back[i].v, traj[i].v, 1e-6);
+    EXPECT_NEAR(back[i].omega, traj[i].omega, 1e-6);
+    EXPECT_NEAR(back[i].curvature, traj[i].curvature, 1e-6);
+    EXPECT_NEAR(back[i].s, traj[i].s, 1e-6);
+  }
+}
+
+TEST(TrajectoryCsv, AcceptsTheSixRequiredColumnsOnly) {
+  const Trajectory t = readCsv(writeTemp("six.csv",
+                                         "t,x,y,theta,v,omega\n0,0,0,0,0,0\n"
+                                         "0.1,0.3,0.4,0,0.5,0.25\n"));
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_NEAR(t[1].s, 0.5, 1e-12);
+  EXPECT_NEAR(t[1].curvature, 0.5, 1e-12);
+}
+
+TEST(TrajectoryCsv, ErrorsNameTheFileAndLine) {
+  EXPECT_NE(readError("missing_dir/none.csv", "").find("cannot open"), std::string::npos);
+  EXPECT_NE(readError("empty.csv", "").find("empty"), std::string::npos);
+  std::string e = readError("header.csv", "t,x,y,heading,v,omega\n0,0,0,0,0,0\n0.1,0,0,0,0,0\n");
+  EXPECT_NE(e.find(":1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("heading"), std::string::npos) << e;
+  e = readError("fields.csv", "t,x,y,theta,v,omega\n0,0,0,0,0,0\n0.1,0,0,0,0\n");
+  EXPECT_NE(e.find("fields.csv:3:"), std::string::npos) << e;
+  e = readError("number.csv", "t,x,y,theta,v,omega\n0,0,0,0,0,0\n0.1,0,abc,0,0,0\n");
+  EXPECT_NE(e.find(":3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("'abc'"), std::string::npos) << e;
+  e = readError("nan.csv", "t,x,y,theta,v,omega\n0,0,0,0,0,0\n0.1,0,nan,0,0,0\n");
+  EXPECT_NE(e.find(":3:"), std::string::npos) << e;
+  e = readError("time.csv", "t,x,y,theta,v,omega\n0,0,0,0,0,0\n0.1,0,0,0,0,0\n0.1,0,0,0,0,0\n");
+  EXPECT_NE(e.find(":4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("increase"), std::string::npos) << e;
+  e = readError("one.csv", "t,x,y,theta,v,omega\n0,0,0,0,0,0\n");
+  EXPECT_NE(e.find("at least two"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace p3dx::trajectory
