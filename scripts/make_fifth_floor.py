@@ -14,9 +14,11 @@ Python 3 standard library only. Writes, into --out (default: maps/ beside this s
 
 With --png also fifth_floor.png / corridor_test.png (greyscale, for looking at). With --check the
 script verifies, in the configuration space of the P3-DX (obstacles and unknown inflated by
-0.25 m robot radius + 0.05 m margin = 0.30 m, distances between pixel centres as in
-p3dx::map::ConfigSpace), that every waypoint is free, at least 0.45 m from any non-free pixel,
-and that all waypoints lie in one connected free region; it exits non-zero otherwise.
+0.25 m robot radius + 0.05 m margin = 0.30 m; clearance as in p3dx::map::ConfigSpace: the
+distance between pixel centres minus half a pixel), that every waypoint is free, at least
+0.45 m from any non-free pixel, and that all waypoints are connected through the 10 x 10 px
+blocks (aligned on multiples of 10 px from the top-left corner, as the planner's quadtree
+minimum cells are) that are entirely free; it exits non-zero otherwise.
 
 Pixel values (trinary, Nav2 map_server semantics with negate 0): 254 free, 0 occupied,
 205 unknown (outside the building). Occupancy p = (255 - v) / 255: 254 -> 0.004 < free_thresh
@@ -43,12 +45,13 @@ Layout of the fifth floor (all coordinates in metres):
   offices along the north corridor and a server room / offices on the east corridor.
 * Laboratory: x 6.55..14.55, y 6.55..12.55 (8 x 6 m), benches 0.6-0.8 m deep along its west,
   north and east walls, a short one on its south wall and a free-standing instrument rack at
-  x 8.3..9.1, y 9.9..10.7. Its door is a 1.5 m double door (0.9 m + 0.6 m leaves, both open)
-  in the core's south wall at x 9.75..11.25 (centre x = 10.5), onto the south corridor. Why not
-  a single 0.9 m leaf: inflated by 0.30 m it leaves a free band of only 0.3-0.4 m (6-8 px),
-  narrower than the planner's default 10 px minimum quadtree cell, so a quadtree planner
-  (mixed cells at the minimum size are blocked) would find the lab closed. With 1.5 m the band
-  is about 0.95 m (19 px). Office doors stay 0.9 m (they are not on the mission).
+  x 8.3..9.1, y 9.9..10.7. Its door is a 1.8 m double door (two 0.9 m leaves, both open) in
+  the core's south wall at x 9.6..11.4 (centre x = 10.5), onto the south corridor. Why not a
+  single 0.9 m leaf: inflated by 0.30 m it leaves a free band of 0.3 m (6 px), narrower than
+  the planner's default 10 px minimum quadtree cell, so the quadtree planner (mixed cells at the
+  minimum size are blocked) would find the lab closed. 1.8 m leaves x 9.9..11.05 free (23 px),
+  which holds two whole 10 px cells (x 10.0..10.5 and 10.5..11.0) with 2 px to spare.
+  Office doors stay 0.9 m (they are not on the mission).
 * Furniture in the corridors: a filing cabinet 0.4 m deep, x 35.0..35.4, y 10.0..11.2, against
   the east corridor's outer wall (1.4 m passage left); a bench 0.4 m deep, x 15.0..17.0,
   y 20.0..20.4, in the north corridor (1.4 m passage left); a bench niche recessed into the
@@ -72,8 +75,9 @@ from collections import deque
 RES = 0.05  # m/px
 FREE, OCC, UNKNOWN = 254, 0, 205
 INFLATION = 0.30  # m, P3-DX radius 0.25 + margin 0.05
+MIN_CELL_PX = 10  # the planner's default minimum quadtree cell
 WAYPOINT_CLEARANCE = 0.45  # m
-LAB_DOOR = (9.75, 11.25)  # m, x extent of the lab door in the core's south wall
+LAB_DOOR = (9.6, 11.4)  # m, x extent of the lab door in the core's south wall
 
 
 class Grid:
@@ -326,7 +330,7 @@ CORRIDOR_MISSION = [
 def check(g, waypoints, name):
     """Configuration-space check (see the module docstring). Returns a list of error strings."""
     w, h, px = g.w, g.h, g.px
-    r_inf = INFLATION / RES
+    r_inf = INFLATION / RES + 0.5  # centre-to-centre distance needed (ConfigSpace's rule)
     r_wp = WAYPOINT_CLEARANCE / RES
     rad = int(r_wp) + 1
     offs_inf = [(dc, dr) for dr in range(-rad, rad + 1) for dc in range(-rad, rad + 1)
@@ -364,7 +368,7 @@ def check(g, waypoints, name):
             for dc in range(-rad, rad + 1):
                 cc, rr = c + dc, r + dr
                 if not (0 <= cc < w and 0 <= rr < h) or blocked[rr * w + cc]:
-                    d = (dc * dc + dr * dr) ** 0.5 * RES
+                    d = ((dc * dc + dr * dr) ** 0.5 - 0.5) * RES
                     nearest = d if nearest is None else min(nearest, d)
         if nearest is not None and nearest < WAYPOINT_CLEARANCE:
             errors.append("%s: waypoint %d (%g, %g) is %.2f m from a wall (< %.2f)"
@@ -372,26 +376,34 @@ def check(g, waypoints, name):
         if cspace[r * w + c]:
             errors.append("%s: waypoint %d (%g, %g) is not free in configuration space"
                           % (name, i + 1, x, y))
-    # Flood fill from the first waypoint.
-    seen = bytearray(w * h)
-    c0, r0 = cells[0]
-    q = deque([(c0, r0)])
-    seen[r0 * w + c0] = 1
+    # Flood fill from the first waypoint over whole free 10 x 10 px blocks.
+    m = MIN_CELL_PX
+    bw, bh = w // m, h // m
+    bfree = bytearray(bw * bh)
+    for br in range(bh):
+        for bc in range(bw):
+            bfree[br * bw + bc] = all(
+                not cspace[(br * m + i) * w + bc * m + j] for i in range(m) for j in range(m))
+    blocks = [(c // m, r // m) for c, r in cells]
+    seen = bytearray(bw * bh)
+    b0 = blocks[0]
+    q = deque([b0])
+    seen[b0[1] * bw + b0[0]] = 1
     n_free = 0
     while q:
         c, r = q.popleft()
         n_free += 1
         for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1)):
             cc, rr = c + dc, r + dr
-            if 0 <= cc < w and 0 <= rr < h and not seen[rr * w + cc] and not cspace[rr * w + cc]:
-                seen[rr * w + cc] = 1
+            if 0 <= cc < bw and 0 <= rr < bh and not seen[rr * bw + cc] and bfree[rr * bw + cc]:
+                seen[rr * bw + cc] = 1
                 q.append((cc, rr))
-    for i, (c, r) in enumerate(cells):
-        if not seen[r * w + c]:
-            errors.append("%s: waypoint %d not connected to waypoint 1 in configuration space"
-                          % (name, i + 1))
-    print("%s: %d x %d px, %d free c-space px reachable from the start"
-          % (name, w, h, n_free), file=sys.stderr)
+    for i, (c, r) in enumerate(blocks):
+        if not seen[r * bw + c]:
+            errors.append("%s: waypoint %d's %d px block is not connected to waypoint 1's"
+                          % (name, i + 1, m))
+    print("%s: %d x %d px, %d free %d px blocks reachable from the start"
+          % (name, w, h, n_free, m), file=sys.stderr)
     return errors
 
 

@@ -237,7 +237,7 @@ bool drawSeries(const Run& run, const std::filesystem::path& out) {
              column(st,
                     [](const auto& s) {
                       if (!s.has_truth) return kNaN;
-                      return -(s.true_x - s.ref_x) * -std::sin(s.ref_theta) -
+                      return (s.true_x - s.ref_x) * std::sin(s.ref_theta) -
                              (s.true_y - s.ref_y) * std::cos(s.ref_theta);
                     }),
              solid(0), "cross-track (true pose)");
@@ -280,6 +280,7 @@ bool drawSeries(const Run& run, const std::filesystem::path& out) {
       t_hi = std::max(t_hi, ts.back());
     }
     top.setLimits(t_lo, t_hi, 0.0, std::min(5.2, range_max * 1.1));
+    bottom.setXLimits(t_lo, t_hi);
     ok = saveFigure(figure, out / "sonar.png") && ok;
   }
   return ok;

@@ -4,6 +4,7 @@
 /// axes, "nice" ticks (1-2-5 steps), a grid, labelled axes with units, lines, horizontal
 /// reference lines, markers, an optional raster background (a map) and a legend.
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ class Panel {
   /// Sets the limits to the bounds of every series added so far, plus @p margin (a fraction of
   /// the span) on each side. @p include_zero_y keeps y = 0 visible.
   void autoLimits(double margin = 0.05, bool include_zero_y = false);
+  /// Sets the x limits only (e.g. to align stacked panels after autoLimits()).
+  void setXLimits(double x_lo, double x_hi) { setLimits(x_lo, x_hi, y_lo_, y_hi_); }
   /// Keeps one data unit the same length on both axes (for maps); widens a range to fit.
   void setEqualAspect(bool equal) { equal_aspect_ = equal; }
 
@@ -75,8 +78,8 @@ class Figure {
  public:
   /// A white @p width x @p height canvas with @p title on top.
   Figure(int width, int height, std::string title);
-  /// Adds a panel taking @p weight shares of the height; the reference stays valid until the
-  /// next addPanel().
+  /// Adds a panel taking @p weight shares of the height; the reference stays valid for the
+  /// figure's lifetime.
   Panel& addPanel(double weight = 1.0);
   /// Renders every panel.
   cv::Mat render() const;
@@ -86,7 +89,7 @@ class Figure {
  private:
   int width_, height_;
   std::string title_;
-  std::vector<Panel> panels_;
+  std::deque<Panel> panels_;  // deque: references stay valid as panels are added
   std::vector<double> weights_;
 };
 

@@ -65,6 +65,10 @@ McLParams paramsFrom(const std::map<std::string, std::string>& kv) {
   p.non_free_weight = get(kv, "non_free_weight", p.non_free_weight);
   p.resample_threshold = get(kv, "resample_threshold", p.resample_threshold);
   p.kld = get(kv, "kld", 0.0) != 0.0;
+  p.specular_weight = get(kv, "specular_weight", p.specular_weight);
+  p.max_incidence =
+      get(kv, "max_incidence_deg", p.max_incidence * 180.0 / geometry::kPi) * geometry::kPi / 180.0;
+  p.field.corner_ratio = get(kv, "corner_ratio", p.field.corner_ratio);
   return p;
 }
 
@@ -205,6 +209,95 @@ int maps(const std::map<std::string, std::string>& kv) {
   return 0;
 }
 
+// Log-likelihood of simulated readings at a true pose against along-track / lateral offsets.
+int profile(const std::map<std::string, std::string>& kv) {
+  const map::OccupancyGrid grid =
+      map::loadMap(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor.yaml");
+  const sim::World world(grid, {}, {}, {}, true);
+  const McLParams p = paramsFrom(kv);
+  localization::ParticleFilter pf(grid, p, geometry::Pose2{}, 1);
+  const geometry::Pose2 pose{get(kv, "x", 20.0), get(kv, "y", 5.5),
+                             get(kv, "theta_deg", 0.0) * geometry::kPi / 180.0};
+  sim::SonarParams sonar;
+  std::mt19937_64 rng(3);
+  {
+    int near = 0, with = 0;
+    const auto& f = pf.field();
+    for (int i = 0; i < f.width() * f.height(); ++i) {
+      if (f.hitLikelihood(i) < 0.5) continue;
+      ++near;
+      double nx = 0.0, ny = 0.0;
+      f.nearestNormal(i, nx, ny);
+      if (nx != 0.0 || ny != 0.0) ++with;
+    }
+    std::printf("cells near walls: %d, with a normal: %d\n", near, with);
+  }
+  std::vector<localization::ParticleFilter::Beam> bs;
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    const double z =
+        sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+    std::printf("sonar %d: %.3f\n", i, z);
+    if (z >= p.min_range && z < p.max_usable_range) bs.push_back({robot::kFrontSonarMounts[i], z});
+  }
+  if (get(kv, "perbeam", 0.0) > 0.0) {
+    // Per sonar: mean of ll(+0.1 along) - ll(-0.1 along) over the sweep, and readings.
+    const double len = get(kv, "perbeam", 0.0);
+    for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+      double sum = 0.0, sum_z = 0.0;
+      int n = 0, used = 0;
+      for (double s = 0.0; s < len; s += 0.07) {
+        const geometry::Pose2 q = geometry::compose(pose, {s, 0.0, 0.0});
+        const double z =
+            sim::sonarRangeNoisy(world, q, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+        ++n;
+        if (!(z >= p.min_range && z < p.max_usable_range)) continue;
+        ++used;
+        sum_z += z;
+        std::vector<localization::ParticleFilter::Beam> one{{robot::kFrontSonarMounts[i], z}};
+        sum += pf.logLikelihood(geometry::compose(q, {0.1, 0.0, 0.0}), one) -
+               pf.logLikelihood(geometry::compose(q, {-0.1, 0.0, 0.0}), one);
+      }
+      std::printf("sonar %d: used %d/%d mean z %.2f  mean ll(+0.1)-ll(-0.1) %+.4f\n", i, used, n,
+                  used ? sum_z / used : 0.0, used ? sum / used : 0.0);
+    }
+    return 0;
+  }
+  if (get(kv, "sweep", 0.0) > 0.0) {
+    // Average over poses from x0 to x1 along the heading: where is the likelihood's peak?
+    std::vector<double> sum_along(13, 0.0), sum_lat(13, 0.0);
+    int n = 0;
+    const double len = get(kv, "sweep", 0.0);
+    for (double s = 0.0; s < len; s += 0.07) {
+      const geometry::Pose2 q = geometry::compose(pose, {s, 0.0, 0.0});
+      bs.clear();
+      for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+        const double z =
+            sim::sonarRangeNoisy(world, q, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+        if (z >= p.min_range && z < p.max_usable_range)
+          bs.push_back({robot::kFrontSonarMounts[i], z});
+      }
+      const double l0 = pf.logLikelihood(q, bs);
+      for (int k = 0; k < 13; ++k) {
+        const double d = -0.3 + 0.05 * k;
+        sum_along[k] += pf.logLikelihood(geometry::compose(q, {d, 0.0, 0.0}), bs) - l0;
+        sum_lat[k] += pf.logLikelihood(geometry::compose(q, {0.0, d, 0.0}), bs) - l0;
+      }
+      ++n;
+    }
+    for (int k = 0; k < 13; ++k) {
+      std::printf("mean offset %+.2f: along %+.3f lateral %+.3f\n", -0.3 + 0.05 * k,
+                  sum_along[k] / n, sum_lat[k] / n);
+    }
+    return 0;
+  }
+  for (double d = -0.3; d <= 0.301; d += 0.05) {
+    std::printf("offset %+.2f: along %.3f lateral %.3f\n", d,
+                pf.logLikelihood(geometry::compose(pose, {d, 0.0, 0.0}), bs),
+                pf.logLikelihood(geometry::compose(pose, {0.0, d, 0.0}), bs));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,6 +305,7 @@ int main(int argc, char** argv) {
   const auto kv = parseKeys(argc, argv, 2);
   if (mode == "lap") return lap(kv);
   if (mode == "maps") return maps(kv);
+  if (mode == "profile") return profile(kv);
   std::fprintf(stderr, "usage: mcl_trials lap|maps [key=value ...]\n");
   return 2;
 }

@@ -74,6 +74,10 @@ TrackingOutput trackingLaw(const Reference& ref, const geometry::Pose2& pose,
 
   out.command.omega = feedforward + feedback;
   out.command.v = params.k1_enabled ? v_ref * std::cos(e.e_theta) + out.gains.k1 * e.e_x : v_ref;
+  if (params.heading_slowdown) {
+    out.heading_scale = std::max(0.0, std::cos(out.errors.e_theta));
+    out.command.v *= out.heading_scale;
+  }
   return out;
 }
 

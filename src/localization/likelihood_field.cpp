@@ -9,6 +9,104 @@
 
 namespace p3dx::localization {
 
+namespace {
+
+// Per cell, the world-frame normal of the nearest wall ((0, 0) for corners and specks).
+void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
+                    const LikelihoodFieldParams& params_, std::vector<float>& normal_x_,
+                    std::vector<float>& normal_y_) {
+  const int width_ = grid.width();
+  const int height_ = grid.height();
+  const double cos_ = std::cos(grid.origin().theta);
+  const double sin_ = std::sin(grid.origin().theta);
+  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  normal_x_.assign(n, 0.0f);
+  normal_y_.assign(n, 0.0f);
+  // Normal of every occupied cell from the principal axes of its occupied neighbourhood, in
+  // grid (col, row) axes first.
+  std::vector<float> occ_nx(n, 0.0f), occ_ny(n, 0.0f);
+  const int w = std::max(1, params_.normal_window);
+  // Surface cells: occupied with a 4-neighbour that is not; a wall's face is the set of its
+  // surface cells exposed on the same side (thick walls have two faces).
+  std::vector<std::uint8_t> surface(n, 0);
+  auto occupied = [&](int c, int r) {
+    return grid.inBounds(c, r) && grid.at(c, r) == map::CellState::kOccupied;
+  };
+  bool any = false;
+  for (int r = 0; r < height_; ++r) {
+    for (int c = 0; c < width_; ++c) {
+      if (!occupied(c, r)) continue;
+      any = true;
+      const bool inner =
+          occupied(c + 1, r) && occupied(c - 1, r) && occupied(c, r + 1) && occupied(c, r - 1);
+      surface[static_cast<std::size_t>(r) * width_ + c] = inner ? 0 : 1;
+    }
+  }
+  auto exposure = [&](int c, int r) {
+    return grid.inBounds(c, r) ? surface[static_cast<std::size_t>(r) * width_ + c] : 0;
+  };
+  for (int r = 0; r < height_; ++r) {
+    for (int c = 0; c < width_; ++c) {
+      const int own = exposure(c, r);
+      if (own == 0) continue;
+      double sxx = 0.0, syy = 0.0, sxy = 0.0, sx = 0.0, sy = 0.0;
+      int cnt = 0;
+      for (int dr = -w; dr <= w; ++dr) {
+        for (int dc = -w; dc <= w; ++dc) {
+          // The same face only: the two faces of a thick wall are not one line.
+          if ((exposure(c + dc, r + dr) & own) == 0) continue;
+          sx += dc;
+          sy += dr;
+          sxx += dc * dc;
+          syy += dr * dr;
+          sxy += dc * dr;
+          ++cnt;
+        }
+      }
+      if (cnt < 3) continue;  // an isolated speck: echoes from anywhere
+      const double mx = sx / cnt, my = sy / cnt;
+      const double a = sxx / cnt - mx * mx, b = sxy / cnt - mx * my, d = syy / cnt - my * my;
+      const double half_tr = 0.5 * (a + d);
+      const double disc = std::sqrt(std::max(0.0, 0.25 * (a - d) * (a - d) + b * b));
+      const double l_max = half_tr + disc, l_min = half_tr - disc;
+      if (!(l_max > 0.0) || l_min / l_max > params_.corner_ratio) continue;  // corner
+      // Wall direction: eigenvector of l_max; the normal is perpendicular to it.
+      const double ang = 0.5 * std::atan2(2.0 * b, a - d);
+      // Grid axes: col right (+x of the map frame), row down (-y): flip the row component.
+      const double gx = -std::sin(ang), gy = std::cos(ang);
+      const double mxn = gx, myn = -gy;  // map frame
+      const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
+      occ_nx[i] = static_cast<float>(cos_ * mxn - sin_ * myn);  // world frame
+      occ_ny[i] = static_cast<float>(sin_ * mxn + cos_ * myn);
+    }
+  }
+  if (!any) return;
+  // Every cell takes the normal of its nearest occupied cell (labels of the distance
+  // transform; labels number the zero pixels in raster order).
+  cv::Mat dist, labels;
+  cv::distanceTransform(mask, dist, labels, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<std::size_t> label_cell(1, 0);
+  for (int r = 0; r < height_; ++r) {
+    const auto* row = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < width_; ++c) {
+      if (row[c] == 0) label_cell.push_back(static_cast<std::size_t>(r) * width_ + c);
+    }
+  }
+  for (int r = 0; r < height_; ++r) {
+    const int* lrow = labels.ptr<int>(r);
+    for (int c = 0; c < width_; ++c) {
+      const int label = lrow[c];
+      if (label <= 0 || static_cast<std::size_t>(label) >= label_cell.size()) continue;
+      const std::size_t src = label_cell[static_cast<std::size_t>(label)];
+      const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
+      normal_x_[i] = occ_nx[src];
+      normal_y_[i] = occ_ny[src];
+    }
+  }
+}
+
+}  // namespace
+
 LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
                                  const LikelihoodFieldParams& params)
     : params_(params),
@@ -57,6 +155,7 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
       }
     }
   }
+  computeNormals(grid, mask, params_, normal_x_, normal_y_);
   hit_.resize(n);
   const double inv_two_sigma2 = 1.0 / (2.0 * params.sigma_hit * params.sigma_hit);
   for (std::size_t i = 0; i < n; ++i) {

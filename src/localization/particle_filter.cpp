@@ -49,6 +49,10 @@ void validate(const McLParams& p) {
           p.cone_half_angle, "must be in [0, pi/2)");
   require(p.cone_rays >= 1 && p.cone_rays <= kMaxConeRays, "cone_rays", p.cone_rays,
           "must be in [1, 9]");
+  require(p.max_incidence > 0.0 && p.max_incidence <= geometry::kPi / 2.0, "max_incidence",
+          p.max_incidence, "must be in (0, pi/2]");
+  require(p.specular_weight > 0.0 && p.specular_weight <= 1.0, "specular_weight", p.specular_weight,
+          "must be in (0, 1]");
   require(p.max_reading_age > 0.0, "max_reading_age", p.max_reading_age, "must be > 0");
   require(p.max_beams >= 0, "max_beams", p.max_beams, "must be >= 0");
   require(p.beam_exponent > 0.0, "beam_exponent", p.beam_exponent, "must be > 0");
@@ -70,6 +74,7 @@ void validate(const McLParams& p) {
 ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& params,
                                const Pose2& initial_world, std::uint64_t seed)
     : params_((validate(params), params)), field_(grid, params.field), rng_(seed) {
+  cos_max_incidence_ = std::cos(params_.max_incidence);
   const int n_rays = params_.cone_rays;
   for (int k = 0; k < n_rays; ++k) {
     const double a =
@@ -197,7 +202,7 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
     for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
       const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
       const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
-      ray_points_.push_back({sensor.x + s.range_m * ux, sensor.y + s.range_m * uy});
+      ray_points_.push_back({sensor.x + s.range_m * ux, sensor.y + s.range_m * uy, ux, uy});
     }
   }
 }
@@ -234,7 +239,7 @@ double ParticleFilter::logLikelihood(const Pose2& pose, const std::vector<Beam>&
       const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
       const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
       points.push_back(
-          {beam.sensor_robot.x + beam.range * ux, beam.sensor_robot.y + beam.range * uy});
+          {beam.sensor_robot.x + beam.range * ux, beam.sensor_robot.y + beam.range * uy, ux, uy});
     }
   }
   return pointsLogLikelihood(pose, points);

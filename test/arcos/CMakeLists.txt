@@ -2,3 +2,7 @@ p3dx_add_test(arcos_packet_test SOURCES packet_test.cpp LIBS p3dx::arcos TIMEOUT
 p3dx_add_test(arcos_sip_test SOURCES sip_test.cpp LIBS p3dx::arcos TIMEOUT 60)
 p3dx_add_test(arcos_driver_emulator_test SOURCES driver_emulator_test.cpp LIBS p3dx::arcos
               TIMEOUT 120)
+if(TARGET p3dx::arcos_sim)
+  p3dx_add_test(arcos_sim_world_test SOURCES sim_world_test.cpp LIBS p3dx::arcos_sim p3dx::map
+                TIMEOUT 60)
+endif()

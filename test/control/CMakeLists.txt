@@ -3,3 +3,5 @@ p3dx_add_test(control_test
           posture_regulation_test.cpp
   LIBS p3dx::control
   TIMEOUT 60)
+# The project's maps as the map module reads them (maps/ belongs to the control engineer).
+p3dx_add_test(fifth_floor_map_test SOURCES fifth_floor_map_test.cpp LIBS p3dx::map TIMEOUT 60)

@@ -67,6 +67,28 @@ TEST(LikelihoodField, CellIndexMatchesTheGridForARotatedOrigin) {
   }
 }
 
+TEST(LikelihoodField, WallNormals) {
+  // A vertical wall (column 40) and a horizontal wall (row 10, columns 50..70) meeting nothing.
+  OccupancyGrid g = wallGrid();
+  for (int c = 50; c <= 70; ++c) g.set(c, 10, CellState::kOccupied);
+  const LikelihoodField f(g, LikelihoodFieldParams{});
+  double nx = 0.0, ny = 0.0;
+  f.nearestNormal(30 * g.width() + 43, nx, ny);  // 3 cells right of the vertical wall
+  EXPECT_NEAR(std::abs(nx), 1.0, 1e-6);
+  EXPECT_NEAR(ny, 0.0, 1e-6);
+  f.nearestNormal(40 * g.width() + 40, nx, ny);  // on the vertical wall
+  EXPECT_NEAR(std::abs(nx), 1.0, 1e-6);
+  f.nearestNormal(13 * g.width() + 60, nx, ny);  // below the horizontal wall
+  EXPECT_NEAR(nx, 0.0, 1e-6);
+  EXPECT_NEAR(std::abs(ny), 1.0, 1e-6);
+  // A rotated map rotates the normals into the world frame.
+  OccupancyGrid r(100, 60, 0.05, geometry::Pose2{0.0, 0.0, 0.5}, CellState::kFree);
+  for (int row = 0; row < r.height(); ++row) r.set(40, row, CellState::kOccupied);
+  const LikelihoodField fr(r, LikelihoodFieldParams{});
+  fr.nearestNormal(30 * r.width() + 43, nx, ny);
+  EXPECT_NEAR(std::abs(nx * std::cos(0.5) + ny * std::sin(0.5)), 1.0, 1e-6);
+}
+
 TEST(LikelihoodField, FreeMaskAndErrors) {
   const OccupancyGrid g = wallGrid();
   const LikelihoodField f(g, LikelihoodFieldParams{});

@@ -9,6 +9,7 @@
 
 #include "p3dx/planning/path_planner.hpp"
 #include "p3dx/planning/quadtree.hpp"
+#include "p3dx/planning/shortening.hpp"
 #include "test_maps.hpp"
 
 namespace p3dx::planning {
@@ -213,6 +214,35 @@ TEST(ShortenPath, VisibleEndsGiveOneSegmentAndShortInputsAreKept) {
   const std::vector<Eigen::Vector2d> two = {{0.5, 0.5}, {5.0, 3.0}};
   EXPECT_EQ(shortenPath(cs, two), two);  // kept even though it crosses the wall
   EXPECT_TRUE(shortenPath(cs, {}).empty());
+}
+
+TEST(DensifyPath, InsertsEvenlySpacedPointsAndKeepsTheOriginals) {
+  const std::vector<Eigen::Vector2d> p = {{0, 0}, {1, 0}, {1, 0.25}};
+  const std::vector<Eigen::Vector2d> d = densifyPath(p, 0.3);
+  // 1 m -> 4 pieces of 0.25 m; 0.25 m -> 1 piece.
+  ASSERT_EQ(d.size(), 6u);
+  EXPECT_EQ(d[0], p[0]);
+  EXPECT_EQ(d[4], p[1]);
+  EXPECT_EQ(d[5], p[2]);
+  for (std::size_t i = 1; i < d.size(); ++i) EXPECT_LE((d[i] - d[i - 1]).norm(), 0.3 + 1e-12);
+  EXPECT_NEAR((d[1] - d[0]).norm(), 0.25, 1e-12);
+  EXPECT_THROW(densifyPath(p, 0.0), std::invalid_argument);
+  EXPECT_TRUE(densifyPath({}, 0.1).empty());
+}
+
+TEST(ShortenPathDense, CutsTheCornerTheCentroidPathCannot) {
+  const map::ConfigSpace cs = test::lCorridorMap();
+  const LegResult r = makeQuadtreePlanner(cs, kMinCell)->plan({0.6, 0.6}, {5.4, 5.4});
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  const std::vector<Eigen::Vector2d> greedy = shortenPath(cs, r.points);
+  const std::vector<Eigen::Vector2d> dense = shortenPathDense(cs, r.points, 0.1);
+  EXPECT_EQ(dense.front(), r.points.front());
+  EXPECT_EQ(dense.back(), r.points.back());
+  for (std::size_t i = 1; i < dense.size(); ++i)
+    EXPECT_TRUE(cs.segmentFree(dense[i - 1], dense[i]));
+  EXPECT_LE(length(dense), length(greedy) + 1e-9);
+  // Close to the taut path hugging the inflated inner corner (about 8.9 m, see above).
+  EXPECT_LT(length(dense), 9.1);
 }
 
 }  // namespace

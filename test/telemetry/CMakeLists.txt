@@ -8,3 +8,12 @@ p3dx_add_test(telemetry_lcm_publisher_test SOURCES lcm_publisher_test.cpp LIBS p
 # A synthetic run published through the telemetry library, for the tool tests.
 add_executable(p3dx_fake_run fake_run.cpp)
 target_link_libraries(p3dx_fake_run PRIVATE p3dx::telemetry p3dx_warnings)
+
+# The tools as a user runs them (subprocesses).
+p3dx_add_test(telemetry_tools_test SOURCES tools_test.cpp LIBS p3dx::telemetry TIMEOUT 120)
+add_dependencies(telemetry_tools_test p3spy p3report p3dx_fake_run)
+
+# The real udpm transport between processes, inside a private network namespace (unshare -n).
+p3dx_add_test(telemetry_udpm_netns_test SOURCES udpm_netns_test.cpp LIBS p3dx::telemetry
+              TIMEOUT 120)
+add_dependencies(telemetry_udpm_netns_test p3spy p3report p3dx_fake_run)

@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
     sonar.utime = sim_us;
     int level = 0;
     for (int i = 0; i < 8; ++i) {
-      const double base = 0.2 + 1.0 * (1.0 + std::sin(0.3 * t + i));
+      const double base = 0.25 + 1.2 * (1.0 + std::sin(0.2 * t + 0.9 * i));
       sonar.range[i] = std::min(5.0, base);
       sonar.range_utime[i] = sim_us - 40000 * (7 - i);
       sonar.angle[i] = angles_deg[i] * kPi / 180.0;
@@ -203,6 +203,8 @@ int main(int argc, char** argv) {
       worker.flush(10.0);  // fast mode: keep the queue from overflowing
     }
   }
+  plan.utime = sim_us;
+  worker.offer(plan);  // again at the end, as the daemon does on request
   worker.stop();
   if (worker.dropped() > 0 || worker.errors() > 0) {
     std::fprintf(stderr, "p3dx_fake_run: %llu dropped, %llu errors\n",

@@ -42,6 +42,10 @@ struct TrackingLawParams {
   // extra omega_compensation * omega_ref (for a robot that under-turns, e.g. wheel slip).
   double omega_compensation = 0.0;      ///< fraction of omega_ref, >= 0
   double omega_compensation_min = 0.1;  ///< rad/s
+  // Slow-down on a large heading error (e.g. at a corner the reference turns on the spot):
+  // v is multiplied by max(0, cos(e_theta)) (raw error), so the robot turns before it drives
+  // on. Off reproduces the original's constant cruise speed.
+  bool heading_slowdown = true;
 };
 
 /// The reference the law tracks at this instant (world frame).
@@ -112,6 +116,7 @@ struct TrackingOutput {
   TrackingErrors capped;           ///< errors after the caps, as fed to the law
   LawGains gains;                  ///< evaluated at the (turn-scaled) reference
   double turn_scale = 1.0;         ///< slow-down factor applied to v_ref and omega_ref
+  double heading_scale = 1.0;      ///< max(0, cos(e_theta)) applied to v (heading_slowdown), or 1
   double omega_feedforward = 0.0;  ///< turn-scaled omega_ref (+ compensation)
   double omega_feedback = 0.0;     ///< the K2 and K3 terms, after the turn inhibit
 };

@@ -4,7 +4,10 @@
 /// "Probabilistic Robotics", 2005, sec. 6.4): for every cell, the distance to the nearest
 /// OCCUPIED cell (unknown cells are not obstacles here: sonars echo off walls, not off unexplored
 /// space), computed once with a Euclidean distance transform, and the Gaussian hit likelihood of
-/// that distance.
+/// that distance. Sonar specular reflection (a wall seen at a grazing angle does not echo) is
+/// modelled by storing, per cell, the surface normal of the nearest wall (the principal axis of
+/// the occupied cells around it, world frame), so that the filter can discount end points on
+/// walls the beam meets at a grazing angle.
 
 #include <vector>
 
@@ -18,6 +21,12 @@ namespace p3dx::localization {
 struct LikelihoodFieldParams {
   double sigma_hit = 0.08;  ///< m, std of the hit Gaussian around the nearest wall
   double max_dist = 1.0;    ///< m, distances are clamped to this (AMCL laser_likelihood_max_dist)
+  /// Half-size (cells) of the window over which a wall's direction is estimated (principal
+  /// axis of the occupied cells around it).
+  int normal_window = 2;
+  /// Occupied patterns whose eigenvalue ratio (small / large) exceeds this are corners or
+  /// clutter: they echo from every direction (no normal).
+  double corner_ratio = 0.2;
 };
 
 /// Distance to the nearest occupied cell and hit likelihood per cell. Immutable after
@@ -45,6 +54,15 @@ class LikelihoodField {
     const int idx = cellIndex(x, y);
     return idx < 0 ? 0.0 : static_cast<double>(hit_[static_cast<std::size_t>(idx)]);
   }
+  /// Unit normal (nx, ny) of the wall surface nearest to cell `idx` (sign arbitrary); (0, 0)
+  /// at corners, clutter and far from walls (any incidence echoes). Precondition: idx valid.
+  void nearestNormal(int idx, double& nx, double& ny) const {
+    nx = normal_x_[static_cast<std::size_t>(idx)];
+    ny = normal_y_[static_cast<std::size_t>(idx)];
+  }
+  /// Hit likelihood of cell `idx` (precondition: idx valid).
+  double hitLikelihood(int idx) const { return hit_[static_cast<std::size_t>(idx)]; }
+
   /// True when the cell holding the world point is in the map and free (not occupied, not
   /// unknown): where a robot centre can be.
   bool isFreeAt(double x, double y) const {
@@ -76,6 +94,8 @@ class LikelihoodField {
   std::vector<float> dist_m_;       // row-major, clamped
   std::vector<float> hit_;          // row-major, Gaussian of dist
   std::vector<std::uint8_t> free_;  // row-major, 1 = free cell
+  std::vector<float> normal_x_;     // row-major, normal of the nearest wall ((0, 0): none)
+  std::vector<float> normal_y_;
 };
 
 }  // namespace p3dx::localization

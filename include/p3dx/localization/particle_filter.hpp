@@ -44,7 +44,12 @@ struct McLParams {
   double max_usable_range = 3.0;  ///< m, readings at or beyond are treated as no echo
   double min_range = 0.1;         ///< m, readings below are ignored (ringing, own body)
   double cone_half_angle = 12.5 * geometry::kPi / 180.0;  ///< rad, sonar cone half-width
-  int cone_rays = 5;             ///< rays across the cone (odd; 1 = the axis only)
+  int cone_rays = 5;  ///< rays across the cone (odd; 1 = the axis only)
+  /// Specular reflection: a ray whose end point lies on a wall met at an incidence (angle to
+  /// the wall normal) beyond max_incidence would not have echoed; its hit likelihood is scaled
+  /// by specular_weight. 1 disables the model.
+  double max_incidence = 60.0 * geometry::kPi / 180.0;
+  double specular_weight = 0.1;
   double max_reading_age = 0.5;  ///< s, older readings are ignored
   int max_beams = 8;             ///< beams used per update at most (subsampled evenly)
   /// Exponent on each beam's likelihood (< 1 tempers the correlated, weak sonar evidence).
@@ -115,8 +120,10 @@ class ParticleFilter final : public Localizer {
  private:
   // A ray end point in the robot frame (m).
   struct RayPoint {
-    double x = 0.0;
+    double x = 0.0;  // end point
     double y = 0.0;
+    double ux = 1.0;  // unit direction
+    double uy = 0.0;
   };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
@@ -138,6 +145,7 @@ class ParticleFilter final : public Localizer {
   std::vector<std::uint64_t> kld_bins_;
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;
+  double cos_max_incidence_ = 0.5;
 
   // Odometry history (ring) for the sonar time compensation.
   static constexpr std::size_t kHistory = 64;

@@ -23,6 +23,6 @@ std::vector<Eigen::Vector2d> densifyPath(const std::vector<Eigen::Vector2d>& pat
 /// @throws std::invalid_argument for max_spacing <= 0.
 std::vector<Eigen::Vector2d> shortenPathDense(const map::ConfigSpace& cspace,
                                               const std::vector<Eigen::Vector2d>& path,
-                                              double max_spacing = 0.25);
+                                              double max_spacing = 0.1);
 
 }  // namespace p3dx::planning

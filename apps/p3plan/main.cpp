@@ -1,0 +1,257 @@
+// p3plan MAP WAYPOINTS [options] > traj.csv
+// Plans a P3-DX mission through the waypoints and writes the reference trajectory as CSV.
+// Every error is one line on stderr with a non-zero exit status and nothing on stdout.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "p3dx/map/config_space.hpp"
+#include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/planning/mission.hpp"
+#include "p3dx/planning/quadtree.hpp"
+#include "p3dx/robot/p3dx_params.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
+#include "render.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Prints one line (newlines flattened) and returns the exit status for errors.
+int fail(const std::string& message, int status = 1) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << "p3plan: " << line << '\n';
+  return status;
+}
+
+double polylineLength(const std::vector<Eigen::Vector2d>& p) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
+  return l;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace p3dx;
+  CLI::App app{
+      "p3plan: plans a Pioneer P3-DX mission through waypoints on an occupancy map and writes "
+      "the reference trajectory (t,x,y,theta,v,omega,curvature,s) as CSV on stdout."};
+  std::string map_path;
+  std::string waypoints_path;
+  std::string planner_name = "quadtree";
+  std::string interp_name = "pchip";
+  bool raw = false;
+  int min_cell_px = 10;
+  double min_cell_m = 0.0;
+  double margin = 0.05;
+  planning::MissionOptions opt;
+  double resolution = 0.05;
+  std::string render_path;
+  std::string output_path;
+  bool quiet = false;
+  app.add_option("MAP", map_path, "map: ROS map_server .yaml, or a .pgm/.png image")->required();
+  app.add_option("WAYPOINTS", waypoints_path, "waypoints file: 'x y' in metres per line")
+      ->required();
+  app.add_option("--planner", planner_name, "quadtree | rrtstar | prm | bitstar")
+      ->check(CLI::IsMember({"quadtree", "rrtstar", "prm", "bitstar"}))
+      ->capture_default_str();
+  app.add_option("--interp", interp_name, "pchip | spline")
+      ->check(CLI::IsMember({"pchip", "spline"}))
+      ->capture_default_str();
+  app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
+  auto* cell_px = app.add_option("--min-cell", min_cell_px, "quadtree minimum cell side, pixels")
+                      ->check(CLI::PositiveNumber)
+                      ->capture_default_str();
+  app.add_option("--min-cell-m", min_cell_m, "quadtree minimum cell side, metres")
+      ->check(CLI::PositiveNumber)
+      ->excludes(cell_px);
+  app.add_option("--margin", margin, "clearance kept beyond the robot radius, m")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--speed", opt.speed, "cruise speed, m/s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-omega", opt.max_omega, "|omega| limit, rad/s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-accel", opt.max_accel, "acceleration limit, m/s^2")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--dt", opt.dt, "sample period, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--time-limit", opt.ompl_time_limit, "OMPL time limit per leg, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--seed", opt.ompl_seed, "OMPL random seed")->capture_default_str();
+  app.add_option("--resolution", resolution, "m/px for a bare image without a YAML")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--render", render_path, "write a PNG of the plan");
+  app.add_flag("--quiet,-q", quiet, "no diagnostics on stderr");
+  app.add_option("-o,--output", output_path, "write the CSV to FILE instead of stdout");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    return fail(e.what(), 2);
+  }
+  const auto t_start = Clock::now();
+  std::ostringstream diag;
+  char buf[512];
+
+  // Map and configuration space.
+  auto t0 = Clock::now();
+  std::unique_ptr<map::ConfigSpace> cspace;
+  try {
+    map::LoadOptions load;
+    load.default_resolution = resolution;
+    map::OccupancyGrid grid = map::loadMap(map_path, load);
+    const double load_ms = msSince(t0);
+    std::snprintf(buf, sizeof buf,
+                  "map %s: %d x %d px at %.3f m/px (%.1f x %.1f m), loaded in %.1f ms\n",
+                  map_path.c_str(), grid.width(), grid.height(), grid.resolution(),
+                  grid.width() * grid.resolution(), grid.height() * grid.resolution(), load_ms);
+    diag << buf;
+    t0 = Clock::now();
+    cspace = std::make_unique<map::ConfigSpace>(
+        std::move(grid), map::ConfigSpaceParams{robot::kRobotRadius, margin});
+    std::snprintf(buf, sizeof buf,
+                  "configuration space: robot radius %.2f m + margin %.2f m, built in %.1f ms\n",
+                  robot::kRobotRadius, margin, msSince(t0));
+    diag << buf;
+  } catch (const map::MapError& e) {
+    return fail(e.what());
+  } catch (const std::exception& e) {
+    return fail(map_path + ": " + e.what());
+  }
+  const double res_m = cspace->grid().resolution();
+
+  std::vector<Eigen::Vector2d> waypoints;
+  try {
+    waypoints = planning::readWaypoints(waypoints_path);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+
+  opt.planner = planner_name == "rrtstar"   ? planning::PlannerKind::kRrtStar
+                : planner_name == "prm"     ? planning::PlannerKind::kPrm
+                : planner_name == "bitstar" ? planning::PlannerKind::kBitStar
+                                            : planning::PlannerKind::kQuadtree;
+  opt.interp =
+      interp_name == "spline" ? planning::InterpKind::kSpline : planning::InterpKind::kPchip;
+  opt.shorten = !raw;
+  if (min_cell_m > 0.0) {
+    const long px = std::lround(min_cell_m / res_m);
+    if (px < 1) {
+      std::snprintf(buf, sizeof buf, "--min-cell-m %g is less than one pixel (%.3f m/px)",
+                    min_cell_m, res_m);
+      return fail(buf, 2);
+    }
+    min_cell_px = static_cast<int>(px);
+  }
+  opt.min_cell_px = min_cell_px;
+
+  planning::MissionResult result;
+  try {
+    result = planning::planMission(*cspace, waypoints, opt);
+  } catch (const std::exception& e) {
+    return fail(e.what(), 2);
+  }
+  if (!result.ok) return fail(waypoints_path + ": " + result.error);
+
+  std::ostringstream csv;
+  trajectory::writeCsv(csv, result.trajectory);
+
+  if (!render_path.empty()) {
+    t0 = Clock::now();
+    try {
+      std::unique_ptr<planning::Quadtree> tree;
+      if (opt.planner == planning::PlannerKind::kQuadtree) {
+        tree = std::make_unique<planning::Quadtree>(cspace->freeMask(), cspace->grid().width(),
+                                                    cspace->grid().height(), opt.min_cell_px);
+      }
+      apps::RenderInput in;
+      in.cspace = cspace.get();
+      in.result = &result;
+      in.waypoints = &waypoints;
+      in.tree = tree.get();
+      std::snprintf(buf, sizeof buf, "%s  |  %s + %s%s  |  path %.1f m  |  %.1f s",
+                    map_path.c_str(), planner_name.c_str(), interp_name.c_str(),
+                    raw ? " (raw)" : "", result.path_length_m, result.trajectory.back().t);
+      in.title = buf;
+      in.cruise_speed = opt.speed;
+      apps::renderMission(in, render_path);
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+    std::snprintf(buf, sizeof buf, "render %s written in %.1f ms\n", render_path.c_str(),
+                  msSince(t0));
+    diag << buf;
+  }
+
+  if (!output_path.empty()) {
+    std::ofstream out(output_path, std::ios::binary);
+    out << csv.str();
+    out.close();
+    if (!out) return fail(output_path + ": cannot write the trajectory");
+  } else {
+    std::cout << csv.str() << std::flush;
+    if (!std::cout) return fail("cannot write the trajectory to stdout");
+  }
+
+  if (!quiet) {
+    if (opt.planner == planning::PlannerKind::kQuadtree) {
+      std::snprintf(buf, sizeof buf,
+                    "planner quadtree: min cell %d px (%.2f m), %d leaves, %d free\n",
+                    opt.min_cell_px, opt.min_cell_px * res_m, result.quadtree_leaves,
+                    result.quadtree_free_leaves);
+    } else {
+      std::snprintf(buf, sizeof buf, "planner %s: %.2f s per leg, seed %u\n", planner_name.c_str(),
+                    opt.ompl_time_limit, opt.ompl_seed);
+    }
+    diag << buf;
+    std::snprintf(buf, sizeof buf,
+                  "path: %zu waypoints, raw %zu points %.2f m, %s %zu points %.2f m\n",
+                  waypoints.size(), result.raw_path.size(), polylineLength(result.raw_path),
+                  raw ? "kept" : "shortened", result.path.size(), result.path_length_m);
+    diag << buf;
+    double min_clear = 1e9;
+    double max_omega = 0.0;
+    double max_v = 0.0;
+    for (const trajectory::Sample& s : result.trajectory) {
+      min_clear = std::min(min_clear, cspace->clearanceAt({s.x, s.y}));
+      max_omega = std::max(max_omega, std::abs(s.omega));
+      max_v = std::max(max_v, s.v);
+    }
+    const trajectory::Sample& last = result.trajectory.back();
+    std::snprintf(buf, sizeof buf,
+                  "trajectory %s: %zu samples, %.2f m in %.1f s, max v %.2f m/s, max |omega| "
+                  "%.2f rad/s, min clearance %.2f m\n",
+                  interp_name.c_str(), result.trajectory.size(), last.s, last.t, max_v, max_omega,
+                  min_clear);
+    diag << buf;
+    std::snprintf(buf, sizeof buf, "planMission %.1f ms, total %.1f ms\n", result.plan_time_s * 1e3,
+                  msSince(t_start));
+    diag << buf;
+    std::istringstream lines(diag.str());
+    for (std::string l; std::getline(lines, l);) std::cerr << "p3plan: " << l << '\n';
+  }
+  return 0;
+}
