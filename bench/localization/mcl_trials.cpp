@@ -68,6 +68,8 @@ McLParams paramsFrom(const std::map<std::string, std::string>& kv) {
   p.specular_weight = get(kv, "specular_weight", p.specular_weight);
   p.max_incidence =
       get(kv, "max_incidence_deg", p.max_incidence * 180.0 / geometry::kPi) * geometry::kPi / 180.0;
+  p.through_wall_weight = get(kv, "through_wall_weight", p.through_wall_weight);
+  p.through_margin = get(kv, "through_margin", p.through_margin);
   p.field.corner_ratio = get(kv, "corner_ratio", p.field.corner_ratio);
   return p;
 }

@@ -73,6 +73,7 @@ ArcosRobot::ArcosRobot(DriverParams params, const robot::Clock& clock,
       transport_(std::move(transport)),
       start_baud_(params_.link == LinkKind::kSerial ? params_.serial_baud : 0) {
   if (!transport_) throw std::invalid_argument("arcos driver: null transport");
+  name_ = transport_->describe();
 }
 
 ArcosRobot::~ArcosRobot() {

@@ -87,8 +87,8 @@ void readPosture(Section s, control::PostureParams& p) {
   s.number("heading_gain", p.heading_gain, 0.0, 100.0);
   s.finish();
   if (p.k_alpha <= p.k_rho) {
-    throw ConfigError(s.keyPath("k_alpha") + ": " + render(YAML::Node(p.k_alpha)) +
-                      " must exceed k_rho (" + render(YAML::Node(p.k_rho)) + ") for stability");
+    throw ConfigError(s.keyPath("k_alpha") + ": " + detail::formatNumber(p.k_alpha) +
+                      " must exceed k_rho (" + detail::formatNumber(p.k_rho) + ") for stability");
   }
 }
 
@@ -124,8 +124,8 @@ void readControl(Section s, ControlConfig& c) {
   readPosture(s.child("posture"), c.posture);
   s.finish();
   if (c.stop_tolerance > c.goal_tolerance) {
-    throw ConfigError(s.keyPath("stop_tolerance") + ": " + render(YAML::Node(c.stop_tolerance)) +
-                      " exceeds goal_tolerance (" + render(YAML::Node(c.goal_tolerance)) + ")");
+    throw ConfigError(s.keyPath("stop_tolerance") + ": " + detail::formatNumber(c.stop_tolerance) +
+                      " exceeds goal_tolerance (" + detail::formatNumber(c.goal_tolerance) + ")");
   }
 }
 
@@ -162,9 +162,9 @@ void readSonar(Section s, SonarConfig& c) {
   s.number("max_age", c.max_age, 0.01, 10.0);
   s.finish();
   if (p.level2_side_mm > p.level1_mm || p.level2_front_mm > p.level1_mm) {
-    throw ConfigError(s.path() + ": level-2 distances (" + render(YAML::Node(p.level2_side_mm)) +
-                      ", " + render(YAML::Node(p.level2_front_mm)) +
-                      " mm) must not exceed level1_mm (" + render(YAML::Node(p.level1_mm)) +
+    throw ConfigError(s.path() + ": level-2 distances (" + detail::formatNumber(p.level2_side_mm) +
+                      ", " + detail::formatNumber(p.level2_front_mm) +
+                      " mm) must not exceed level1_mm (" + detail::formatNumber(p.level1_mm) +
                       " mm)");
   }
 }
@@ -178,7 +178,7 @@ void readMcl(Section s, localization::McLParams& m) {
   s.numbers("alpha", alpha, 4);
   for (double a : alpha) {
     if (a < 0.0 || a > 10.0) {
-      s.fail("alpha", render(YAML::Node(a)) + " is out of range [0, 10]");
+      s.fail("alpha", detail::formatNumber(a) + " is out of range [0, 10]");
     }
   }
   m.motion = {alpha[0], alpha[1], alpha[2], alpha[3]};

@@ -14,13 +14,13 @@ std::string render(const YAML::Node& node) {
   return out.c_str();
 }
 
-namespace {
-
 std::string formatNumber(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
+
+namespace {
 
 bool parseDouble(const YAML::Node& n, double& out) {
   if (!n.IsScalar()) return false;

@@ -15,6 +15,8 @@ namespace p3dx::daemon::detail {
 
 /// The text of a scalar or a flow-style rendering of any node, for error messages.
 std::string render(const YAML::Node& node);
+/// A number as a user would write it (%g: 0.3, not 0.29999999999999999).
+std::string formatNumber(double value);
 
 /// One YAML map under a dotted path. Each accessor marks its key as known; finish() rejects
 /// the keys nobody asked for. Absent keys leave the output (the default) untouched.

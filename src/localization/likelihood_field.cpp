@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace p3dx::localization {
@@ -14,7 +15,8 @@ namespace {
 // Per cell, the world-frame normal of the nearest wall ((0, 0) for corners and specks).
 void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
                     const LikelihoodFieldParams& params_, std::vector<float>& normal_x_,
-                    std::vector<float>& normal_y_) {
+                    std::vector<float>& normal_y_, std::vector<float>& wall_x_,
+                    std::vector<float>& wall_y_) {
   const int width_ = grid.width();
   const int height_ = grid.height();
   const double cos_ = std::cos(grid.origin().theta);
@@ -22,6 +24,8 @@ void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   normal_x_.assign(n, 0.0f);
   normal_y_.assign(n, 0.0f);
+  wall_x_.assign(n, 0.0f);
+  wall_y_.assign(n, 0.0f);
   // Normal of every occupied cell from the principal axes of its occupied neighbourhood, in
   // grid (col, row) axes first.
   std::vector<float> occ_nx(n, 0.0f), occ_ny(n, 0.0f);
@@ -101,6 +105,10 @@ void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
       const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
       normal_x_[i] = occ_nx[src];
       normal_y_[i] = occ_ny[src];
+      const Eigen::Vector2d wp =
+          grid.cellCenter(static_cast<int>(src % width_), static_cast<int>(src / width_));
+      wall_x_[i] = static_cast<float>(wp.x());
+      wall_y_[i] = static_cast<float>(wp.y());
     }
   }
 }
@@ -132,7 +140,7 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   // distanceTransform measures the distance to the nearest zero pixel: occupied cells are 0.
   cv::Mat mask(height_, width_, CV_8UC1);
-  free_.assign(n, 0);
+  state_.assign(n, 0);
   bool any_occupied = false;
   for (int r = 0; r < height_; ++r) {
     auto* row = mask.ptr<std::uint8_t>(r);
@@ -140,22 +148,36 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
       const map::CellState s = grid.at(c, r);
       row[c] = s == map::CellState::kOccupied ? 0 : 255;
       any_occupied = any_occupied || s == map::CellState::kOccupied;
-      free_[static_cast<std::size_t>(r) * width_ + c] = s == map::CellState::kFree ? 1 : 0;
+      state_[static_cast<std::size_t>(r) * width_ + c] = s == map::CellState::kFree ? kFreeCell
+                                                         : s == map::CellState::kOccupied
+                                                             ? kOccupiedCell
+                                                             : 0;
     }
   }
   dist_m_.assign(n, static_cast<float>(params.max_dist));
   if (any_occupied) {
-    cv::Mat dist;
+    // Outside the walls: the distance to the nearest occupied cell. Inside a thick wall: the
+    // depth below its surface (distance to the nearest non-occupied cell minus one cell), so
+    // that an end point deep inside a wall does not score as a hit on its surface (that made
+    // the filter prefer poses that push the end points into the walls: a bias towards them).
+    cv::Mat dist, depth;
     cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    cv::Mat inverted;
+    cv::bitwise_not(mask, inverted);
+    cv::distanceTransform(inverted, depth, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
     for (int r = 0; r < height_; ++r) {
       const float* row = dist.ptr<float>(r);
+      const float* drow = depth.ptr<float>(r);
+      const auto* mrow = mask.ptr<std::uint8_t>(r);
       for (int c = 0; c < width_; ++c) {
-        const double d = std::min(static_cast<double>(row[c]) * resolution_, params.max_dist);
+        const double cells = mrow[c] == 0 ? std::max(0.0, static_cast<double>(drow[c]) - 1.0)
+                                          : static_cast<double>(row[c]);
+        const double d = std::min(cells * resolution_, params.max_dist);
         dist_m_[static_cast<std::size_t>(r) * width_ + c] = static_cast<float>(d);
       }
     }
   }
-  computeNormals(grid, mask, params_, normal_x_, normal_y_);
+  computeNormals(grid, mask, params_, normal_x_, normal_y_, wall_x_, wall_y_);
   hit_.resize(n);
   const double inv_two_sigma2 = 1.0 / (2.0 * params.sigma_hit * params.sigma_hit);
   for (std::size_t i = 0; i < n; ++i) {

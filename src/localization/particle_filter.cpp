@@ -53,6 +53,9 @@ void validate(const McLParams& p) {
           p.max_incidence, "must be in (0, pi/2]");
   require(p.specular_weight > 0.0 && p.specular_weight <= 1.0, "specular_weight", p.specular_weight,
           "must be in (0, 1]");
+  require(p.through_wall_weight > 0.0 && p.through_wall_weight <= 1.0, "through_wall_weight",
+          p.through_wall_weight, "must be in (0, 1]");
+  require(p.through_margin >= 0.0, "through_margin", p.through_margin, "must be >= 0");
   require(p.max_reading_age > 0.0, "max_reading_age", p.max_reading_age, "must be > 0");
   require(p.max_beams >= 0, "max_beams", p.max_beams, "must be >= 0");
   require(p.beam_exponent > 0.0, "beam_exponent", p.beam_exponent, "must be > 0");
@@ -202,7 +205,8 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
     for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
       const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
       const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
-      ray_points_.push_back({sensor.x + s.range_m * ux, sensor.y + s.range_m * uy, ux, uy});
+      ray_points_.push_back(
+          {sensor.x + s.range_m * ux, sensor.y + s.range_m * uy, ux, uy, s.range_m});
     }
   }
 }
@@ -213,16 +217,51 @@ double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
   const double s = std::sin(pose.theta);
   const std::size_t rays = cone_cos_.size();
   const double p_rand = params_.z_rand / params_.sonar_max_range;
+  const bool specular = params_.specular_weight < 1.0;
+  const bool through = params_.through_wall_weight < 1.0;
   double ll = 0.0;
   for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
     double best = 0.0;
+    bool through_wall = false;
     for (std::size_t k = b; k < b + rays; ++k) {
       const RayPoint& q = points[k];
-      const double h =
-          field_.hitLikelihoodAt(pose.x + c * q.x - s * q.y, pose.y + s * q.x + c * q.y);
+      const double ex = pose.x + c * q.x - s * q.y;
+      const double ey = pose.y + s * q.x + c * q.y;
+      const int idx = field_.cellIndex(ex, ey);
+      if (idx < 0) continue;
+      double h = field_.hitLikelihood(idx);
+      if (through && field_.isOccupied(idx) &&
+          field_.distanceOfCell(idx) > params_.through_margin) {
+        through_wall = true;  // deep inside an obstacle: the ray went through its surface
+      }
+      if (!specular && !through) {
+        best = std::max(best, h);
+        continue;
+      }
+      double nx = 0.0, ny = 0.0;
+      field_.nearestNormal(idx, nx, ny);
+      if (nx == 0.0 && ny == 0.0) {  // a corner or clutter: echoes from anywhere
+        best = std::max(best, h);
+        continue;
+      }
+      const double ux = c * q.ux - s * q.uy;
+      const double uy = s * q.ux + c * q.uy;
+      const bool echoes = std::abs(nx * ux + ny * uy) >= cos_max_incidence_;
+      if (specular && !echoes) h *= params_.specular_weight;
       best = std::max(best, h);
+      double wx = 0.0, wy = 0.0;
+      if (through && echoes && !through_wall && field_.nearestWall(idx, wx, wy)) {
+        // The sensor and the end point on opposite sides of an echoing wall.
+        const double side_end = nx * (ex - wx) + ny * (ey - wy);
+        const double sx = ex - ux * q.range;
+        const double sy = ey - uy * q.range;
+        const double side_sensor = nx * (sx - wx) + ny * (sy - wy);
+        through_wall = side_end * side_sensor < 0.0 && std::abs(side_end) > params_.through_margin;
+      }
     }
-    ll += std::log(params_.z_hit * best + p_rand);
+    double p = params_.z_hit * best;
+    if (through_wall) p *= params_.through_wall_weight;
+    ll += std::log(p + p_rand);
   }
   ll *= params_.beam_exponent;
   if (!field_.isFreeAt(pose.x, pose.y)) ll += std::log(params_.non_free_weight);
@@ -238,8 +277,8 @@ double ParticleFilter::logLikelihood(const Pose2& pose, const std::vector<Beam>&
     for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
       const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
       const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
-      points.push_back(
-          {beam.sensor_robot.x + beam.range * ux, beam.sensor_robot.y + beam.range * uy, ux, uy});
+      points.push_back({beam.sensor_robot.x + beam.range * ux,
+                        beam.sensor_robot.y + beam.range * uy, ux, uy, beam.range});
     }
   }
   return pointsLogLikelihood(pose, points);

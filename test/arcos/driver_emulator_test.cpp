@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <thread>
 
@@ -83,7 +84,9 @@ struct Rig {
 
 TEST(ArcosDriver, HandshakeEnablesMotorsAndReadsTheRobot) {
   Rig rig;
+  const double t0 = monoNow();
   ASSERT_TRUE(rig.up()) << rig.driver->diagnostics().last_error;
+  std::printf("configure + activate + first SIP: %.0f ms\n", (monoNow() - t0) * 1000.0);
   const EmulatorStatus st = rig.emu.status();
   EXPECT_EQ(st.state, EmuState::kOpen);
   EXPECT_EQ(st.syncs_completed, 1);
@@ -174,12 +177,16 @@ TEST(ArcosDriver, ReadReportsErrorSoonAfterASipStallAndRecovers) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_GT(t_error, 0.0) << "no kError during a SIP stall";
+  RecordProperty("stall_to_error_ms", static_cast<int>(t_error * 1000.0));
+  std::printf("SIP stall -> read() kError after %.0f ms\n", t_error * 1000.0);
   // 300 ms after the last SIP; the last SIP is at most one cycle (100 ms) before the stall.
   EXPECT_LT(t_error, 0.3 + 0.1 + 0.25);
   // The driver zeroes the robot's setpoint itself while the data is stale.
   EXPECT_TRUE(waitFor([&] { return rig.emu.status().last_vel_mm_s == 0; }, 0.5));
   // Recovery: a fresh session (the stale one is closed) and data again.
   EXPECT_TRUE(waitFor([&] { return rig.driver->read(rig.state) == Status::kOk; }, 6.0));
+  std::printf("stall of 1.5 s -> data again %.0f ms after the stall began\n",
+              (monoNow() - t0) * 1000.0);
   EXPECT_GE(rig.driver->diagnostics().connects, 2);
 }
 

@@ -14,6 +14,14 @@ namespace {
 
 using geometry::Pose2;
 
+// The numbers below are worked out for b = 20 1/m^2, xi = 0.7.
+TrackingLawParams withB20() {
+  TrackingLawParams p;
+  p.b = 20.0;
+  p.xi = 0.7;
+  return p;
+}
+
 TEST(LawGains, MatchTheFormulas) {
   const LawGains g = lawGains(0.3, 0.2, 20.0, 0.7);
   EXPECT_NEAR(g.k2, 6.0, 1e-12);  // b |v_ref|
@@ -37,7 +45,13 @@ TEST(Reference, FromSampleAndAtCruiseSpeed) {
   EXPECT_DOUBLE_EQ(c.y, 3.0);
   EXPECT_DOUBLE_EQ(c.theta, 0.5);
   EXPECT_DOUBLE_EQ(c.v, 0.3);
-  EXPECT_DOUBLE_EQ(c.omega, 0.15);  // same curvature 0.5 1/m
+  EXPECT_DOUBLE_EQ(c.omega, 0.15);                             // same curvature 0.5 1/m
+  const Reference slow = boundedSpeedReference(q, 0.3, 0.05);  // q.v = 0.1 inside the bounds
+  EXPECT_DOUBLE_EQ(slow.v, 0.1);
+  EXPECT_DOUBLE_EQ(slow.omega, 0.05);
+  EXPECT_DOUBLE_EQ(boundedSpeedReference(q, 0.08, 0.05).v, 0.08);
+  EXPECT_DOUBLE_EQ(boundedSpeedReference(q, 0.3, 0.2).v, 0.2);
+  EXPECT_DOUBLE_EQ(boundedSpeedReference(q, 0.3, 0.2).omega, 0.1);
   const Reference half = scaleReference(c, 0.5);
   EXPECT_DOUBLE_EQ(half.v, 0.15);
   EXPECT_DOUBLE_EQ(half.omega, 0.075);
@@ -55,7 +69,7 @@ TEST(TrackingErrors, AreInTheRobotFrame) {
 }
 
 TEST(TrackingLaw, RobotLeftOfThePathTurnsRight) {
-  TrackingLawParams p;
+  TrackingLawParams p = withB20();
   for (LawForm form : {LawForm::kLinear, LawForm::kNonlinear}) {
     p.form = form;
     const TrackingOutput out = trackingLaw({0, 0, 0, 0.3, 0}, {0, 0.2, 0}, p);
@@ -68,7 +82,7 @@ TEST(TrackingLaw, RobotLeftOfThePathTurnsRight) {
 }
 
 TEST(TrackingLaw, HeadingLeftOfTheReferenceTurnsRight) {
-  const TrackingLawParams p;
+  const TrackingLawParams p = withB20();
   const TrackingOutput out = trackingLaw({0, 0, 0, 0.3, 0}, {0, 0, 0.3}, p);
   EXPECT_NEAR(out.errors.e_theta, -0.3, 1e-12);
   EXPECT_NEAR(out.command.omega, out.gains.k3 * -0.3, 1e-12);
@@ -76,8 +90,9 @@ TEST(TrackingLaw, HeadingLeftOfTheReferenceTurnsRight) {
 }
 
 TEST(TrackingLaw, FeedForwardAndCruiseOnThePath) {
-  TrackingLawParams p;
+  TrackingLawParams p = withB20();
   p.turn_slowdown_omega = 0.0;
+  p.heading_slowdown = false;  // the original's constant cruise
   const TrackingOutput out = trackingLaw({1, 2, 0.5, 0.3, 0.15}, {1, 2, 0.5}, p);
   EXPECT_DOUBLE_EQ(out.command.v, 0.3);
   EXPECT_DOUBLE_EQ(out.command.omega, 0.15);
@@ -85,20 +100,32 @@ TEST(TrackingLaw, FeedForwardAndCruiseOnThePath) {
   EXPECT_DOUBLE_EQ(trackingLaw({1, 2, 0.5, 0.3, 0.15}, {0.5, 2.2, 0.1}, p).command.v, 0.3);
 }
 
+TEST(TrackingLaw, HeadingSlowdownTurnsBeforeDrivingOn) {
+  const TrackingLawParams p = withB20();  // heading_slowdown on
+  const TrackingOutput small = trackingLaw({0, 0, 0, 0.3, 0}, {0, 0, 0.4}, p);
+  EXPECT_NEAR(small.heading_scale, std::cos(0.4), 1e-12);
+  EXPECT_NEAR(small.command.v, 0.3 * std::cos(0.4), 1e-12);
+  // At a corner where the reference turned 90 deg or more: stop and turn.
+  const TrackingOutput corner = trackingLaw({0, 0, 0, 0.3, 0}, {0, 0, 1.8}, p);
+  EXPECT_DOUBLE_EQ(corner.command.v, 0.0);
+  EXPECT_LT(corner.command.omega, 0.0);
+}
+
 TEST(TrackingLaw, K1TermAndSgnVref) {
-  TrackingLawParams p;
+  TrackingLawParams p = withB20();
   p.k1_enabled = true;
+  p.heading_slowdown = false;
   // Reference 0.2 m ahead, heading error 0.1: v = v_ref cos(0.1) + K1 * 0.2.
   const TrackingOutput out = trackingLaw({0.2, 0, 0.1, 0.3, 0}, {0, 0, 0}, p);
   EXPECT_NEAR(out.command.v, 0.3 * std::cos(0.1) + out.gains.k1 * out.errors.e_x, 1e-9);
   // Reversing along a path: sgn(v_ref) flips the cross-track term.
   p.k1_enabled = false;
   const TrackingOutput rev = trackingLaw({0, 0, 0, -0.3, 0}, {0, 0.2, 0}, p);
-  EXPECT_NEAR(rev.command.omega, 6.0 * -1.0 * -0.2, 1e-12);
+  EXPECT_NEAR(rev.command.omega, p.b * 0.3 * -1.0 * -0.2, 1e-12);
 }
 
 TEST(TrackingLaw, NonlinearTermUsesSinc) {
-  TrackingLawParams p;
+  TrackingLawParams p = withB20();
   p.form = LawForm::kNonlinear;
   p.max_e_theta = 0.0;  // no cap
   const Pose2 pose{0, 0.2, 1.0};
@@ -112,7 +139,7 @@ TEST(TrackingLaw, NonlinearTermUsesSinc) {
 }
 
 TEST(TrackingLaw, ErrorsAreCapped) {
-  TrackingLawParams p;  // caps 0.5 m, 0.8 rad
+  TrackingLawParams p = withB20();  // caps 0.5 m, 0.8 rad
   const TrackingOutput out = trackingLaw({0, 0, 0, 0.3, 0}, {0, 2.0, 0}, p);
   EXPECT_NEAR(out.errors.e_y, -2.0, 1e-12);
   EXPECT_NEAR(out.capped.e_y, -0.5, 1e-12);
@@ -122,7 +149,7 @@ TEST(TrackingLaw, ErrorsAreCapped) {
 }
 
 TEST(TrackingLaw, SlowsDownInSharpTurnsAndCompensatesOmega) {
-  TrackingLawParams p;  // slow down above 0.5 rad/s, not below 0.5
+  TrackingLawParams p = withB20();  // slow down above 0.5 rad/s, not below 0.5
   const TrackingOutput out = trackingLaw({0, 0, 0, 0.3, 0.8}, {0, 0, 0}, p);
   EXPECT_NEAR(out.turn_scale, 0.625, 1e-12);
   EXPECT_NEAR(out.command.v, 0.3 * 0.625, 1e-12);
@@ -135,7 +162,7 @@ TEST(TrackingLaw, SlowsDownInSharpTurnsAndCompensatesOmega) {
 }
 
 TEST(TrackingLaw, TurnInhibitDropsOnlyThatSidesFeedback) {
-  const TrackingLawParams p;
+  const TrackingLawParams p = withB20();
   // Right of the path: the law wants to turn left; no_left forbids the correction.
   TurnInhibit no_left;
   no_left.no_left = true;

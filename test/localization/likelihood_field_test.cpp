@@ -39,6 +39,20 @@ TEST(LikelihoodField, DistanceToAKnownWall) {
   EXPECT_NEAR(f.distanceAt({wall_x - 0.30, 3.0}), 0.30, 1e-4);
 }
 
+TEST(LikelihoodField, InsideAThickWallTheDistanceIsTheDepth) {
+  OccupancyGrid g(100, 20, 0.05, geometry::Pose2{}, CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 40; c < 50; ++c) g.set(c, r, CellState::kOccupied);  // 0.5 m thick
+  }
+  const LikelihoodField f(g, LikelihoodFieldParams{0.08, 1.0});
+  EXPECT_DOUBLE_EQ(f.distance(40, 10), 0.0);  // surfaces
+  EXPECT_DOUBLE_EQ(f.distance(49, 10), 0.0);
+  EXPECT_NEAR(f.distance(42, 10), 0.10, 1e-4);  // two cells deep
+  EXPECT_NEAR(f.distance(44, 10), 0.20, 1e-4);
+  EXPECT_NEAR(f.distance(37, 10), 0.15, 1e-4);  // outside, three cells away
+  EXPECT_LT(f.hitLikelihoodAt(g.cellCenter(44, 10).x(), 0.5), 0.1);
+}
+
 TEST(LikelihoodField, HitLikelihoodIsTheGaussianOfTheDistance) {
   const OccupancyGrid g = wallGrid();
   const double sigma = 0.1;

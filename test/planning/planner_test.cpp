@@ -164,6 +164,26 @@ TEST(QuadtreePlanner, SameLeafIsADirectSegment) {
   EXPECT_EQ(r.points, (std::vector<Eigen::Vector2d>{a, b}));
 }
 
+TEST(QuadtreePlanner, FreeWaypointInABlockedCellIsConnectedToANearbyFreeCell) {
+  const map::ConfigSpace cs = test::doorMap(0.9);
+  const map::OccupancyGrid& g = cs.grid();
+  const Quadtree qt(cs.freeMask(), g.width(), g.height(), 10);
+  auto planner = makeQuadtreePlanner(cs, 10);
+  int tried = 0;
+  for (int r = 0; r < g.height(); r += 3) {
+    for (int c = 0; c < g.width() / 2; c += 3) {  // left room
+      if (!cs.isFree(c, r) || qt.leaves()[static_cast<std::size_t>(qt.leafAt(c, r))].free) {
+        continue;
+      }
+      const Eigen::Vector2d a = g.cellCenter(c, r), b(1.5, 2.0);
+      const LegResult res = planner->plan(a, b);
+      expectValidPath(cs, res, a, b);
+      ++tried;
+    }
+  }
+  EXPECT_GT(tried, 10);
+}
+
 TEST(QuadtreePlanner, DoorNarrowerThanTheMinimumCellIsNoPath) {
   // 0.9 m door - 2 x 0.3 m inflation = 0.3 m of free space: no 10-px (0.5 m) cell fits.
   const map::ConfigSpace cs = test::doorMap(0.9);

@@ -11,7 +11,8 @@ namespace {
 
 using geometry::kPi;
 
-// Turns in place by `angle` at `omega` and returns the odometry's unwrapped heading.
+// Turns in place by about `angle` at `omega`; returns the odometry's unwrapped heading over
+// the true angle turned.
 double turnInPlace(const OdometryErrorParams& p, double angle, double omega) {
   Odometer odo(kP3dxWheelbase, p, 1);
   const double dt = 0.01;
@@ -22,24 +23,24 @@ double turnInPlace(const OdometryErrorParams& p, double angle, double omega) {
     odo.step(0.0, omega, dt);
     heading += geometry::wrapAngle(odo.pose().theta - before);
   }
-  return heading;
+  return heading / (n * omega * dt);
 }
 
 TEST(OdometryModel, NoErrorTurnsExactly) {
-  EXPECT_NEAR(turnInPlace({}, 2.0 * kPi, 0.5), 2.0 * kPi, 1e-9);
+  EXPECT_NEAR(turnInPlace({}, 2.0 * kPi, 0.5), 1.0, 1e-12);
 }
 
 TEST(OdometryModel, WheelbaseErrorScalesTheTurns) {
   OdometryErrorParams p;
   p.wheelbase_error = -0.01;  // the firmware believes the wheels 1% closer: over-counts turns
-  EXPECT_NEAR(turnInPlace(p, 2.0 * kPi, 0.5), 2.0 * kPi / 0.99, 1e-9);
+  EXPECT_NEAR(turnInPlace(p, 2.0 * kPi, 0.5), 1.0 / 0.99, 1e-12);
 }
 
 TEST(OdometryModel, SlipGrowsWithTheTurnRate) {
   OdometryErrorParams p;
   p.turn_slip = 0.02;
-  EXPECT_NEAR(turnInPlace(p, 2.0 * kPi, 0.5), 2.0 * kPi * 1.01, 1e-9);
-  EXPECT_NEAR(turnInPlace(p, 2.0 * kPi, 1.0), 2.0 * kPi * 1.02, 1e-9);
+  EXPECT_NEAR(turnInPlace(p, 2.0 * kPi, 0.5), 1.01, 1e-12);
+  EXPECT_NEAR(turnInPlace(p, 2.0 * kPi, 1.0), 1.02, 1e-12);
 }
 
 TEST(OdometryModel, RadiusMismatchCurvesAStraightLine) {

@@ -35,7 +35,7 @@ inline std::string tempPath(const std::string& name) {
 inline ToolResult runTool(const std::string& command) {
   static int counter = 0;
   const std::string base = tempPath("run" + std::to_string(counter++));
-  const std::string cmd = command + " >" + base + ".out 2>" + base + ".err";
+  const std::string cmd = "{ " + command + "; } >" + base + ".out 2>" + base + ".err";
   const int raw = std::system(cmd.c_str());
   ToolResult r;
   if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);

@@ -134,6 +134,7 @@ class ArcosRobot final : public robot::RobotInterface {
   const robot::Clock& clock_;
   std::unique_ptr<Transport> transport_;
   const int start_baud_;
+  std::string name_;  ///< fixed at construction (name() is called from other threads)
 
   // I/O thread only.
   PacketReceiver receiver_;

@@ -2,12 +2,13 @@
 /// @file
 /// The likelihood field of a range sensor over an occupancy grid (Thrun, Burgard, Fox,
 /// "Probabilistic Robotics", 2005, sec. 6.4): for every cell, the distance to the nearest
-/// OCCUPIED cell (unknown cells are not obstacles here: sonars echo off walls, not off unexplored
-/// space), computed once with a Euclidean distance transform, and the Gaussian hit likelihood of
-/// that distance. Sonar specular reflection (a wall seen at a grazing angle does not echo) is
-/// modelled by storing, per cell, the surface normal of the nearest wall (the principal axis of
-/// the occupied cells around it, world frame), so that the filter can discount end points on
-/// walls the beam meets at a grazing angle.
+/// wall surface (outside walls: to the nearest OCCUPIED cell; inside thick walls: the depth)
+/// (unknown cells are not obstacles here: sonars echo off walls, not off unexplored space),
+/// computed once with a Euclidean distance transform, and the Gaussian hit likelihood of that
+/// distance. Sonar specular reflection (a wall seen at a grazing angle does not echo) is modelled
+/// by storing, per cell, the surface normal of the nearest wall (the principal axis of the occupied
+/// cells around it, world frame), so that the filter can discount end points on walls the beam
+/// meets at a grazing angle.
 
 #include <vector>
 
@@ -44,7 +45,8 @@ class LikelihoodField {
   double resolution() const { return resolution_; }
 
   /// Distance (m) from the cell centre to the nearest occupied cell centre, clamped to
-  /// max_dist; 0 for an occupied cell; max_dist outside the map.
+  /// max_dist; for an occupied cell its depth below the wall surface (0 on the surface, one
+  /// resolution per cell deeper); max_dist outside the map.
   double distance(int col, int row) const;
   /// distance() of the cell holding a world point (nearest-cell lookup).
   double distanceAt(const Eigen::Vector2d& p_world) const;
@@ -60,6 +62,15 @@ class LikelihoodField {
     nx = normal_x_[static_cast<std::size_t>(idx)];
     ny = normal_y_[static_cast<std::size_t>(idx)];
   }
+  /// World position (wx, wy) of the centre of the occupied cell nearest to cell `idx`; false
+  /// when there is none within max_dist. Precondition: idx valid.
+  bool nearestWall(int idx, double& wx, double& wy) const {
+    const auto i = static_cast<std::size_t>(idx);
+    if (!(dist_m_[i] < params_.max_dist)) return false;
+    wx = wall_x_[i];
+    wy = wall_y_[i];
+    return true;
+  }
   /// Hit likelihood of cell `idx` (precondition: idx valid).
   double hitLikelihood(int idx) const { return hit_[static_cast<std::size_t>(idx)]; }
 
@@ -67,8 +78,12 @@ class LikelihoodField {
   /// unknown): where a robot centre can be.
   bool isFreeAt(double x, double y) const {
     const int idx = cellIndex(x, y);
-    return idx >= 0 && free_[static_cast<std::size_t>(idx)] != 0;
+    return idx >= 0 && state_[static_cast<std::size_t>(idx)] == kFreeCell;
   }
+  /// distance() of cell `idx` (precondition: idx valid).
+  double distanceOfCell(int idx) const { return dist_m_[static_cast<std::size_t>(idx)]; }
+  /// True when cell `idx` is occupied (precondition: idx valid).
+  bool isOccupied(int idx) const { return state_[static_cast<std::size_t>(idx)] == kOccupiedCell; }
 
   /// Row-major index of the cell holding (x, y) (row 0 at the top, as OccupancyGrid), or -1
   /// outside the map.
@@ -91,11 +106,15 @@ class LikelihoodField {
   double origin_y_ = 0.0;
   double cos_ = 1.0;
   double sin_ = 0.0;
-  std::vector<float> dist_m_;       // row-major, clamped
-  std::vector<float> hit_;          // row-major, Gaussian of dist
-  std::vector<std::uint8_t> free_;  // row-major, 1 = free cell
-  std::vector<float> normal_x_;     // row-major, normal of the nearest wall ((0, 0): none)
+  std::vector<float> dist_m_;  // row-major, clamped
+  std::vector<float> hit_;     // row-major, Gaussian of dist
+  static constexpr std::uint8_t kFreeCell = 1;
+  static constexpr std::uint8_t kOccupiedCell = 2;
+  std::vector<std::uint8_t> state_;  // row-major: 0 unknown, kFreeCell, kOccupiedCell
+  std::vector<float> normal_x_;      // row-major, normal of the nearest wall ((0, 0): none)
   std::vector<float> normal_y_;
+  std::vector<float> wall_x_;  // row-major, world position of the nearest occupied cell
+  std::vector<float> wall_y_;
 };
 
 }  // namespace p3dx::localization

@@ -50,6 +50,12 @@ struct McLParams {
   /// by specular_weight. 1 disables the model.
   double max_incidence = 60.0 * geometry::kPi / 180.0;
   double specular_weight = 0.1;
+  /// The echo is the NEAREST one in the cone: a ray whose end point lies behind a wall it
+  /// would have echoed from (non-grazing, more than through_margin behind it) means the
+  /// reading should have been shorter; the beam's likelihood is scaled by through_wall_weight.
+  /// 1 disables the check.
+  double through_wall_weight = 0.2;
+  double through_margin = 0.1;   ///< m
   double max_reading_age = 0.5;  ///< s, older readings are ignored
   int max_beams = 8;             ///< beams used per update at most (subsampled evenly)
   /// Exponent on each beam's likelihood (< 1 tempers the correlated, weak sonar evidence).
@@ -124,6 +130,7 @@ class ParticleFilter final : public Localizer {
     double y = 0.0;
     double ux = 1.0;  // unit direction
     double uy = 0.0;
+    double range = 0.0;  // the reading, m
   };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;

@@ -48,9 +48,11 @@ class SimRobot {
 
   /// Time of the physics state, s (the last step boundary reached).
   double time() const { return start_time_ + steps_ * params_.step; }
+  /// True pose in the world frame.
   const geometry::Pose2& truePose() const { return true_pose_; }
   /// Current (limited) velocities actually driven.
   const robot::VelocityCommand& trueVelocity() const { return velocity_; }
+  /// The target velocities last set.
   const robot::VelocityCommand& command() const { return command_; }
   /// Latest odometry sample (updated every odometry_period).
   const OdometrySample& odometry() const { return odom_sample_; }
@@ -66,7 +68,9 @@ class SimRobot {
   bool inContact() const { return in_contact_; }
   /// Smallest footprint clearance seen so far, m (capped at params.clearance_cap).
   double minClearance() const { return min_clearance_; }
+  /// The world the robot lives in (for sonar queries at other poses, drawing).
   const World& world() const { return world_; }
+  /// The parameters in force (limits as last set by setLimits()).
   const SimParams& params() const { return params_; }
 
  private:

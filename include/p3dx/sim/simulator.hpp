@@ -46,6 +46,7 @@ class Simulator final : public robot::RobotInterface {
   robot::Status write(const robot::VelocityCommand& command) override;
   /// Advances to clock.now() and stops the robot at once.
   robot::Status deactivate() override;
+  /// "sim".
   std::string name() const override { return "sim"; }
 
   /// Advances the physics to clock.now() (read/write do it themselves).

@@ -71,9 +71,13 @@ class World {
   World(map::OccupancyGrid grid, std::vector<BoxObstacle> boxes, std::vector<DiscObstacle> discs,
         std::vector<Person> people, bool unknown_is_obstacle = true);
 
+  /// The map the world was built from.
   const map::OccupancyGrid& grid() const { return grid_; }
+  /// Static boxes not in the map.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }
+  /// Static discs not in the map.
   const std::vector<DiscObstacle>& discs() const { return discs_; }
+  /// The people (positions at time t: personPosition()).
   const std::vector<Person>& people() const { return people_; }
 
   /// True when the cell is an obstacle (outside the map counts as one).
