@@ -3,6 +3,7 @@
 //   p3dx-emu                                   # pty, empty world; prints the pty path
 //   p3dx-emu --tcp 8101                        # like MobileSim
 //   p3dx-emu --map maps/fifth_floor.yaml --pose 2.0,3.5,1.57
+//   p3dx-emu --config config/lab.yaml          # the daemon's map, sim world and start pose
 //   p3dx-emu --corrupt 0.1 --stall-at 5 --stall-for 1   # fault injection
 //
 // The first line on stdout is the endpoint (the pty path, or 127.0.0.1:PORT); status lines go
@@ -22,6 +23,10 @@
 #include "p3dx/arcos/emulator.hpp"
 #include "p3dx/arcos/sim_world.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#ifdef P3DX_EMU_WITH_DAEMON_CONFIG
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/planning/mission.hpp"
+#endif
 
 namespace {
 
@@ -71,15 +76,20 @@ double monoNow() {
 int main(int argc, char** argv) {
   CLI::App app{"p3dx-emu: an emulated Pioneer P3-DX (ARCOS) on a pty or TCP port"};
   int tcp_port = -1;
-  std::string map_path, pose_text = "0,0,0", name = "p3dx-emu", subclass = "p3dx-sh";
+  std::string config_path, map_path, pose_text, name = "p3dx-emu", subclass = "p3dx-sh";
   std::uint64_t seed = 1;
   p3dx::arcos::FaultConfig faults;
   p3dx::arcos::EmulatorParams params;
   double stall_at = -1, stall_for = 1.0, drop_at = -1, drop_for = 1.0, stop_at = -1;
   double duration = 0.0, status_period = 1.0;
   app.add_option("--tcp", tcp_port, "listen on 127.0.0.1:PORT instead of a pty (0 = any)");
+#ifdef P3DX_EMU_WITH_DAEMON_CONFIG
+  app.add_option("--config", config_path,
+                 "daemon YAML: its map, sim world (obstacles, people, odometry error, limits) "
+                 "and true start pose (initial_pose or the first waypoint, + sim offset)");
+#endif
   app.add_option("--map", map_path, "map YAML: the world of the simulator physics");
-  app.add_option("--pose", pose_text, "true start pose x,y,theta (m, m, rad) in the map");
+  app.add_option("--pose", pose_text, "true start pose x,y,theta (m, m, rad); default 0,0,0");
   app.add_option("--name", name, "robot name in the SYNC2 reply");
   app.add_option("--subclass", subclass, "SYNC2 subclass (p3dx-sh; p3dx uses 0.485 mm/unit)");
   app.add_option("--seed", seed, "seed of the physics noise and of the faults");
@@ -101,12 +111,48 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   p3dx::geometry::Pose2 pose;
-  if (!parsePose(pose_text, pose)) {
+  p3dx::sim::SimParams sim_params;
+  sim_params.seed = seed;
+#ifdef P3DX_EMU_WITH_DAEMON_CONFIG
+  if (!config_path.empty()) {
+    try {
+      const p3dx::daemon::DaemonConfig config = p3dx::daemon::loadConfig(config_path);
+      if (map_path.empty()) map_path = config.map;
+      sim_params = config.sim.params;
+      if (config.initial_pose) {
+        pose = *config.initial_pose;
+      } else if (!config.waypoints.empty()) {
+        const auto w = p3dx::planning::readWaypoints(config.waypoints);
+        if (w.size() >= 2) {
+          const Eigen::Vector2d d = w[1] - w[0];
+          pose = {w[0].x(), w[0].y(), std::atan2(d.y(), d.x())};
+        }
+      }
+      const p3dx::geometry::Pose2& o = config.sim.initial_pose_offset;
+      pose = {pose.x + o.x, pose.y + o.y, p3dx::geometry::wrapAngle(pose.theta + o.theta)};
+      const auto& l = sim_params.limits;
+      params.trans_accel = l.accel;
+      params.trans_decel = l.decel;
+      params.rot_accel = l.rot_accel;
+      params.rot_decel = l.rot_decel;
+      params.max_v = l.max_v;
+      params.max_omega = l.max_omega;
+    } catch (const std::exception& e) {
+      std::cerr << "p3dx-emu: " << e.what() << "\n";
+      return 2;
+    }
+  } else {
+    params.trans_decel = params.trans_accel;
+    params.rot_decel = params.rot_accel;
+  }
+#else
+  params.trans_decel = params.trans_accel;
+  params.rot_decel = params.rot_accel;
+#endif
+  if (!pose_text.empty() && !parsePose(pose_text, pose)) {
     std::cerr << "p3dx-emu: --pose must be x,y,theta, got '" << pose_text << "'\n";
     return 2;
   }
-  params.trans_decel = params.trans_accel;
-  params.rot_decel = params.rot_accel;
   params.identity.name = name;
   params.identity.subclass = subclass;
   faults.seed = static_cast<std::uint32_t>(seed);
@@ -121,10 +167,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<p3dx::arcos::EmuWorld> world;
   try {
     if (!map_path.empty()) {
-      p3dx::sim::SimParams sp;
-      sp.seed = seed;
-      sp.initial_pose = pose;
-      world = std::make_unique<p3dx::arcos::SimCoreWorld>(p3dx::map::loadMap(map_path), sp);
+      sim_params.initial_pose = pose;
+      world = std::make_unique<p3dx::arcos::SimCoreWorld>(p3dx::map::loadMap(map_path), sim_params);
     } else {
       world = std::make_unique<p3dx::arcos::UnicycleWorld>(pose);
     }

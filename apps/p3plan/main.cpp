@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -45,10 +46,28 @@ double polylineLength(const std::vector<Eigen::Vector2d>& p) {
   return l;
 }
 
+// "value must be > 0" (or >= 0) with the offending text, for CLI11.
+CLI::Validator numberAbove(double lo, bool inclusive) {
+  return CLI::Validator(
+      [lo, inclusive](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool parsed = !text.empty() && end == text.c_str() + text.size() && std::isfinite(v);
+        if (parsed && (inclusive ? v >= lo : v > lo)) return {};
+        char msg[128];
+        std::snprintf(msg, sizeof msg, "must be a number %s %g, got '%s'", inclusive ? ">=" : ">",
+                      lo, text.c_str());
+        return msg;
+      },
+      inclusive ? "NONNEGATIVE" : "POSITIVE");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace p3dx;
+  const CLI::Validator positive = numberAbove(0.0, false);
+  const CLI::Validator non_negative = numberAbove(0.0, true);
   CLI::App app{
       "p3plan: plans a Pioneer P3-DX mission through waypoints on an occupancy map and writes "
       "the reference trajectory (t,x,y,theta,v,omega,curvature,s) as CSV on stdout."};
@@ -76,32 +95,28 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
   auto* cell_px = app.add_option("--min-cell", min_cell_px, "quadtree minimum cell side, pixels")
-                      ->check(CLI::PositiveNumber)
+                      ->check(positive)
                       ->capture_default_str();
   app.add_option("--min-cell-m", min_cell_m, "quadtree minimum cell side, metres")
-      ->check(CLI::PositiveNumber)
+      ->check(positive)
       ->excludes(cell_px);
   app.add_option("--margin", margin, "clearance kept beyond the robot radius, m")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative)
       ->capture_default_str();
-  app.add_option("--speed", opt.speed, "cruise speed, m/s")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app.add_option("--speed", opt.speed, "cruise speed, m/s")->check(positive)->capture_default_str();
   app.add_option("--max-omega", opt.max_omega, "|omega| limit, rad/s")
-      ->check(CLI::PositiveNumber)
+      ->check(positive)
       ->capture_default_str();
   app.add_option("--max-accel", opt.max_accel, "acceleration limit, m/s^2")
-      ->check(CLI::PositiveNumber)
+      ->check(positive)
       ->capture_default_str();
-  app.add_option("--dt", opt.dt, "sample period, s")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app.add_option("--dt", opt.dt, "sample period, s")->check(positive)->capture_default_str();
   app.add_option("--time-limit", opt.ompl_time_limit, "OMPL time limit per leg, s")
-      ->check(CLI::PositiveNumber)
+      ->check(positive)
       ->capture_default_str();
   app.add_option("--seed", opt.ompl_seed, "OMPL random seed")->capture_default_str();
   app.add_option("--resolution", resolution, "m/px for a bare image without a YAML")
-      ->check(CLI::PositiveNumber)
+      ->check(positive)
       ->capture_default_str();
   app.add_option("--render", render_path, "write a PNG of the plan");
   app.add_flag("--quiet,-q", quiet, "no diagnostics on stderr");

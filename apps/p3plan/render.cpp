@@ -112,7 +112,7 @@ void renderMission(const RenderInput& in, const std::string& png_path) {
   for (std::size_t i = 1; i < traj.size(); ++i) {
     const double f = 0.5 * (traj[i - 1].v + traj[i].v) / in.cruise_speed;
     cv::line(img, fixed(toPx({traj[i - 1].x, traj[i - 1].y})), fixed(toPx({traj[i].x, traj[i].y})),
-             speedColour(lut, f), 3, cv::LINE_AA, kShift);
+             speedColour(lut, f), 2, cv::LINE_AA, kShift);
   }
   // Waypoints; coincident ones share a marker ("3/12").
   const std::vector<Eigen::Vector2d>& wps = *in.waypoints;
@@ -143,7 +143,8 @@ void renderMission(const RenderInput& in, const std::string& png_path) {
     cv::rectangle(img, cv::Rect(x, y0, 18, 14), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
     cv::rectangle(img, cv::Rect(x, y0, 18, 14), cv::Scalar(90, 90, 90), 1);
     text(img, label, cv::Point(x + 24, y0 + 12), 0.45);
-    x += 30 + static_cast<int>(label.size()) * 8;
+    int baseline = 0;
+    x += 40 + cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline).width;
   };
   swatch(kFree, "free");
   swatch(kOccupied, "occupied");

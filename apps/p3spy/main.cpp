@@ -8,6 +8,7 @@
 /// log is truncated or corrupt (what could be read is still printed).
 
 #include <poll.h>
+#include <regex.h>
 #include <signal.h>
 #include <sys/ioctl.h>
 #include <termios.h>
@@ -17,8 +18,9 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
-#include <regex>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -49,6 +51,33 @@ void installSignalHandlers() {
 std::int64_t nowUs() {
   return p3dx::telemetry::wallClockUs();
 }
+
+/// A channel filter: a POSIX extended regex matched against the whole channel name, as LCM
+/// subscriptions are. (POSIX regex rather than std::regex: GCC 12's <regex> trips
+/// -Wmaybe-uninitialized under the sanitizers.)
+class ChannelFilter {
+ public:
+  /// Throws std::invalid_argument naming @p pattern when it does not compile.
+  explicit ChannelFilter(const std::string& pattern) {
+    const std::string anchored = "^(" + pattern + ")$";
+    const int rc = regcomp(&regex_, anchored.c_str(), REG_EXTENDED | REG_NOSUB);
+    if (rc != 0) {
+      char buf[256];
+      regerror(rc, &regex_, buf, sizeof(buf));
+      throw std::invalid_argument("bad regex '" + pattern + "': " + buf);
+    }
+  }
+  ~ChannelFilter() { regfree(&regex_); }
+  ChannelFilter(const ChannelFilter&) = delete;
+  ChannelFilter& operator=(const ChannelFilter&) = delete;
+  /// True when @p channel matches the whole pattern.
+  bool matches(const std::string& channel) const {
+    return regexec(&regex_, channel.c_str(), 0, nullptr, 0) == 0;
+  }
+
+ private:
+  regex_t regex_{};
+};
 
 /// One JSON line for a message.
 std::string jsonLine(const std::string& channel, std::int64_t t_us, const void* data,
@@ -128,15 +157,14 @@ std::string defaultSelection(const p3dx::spy::ChannelTable& table, const std::st
 }
 
 /// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged.
-int readLog(const std::string& path, const std::optional<std::regex>& follow,
-            p3dx::spy::ChannelTable& table) {
+int readLog(const std::string& path, const ChannelFilter* follow, p3dx::spy::ChannelTable& table) {
   using namespace p3dx::telemetry;
   LogReader reader(path);  // throws when it cannot be opened
   LogEvent event;
   LogStatus status;
   while ((status = reader.next(event)) == LogStatus::kOk) {
     table.add(event.channel, event.timestamp_us, event.data.data(), event.data.size());
-    if (follow && std::regex_match(event.channel, *follow)) {
+    if (follow && follow->matches(event.channel)) {
       std::cout << jsonLine(event.channel, event.timestamp_us, event.data.data(), event.data.size())
                 << '\n';
     }
@@ -152,16 +180,16 @@ int readLog(const std::string& path, const std::optional<std::regex>& follow,
 /// Live subscriber state.
 struct Live {
   p3dx::spy::ChannelTable table;
-  std::optional<std::regex> follow;
+  const ChannelFilter* follow = nullptr;
   void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     table.add(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size);
-    if (follow && std::regex_match(channel, *follow)) {
+    if (follow && follow->matches(channel)) {
       std::cout << jsonLine(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size) << std::endl;
     }
   }
 };
 
-int runLive(const std::string& url, const std::optional<std::regex>& follow, double duration_s,
+int runLive(const std::string& url, const ChannelFilter* follow, double duration_s,
             const std::string& wanted_channel) {
   lcm::LCM lcm(url);
   if (!lcm.good()) {
@@ -235,15 +263,16 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
-  std::optional<std::regex> follow;
+  std::unique_ptr<ChannelFilter> filter;
   if (!follow_regex.empty()) {
     try {
-      follow.emplace(follow_regex);
-    } catch (const std::regex_error& e) {
-      std::cerr << "p3spy: --follow: bad regex '" << follow_regex << "': " << e.what() << '\n';
+      filter = std::make_unique<ChannelFilter>(follow_regex);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "p3spy: --follow: " << e.what() << '\n';
       return 1;
     }
   }
+  const ChannelFilter* follow = filter.get();
   installSignalHandlers();
   try {
     if (log_path.empty()) return runLive(url, follow, duration_s, channel);

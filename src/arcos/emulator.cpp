@@ -171,12 +171,7 @@ void Emulator::stallSips(double duration_s) {
 void Emulator::dropLink(double duration_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   link_down_until_ = now() + duration_s;
-  if (listen_fd_ >= 0 && client_fd_ >= 0) {
-    ::close(client_fd_);
-    client_fd_ = -1;
-    status_.client_connected = false;
-    endSession();
-  }
+  drop_client_ = listen_fd_ >= 0;  // the controller thread closes the TCP client
 }
 
 void Emulator::injectGarbage(std::size_t n) {
@@ -452,6 +447,15 @@ void Emulator::sendSip(double t) {
 }
 
 void Emulator::serviceEndpoint(double t) {
+  if (drop_client_) {
+    drop_client_ = false;
+    if (client_fd_ >= 0) {
+      ::close(client_fd_);
+      client_fd_ = -1;
+      status_.client_connected = false;
+      endSession();
+    }
+  }
   // TCP: accept a client when none.
   if (listen_fd_ >= 0 && client_fd_ < 0 && t >= link_down_until_) {
     const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
@@ -495,6 +499,7 @@ void Emulator::serviceEndpoint(double t) {
 
 void Emulator::run() {
   while (running_) {
+    // Only this thread opens and closes the endpoint fds, so it may poll without the lock.
     {
       const int fd = master_fd_ >= 0 ? master_fd_ : (client_fd_ >= 0 ? client_fd_ : listen_fd_);
       pollfd p{fd, POLLIN, 0};

@@ -32,6 +32,24 @@ double rawHeading(const PathCurve& c, double u, int piece, double toward, double
   return std::atan2(d.y(), d.x());
 }
 
+// Net and total heading change along [ua, ub] on a piece, from the raw headings at its ends:
+// bisects where the heading turns fast (near-cusps of a spline), so neither is aliased.
+void headingChange(const PathCurve& c, int piece, double ua, double ub, double tha, double thb,
+                   int depth, double& net, double& var) {
+  const double um = 0.5 * (ua + ub);
+  const Eigen::Vector2d chord = c.position(ub, piece) - c.position(ua, piece);
+  const double thm = rawHeading(c, um, piece, +1.0, ub - ua, chord);
+  const double d1 = wrapAngle(thm - tha);
+  const double d2 = wrapAngle(thb - thm);
+  if (depth == 0 || std::abs(d1) + std::abs(d2) < 0.05) {
+    net += d1 + d2;
+    var += std::abs(d1) + std::abs(d2);
+    return;
+  }
+  headingChange(c, piece, ua, um, tha, thm, depth - 1, net, var);
+  headingChange(c, piece, um, ub, thm, thb, depth - 1, net, var);
+}
+
 Grid buildGrid(const PathCurve& curve, double step) {
   Grid g;
   g.pts = curve.sample(step);
@@ -45,11 +63,9 @@ Grid buildGrid(const PathCurve& curve, double step) {
     const CurvePoint& a = g.pts[j];
     const CurvePoint& b = g.pts[j + 1];
     const double h = b.u - a.u;
-    const double um = 0.5 * (a.u + b.u);
-    const Eigen::Vector2d pm = curve.position(um, a.piece);
+    const Eigen::Vector2d pm = curve.position(0.5 * (a.u + b.u), a.piece);
     const Eigen::Vector2d chord = b.p - a.p;
     const double raw_start = rawHeading(curve, a.u, a.piece, +1.0, h, chord);
-    const double raw_mid = rawHeading(curve, um, a.piece, +1.0, h, chord);
     const double raw_end = rawHeading(curve, b.u, a.piece, -1.0, h, chord);
     double start = raw_start;
     if (j > 0) {
@@ -58,12 +74,13 @@ Grid buildGrid(const PathCurve& curve, double step) {
       // A tangent discontinuity (pchip's stationary knot): turn in place there.
       if (a.piece != g.pts[j - 1].piece && std::abs(jump) > 1e-4) g.turn[j] = jump;
     }
-    const double mid = start + wrapAngle(raw_mid - start);
-    const double end = mid + wrapAngle(raw_end - mid);
+    double net = 0.0;
+    double var = 0.0;
+    headingChange(curve, a.piece, a.u, b.u, raw_start, raw_end, 20, net, var);
     g.th_start[j] = start;
-    g.th_end[j] = end;
+    g.th_end[j] = start + net;
     g.dsigma[j] = (pm - a.p).norm() + (b.p - pm).norm();
-    g.dtheta[j] = std::abs(mid - start) + std::abs(end - mid);
+    g.dtheta[j] = var;
   }
   return g;
 }
@@ -170,9 +187,9 @@ Trajectory sampleProfile(const PathCurve& curve, const Grid& g, const Profile& p
       s.y = pos.y();
       s.v = v;
       s.s = pr.sigma[j] + sig;
-      const double ref = g.th_start[j] + (g.th_end[j] - g.th_start[j]) * frac;
-      const Eigen::Vector2d d = curve.derivative(u, a.piece);
-      th = d.norm() > 1e-9 ? ref + wrapAngle(std::atan2(d.y(), d.x()) - ref) : ref;
+      // Linear in arc length inside the (1 cm) grid interval: the heading rate is then at most
+      // (dtheta / dsigma) v <= omega_eff, also where a spline nearly cusps.
+      th = g.th_start[j] + (g.th_end[j] - g.th_start[j]) * frac;
     }
     if (!theta.empty()) th = theta.back() + wrapAngle(th - theta.back());
     theta.push_back(th);
@@ -214,17 +231,18 @@ void validate(const TimingParams& p) {
 Trajectory timeParameterize(const PathCurve& curve, const TimingParams& params) {
   validate(params);
   const Grid grid = buildGrid(curve, params.grid_step);
-  // A small safety factor absorbs the heading rate's variation inside grid intervals; if the
-  // sampled omega still exceeds the limit, the profile is recomputed with a lower factor.
+  // The heading is linear in arc length inside each grid interval and the speed there is capped
+  // by omega_eff * dsigma / dtheta, so |omega| <= omega_eff by construction; the 5% margin and
+  // the bounded retry only absorb rounding.
   double omega_eff = 0.95 * params.max_omega;
   double worst = 0.0;
-  for (int attempt = 0; attempt < 8; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {
     const Profile pr = speedProfile(grid, params, omega_eff);
     Trajectory traj = sampleProfile(curve, grid, pr, params, omega_eff);
     worst = 0.0;
     for (const Sample& s : traj) worst = std::max(worst, std::abs(s.omega));
     if (worst <= params.max_omega) return traj;
-    omega_eff *= 0.95 * params.max_omega / worst;
+    omega_eff *= 0.9;
   }
   std::ostringstream os;
   os << "time parameterisation: |omega| " << worst << " rad/s exceeds max_omega "

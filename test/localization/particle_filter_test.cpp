@@ -176,6 +176,68 @@ TEST(ParticleFilter, RobustToPeopleAndSpecularMisses) {
   EXPECT_LT(err.max, 0.2);
 }
 
+TEST(ParticleFilter, StaleAndNoEchoReadingsCarryNoWeight) {
+  const auto grid = testing::corridor(10.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  ParticleFilter pf(grid, McLParams{}, start, 7);
+  SonarArray sonar{};
+  for (int k = 1; k <= 20; ++k) {
+    const double t = 0.1 * k;
+    for (int i = 0; i < 8; ++i) {
+      // Even sonars: an echo taken a second ago (stale); odd ones: fresh, no echo.
+      sonar[i] = i % 2 == 0 ? robot::SonarReading{0.5, t - 1.0}
+                            : robot::SonarReading{robot::kSonarMaxRange, t};
+    }
+    pf.update(Pose2{0.06 * k, 0.0, 0.0}, sonar, t);
+  }
+  EXPECT_EQ(pf.filterUpdates(), 20u);
+  EXPECT_EQ(pf.resamplings(), 0u);
+  // No measurement was applied: the weights are still uniform.
+  EXPECT_NEAR(pf.spread().n_eff, static_cast<double>(pf.particles().size()), 1e-6);
+}
+
+TEST(ParticleFilter, EachReadingIsUsedOnce) {
+  const auto grid = testing::corridor(10.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  ParticleFilter pf(grid, McLParams{}, start, 7);
+  SonarArray sonar{};
+  for (int i = 0; i < 8; ++i) sonar[i] = {0.9, 0.05};  // one set of readings, never renewed
+  pf.update(Pose2{0.06, 0.0, 0.0}, sonar, 0.1);
+  const double n_eff_first = pf.spread().n_eff;
+  EXPECT_LT(n_eff_first, static_cast<double>(pf.particles().size()));
+  const auto resamplings = pf.resamplings();
+  pf.update(Pose2{0.12, 0.0, 0.0}, sonar, 0.2);
+  // The second update saw no new reading: weights unchanged (only moved), no resampling.
+  EXPECT_EQ(pf.resamplings(), resamplings);
+  EXPECT_NEAR(pf.spread().n_eff, n_eff_first, 1e-6 * n_eff_first);
+}
+
+TEST(ParticleFilter, KldAdaptsTheParticleCount) {
+  const auto grid = testing::corridor(20.0, 1.8, {5.0, 9.0, 13.0});
+  const Pose2 start{2.0, 1.9, 0.0};
+  McLParams p;
+  p.kld = true;
+  p.num_particles = 1000;
+  p.min_particles = 100;
+  p.max_particles = 1000;
+  p.init_std_x = 0.3;
+  p.init_std_y = 0.3;
+  p.init_std_theta = 0.2;
+  Drive drive(grid, start, fieldError(), 3);
+  ParticleFilter pf(grid, p, start, 12);
+  Errors err;
+  drive.driveTo(
+      18.0, 1.9, [&](const Pose2& o, const SonarArray& s, double t) { pf.update(o, s, t); },
+      [&](const Pose2& truth) {
+        if (drive.travelled() > 5.0) err.add(geometry::distance(pf.estimate(), truth));
+      });
+  std::printf("kld: %zu particles at the end, error max %.3f\n", pf.particles().size(), err.max);
+  EXPECT_GT(pf.resamplings(), 0u);
+  EXPECT_LT(pf.particles().size(), 1000u);  // converged: fewer particles needed
+  EXPECT_GE(pf.particles().size(), 100u);
+  EXPECT_LT(err.max, 0.25);
+}
+
 TEST(ParticleFilter, OdometryOnlyIsTheIdentity) {
   const Pose2 initial{3.0, -1.0, 0.5};
   OdometryOnly odo(initial);

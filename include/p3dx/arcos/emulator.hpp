@@ -182,6 +182,7 @@ class Emulator {
   geometry::Pose2 odom_origin_;            ///< SETO
   double odom_theta_unwrapped_ = 0.0, last_odom_theta_ = 0.0;
   std::uint16_t forced_bumpers_ = 0;
+  bool drop_client_ = false;  ///< dropLink() on TCP: close the client in the thread
   FaultConfig faults_;
   std::mt19937 rng_{1};
 };

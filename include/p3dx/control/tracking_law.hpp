@@ -20,9 +20,9 @@ enum class LawForm {
   kNonlinear,  ///< b * v_ref * sinc(e_theta) * e_y (globally asymptotically stable)
 };
 
-/// Parameters of the tracking law. Defaults track the fifth-floor lap at 0.3 m/s with the
-/// P3-DX limits (omega_max 1.2 rad/s): the error dynamics have natural frequency
-/// sqrt(b) * v_ref = 1.3 rad/s and damping xi = 0.7 on a straight line.
+/// Parameters of the tracking law. Defaults chosen on the planned fifth-floor lap at 0.3 m/s,
+/// 10 Hz, P3-DX limits (omega_max 1.2 rad/s): on a straight line the error dynamics have natural
+/// frequency sqrt(b) * v_ref = 1.9 rad/s and damping xi = 0.7 (docs/readme/control.md).
 struct TrackingLawParams {
   double b = 40.0;  ///< gain b > 0, 1/m^2
   double xi = 0.7;  ///< damping xi in (0, 1)
@@ -75,7 +75,7 @@ inline Reference cruiseReference(const trajectory::Sample& s, double v_cruise) {
 /// v = clamp(s.v, v_floor, v_cruise), omega = curvature * v. It keeps the planner's slow-downs
 /// (to ~0 at a corner turned on the spot) while v_floor > 0 keeps the robot moving off a
 /// ramp's first sample. On the planned fifth-floor lap (10 Hz, b = 40) it halves the largest
-/// cross-track error of cruiseReference (0.12 m instead of 0.24 m). Precondition:
+/// cross-track error of cruiseReference (0.12 m instead of 0.20-0.26 m). Precondition:
 /// 0 <= v_floor <= v_cruise.
 inline Reference boundedSpeedReference(const trajectory::Sample& s, double v_cruise,
                                        double v_floor) {

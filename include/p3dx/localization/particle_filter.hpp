@@ -41,7 +41,7 @@ struct McLParams {
   double z_hit = 0.7;
   double z_rand = 0.3;
   double sonar_max_range = 5.0;   ///< m, the robot's no-echo value
-  double max_usable_range = 3.0;  ///< m, readings at or beyond are treated as no echo
+  double max_usable_range = 4.5;  ///< m, readings at or beyond are treated as no echo
   double min_range = 0.1;         ///< m, readings below are ignored (ringing, own body)
   double cone_half_angle = 12.5 * geometry::kPi / 180.0;  ///< rad, sonar cone half-width
   int cone_rays = 5;  ///< rays across the cone (odd; 1 = the axis only)
