@@ -27,7 +27,7 @@ sonar:
   level1_mm: 450
   level2_side_mm: 250
   level2_front_mm: 350
-  gain: 2.0e-5
+  gain: 8.0e-5     # rad/s per deg*mm (tuned: 7 cm past an unmapped bench)
 
 localization:
   mode: mcl

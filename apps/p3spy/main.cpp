@@ -27,6 +27,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "channel_table.hpp"
+#include "p3dx/telemetry/lcm_subscriber.hpp"
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
@@ -181,10 +182,11 @@ int readLog(const std::string& path, const ChannelFilter* follow, p3dx::spy::Cha
 struct Live {
   p3dx::spy::ChannelTable table;
   const ChannelFilter* follow = nullptr;
-  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    table.add(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size);
+  void onMessage(const std::string& channel, const void* data, std::size_t size,
+                 std::int64_t recv_utime) {
+    table.add(channel, recv_utime, data, size);
     if (follow && follow->matches(channel)) {
-      std::cout << jsonLine(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size) << std::endl;
+      std::cout << jsonLine(channel, recv_utime, data, size) << std::endl;
     }
   }
 };
@@ -198,7 +200,11 @@ int runLive(const std::string& url, const ChannelFilter* follow, double duration
   }
   Live live;
   live.follow = follow;
-  lcm.subscribe(".*", &Live::onMessage, &live);
+  p3dx::telemetry::LcmSubscription subscription(
+      lcm, ".*",
+      [&live](const std::string& channel, const void* data, std::size_t size, std::int64_t t) {
+        live.onMessage(channel, data, size, t);
+      });
 
   const bool interactive = !follow && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
   std::optional<RawTerminal> terminal;

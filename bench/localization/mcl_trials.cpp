@@ -161,8 +161,9 @@ int maps(const std::map<std::string, std::string>& kv) {
     double sum_d = 0.0;
     std::vector<double> endpoint_d;
     int better[4] = {0, 0, 0, 0};
+    int ties[4] = {0, 0, 0, 0};
     const geometry::Pose2 offsets[4] = {
-        {0.2, 0.0, 0.0}, {0.0, 0.2, 0.0}, {0.0, 0.0, 5.0 * geometry::kPi / 180.0}, {0.5, 0.0, 0.0}};
+        {0.2, 0.0, 0.0}, {0.0, 0.2, 0.0}, {0.0, 0.0, 5.0 * geometry::kPi / 180.0}, {-0.2, 0.0, 0.0}};
     for (int tries = 0; tries < 200000 && poses < 400; ++tries) {
       const int c = uc(rng), r = ur(rng);
       if (grid.at(c, r) != map::CellState::kFree) continue;
@@ -189,7 +190,9 @@ int maps(const std::map<std::string, std::string>& kv) {
       ++poses;
       const double ll = pf.logLikelihood(pose, bs);
       for (int k = 0; k < 4; ++k) {
-        if (ll > pf.logLikelihood(geometry::compose(pose, offsets[k]), bs)) ++better[k];
+        const double lo = pf.logLikelihood(geometry::compose(pose, offsets[k]), bs);
+        if (ll > lo + 1e-9) ++better[k];
+        if (std::abs(ll - lo) <= 1e-9) ++ties[k];
       }
     }
     std::sort(endpoint_d.begin(), endpoint_d.end());
@@ -199,14 +202,17 @@ int maps(const std::map<std::string, std::string>& kv) {
     };
     std::printf(
         "%s: %dx%d @ %.3f m; %d poses: echoes %.0f%%, usable (< %.1f m) %.0f%%; axis end point "
-        "to wall: median %.3f p90 %.3f mean %.3f m; true pose beats +0.2 m along %.0f%%, "
-        "+0.2 m lateral %.0f%%, +5 deg %.0f%%, +0.5 m along %.0f%%\n",
+        "to wall: median %.3f p90 %.3f mean %.3f m\n  true pose beats (ties) an offset of "
+        "0.2 m along %.0f%% (%.0f%%), 0.2 m lateral %.0f%% (%.0f%%), 5 deg %.0f%% (%.0f%%), "
+        "-0.2 m along %.0f%% (%.0f%%)\n",
         file.c_str(), grid.width(), grid.height(), grid.resolution(), poses,
         100.0 * echoes / std::max(beams, 1), p.max_usable_range,
         100.0 * usable / std::max(beams, 1), pct(0.5), pct(0.9),
         sum_d / std::max<std::size_t>(endpoint_d.size(), 1), 100.0 * better[0] / std::max(poses, 1),
-        100.0 * better[1] / std::max(poses, 1), 100.0 * better[2] / std::max(poses, 1),
-        100.0 * better[3] / std::max(poses, 1));
+        100.0 * ties[0] / std::max(poses, 1), 100.0 * better[1] / std::max(poses, 1),
+        100.0 * ties[1] / std::max(poses, 1), 100.0 * better[2] / std::max(poses, 1),
+        100.0 * ties[2] / std::max(poses, 1), 100.0 * better[3] / std::max(poses, 1),
+        100.0 * ties[3] / std::max(poses, 1));
   }
   return 0;
 }

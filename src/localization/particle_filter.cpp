@@ -240,12 +240,21 @@ double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
       }
       double nx = 0.0, ny = 0.0;
       field_.nearestNormal(idx, nx, ny);
-      if (nx == 0.0 && ny == 0.0) {  // a corner or clutter: echoes from anywhere
-        best = std::max(best, h);
-        continue;
-      }
       const double ux = c * q.ux - s * q.uy;
       const double uy = s * q.ux + c * q.uy;
+      if (nx == 0.0 && ny == 0.0) {  // a corner or clutter: echoes from anywhere
+        best = std::max(best, h);
+        double wx = 0.0, wy = 0.0;
+        if (through && !through_wall && field_.nearestWall(idx, wx, wy)) {
+          // Behind it as seen from the sensor: the ray went past (through) it.
+          const double ex_w = ex - wx, ey_w = ey - wy;
+          const double sx_w = ex - ux * q.range - wx, sy_w = ey - uy * q.range - wy;
+          through_wall =
+              ex_w * sx_w + ey_w * sy_w < 0.0 &&
+              ex_w * ex_w + ey_w * ey_w > params_.through_margin * params_.through_margin;
+        }
+        continue;
+      }
       const bool echoes = std::abs(nx * ux + ny * uy) >= cos_max_incidence_;
       if (specular && !echoes) h *= params_.specular_weight;
       best = std::max(best, h);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "p3dx/planning/path_planner.hpp"
 #include "p3dx/planning/quadtree.hpp"
@@ -19,13 +20,16 @@ std::string fmtPoint(const Eigen::Vector2d& p) {
   return detail::formatPoint(p);
 }
 
-class QuadtreePlanner final : public PathPlanner {
+// One quadtree at one minimum cell size, with the leg search over it.
+class QuadtreeLevel {
  public:
-  QuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px)
+  QuadtreeLevel(const map::ConfigSpace& cspace, int min_cell_px)
       : cspace_(cspace),
         tree_(cspace.freeMask(), cspace.grid().width(), cspace.grid().height(), min_cell_px) {}
 
-  LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) override {
+  int minCellPx() const { return tree_.minCellPx(); }
+
+  LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) const {
     LegResult r;
     const int ls = locate(start, "start", r.message);
     if (ls < 0) {
@@ -66,6 +70,11 @@ class QuadtreePlanner final : public PathPlanner {
     if (goal != r.points.back()) r.points.push_back(goal);
     if (r.points.size() == 1) r.points.push_back(goal);
     return r;
+  }
+
+  // True when the waypoint itself is fine and only this tree's cell size is in the way.
+  bool waypointValid(const Eigen::Vector2d& p) const {
+    return detail::waypointProblem(cspace_, p, "waypoint").empty();
   }
 
  private:
@@ -114,14 +123,55 @@ class QuadtreePlanner final : public PathPlanner {
   Quadtree tree_;
 };
 
+// The original method at the configured minimum cell; when a leg fails only because a passage
+// (a 0.8-0.9 m door leaves 5-8 px of free configuration space) is narrower than that cell, the
+// leg is retried on quadtrees with the cell halved, down to 1 px. Finer trees are built on
+// first need and kept.
+class QuadtreePlanner final : public PathPlanner {
+ public:
+  QuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px, bool refine)
+      : cspace_(cspace), refine_(refine) {
+    levels_.push_back(std::make_unique<QuadtreeLevel>(cspace, min_cell_px));
+  }
+
+  LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) override {
+    LegResult first = levels_.front()->plan(start, goal);
+    if (first.status == PlanStatus::kOk || !refine_) return first;
+    // A waypoint that is itself invalid stays invalid at any cell size.
+    if (!levels_.front()->waypointValid(start) || !levels_.front()->waypointValid(goal)) {
+      return first;
+    }
+    for (std::size_t i = 1;; ++i) {
+      if (i == levels_.size()) {
+        const int m = levels_.back()->minCellPx();
+        if (m <= 1) break;
+        levels_.push_back(std::make_unique<QuadtreeLevel>(cspace_, m / 2));
+      }
+      LegResult r = levels_[i]->plan(start, goal);
+      if (r.status == PlanStatus::kOk) {
+        r.refined_min_cell_px = levels_[i]->minCellPx();
+        return r;
+      }
+    }
+    first.message += " (also with finer cells down to 1 px)";
+    return first;
+  }
+
+ private:
+  const map::ConfigSpace& cspace_;
+  bool refine_;
+  std::vector<std::unique_ptr<QuadtreeLevel>> levels_;
+};
+
 }  // namespace
 
-std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px) {
+std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px,
+                                                 bool refine_narrow) {
   if (min_cell_px < 1) {
     throw std::invalid_argument("makeQuadtreePlanner: min_cell_px must be >= 1, got " +
                                 std::to_string(min_cell_px));
   }
-  return std::make_unique<QuadtreePlanner>(cspace, min_cell_px);
+  return std::make_unique<QuadtreePlanner>(cspace, min_cell_px, refine_narrow);
 }
 
 }  // namespace p3dx::planning

@@ -67,4 +67,5 @@ p3dx_add_library(telemetry
     log_file.cpp
     telemetry_worker.cpp
     message_json.cpp
+    lcm_subscriber.cpp
   PUBLIC_DEPS p3dx::lcmtypes PkgConfig::LCM Threads::Threads)

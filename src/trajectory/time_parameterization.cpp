@@ -136,7 +136,7 @@ Trajectory sampleProfile(const PathCurve& curve, const Grid& g, const Profile& p
   std::vector<double> times;
   for (long k = 0;; ++k) {
     const double tk = static_cast<double>(k) * p.dt;
-    if (k > 0 && tk >= pr.t_end - 1e-3) break;
+    if (k > 0 && tk >= pr.t_end - 2e-6) break;  // distinct at 6 decimals
     times.push_back(tk);
   }
   times.push_back(pr.t_end);

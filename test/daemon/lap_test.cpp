@@ -33,25 +33,34 @@ TEST(Lap, FifthFloorWithNominalOdometryEndsInTheLab) {
   EXPECT_EQ(s.loop.cycles, static_cast<std::uint64_t>(s.duration_s * 10.0 + 1.5));
 }
 
-// A bench the map does not know, half across the north corridor on the planned line: the sonar
-// reactions take the robot round it.
+// A bench the map does not know, reaching into the north corridor across the planned line: the
+// sonar reactions take the robot round it; without them it is hit (the scenario is meaningful).
 TEST(Lap, UnmappedBenchInACorridorIsNotHit) {
-  const RunSummary s =
-      runLab({"sim.odometry_error=nominal", "localization.mode=odometry",
-              "sim.obstacles=[{at: [25.0, 19.9], length: 1.5, width: 0.5}]"});
+  const std::vector<std::string> bench = {
+      "sim.odometry_error=nominal", "localization.mode=odometry",
+      "sim.obstacles=[{at: [25.0, 19.9], length: 1.5, width: 0.5}]"};
+  const RunSummary s = runLab(bench);
   EXPECT_EQ(s.collisions, 0u) << toHuman(s);
-  EXPECT_GT(s.sonar_level1_cycles, 0u) << "the bench was never seen";
+  EXPECT_GT(s.min_clearance_m, 0.03) << toHuman(s);
   EXPECT_TRUE(s.goal_reached) << toHuman(s);
+  std::vector<std::string> blind = bench;
+  blind.push_back("sonar.enabled=false");
+  EXPECT_GT(runLab(blind).collisions, 0u) << "the bench is not in the way";
 }
 
-// A person crossing the south corridor just as the robot comes by.
+// A person crossing the south corridor just ahead of the robot: the sonar reactions slow it down
+// and it passes behind the person; without them the person is hit.
 TEST(Lap, PersonCrossingTheWayIsNotHit) {
-  const RunSummary s = runLab(
-      {"sim.odometry_error=nominal", "localization.mode=odometry",
-       "sim.people=[{from: [16.0, 4.7], to: [16.0, 6.3], speed: 0.6, start_delay: 30}]"});
+  const std::vector<std::string> person = {
+      "sim.odometry_error=nominal", "localization.mode=odometry",
+      "sim.people=[{from: [16.0, 4.7], to: [16.0, 6.3], speed: 0.5, start_delay: 29.5, "
+      "back_and_forth: false}]"};
+  const RunSummary s = runLab(person);
   EXPECT_EQ(s.collisions, 0u) << toHuman(s);
-  EXPECT_GT(s.sonar_level1_cycles, 0u) << "the person was never seen";
   EXPECT_TRUE(s.goal_reached) << toHuman(s);
+  std::vector<std::string> blind = person;
+  blind.push_back("sonar.enabled=false");
+  EXPECT_GT(runLab(blind).collisions, 0u) << "the person does not cross the robot's way";
 }
 
 }  // namespace

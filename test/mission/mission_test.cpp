@@ -11,6 +11,7 @@
 
 #include "mission_check.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/trajectory/path_curve.hpp"
 
 namespace p3dx::planning {
 namespace {
@@ -125,6 +126,43 @@ TEST(Mission, SplineOvershootIsRefinedNotEmitted) {
   o.interp = InterpKind::kSpline;
   o.max_omega = 0.5;
   expectValidMission(cs, wps, planMission(cs, wps, o), o);
+}
+
+// An 8 x 8 m block of wall with an L-shaped corridor 1 m wide: y 1..2 m for x 1..7 m, then
+// x 6..7 m up to y = 7 m. The robot centre has a 0.4 m wide free band.
+map::ConfigSpace lCorridor() {
+  map::OccupancyGrid g(160, 160, 0.05, {}, map::CellState::kOccupied);
+  for (int r = 0; r < 160; ++r) {
+    for (int c = 0; c < 160; ++c) {
+      const Eigen::Vector2d p = g.cellCenter(c, r);
+      const bool low = p.x() > 1.0 && p.x() < 7.0 && p.y() > 1.0 && p.y() < 2.0;
+      const bool up = p.x() > 6.0 && p.x() < 7.0 && p.y() > 1.0 && p.y() < 7.0;
+      if (low || up) g.set(c, r, map::CellState::kFree);
+    }
+  }
+  return map::ConfigSpace(std::move(g), {});
+}
+
+TEST(Mission, OvershootIntoAWallIsRefinedAway) {
+  const map::ConfigSpace cs = lCorridor();
+  const std::vector<Eigen::Vector2d> wps{{1.5, 1.5}, {6.5, 1.5}, {6.5, 6.5}};
+  for (const InterpKind interp : {InterpKind::kSpline, InterpKind::kPchip}) {
+    MissionOptions o;
+    o.interp = interp;
+    o.min_cell_px = 4;  // the free band is 8 px wide
+    const MissionResult r = planMission(cs, wps, o);
+    ASSERT_TRUE(r.ok) << r.error;
+    if (interp == InterpKind::kSpline) {
+      // Precondition: the spline through the planned knots alone would hit the wall.
+      const trajectory::PathCurve raw_curve(r.path, trajectory::InterpMethod::kSpline);
+      double worst = 1e9;
+      for (const trajectory::CurvePoint& p : raw_curve.sample(0.01)) {
+        worst = std::min(worst, cs.clearanceAt(p.p));
+      }
+      EXPECT_LT(worst, cs.params().robot_radius);
+    }
+    expectValidMission(cs, wps, r, o);
+  }
 }
 
 TEST(Mission, ErrorsNameTheWaypointOrLeg) {

@@ -184,10 +184,10 @@ TEST(QuadtreePlanner, FreeWaypointInABlockedCellIsConnectedToANearbyFreeCell) {
   EXPECT_GT(tried, 10);
 }
 
-TEST(QuadtreePlanner, DoorNarrowerThanTheMinimumCellIsNoPath) {
+TEST(QuadtreePlanner, OriginalMethodFindsNoPathThroughADoorNarrowerThanTheMinimumCell) {
   // 0.9 m door - 2 x 0.3 m inflation = 0.3 m of free space: no 10-px (0.5 m) cell fits.
   const map::ConfigSpace cs = test::doorMap(0.9);
-  auto planner = makeQuadtreePlanner(cs, 10);
+  auto planner = makeQuadtreePlanner(cs, 10, /*refine_narrow=*/false);
   const LegResult r = planner->plan({1.0, 1.0}, {5.0, 3.0});
   EXPECT_EQ(r.status, PlanStatus::kNoPath);
   EXPECT_NE(r.message.find("minimum cell of 10 px"), std::string::npos) << r.message;
@@ -263,6 +263,42 @@ TEST(ShortenPathDense, CutsTheCornerTheCentroidPathCannot) {
   EXPECT_LE(length(dense), length(greedy) + 1e-9);
   // Close to the taut path hugging the inflated inner corner (about 8.9 m, see above).
   EXPECT_LT(length(dense), 9.1);
+}
+
+}  // namespace
+}  // namespace p3dx::planning
+
+namespace p3dx::planning {
+namespace {
+
+// A 0.8 m door off the 10 px cell grid leaves 4-5 px of free configuration space: too narrow
+// for any 10 px leaf, so only the refinement passes it.
+map::ConfigSpace narrowOffGridDoor() {
+  map::OccupancyGrid g = test::freeGrid(120, 80);
+  test::fillRect(g, 2.9, 0.0, 3.1, 2.23 - 0.4);
+  test::fillRect(g, 2.9, 2.23 + 0.4, 3.1, 4.0);
+  return map::ConfigSpace(std::move(g), map::ConfigSpaceParams{});
+}
+
+TEST(QuadtreeRefinement, NarrowDoorNeedsFinerCells) {
+  const map::ConfigSpace cs = narrowOffGridDoor();
+  const Eigen::Vector2d a(1.0, 1.0), b(5.0, 3.0);
+  const LegResult original = makeQuadtreePlanner(cs, 10, false)->plan(a, b);
+  EXPECT_EQ(original.status, PlanStatus::kNoPath);
+  const LegResult refined = makeQuadtreePlanner(cs, 10, true)->plan(a, b);
+  ASSERT_EQ(refined.status, PlanStatus::kOk) << refined.message;
+  EXPECT_GT(refined.refined_min_cell_px, 0);
+  EXPECT_LT(refined.refined_min_cell_px, 10);
+  for (std::size_t i = 1; i < refined.points.size(); ++i) {
+    EXPECT_TRUE(cs.segmentFree(refined.points[i - 1], refined.points[i]));
+  }
+}
+
+TEST(QuadtreeRefinement, DisconnectedStaysNoPath) {
+  const map::ConfigSpace cs = test::disconnectedMap();
+  const LegResult r = makeQuadtreePlanner(cs, 10, true)->plan({1.0, 1.0}, {5.0, 3.0});
+  EXPECT_EQ(r.status, PlanStatus::kNoPath);
+  EXPECT_NE(r.message.find("down to 1 px"), std::string::npos) << r.message;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "p3dx/telemetry/fanout_publisher.hpp"
+#include "p3dx/telemetry/lcm_subscriber.hpp"
 #include "p3dx/telemetry/memory_publisher.hpp"
 #include "p3dx/telemetry/telemetry_worker.hpp"
 
@@ -13,35 +14,26 @@ namespace {
 TEST(LcmPublisher, PublishesThroughMemqToASubscriberOfTheSameInstance) {
   lcm::LCM lcm("memq://");
   ASSERT_TRUE(lcm.good());
-  std::vector<p3dx::state_t> received;
-  struct Handler {
-    std::vector<p3dx::state_t>* out;
-    void onState(const lcm::ReceiveBuffer*, const std::string& channel, const p3dx::state_t* msg) {
-      EXPECT_EQ(channel, "P3DX_STATE");
-      out->push_back(*msg);
-    }
-  } handler{&received};
-  lcm.subscribe("P3DX_STATE", &Handler::onState, &handler);
-
+  LcmRecorder recorder(lcm, "P3DX_STATE");
   LcmPublisher publisher(lcm);
   p3dx::state_t state{};
   state.utime = 42;
   state.v_cmd = 0.3;
   ASSERT_TRUE(publisher.publishMessage("P3DX_STATE", state));
+  ASSERT_TRUE(publisher.publishMessage("P3DX_OTHER", state));  // not subscribed
   ASSERT_EQ(lcm.handleTimeout(1000), 1);
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  const auto received = recorder.received().decoded<p3dx::state_t>("P3DX_STATE");
   ASSERT_EQ(received.size(), 1u);
   EXPECT_EQ(received[0].utime, 42);
   EXPECT_EQ(received[0].v_cmd, 0.3);
+  EXPECT_EQ(recorder.received().size(), 1u);
 }
 
 TEST(LcmPublisher, ThroughTheWorkerOnMemq) {
   lcm::LCM lcm("memq://");
-  int count = 0;
-  struct Handler {
-    int* count;
-    void onAny(const lcm::ReceiveBuffer*, const std::string&) { ++*count; }
-  } handler{&count};
-  lcm.subscribe("P3DX_.*", &Handler::onAny, &handler);
+  LcmRecorder recorder(lcm, "P3DX_.*");
   LcmPublisher publisher(lcm);
   {
     TelemetryWorker worker(publisher);
@@ -53,7 +45,28 @@ TEST(LcmPublisher, ThroughTheWorkerOnMemq) {
   }
   while (lcm.handleTimeout(0) > 0) {
   }
-  EXPECT_EQ(count, 3);
+  EXPECT_EQ(recorder.received().count("P3DX_STATE"), 1u);
+  EXPECT_EQ(recorder.received().count("P3DX_SONAR"), 1u);
+  EXPECT_EQ(recorder.received().count("P3DX_STATUS"), 1u);
+}
+
+TEST(LcmSubscription, UnsubscribesOnDestruction) {
+  lcm::LCM lcm("memq://");
+  int count = 0;
+  {
+    LcmSubscription sub(
+        lcm, ".*",
+        [&count](const std::string&, const void*, std::size_t, std::int64_t) { ++count; });
+    const std::uint8_t b[1] = {0};
+    lcm.publish("A", b, 1);
+    while (lcm.handleTimeout(0) > 0) {
+    }
+  }
+  const std::uint8_t b[1] = {0};
+  lcm.publish("A", b, 1);
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  EXPECT_EQ(count, 1);
 }
 
 TEST(LcmPublisher, BadUrlThrowsNamingIt) {

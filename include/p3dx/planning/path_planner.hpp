@@ -21,6 +21,9 @@ struct LegResult {
   PlanStatus status = PlanStatus::kNoPath;
   std::vector<Eigen::Vector2d> points;
   std::string message;
+  /// 0 when the leg was planned at the configured minimum cell; else the finer minimum cell
+  /// (px) the quadtree planner had to use to pass a narrow passage.
+  int refined_min_cell_px = 0;
 };
 
 /// A planner bound to one configuration space. Not thread-safe; one per thread.
@@ -30,9 +33,13 @@ class PathPlanner {
   virtual LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) = 0;
 };
 
-/// Quadtree decomposition + A* through free-leaf centroids (the original method).
+/// Quadtree decomposition + A* through free-leaf centroids (the original method). With
+/// refine_narrow, a leg that finds no path only because a passage is narrower than the minimum
+/// cell is retried with the cell halved, down to 1 px (see LegResult::refined_min_cell_px);
+/// without it, the original behaviour. Keeps a reference to cspace.
 /// @throws std::invalid_argument for min_cell_px < 1.
-std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px);
+std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px,
+                                                 bool refine_narrow = true);
 
 /// An OMPL geometric planner (RRT*, PRM, BIT*) in the same configuration space, time-limited,
 /// seeded. The result is simplified by OMPL and checked against the configuration space.

@@ -23,12 +23,12 @@ struct TimingParams {
 void validate(const TimingParams& params);
 
 /// Samples the curve in time. The result starts at the first knot with v = 0 and ends at the
-/// last knot with v = 0; t_k = k dt (the last sample at the end time, at least 1 ms after the
-/// previous one); theta is the heading of motion (continuous, then wrapped to (-pi, pi]);
-/// omega is the central difference of the unwrapped theta samples (one-sided at the ends), so
-/// it is consistent with them; |omega| <= max_omega, 0 <= v <= speed,
-/// |dv/dt| <= max_accel between samples; curvature = omega / v where v > 0 (0 in place turns);
-/// s is the arc length travelled.
+/// last knot with v = 0; t_k = k dt (the last sample at the arrival time, at most dt and at
+/// least 2 us after the previous one); theta is the heading of motion (continuous, then wrapped to
+/// (-pi, pi]); omega is the central difference of the unwrapped theta samples (one-sided at the
+/// ends), so it is consistent with them; |omega| <= max_omega, 0 <= v <= speed, |dv/dt| <=
+/// max_accel between samples; curvature = omega / v where v > 0 (0 in place turns); s is the arc
+/// length travelled.
 /// @throws std::invalid_argument for invalid params; TrajectoryError if the limits cannot be met.
 Trajectory timeParameterize(const PathCurve& curve, const TimingParams& params);
 

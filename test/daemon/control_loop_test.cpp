@@ -1,0 +1,285 @@
+// The control loop against a fake robot on a test clock: deadlines, overruns, link faults,
+// stop requests, no progress, and telemetry that never stalls the loop.
+#include "p3dx/daemon/control_loop.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/telemetry/memory_publisher.hpp"
+#include "p3dx/telemetry/telemetry_worker.hpp"
+
+namespace p3dx::daemon {
+namespace {
+
+// Simulated time that also moves when the fake robot "computes".
+class TestClock final : public robot::Clock {
+ public:
+  double now() const override { return now_; }
+  void sleepUntil(double t) override {
+    if (t > now_) now_ = t;
+  }
+  void advance(double dt) { now_ += dt; }
+
+ private:
+  double now_ = 0.0;
+};
+
+// An exact unicycle with scriptable faults; odometry = truth (odometry frame at the start).
+class FakeRobot final : public robot::RobotInterface {
+ public:
+  explicit FakeRobot(TestClock& clock) : clock_(clock) {}
+  robot::Status configure() override { return robot::Status::kOk; }
+  robot::Status activate() override { return robot::Status::kOk; }
+  robot::Status read(robot::RobotState& state) override {
+    integrate();
+    reads.push_back(clock_.now());
+    if (reads.size() == slow_cycle) clock_.advance(slow_seconds);  // an expensive cycle
+    const double t = clock_.now();
+    if (t >= fail_from && t < fail_until) return robot::Status::kError;
+    state.stamp_s = t;
+    state.odom = pose_;
+    state.v = cmd_.v;
+    state.omega = cmd_.omega;
+    state.bumped = t >= bump_at;
+    for (auto& s : state.sonar) s = {robot::kSonarMaxRange, t};
+    return robot::Status::kOk;
+  }
+  robot::Status write(const robot::VelocityCommand& c) override {
+    integrate();
+    commands.push_back(c);
+    command_times.push_back(clock_.now());
+    if (!frozen) cmd_ = c;
+    return robot::Status::kOk;
+  }
+  robot::Status deactivate() override { return robot::Status::kOk; }
+  std::string name() const override { return "fake"; }
+
+  const geometry::Pose2& pose() const { return pose_; }
+  std::vector<double> reads, command_times;
+  std::vector<robot::VelocityCommand> commands;
+  std::size_t slow_cycle = 0;  // 1-based read index that takes slow_seconds
+  double slow_seconds = 0.0;
+  double fail_from = 1e9, fail_until = 1e9;
+  double bump_at = 1e9;
+  bool frozen = false;  // ignores commands (a stuck robot)
+
+ private:
+  void integrate() {
+    const double dt = clock_.now() - last_t_;
+    last_t_ = clock_.now();
+    if (dt <= 0.0) return;
+    const double th = pose_.theta;
+    if (std::fabs(cmd_.omega) < 1e-9) {
+      pose_.x += cmd_.v * dt * std::cos(th);
+      pose_.y += cmd_.v * dt * std::sin(th);
+    } else {
+      const double r = cmd_.v / cmd_.omega;
+      pose_.theta = geometry::wrapAngle(th + cmd_.omega * dt);
+      pose_.x += r * (std::sin(th + cmd_.omega * dt) - std::sin(th));
+      pose_.y -= r * (std::cos(th + cmd_.omega * dt) - std::cos(th));
+    }
+  }
+  TestClock& clock_;
+  geometry::Pose2 pose_;
+  robot::VelocityCommand cmd_;
+  double last_t_ = 0.0;
+};
+
+// A straight 3 m reference along +x from (1, 2).
+trajectory::Trajectory line() {
+  trajectory::Trajectory t;
+  for (int i = 0; i <= 100; ++i) {
+    trajectory::Sample s;
+    s.t = 0.1 * i;
+    s.x = 1.0 + 0.03 * i;
+    s.y = 2.0;
+    s.v = 0.3;
+    s.s = 0.03 * i;
+    t.push_back(s);
+  }
+  return t;
+}
+
+struct Fixture {
+  TestClock clock;
+  FakeRobot robot{clock};
+  trajectory::Trajectory reference = line();
+  ControlConfig control;
+  SonarConfig sonar;
+  LoopOptions options;
+  std::atomic<bool> stop{false};
+  LoopWiring wiring() {
+    LoopWiring w;
+    w.robot = &robot;
+    w.clock = &clock;
+    w.reference = &reference;
+    w.goal = {4.0, 2.0};
+    w.initial_pose = {1.0, 2.0, 0.0};
+    w.stop = &stop;
+    return w;
+  }
+};
+
+TEST(ControlLoop, FollowsALineIntoTheGoalOnAbsoluteDeadlines) {
+  Fixture f;
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
+  EXPECT_LT(s.final_pose_error_m, f.control.goal_tolerance);
+  EXPECT_NEAR(f.robot.pose().x, 3.0, 0.15);  // odometry frame: 3 m from the start
+  EXPECT_EQ(s.loop.overruns, 0u);
+  EXPECT_DOUBLE_EQ(s.loop.lateness_max_s, 0.0);
+  ASSERT_GT(f.robot.reads.size(), 10u);
+  for (std::size_t i = 0; i < f.robot.reads.size(); ++i) {
+    EXPECT_NEAR(f.robot.reads[i], 0.1 * static_cast<double>(i), 1e-9) << "cycle " << i;
+  }
+  EXPECT_DOUBLE_EQ(f.robot.commands.back().v, 0.0);  // stopped at the end
+  EXPECT_DOUBLE_EQ(f.robot.commands.back().omega, 0.0);
+  EXPECT_EQ(s.loop.cycles, f.robot.reads.size());
+}
+
+TEST(ControlLoop, AnOverrunIsCountedAndTheScheduleRebased) {
+  Fixture f;
+  f.robot.slow_cycle = 5;       // the 5th cycle (t = 0.4) takes 0.25 s: 2.5 periods
+  f.robot.slow_seconds = 0.25;
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached);
+  EXPECT_EQ(s.loop.overruns, 1u);
+  // The missed slots (0.5, 0.6) are skipped, not run back to back: the next wake is 0.7, and
+  // every later one stays on the 0.1 s grid.
+  ASSERT_GT(f.robot.reads.size(), 8u);
+  EXPECT_NEAR(f.robot.reads[4], 0.4, 1e-9);
+  EXPECT_NEAR(f.robot.reads[5], 0.7, 1e-9);
+  EXPECT_NEAR(f.robot.reads[6], 0.8, 1e-9);
+}
+
+TEST(ControlLoop, ALostLinkStopsTheRobotThenTheRunResumes) {
+  Fixture f;
+  f.robot.fail_from = 2.0;
+  f.robot.fail_until = 3.0;
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
+  bool saw_fault = false;
+  for (std::size_t i = 0; i < f.robot.commands.size(); ++i) {
+    const double t = f.robot.command_times[i];
+    if (t >= 2.0 && t < 3.0) {
+      saw_fault = true;
+      EXPECT_DOUBLE_EQ(f.robot.commands[i].v, 0.0) << "moving on stale data at t = " << t;
+    }
+  }
+  EXPECT_TRUE(saw_fault);
+}
+
+TEST(ControlLoop, ALinkLostForLongerThanTheTimeoutFails) {
+  Fixture f;
+  f.robot.fail_from = 2.0;
+  f.options.link_timeout_s = 0.5;
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kFault);
+  EXPECT_EQ(s.fault, "link");
+  EXPECT_DOUBLE_EQ(f.robot.commands.back().v, 0.0);
+  EXPECT_LT(f.robot.reads.back(), 2.0 + 0.5 + 0.2);
+}
+
+TEST(ControlLoop, AStopRequestStopsTheRobot) {
+  Fixture f;
+  f.stop.store(true);
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kStopped);
+  ASSERT_FALSE(f.robot.commands.empty());
+  EXPECT_DOUBLE_EQ(f.robot.commands.back().v, 0.0);
+}
+
+TEST(ControlLoop, ABumperStopsTheRun) {
+  Fixture f;
+  f.robot.bump_at = 1.0;
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kFault);
+  EXPECT_EQ(s.fault, "bumper");
+  EXPECT_DOUBLE_EQ(f.robot.commands.back().v, 0.0);
+}
+
+TEST(ControlLoop, NoProgressIsAFailure) {
+  Fixture f;
+  f.robot.frozen = true;
+  f.control.no_progress_timeout = 2.0;
+  ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
+  const RunSummary s = loop.run();
+  EXPECT_EQ(s.outcome, RunOutcome::kNoProgress);
+  EXPECT_NEAR(s.duration_s, 2.0, 0.25);
+  EXPECT_DOUBLE_EQ(f.robot.commands.back().v, 0.0);
+}
+
+TEST(ControlLoop, PublishesEveryCycleOnTheLoopClock) {
+  Fixture f;
+  telemetry::MemoryPublisher publisher;
+  RunSummary s;
+  {
+    telemetry::TelemetryWorker worker(publisher, {4096, {}});
+    LoopWiring w = f.wiring();
+    w.telemetry = &worker;
+    s = ControlLoop(w, f.control, f.sonar, f.options).run();
+    ASSERT_TRUE(worker.flush(10.0));
+  }
+  const auto states = publisher.decoded<p3dx::state_t>(telemetry::kStateChannel);
+  ASSERT_EQ(states.size(), s.loop.cycles);
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    EXPECT_EQ(states[i].utime - states[i - 1].utime, 100000) << i;  // 10 Hz
+  }
+  EXPECT_EQ(publisher.count(telemetry::kSonarChannel), s.loop.cycles);
+  const auto status = publisher.decoded<p3dx::status_t>(telemetry::kStatusChannel);
+  ASSERT_GE(status.size(), static_cast<std::size_t>(s.duration_s));  // >= 1 Hz
+  EXPECT_EQ(status.back().mode, p3dx::status_t::MODE_DONE);
+  EXPECT_EQ(status.back().cycles, static_cast<std::int64_t>(s.loop.cycles));
+}
+
+// A publisher that blocks until released: a subscriber that stopped reading.
+class StalledPublisher final : public telemetry::Publisher {
+ public:
+  bool publish(const std::string&, const void*, std::size_t) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return released_; });
+    return true;
+  }
+  void release() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    released_ = true;
+    cv_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool released_ = false;
+};
+
+TEST(ControlLoop, AStalledPublisherNeverStallsTheLoop) {
+  Fixture plain;
+  const RunSummary reference = ControlLoop(plain.wiring(), plain.control, plain.sonar).run();
+
+  Fixture f;
+  StalledPublisher publisher;
+  telemetry::TelemetryWorker worker(publisher, {8, {}});
+  LoopWiring w = f.wiring();
+  w.telemetry = &worker;
+  const RunSummary s = ControlLoop(w, f.control, f.sonar, f.options).run();  // returns at all
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached);
+  EXPECT_GT(s.telemetry_dropped, 0u);
+  EXPECT_EQ(s.loop.cycles, reference.loop.cycles);  // the same run as without telemetry
+  EXPECT_DOUBLE_EQ(s.final_pose_error_m, reference.final_pose_error_m);
+  publisher.release();
+  worker.stop();
+}
+
+}  // namespace
+}  // namespace p3dx::daemon

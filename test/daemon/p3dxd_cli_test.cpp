@@ -1,0 +1,108 @@
+// p3dxd as a subprocess: every kind of invalid configuration is refused with a message naming
+// the key and the value and a non-zero exit status; a short fast run exits 0 and writes its
+// JSON summary.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+const std::string kSource = P3DX_SOURCE_DIR;
+const std::string kBinary = std::string(P3DX_BINARY_DIR) + "/apps/p3dxd/p3dxd";
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout + stderr
+};
+
+Result run(const std::string& args) {
+  Result r;
+  const std::string cmd = kBinary + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string writeConfig(const std::string& name, const std::string& extra) {
+  const std::string path = testing::TempDir() + "/p3dxd_cli_" + name + ".yaml";
+  std::ofstream out(path);
+  out << "map: " << kSource << "/maps/corridor_test.yaml\n"
+      << "waypoints: " << kSource << "/maps/corridor_test_mission.txt\n"
+      << "telemetry: {enabled: false}\n"
+      << "localization: {mode: odometry}\n"
+      << extra;
+  return path;
+}
+
+struct Case {
+  std::string name;
+  std::string extra;     // appended to the config file
+  std::string args;      // extra command line
+  std::string expected;  // substring of the output
+};
+
+TEST(P3dxdCli, InvalidConfigurationsAreNamedAndFail) {
+  const std::vector<Case> cases = {
+      {"rate", "control: {rate_hz: 500}\n", "", "control.rate_hz: 500 is out of range [1, 100]"},
+      {"unknown", "control: {speed: 1}\n", "", "control.speed: unknown key"},
+      {"toplevel", "colour: red\n", "", "colour: unknown key"},
+      {"type", "sim: {seed: abc}\n", "", "sim.seed: 'abc' is not an integer"},
+      {"enum", "driver: can\n", "", "driver: 'can' is not one of sim|serial|tcp"},
+      {"bool", "sim: {realtime: sometimes}\n", "", "sim.realtime: 'sometimes' is not a boolean"},
+      {"list", "initial_pose: [1]\n", "", "initial_pose: [1] is not a list of 3 numbers"},
+      {"nested", "localization: {mcl: {z_hit: 2}}\n", "",
+       "localization.mcl.z_hit: 2 is out of range [0, 1]"},
+      {"obstacle", "sim: {obstacles: [{at: [1, 1], size: 2}]}\n", "",
+       "sim.obstacles[0].size: unknown key"},
+      {"set", "", "--set control.v_ref=9", "control.v_ref: 9 is out of range"},
+      {"setunknown", "", "--set control.nope=1", "control.nope: unknown key"},
+      {"setsyntax", "", "--set control.v_ref", "expected key.path=value"},
+      {"map", "", "--map /nonexistent/map.yaml", "map: '/nonexistent/map.yaml' is not a readable"},
+      {"fastserial", "driver: serial\n", "--fast", "--fast: simulated time needs driver: sim"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run("--config " + writeConfig(c.name, c.extra) + " " + c.args);
+    EXPECT_NE(r.status, 0) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos)
+        << c.name << ": expected '" << c.expected << "' in: " << r.output;
+  }
+}
+
+TEST(P3dxdCli, AMissingConfigFileIsNamed) {
+  const Result r = run("--config /nonexistent/p3dx.yaml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("/nonexistent/p3dx.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(run("").status, 0);  // --config is required
+}
+
+TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
+  const std::string summary = testing::TempDir() + "/p3dxd_cli_summary.json";
+  std::remove(summary.c_str());
+  const Result r =
+      run("--config " + writeConfig("ok", "") + " --fast --seed 4 --summary " + summary);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("goal_reached"), std::string::npos) << r.output;
+  std::ifstream in(summary);
+  std::stringstream json;
+  json << in.rdbuf();
+  for (const char* key : {"\"goal_reached\": true", "\"final_error_m\"", "\"odometry_drift_m\"",
+                          "\"estimate_rms_m\"", "\"rms_cross_track_m\"", "\"max_cross_track_m\"",
+                          "\"collisions\": 0", "\"min_clearance_m\"", "\"duration_s\"",
+                          "\"cycles\"", "\"lateness_p99_s\"", "\"compute_p99_s\"",
+                          "\"overruns\""}) {
+    EXPECT_NE(json.str().find(key), std::string::npos) << key << " in " << json.str();
+  }
+}
+
+}  // namespace
