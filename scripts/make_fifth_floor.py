@@ -16,9 +16,8 @@ With --png also fifth_floor.png / corridor_test.png (greyscale, for looking at).
 script verifies, in the configuration space of the P3-DX (obstacles and unknown inflated by
 0.25 m robot radius + 0.05 m margin = 0.30 m; clearance as in p3dx::map::ConfigSpace: the
 distance between pixel centres minus half a pixel), that every waypoint is free, at least
-0.45 m from any non-free pixel, and that all waypoints are connected through the 10 x 10 px
-blocks (aligned on multiples of 10 px from the top-left corner, as the planner's quadtree
-minimum cells are) that are entirely free; it exits non-zero otherwise.
+0.45 m from any non-free pixel, and that all waypoints are connected through free
+configuration-space pixels; it exits non-zero otherwise.
 
 Pixel values (trinary, Nav2 map_server semantics with negate 0): 254 free, 0 occupied,
 205 unknown (outside the building). Occupancy p = (255 - v) / 255: 254 -> 0.004 < free_thresh
@@ -45,13 +44,10 @@ Layout of the fifth floor (all coordinates in metres):
   offices along the north corridor and a server room / offices on the east corridor.
 * Laboratory: x 6.55..14.55, y 6.55..12.55 (8 x 6 m), benches 0.6-0.8 m deep along its west,
   north and east walls, a short one on its south wall and a free-standing instrument rack at
-  x 8.3..9.1, y 9.9..10.7. Its door is a 1.8 m double door (two 0.9 m leaves, both open) in
-  the core's south wall at x 9.6..11.4 (centre x = 10.5), onto the south corridor. Why not a
-  single 0.9 m leaf: inflated by 0.30 m it leaves a free band of 0.3 m (6 px), narrower than
-  the planner's default 10 px minimum quadtree cell, so the quadtree planner (mixed cells at the
-  minimum size are blocked) would find the lab closed. 1.8 m leaves x 9.9..11.05 free (23 px),
-  which holds two whole 10 px cells (x 10.0..10.5 and 10.5..11.0) with 2 px to spare.
-  Office doors stay 0.9 m (they are not on the mission).
+  x 8.3..9.1, y 9.9..10.7. Its door is a single 0.9 m door in the core's south wall at
+  x 10.05..10.95 (centre x = 10.5), onto the south corridor, as real labs have. Inflated by
+  0.30 m it leaves a free band of 0.3 m (6 px), narrower than the planner's default 10 px minimum
+  quadtree cell: the quadtree planner passes it by refining its cells for that leg.
 * Furniture in the corridors: a filing cabinet 0.4 m deep, x 35.0..35.4, y 10.0..11.2, against
   the east corridor's outer wall (1.4 m passage left); a bench 0.4 m deep, x 15.0..17.0,
   y 20.0..20.4, in the north corridor (1.4 m passage left); a bench niche recessed into the
@@ -75,9 +71,9 @@ from collections import deque
 RES = 0.05  # m/px
 FREE, OCC, UNKNOWN = 254, 0, 205
 INFLATION = 0.30  # m, P3-DX radius 0.25 + margin 0.05
-MIN_CELL_PX = 10  # the planner's default minimum quadtree cell
+MIN_CELL_PX = 1  # connectivity per pixel: the planner refines its quadtree cells at doors
 WAYPOINT_CLEARANCE = 0.45  # m
-LAB_DOOR = (9.6, 11.4)  # m, x extent of the lab door in the core's south wall
+LAB_DOOR = (10.05, 10.95)  # m, x extent of the lab door (0.9 m) in the core's south wall
 
 
 class Grid:
@@ -235,7 +231,7 @@ def make_fifth_floor():
     # Laboratory x 6.55..14.55, y 6.55..12.55.
     g.wall(14.55, 6.55, 14.65, 12.65)  # east wall
     g.wall(6.55, 12.55, 14.65, 12.65)  # north wall
-    g.free(LAB_DOOR[0], 6.4, LAB_DOOR[1], 6.55)  # the lab's double door onto the south corridor
+    g.free(LAB_DOOR[0], 6.4, LAB_DOOR[1], 6.55)  # the lab's 0.9 m door onto the south corridor
     g.wall(6.55, 7.4, 7.35, 12.55)     # bench along the west wall (0.8 m deep)
     g.wall(7.35, 11.85, 13.75, 12.55)  # bench along the north wall (0.7 m)
     g.wall(13.75, 7.6, 14.55, 11.2)    # bench along the east wall (0.8 m)

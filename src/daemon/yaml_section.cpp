@@ -135,8 +135,12 @@ Section Section::child(const std::string& key) {
 
 void Section::finish() const {
   if (!node_ || !node_.IsMap()) return;
+  std::vector<std::string> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : render(kv.first);
+    // yaml-cpp keeps the first of two equal keys silently; a user means one of them.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail(key, "duplicate key");
+    seen.push_back(key);
     if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
       fail(key, "unknown key");
     }

@@ -4,7 +4,10 @@ set(P3DX_LCM_TYPES state_t sonar_t plan_t status_t)
 set(P3DX_LCM_DIR ${PROJECT_SOURCE_DIR}/lcmtypes)
 set(P3DX_LCM_GEN_DIR ${PROJECT_BINARY_DIR}/generated/lcmtypes)
 
-find_program(P3DX_LCM_GEN lcm-gen REQUIRED)
+find_program(P3DX_LCM_GEN lcm-gen)
+if(NOT P3DX_LCM_GEN)
+  message(FATAL_ERROR "lcm-gen not found: install liblcm-bin (scripts/setup)")
+endif()
 
 set(_lcm_files "")
 set(_lcm_hpps "")

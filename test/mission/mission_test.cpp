@@ -116,7 +116,7 @@ TEST(Mission, EveryPlannerAndInterpolationKeepsTheInvariants) {
   }
 }
 
-TEST(Mission, SplineOvershootIsRefinedNotEmitted) {
+TEST(Mission, SplineLoopAroundAPillarKeepsClearance) {
   // A slalom around the pillar with a tight limit on the turn rate: the not-a-knot spline
   // through sparse knots swings wide; the result must still keep clearance everywhere.
   const map::ConfigSpace cs = pillarRoom();

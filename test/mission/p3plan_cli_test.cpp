@@ -119,6 +119,19 @@ TEST_F(P3planCli, QuietAndOutputFile) {
   EXPECT_NEAR(vmax, 0.5, 1e-6);
 }
 
+TEST_F(P3planCli, BareImageUsesTheResolutionOption) {
+  room("room");
+  const std::string bare = dir_ + "bare.pgm";
+  ASSERT_EQ(std::rename((dir_ + "room.pgm").c_str(), bare.c_str()), 0);
+  // 100 x 60 px at 0.1 m/px is 10 x 6 m: (9, 5) is inside only at that resolution.
+  const std::string wps = file("wps.txt", "1 1\n9 5\n");
+  const CliRun r = run(bare + " " + wps + " --quiet --resolution 0.1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto traj = p3dx::trajectory::readCsv(file("bare.csv", r.out));
+  EXPECT_NEAR(traj.back().x, 9.0, 1e-6);
+  expectOneLineError(bare + " " + wps, {"waypoint 2 (9.00, 5.00)", "outside the map"});
+}
+
 TEST_F(P3planCli, EveryPlannerRunsFromTheCommandLine) {
   const std::string map = room("room");
   const std::string wps = file("wps.txt", "0.6 0.6\n4.4 2.4\n0.6 2.4\n");

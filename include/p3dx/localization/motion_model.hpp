@@ -11,12 +11,14 @@
 
 namespace p3dx::localization {
 
-/// Noise of the odometry motion model (AMCL odom_alpha1..4).
+/// Noise of the odometry motion model (AMCL odom_alpha1..4). Each alpha multiplies a squared
+/// motion term inside a standard deviation (AMCL's convention), e.g. a straight move of t
+/// metres gets a translation std of sqrt(alpha3) * t.
 struct MotionNoise {
-  double alpha1 = 0.05;  ///< rotation noise from rotation (rad/rad)
-  double alpha2 = 0.02;  ///< rotation noise from translation (rad/m)
-  double alpha3 = 0.05;  ///< translation noise from translation (m/m)
-  double alpha4 = 0.02;  ///< translation noise from rotation (m/rad)
+  double alpha1 = 0.05;  ///< rotation noise from rotation
+  double alpha2 = 0.02;  ///< rotation noise from translation (rad^2/m^2)
+  double alpha3 = 0.05;  ///< translation noise from translation
+  double alpha4 = 0.02;  ///< translation noise from rotation (m^2/rad^2)
 };
 
 /// An odometry increment decomposed as rotate (rot1), translate (trans), rotate (rot2).
