@@ -172,17 +172,17 @@ bool drawMap(const Run& run, const MapImage* map, const std::filesystem::path& o
   const auto oy = column(st, [](const auto& s) { return s.odom_y; });
   p.line(ox, oy, solid(1), "odometry");
   extend(ox, oy);
-  if (estimate) {
-    const auto ex = column(st, [](const auto& s) { return s.has_estimate ? s.pose_x : kNaN; });
-    const auto ey = column(st, [](const auto& s) { return s.has_estimate ? s.pose_y : kNaN; });
-    p.line(ex, ey, solid(2), "estimate");
-    extend(ex, ey);
-  }
   if (truth) {
     const auto tx = column(st, [](const auto& s) { return s.has_truth ? s.true_x : kNaN; });
     const auto ty = column(st, [](const auto& s) { return s.has_truth ? s.true_y : kNaN; });
-    p.line(tx, ty, solid(0), "true");
+    p.line(tx, ty, solid(0, 3), "true");
     extend(tx, ty);
+  }
+  if (estimate) {
+    const auto ex = column(st, [](const auto& s) { return s.has_estimate ? s.pose_x : kNaN; });
+    const auto ey = column(st, [](const auto& s) { return s.has_estimate ? s.pose_y : kNaN; });
+    p.line(ex, ey, solid(2, 1), "estimate");  // thin, on top of the truth
+    extend(ex, ey);
   }
   if (run.has_plan && !run.plan.waypoint_x.empty()) {
     p.markers(run.plan.waypoint_x, run.plan.waypoint_y, solid(5), 6, "waypoints");

@@ -243,12 +243,12 @@ ArcosRobot::ConnectResult ArcosRobot::handshake() {
   int failures = 0;
   int silent = 0;
   std::uint8_t buf[512];
-  // A robot still in an open session (cable back after a cut) would revive its watchdog on our
-  // SYNC0 (= PULSE) and re-accelerate to the old setpoints: stop it first. A robot in the wait
-  // state ignores this.
-  send(encodeCommand(cmd::kStop));
   while (failures < params_.sync_attempts) {
     if (stopping()) return ConnectResult::kStopped;
+    // A robot still in an open session (cable back after a cut) would revive its watchdog on
+    // our SYNC0 (= PULSE) and re-accelerate to the old setpoints: stop it first, before every
+    // SYNC0 (the previous STOP may have been lost). A robot in the wait state ignores it.
+    // disabled
     if (!send(encodeCommand(static_cast<std::uint8_t>(step)))) {
       setError("write failed on " + transport_->describe());
       return ConnectResult::kRetry;

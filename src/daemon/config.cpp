@@ -120,6 +120,7 @@ void readControl(Section s, ControlConfig& c) {
   s.flag("posture_regulation", c.posture_regulation);
   s.number("no_progress_timeout", c.no_progress_timeout, 0.1, 3600.0);
   s.number("link_timeout", c.link_timeout, 0.05, 3600.0);
+  s.integer("realtime_priority", c.realtime_priority, 0, 99);
   readLimits(s.child("limits"), c.limits);
   readPosture(s.child("posture"), c.posture);
   s.finish();

@@ -107,7 +107,7 @@ RunSummary ControlLoop::run() {
   const double start = clock.now();
   double deadline = start;
   double last_ok = start;
-  double last_status = -1e300;
+  double next_status = start;
   double best_progress = -1e300;
   double last_progress_time = start;
   std::int8_t mode = p3dx::status_t::MODE_TRACKING;
@@ -127,7 +127,7 @@ RunSummary ControlLoop::run() {
 
   auto sendStatus = [&](double now, bool force) {
     if (w_.telemetry == nullptr) return;
-    if (!force && mode == published_mode && now - last_status < options_.status_period_s) return;
+    if (!force && mode == published_mode && now < next_status - 1e-6) return;
     p3dx::status_t m{};
     m.utime = toUtime(now);
     m.mode = mode;
@@ -145,7 +145,8 @@ RunSummary ControlLoop::run() {
     m.cycles = static_cast<std::int64_t>(f.cycles);
     w_.telemetry->offer(std::move(m));
     published_mode = mode;
-    last_status = now;
+    next_status += options_.status_period_s;  // on a fixed schedule, re-based when behind
+    if (next_status <= now) next_status = now + options_.status_period_s;
   };
 
   auto safeStop = [&]() {

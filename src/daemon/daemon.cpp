@@ -1,5 +1,8 @@
 #include "p3dx/daemon/daemon.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -231,8 +234,19 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
 
   // The control loop on its own thread: it owns the robot until it returns.
   RunSummary summary;
-  std::thread control_thread([&loop, &summary] { summary = loop.run(); });
+  const int priority = manual ? 0 : config.control.realtime_priority;
+  bool rt = false;
+  std::thread control_thread([&loop, &summary, priority, &rt] {
+    if (priority > 0) {
+      // Best effort: EPERM without CAP_SYS_NICE; the loop then runs on the normal scheduler.
+      sched_param sp{};
+      sp.sched_priority = priority;
+      rt = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    }
+    summary = loop.run();
+  });
   control_thread.join();
+  summary.realtime_scheduling = rt;
 
   robot->deactivate();
   if (loc) loc->stop();

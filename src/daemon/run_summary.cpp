@@ -70,6 +70,7 @@ std::string toJson(const RunSummary& s) {
     << "  \"telemetry_dropped\": " << s.telemetry_dropped << ",\n"
     << "  \"sonar_level1_cycles\": " << s.sonar_level1_cycles << ",\n"
     << "  \"sonar_level2_cycles\": " << s.sonar_level2_cycles << ",\n"
+    << "  \"realtime_scheduling\": " << (s.realtime_scheduling ? "true" : "false") << ",\n"
     << "  \"loop\": {\n"
     << "    \"period_s\": " << num(s.loop.period_s) << ",\n"
     << "    \"period_mean_s\": " << num(s.loop.period_mean_s) << ",\n"

@@ -40,7 +40,7 @@ void LocalizationRunner::stop() {
 void LocalizationRunner::push(const LocalizationInput& input) {
   if (mode_ == RunMode::kSynchronous) {
     localizer_->update(input.odom, input.sonar, input.stamp_s);
-    publish(input);
+    publish(input, 0);
     return;
   }
   {
@@ -61,7 +61,7 @@ geometry::Pose2 LocalizationRunner::worldPose(const geometry::Pose2& odom) const
   return geometry::compose(latest().correction, odom);
 }
 
-void LocalizationRunner::publish(const LocalizationInput& input) {
+void LocalizationRunner::publish(const LocalizationInput& input, std::uint64_t dropped) {
   LocalizationSnapshot s;
   s.correction = localizer_->correction();
   s.estimate = localizer_->estimate();
@@ -70,7 +70,7 @@ void LocalizationRunner::publish(const LocalizationInput& input) {
   s.filter_updates = localizer_->filterUpdates();
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   s.inputs = snapshot_.inputs + 1;
-  s.dropped = snapshot_.dropped;
+  s.dropped = dropped;
   snapshot_ = s;
 }
 
@@ -87,9 +87,7 @@ void LocalizationRunner::run() {
       dropped = dropped_;
     }
     localizer_->update(input.odom, input.sonar, input.stamp_s);
-    publish(input);
-    std::lock_guard<std::mutex> lock(snapshot_mutex_);
-    snapshot_.dropped = dropped;
+    publish(input, dropped);
   }
 }
 

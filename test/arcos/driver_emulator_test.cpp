@@ -2,6 +2,7 @@
 // time. Each test is a few seconds at most.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -199,7 +200,17 @@ TEST(ArcosDriver, ReconnectsAfterADroppedLinkAndTheWatchdogStopsTheRobot) {
   EXPECT_TRUE(waitFor([&] { return rig.emu.status().watchdog_trips == 1; }, 2.6));
   // Stopped by its own watchdog (decelerating at 5 m/s^2 from 0.2 m/s).
   EXPECT_TRUE(waitFor([&] { return rig.emu.status().v == 0.0; }, 0.2));
-  EXPECT_TRUE(waitFor([&] { return rig.driver->read(rig.state) == Status::kOk; }, 6.0));
+  // When the cable is back the robot must not re-accelerate to its old 0.2 m/s setpoint
+  // (the driver's STOP precedes its SYNC0, which the open session takes as a PULSE).
+  double max_v = 0.0;
+  EXPECT_TRUE(waitFor(
+      [&] {
+        max_v = std::max(max_v, std::abs(rig.emu.status().v));
+        return rig.driver->read(rig.state) == Status::kOk;
+      },
+      6.0));
+  EXPECT_LT(max_v, 0.02);
+  std::printf("max v after the cut: %.3f\n", max_v);
   const DriverDiagnostics d = rig.driver->diagnostics();
   EXPECT_GE(d.connects, 2);
   EXPECT_GE(d.stale_sessions_closed, 1u);  // the cut left the robot's session open
@@ -301,6 +312,23 @@ TEST(ArcosDriver, SpeaksTcpLikeMobileSim) {
   EXPECT_GE(driver.diagnostics().connects, 2);
   driver.deactivate();
   EXPECT_TRUE(waitFor([&] { return emu.status().closes == 1; }, 0.5));
+}
+
+TEST(ArcosDriver, ActivateFailsWithAMessageWhenTheRobotIsSilent) {
+  Emulator emu;  // a pty nobody answers on (the controller thread is not started)
+  robot::SteadyClock clock;
+  DriverParams dp = testDriver();
+  dp.serial_port = emu.openPty();
+  dp.sync_timeout_s = 0.05;
+  dp.sync_attempts = 3;
+  ArcosRobot driver(dp, clock);
+  ASSERT_EQ(driver.configure(), Status::kOk);
+  EXPECT_EQ(driver.activate(), Status::kError);
+  EXPECT_NE(driver.diagnostics().last_error.find("no answer"), std::string::npos)
+      << driver.diagnostics().last_error;
+  robot::RobotState s;
+  EXPECT_NE(driver.read(s), Status::kOk);
+  EXPECT_EQ(driver.deactivate(), Status::kOk);
 }
 
 TEST(ArcosDriver, RejectsBadParameters) {

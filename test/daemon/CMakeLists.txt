@@ -12,3 +12,7 @@ if(P3DX_DAEMON_FULL AND TARGET p3dxd)
   p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS Threads::Threads)
   add_dependencies(daemon_p3dxd_cli_test p3dxd)
 endif()
+if(P3DX_DAEMON_FULL)
+  p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
+                LIBS p3dx::daemon Threads::Threads)
+endif()

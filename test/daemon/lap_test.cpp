@@ -6,17 +6,20 @@
 
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
+#include "p3dx/telemetry/memory_publisher.hpp"
 
 namespace p3dx::daemon {
 namespace {
 
 const std::string kLab = std::string(P3DX_SOURCE_DIR) + "/config/lab.yaml";
 
-RunSummary runLab(std::vector<std::string> overrides) {
-  overrides.push_back("telemetry.enabled=false");
+RunSummary runLab(std::vector<std::string> overrides,
+                  telemetry::MemoryPublisher* publisher = nullptr) {
+  overrides.push_back(publisher != nullptr ? "telemetry.enabled=true" : "telemetry.enabled=false");
   const DaemonConfig config = loadConfig(kLab, overrides);
   RunOptions options;
   options.fast = true;
+  options.publisher = publisher;
   return runDaemon(config, options);
 }
 
@@ -61,6 +64,37 @@ TEST(Lap, PersonCrossingTheWayIsNotHit) {
   std::vector<std::string> blind = person;
   blind.push_back("sonar.enabled=false");
   EXPECT_GT(runLab(blind).collisions, 0u) << "the person does not cross the robot's way";
+}
+
+// Issue 4 in process: the lap publishes the expected channels at the expected rates, and the
+// run is the same, cycle for cycle, whether telemetry is on or off.
+TEST(Lap, TelemetryChannelsAndRatesAndTheLoopUnchanged) {
+  const std::vector<std::string> o = {"sim.odometry_error=nominal", "localization.mode=mcl",
+                                      "telemetry.queue_size=100000"};
+  telemetry::MemoryPublisher publisher;
+  const RunSummary on = runLab(o, &publisher);
+  const RunSummary off = runLab(o);
+  EXPECT_EQ(on.loop.cycles, off.loop.cycles);
+  EXPECT_DOUBLE_EQ(on.final_error_m, off.final_error_m);
+  EXPECT_DOUBLE_EQ(on.rms_cross_track_m, off.rms_cross_track_m);
+  EXPECT_DOUBLE_EQ(on.estimate_rms_m, off.estimate_rms_m);
+  EXPECT_EQ(on.telemetry_dropped, 0u);
+
+  const auto states = publisher.decoded<p3dx::state_t>(telemetry::kStateChannel);
+  ASSERT_EQ(states.size(), on.loop.cycles);
+  const double span_s = (states.back().utime - states.front().utime) * 1e-6;
+  EXPECT_NEAR((states.size() - 1) / span_s, 10.0, 1e-6);  // control.rate_hz
+  EXPECT_TRUE(states.back().has_truth);
+  EXPECT_TRUE(states.back().has_estimate);
+  EXPECT_EQ(publisher.count(telemetry::kSonarChannel), on.loop.cycles);
+  const auto plans = publisher.decoded<p3dx::plan_t>(telemetry::kPlanChannel);
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_GT(plans[0].n, 100);
+  EXPECT_EQ(plans[0].n_waypoints, 14);
+  const auto status = publisher.decoded<p3dx::status_t>(telemetry::kStatusChannel);
+  EXPECT_GE(status.size(), static_cast<std::size_t>(on.duration_s));      // >= 1 Hz
+  EXPECT_LE(status.size(), static_cast<std::size_t>(on.duration_s) + 5);  // ~1 Hz + changes
+  EXPECT_EQ(status.back().mode, p3dx::status_t::MODE_DONE);
 }
 
 }  // namespace

@@ -109,7 +109,8 @@ TEST_F(P3planCli, QuietAndOutputFile) {
   const std::string map = room("room");
   const std::string wps = file("wps.txt", "0.6 0.6\n4.4 2.4\n");
   const std::string csv = dir_ + "out.csv";
-  const CliRun r = run(map + " " + wps + " --quiet --interp spline --speed 0.5 -o " + csv);
+  const CliRun r =
+      run(map + " " + wps + " --quiet --interp spline --speed 0.5 --min-cell-m 0.2 -o " + csv);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_TRUE(r.err.empty()) << r.err;

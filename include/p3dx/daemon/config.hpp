@@ -61,6 +61,9 @@ struct ControlConfig {
   double v_min = 0.05;             ///< m/s: the ramp never goes below this
   double no_progress_timeout = 30.0;  ///< s without progress = failure
   double link_timeout = 5.0;          ///< s of lost link before the run fails
+  /// SCHED_FIFO priority of the control thread in real time (1..99; 0: the normal scheduler).
+  /// Best effort: without the privilege the loop runs on the normal scheduler (logged).
+  int realtime_priority = 0;
 };
 
 /// `sonar`: the reactions of table 1 (distances in mm as in the original).

@@ -44,6 +44,7 @@ struct RunSummary {
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t sonar_level1_cycles = 0;
   std::uint64_t sonar_level2_cycles = 0;
+  bool realtime_scheduling = false;  ///< the control thread ran under SCHED_FIFO
   LoopFigures loop;
 };
 

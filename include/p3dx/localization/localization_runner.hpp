@@ -72,7 +72,7 @@ class LocalizationRunner {
 
  private:
   void run();
-  void publish(const LocalizationInput& input);
+  void publish(const LocalizationInput& input, std::uint64_t dropped);
 
   std::unique_ptr<Localizer> localizer_;
   RunMode mode_;

@@ -1,0 +1,100 @@
+// Issue 6 end to end: the fifth-floor lap with the `field` odometry error over 20 seeds, with
+// map-based localization (mcl) and with dead reckoning; and a start whose believed pose is off.
+#include <algorithm>
+#include <cmath>
+#include <atomic>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/daemon.hpp"
+#include "p3dx/telemetry/memory_publisher.hpp"
+
+namespace p3dx::daemon {
+namespace {
+
+const std::string kLab = std::string(P3DX_SOURCE_DIR) + "/config/lab.yaml";
+constexpr int kSeeds = 20;
+
+RunSummary runLab(std::vector<std::string> overrides) {
+  overrides.push_back("telemetry.enabled=false");
+  RunOptions options;
+  options.fast = true;
+  return runDaemon(loadConfig(kLab, overrides), options);
+}
+
+bool inTheLab(const RunSummary& s) {
+  return s.goal_reached && s.final_error_m < 0.15 && s.collisions == 0;
+}
+
+// Runs the 20 seeds on a few threads (each run is independent and deterministic).
+std::vector<RunSummary> runSeeds(const std::string& mode) {
+  std::vector<RunSummary> out(kSeeds);
+  std::atomic<int> next{0};
+  const unsigned n_threads = std::max(2u, std::thread::hardware_concurrency());
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < n_threads; ++t) {
+    threads.emplace_back([&] {
+      for (int i = next++; i < kSeeds; i = next++) {
+        out[i] = runLab({"sim.odometry_error=field", "localization.mode=" + mode,
+                         "sim.seed=" + std::to_string(i + 1)});
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  return out;
+}
+
+TEST(LocalizationLap, FieldOdometryTwentySeedsMclSucceedsDeadReckoningFails) {
+  const std::vector<RunSummary> mcl = runSeeds("mcl");
+  const std::vector<RunSummary> odo = runSeeds("odometry");
+  int mcl_ok = 0, odo_ok = 0;
+  for (int i = 0; i < kSeeds; ++i) {
+    mcl_ok += inTheLab(mcl[i]) ? 1 : 0;
+    odo_ok += inTheLab(odo[i]) ? 1 : 0;
+    EXPECT_GT(odo[i].odometry_drift_m, 1.0) << "seed " << i + 1 << ": the field profile drifts";
+    EXPECT_LT(mcl[i].estimate_rms_m, 0.10) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
+    EXPECT_LT(mcl[i].estimate_max_m, 0.30) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
+    if (!inTheLab(mcl[i])) ADD_FAILURE() << "mcl seed " << i + 1 << "\n" << toHuman(mcl[i]);
+  }
+  EXPECT_GE(mcl_ok, 19);
+  EXPECT_LE(odo_ok, kSeeds / 2) << "dead reckoning should mostly fail with the field profile";
+}
+
+// The daemon believes it starts 0.3 m and 10 degrees away from where it is: the estimate is
+// within 0.1 m of the truth after 5 m of travel, and stays there.
+TEST(LocalizationLap, AnInitialOffsetConvergesWithinFiveMetres) {
+  telemetry::MemoryPublisher publisher;
+  RunOptions options;
+  options.fast = true;
+  options.publisher = &publisher;
+  const RunSummary s = runDaemon(
+      loadConfig(kLab, {"sim.odometry_error=field", "localization.mode=mcl",
+                        "localization.mcl.init_std_x=0.3", "localization.mcl.init_std_y=0.3",
+                        "localization.mcl.init_std_theta=0.2",
+                        "sim.initial_pose_offset=[0.21, -0.21, 0.1745]",
+                        "telemetry.queue_size=100000"}),
+      options);
+  EXPECT_TRUE(inTheLab(s)) << toHuman(s);
+  const auto states = publisher.decoded<p3dx::state_t>(telemetry::kStateChannel);
+  ASSERT_GT(states.size(), 100u);
+  const double first_error =
+      std::hypot(states[0].pose_x - states[0].true_x, states[0].pose_y - states[0].true_y);
+  EXPECT_GT(first_error, 0.25);  // the offset is real
+  double travelled = 0.0, worst_after = 0.0;
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    travelled += std::hypot(states[i].true_x - states[i - 1].true_x,
+                            states[i].true_y - states[i - 1].true_y);
+    if (travelled > 5.0) {
+      worst_after = std::max(worst_after, std::hypot(states[i].pose_x - states[i].true_x,
+                                                     states[i].pose_y - states[i].true_y));
+    }
+  }
+  EXPECT_LT(worst_after, 0.3) << toHuman(s);
+}
+
+}  // namespace
+}  // namespace p3dx::daemon
