@@ -98,6 +98,20 @@ int lap(const std::map<std::string, std::string>& kv) {
     if (kv.count("odometry_error")) sim::parseOdometryErrorKind(kv.at("odometry_error"), kind);
     sp.odometry = sim::odometryErrorPreset(kind);
     sp.initial_pose = start;
+    if (get(kv, "people", 0.0) != 0.0) {
+      // People walking up and down three corridors (the robot does not avoid them here:
+      // collisions count, the estimate error is the point).
+      auto person = [](double ax, double ay, double bx, double by, double delay) {
+        sim::Person walker;
+        walker.a = {ax, ay};
+        walker.b = {bx, by};
+        walker.speed = 1.0;
+        walker.start_delay = delay;
+        return walker;
+      };
+      sp.people = {person(14.0, 5.0, 30.0, 5.0, 0.0), person(34.0, 9.0, 34.0, 18.0, 20.0),
+                   person(30.0, 20.0, 8.0, 20.0, 40.0)};
+    }
     if (trace.is_open()) {
       opt.trace = [&](double t, const geometry::Pose2& a, const geometry::Pose2& b,
                       const geometry::Pose2& c) {
@@ -162,8 +176,10 @@ int maps(const std::map<std::string, std::string>& kv) {
     std::vector<double> endpoint_d;
     int better[4] = {0, 0, 0, 0};
     int ties[4] = {0, 0, 0, 0};
-    const geometry::Pose2 offsets[4] = {
-        {0.2, 0.0, 0.0}, {0.0, 0.2, 0.0}, {0.0, 0.0, 5.0 * geometry::kPi / 180.0}, {-0.2, 0.0, 0.0}};
+    const geometry::Pose2 offsets[4] = {{0.2, 0.0, 0.0},
+                                        {0.0, 0.2, 0.0},
+                                        {0.0, 0.0, 5.0 * geometry::kPi / 180.0},
+                                        {-0.2, 0.0, 0.0}};
     for (int tries = 0; tries < 200000 && poses < 400; ++tries) {
       const int c = uc(rng), r = ur(rng);
       if (grid.at(c, r) != map::CellState::kFree) continue;

@@ -248,7 +248,7 @@ ArcosRobot::ConnectResult ArcosRobot::handshake() {
     // A robot still in an open session (cable back after a cut) would revive its watchdog on
     // our SYNC0 (= PULSE) and re-accelerate to the old setpoints: stop it first, before every
     // SYNC0 (the previous STOP may have been lost). A robot in the wait state ignores it.
-    // disabled
+    if (step == 0) send(encodeCommand(cmd::kStop));
     if (!send(encodeCommand(static_cast<std::uint8_t>(step)))) {
       setError("write failed on " + transport_->describe());
       return ConnectResult::kRetry;

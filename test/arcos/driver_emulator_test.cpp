@@ -210,7 +210,6 @@ TEST(ArcosDriver, ReconnectsAfterADroppedLinkAndTheWatchdogStopsTheRobot) {
       },
       6.0));
   EXPECT_LT(max_v, 0.02);
-  std::printf("max v after the cut: %.3f\n", max_v);
   const DriverDiagnostics d = rig.driver->diagnostics();
   EXPECT_GE(d.connects, 2);
   EXPECT_GE(d.stale_sessions_closed, 1u);  // the cut left the robot's session open

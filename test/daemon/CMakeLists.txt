@@ -16,3 +16,6 @@ if(P3DX_DAEMON_FULL)
   p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
                 LIBS p3dx::daemon Threads::Threads)
 endif()
+if(P3DX_DAEMON_FULL)
+  p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon)
+endif()

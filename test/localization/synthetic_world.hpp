@@ -71,7 +71,7 @@ inline OccupancyGrid lCorridor(double a, double b, double width) {
 struct SonarCaster {
   double half_angle = 12.5 * geometry::kPi / 180.0;
   int rays = 7;
-  double specular_deg = 65.0;  // incidence beyond this: the ray returns no echo
+  double specular_deg = 60.0;  // incidence beyond this: the ray returns no echo
   double noise_std = 0.01;
   double max_range = robot::kSonarMaxRange;
 
