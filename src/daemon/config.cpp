@@ -117,6 +117,9 @@ void readControl(Section s, ControlConfig& c) {
   s.number("settle_time", c.settle_time, 0.0, 600.0);
   s.number("end_decel", c.end_decel, 0.01, 10.0);
   s.number("v_min", c.v_min, 0.0, 1.0);
+  s.number("pivot_min_angle", c.pivot_min_angle, 0.0, geometry::kPi);
+  s.number("pivot_tolerance", c.pivot_tolerance, 0.001, 1.0);
+  s.number("pivot_gain", c.pivot_gain, 0.01, 100.0);
   s.flag("posture_regulation", c.posture_regulation);
   s.number("no_progress_timeout", c.no_progress_timeout, 0.1, 3600.0);
   s.number("link_timeout", c.link_timeout, 0.05, 3600.0);

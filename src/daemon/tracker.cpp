@@ -21,6 +21,26 @@ Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d&
                                 std::to_string(reference_.size()));
   }
   total_length_ = reference_.back().s - reference_.front().s;
+  // Runs of samples at one position (turns on the spot), and the first one ahead of each sample.
+  const std::size_t n = reference_.size();
+  pivot_end_.resize(n);
+  next_pivot_.assign(n + 1, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t j = i;
+    while (j + 1 < n && std::hypot(reference_[j + 1].x - reference_[i].x,
+                                   reference_[j + 1].y - reference_[i].y) < 1e-4) {
+      ++j;
+    }
+    pivot_end_[i] = j;
+  }
+  for (std::size_t i = n; i-- > 0;) {
+    const std::size_t j = pivot_end_[i];
+    const bool pivot =
+        j > i && j + 1 < n &&
+        std::fabs(geometry::wrapAngle(reference_[j].theta - reference_[i].theta)) >=
+            control_.pivot_min_angle;
+    next_pivot_[i] = pivot ? i : next_pivot_[i + 1];
+  }
 }
 
 TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& state,
@@ -28,10 +48,24 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   TrackOutput out;
   const std::size_t last = reference_.size() - 1;
 
-  // (2) The nearest reference sample, searched forward from the last one.
-  const control::NearestPointResult near =
-      control::nearestPoint(search_, reference_, pose, control_.search);
-  search_ = near.state;
+  // (2) The nearest reference sample, searched forward from the last one (not while turning on
+  // a corner: the search would stay on the run's first sample anyway).
+  if (phase_ == TrackPhase::kPivoting) {
+    const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
+    if (std::fabs(err) < control_.pivot_tolerance) {
+      phase_ = TrackPhase::kTracking;
+      search_.index = pivot_to_;
+    }
+  }
+  if (phase_ != TrackPhase::kPivoting) {
+    search_ = control::nearestPoint(search_, reference_, pose, control_.search).state;
+    const std::size_t p = next_pivot_[search_.index];
+    if (phase_ == TrackPhase::kTracking && p < reference_.size() && search_.index >= p) {
+      phase_ = TrackPhase::kPivoting;  // on the corner: stop and turn
+      pivot_to_ = pivot_end_[p];
+      search_.index = p;
+    }
+  }
   out.ref_index = search_.index;
   out.ref = reference_[search_.index];
   out.goal_distance = (Eigen::Vector2d(pose.x, pose.y) - goal_).norm();
@@ -74,6 +108,16 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   control::Twist desired;
   if (phase_ == TrackPhase::kDone) {
     desired = {};
+  } else if (phase_ == TrackPhase::kPivoting) {
+    const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
+    desired = {0.0, control_.pivot_gain * err};
+    const control::TrackingErrors e =
+        control::trackingErrors(control::referenceFromSample(out.ref), pose);
+    out.e_x = e.e_x;
+    out.e_y = e.e_y;
+    out.e_theta = err;
+    out.v_ref = 0.0;
+    out.omega_ref = desired.omega;
   } else if (phase_ == TrackPhase::kRegulating) {
     // Into the goal position; the heading of the last sample (the lab's direction).
     const geometry::Pose2 goal_pose{goal_.x(), goal_.y(), reference_.back().theta};
@@ -91,7 +135,9 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
     // (3)-(5) Constant cruise speed, ramped down into the last sample; omega_ref from the
     // path's curvature at that speed (the same path whatever the speed).
     double v_ref = control_.v_ref;
-    const double ramp = std::sqrt(2.0 * control_.end_decel * std::max(0.0, remaining));
+    const std::size_t p = next_pivot_[search_.index];
+    const double to_stop = p < reference_.size() ? reference_[p].s - out.ref.s : remaining;
+    const double ramp = std::sqrt(2.0 * control_.end_decel * std::max(0.0, to_stop));
     v_ref = std::max(std::min(v_ref, ramp), std::min(control_.v_min, control_.v_ref));
     control::Reference ref = control::referenceFromSample(out.ref);
     ref.v = v_ref;

@@ -59,6 +59,9 @@ struct ControlConfig {
   double settle_time = 3.0;        ///< s inside goal_tolerance before the run ends anyway
   double end_decel = 0.25;         ///< m/s^2: speed ramp into the last sample
   double v_min = 0.05;             ///< m/s: the ramp never goes below this
+  double pivot_min_angle = 0.1;    ///< rad: smaller turns on the spot are driven through
+  double pivot_tolerance = 0.05;   ///< rad: a turn on the spot ends within this of its heading
+  double pivot_gain = 2.0;         ///< 1/s: omega = gain * heading error while pivoting
   double no_progress_timeout = 30.0;  ///< s without progress = failure
   double link_timeout = 5.0;          ///< s of lost link before the run fails
   /// SCHED_FIFO priority of the control thread in real time (1..99; 0: the normal scheduler).

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -21,6 +22,7 @@ namespace p3dx::daemon {
 /// Where the tracker is in the run.
 enum class TrackPhase {
   kTracking,    ///< following the reference
+  kPivoting,    ///< stopped on a corner of the reference, turning on the spot to its new heading
   kRegulating,  ///< past the last sample, regulating into the goal
   kDone,        ///< within the goal tolerance: the command is zero
 };
@@ -42,6 +44,11 @@ struct TrackOutput {
 };
 
 /// The tracker. Construction validates; step() is real-time safe (no allocation, no throw).
+///
+/// Corners: the planner turns on the spot at a polyline vertex (a run of samples at one position
+/// whose heading changes). A nearest-point search cannot walk through such a run (every sample
+/// is equally near), so the tracker ramps the speed down into the vertex, stops there, turns to
+/// the heading at the end of the run (kPivoting), and tracks on from the run's last sample.
 class Tracker {
  public:
   /// @param reference at least two samples, in the world frame.
@@ -67,6 +74,9 @@ class Tracker {
   SonarConfig sonar_;
   double period_s_;
   double total_length_ = 0.0;
+  std::vector<std::size_t> next_pivot_;  // first turn-on-the-spot run at or after each sample
+  std::vector<std::size_t> pivot_end_;   // last sample of the run starting at each sample
+  std::size_t pivot_to_ = 0;             // while kPivoting: the run's last sample
   control::NearestPointState search_;
   TrackPhase phase_ = TrackPhase::kTracking;
   double regulating_since_ = 0.0;
