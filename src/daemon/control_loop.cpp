@@ -242,11 +242,12 @@ RunSummary ControlLoop::run() {
         mode = p3dx::status_t::MODE_DONE;
         finished = true;
       } else {
-        // Progress: arc length while tracking, then the distance to the goal shrinking.
+        // Progress: arc length along the reference, then (regulating) the distance to the goal
+        // shrinking. A turn on the spot is short; it is not progress, nor a failure.
         const double total = w_.reference->back().s;
-        const double metric = out.phase == TrackPhase::kTracking
-                                  ? out.progress * total
-                                  : total + 10.0 - out.goal_distance;
+        const double metric = out.phase == TrackPhase::kRegulating
+                                  ? total + 10.0 - out.goal_distance
+                                  : out.progress * total;
         if (metric > best_progress + 0.05) {
           best_progress = metric;
           last_progress_time = wake;
