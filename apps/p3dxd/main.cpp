@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
@@ -73,6 +73,9 @@ std::string absolute(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::atomic<bool> stop{false};
+  SignalWatcher signals(stop);  // first: before any other thread starts, and as early as can be
+
   CLI::App app{"p3dxd: drives a Pioneer P3-DX (or its simulator) along a planned mission"};
   std::string config_path;
   std::vector<std::string> overrides;
@@ -85,7 +88,8 @@ int main(int argc, char** argv) {
   app.add_option("--map", map_path, "occupancy map (overrides `map`)");
   app.add_option("--waypoints", waypoints_path, "waypoints file (overrides `waypoints`)");
   app.add_flag("--fast", fast, "simulated time, as fast as the CPU goes (driver: sim only)");
-  app.add_option("--seed", seed, "simulation seed (overrides sim.seed)")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "simulation seed (overrides sim.seed)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--summary", summary_path, "write the JSON run summary to FILE");
   app.add_option("--record", record_path, "record the telemetry into an LCM log FILE");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
@@ -107,9 +111,6 @@ int main(int argc, char** argv) {
     std::cerr << "p3dxd: " << e.what() << "\n";
     return kExitConfig;
   }
-
-  std::atomic<bool> stop{false};
-  SignalWatcher signals(stop);  // before any other thread starts
 
   p3dx::daemon::RunOptions options;
   options.fast = fast;

@@ -237,6 +237,13 @@ int main(int argc, char** argv) {
                     "planner quadtree: min cell %d px (%.2f m), %d leaves, %d free\n",
                     opt.min_cell_px, opt.min_cell_px * res_m, result.quadtree_leaves,
                     result.quadtree_free_leaves);
+      for (const auto& leg : result.refined_legs) {
+        diag << buf;  // the line before, then this leg's
+        std::snprintf(buf, sizeof buf,
+                      "planner quadtree: leg %d passes a passage narrower than the minimum cell "
+                      "with %d px cells\n",
+                      leg.leg, leg.min_cell_px);
+      }
     } else {
       std::snprintf(buf, sizeof buf, "planner %s: %.2f s per leg, seed %u\n", planner_name.c_str(),
                     opt.ompl_time_limit, opt.ompl_seed);

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       "p99 %.1f us max %.1f us, compute p50 %.1f us p99 %.1f us max %.1f us, overruns %llu\n",
       rate.c_str(), s.duration_s, static_cast<unsigned long long>(l.cycles),
       s.realtime_scheduling ? "yes" : "no", l.period_mean_s, l.lateness_p50_s * 1e6,
-      l.lateness_p99_s * 1e6, l.lateness_max_s * 1e6, l.compute_p50_s * 1e6,
-      l.compute_p99_s * 1e6, l.compute_max_s * 1e6, static_cast<unsigned long long>(l.overruns));
+      l.lateness_p99_s * 1e6, l.lateness_max_s * 1e6, l.compute_p50_s * 1e6, l.compute_p99_s * 1e6,
+      l.compute_max_s * 1e6, static_cast<unsigned long long>(l.overruns));
   return 0;
 }

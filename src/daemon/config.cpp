@@ -329,7 +329,8 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
     std::vector<double> p;
     s.numbers("initial_pose", p, 3);
     if (p[2] < -10.0 || p[2] > 10.0) {
-      s.fail("initial_pose", render(s.take("initial_pose")) + ": theta is out of range [-10, 10] rad");
+      s.fail("initial_pose",
+             render(s.take("initial_pose")) + ": theta is out of range [-10, 10] rad");
     }
     c.initial_pose = geometry::Pose2{p[0], p[1], p[2]};
   } else {
@@ -346,7 +347,8 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
     bool ok = false;
     for (int b : bauds) ok = ok || b == c.serial.baud;
     if (!ok) {
-      ser.fail("baud", std::to_string(c.serial.baud) + " is not one of 9600|19200|38400|57600|115200");
+      ser.fail("baud",
+               std::to_string(c.serial.baud) + " is not one of 9600|19200|38400|57600|115200");
     }
   }
   {

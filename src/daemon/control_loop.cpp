@@ -13,7 +13,9 @@ namespace p3dx::daemon {
 
 namespace {
 
-std::int64_t toUtime(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e6)); }
+std::int64_t toUtime(double t_s) {
+  return static_cast<std::int64_t>(std::llround(t_s * 1e6));
+}
 
 const trajectory::Trajectory& requireParts(const LoopWiring& w) {
   if (w.robot == nullptr || w.clock == nullptr || w.reference == nullptr) {
@@ -88,8 +90,7 @@ ControlLoop::ControlLoop(const LoopWiring& wiring, const ControlConfig& control,
       control_(control),
       sonar_(sonar),
       options_(options),
-      tracker_(requireParts(wiring), wiring.goal, control, sonar,
-               1.0 / control.rate_hz) {}
+      tracker_(requireParts(wiring), wiring.goal, control, sonar, 1.0 / control.rate_hz) {}
 
 RunSummary ControlLoop::run() {
   using SteadyTime = std::chrono::steady_clock;
@@ -182,7 +183,10 @@ RunSummary ControlLoop::run() {
     } else if (state.stop_button || state.bumped || state.stalled || !state.motors_enabled) {
       safeStop();
       mode = p3dx::status_t::MODE_FAULT;
-      fault = state.stop_button ? "stop button" : state.bumped ? "bumper" : state.stalled ? "stall" : "motors disabled";
+      fault = state.stop_button ? "stop button"
+              : state.bumped    ? "bumper"
+              : state.stalled   ? "stall"
+                                : "motors disabled";
       sum.outcome = RunOutcome::kFault;
       break;
     } else {

@@ -155,7 +155,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     }
   } else {
     arcos::DriverParams dp;
-    dp.link = config.driver == DriverKind::kSerial ? arcos::LinkKind::kSerial : arcos::LinkKind::kTcp;
+    dp.link =
+        config.driver == DriverKind::kSerial ? arcos::LinkKind::kSerial : arcos::LinkKind::kTcp;
     dp.serial_port = config.serial.port;
     dp.serial_baud = config.serial.baud;
     dp.tcp_host = config.tcp.host;
@@ -173,10 +174,9 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
                       (simulator != nullptr ? ": " + simulator->lastError() : std::string()));
   }
   if (robot->activate() != robot::Status::kOk) {
-    const std::string why =
-        simulator != nullptr
-            ? simulator->lastError()
-            : static_cast<arcos::ArcosRobot&>(*robot).diagnostics().last_error;
+    const std::string why = simulator != nullptr
+                                ? simulator->lastError()
+                                : static_cast<arcos::ArcosRobot&>(*robot).diagnostics().last_error;
     throw DaemonError("robot " + robot->name() + ": activate failed: " + why);
   }
 
@@ -187,9 +187,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
         static_cast<std::uint64_t>(config.localization.seed) * 1000003ull + config.sim.params.seed;
     auto filter = std::make_unique<localization::ParticleFilter>(grid, config.localization.mcl,
                                                                  mission.initial_pose, seed);
-    const auto mode = manual || !config.localization.threaded
-                          ? localization::RunMode::kSynchronous
-                          : localization::RunMode::kThreaded;
+    const auto mode = manual || !config.localization.threaded ? localization::RunMode::kSynchronous
+                                                              : localization::RunMode::kThreaded;
     loc = std::make_unique<localization::LocalizationRunner>(std::move(filter), mode);
     loc->start();
   }

@@ -21,16 +21,17 @@ void DurationHistogram::add(double seconds) {
 
 double DurationHistogram::quantile(double q) const {
   if (count_ == 0) return 0.0;
-  const auto rank = static_cast<std::uint64_t>(
-      std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
+  const auto rank =
+      static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
   std::uint64_t seen = 0;
   for (std::size_t i = 0; i < bins_.size(); ++i) {
     seen += bins_[i];
     if (seen >= std::max<std::uint64_t>(rank, 1)) {
       // Upper edge of the bin, never above the exact maximum.
-      const double edge = i < static_cast<std::size_t>(kFineBins)
-                              ? (static_cast<double>(i) + 1.0) * 1e-6
-                              : kFineBins * 1e-6 + (static_cast<double>(i - kFineBins) + 1.0) * 1e-3;
+      const double edge =
+          i < static_cast<std::size_t>(kFineBins)
+              ? (static_cast<double>(i) + 1.0) * 1e-6
+              : kFineBins * 1e-6 + (static_cast<double>(i - kFineBins) + 1.0) * 1e-3;
       return std::min(edge, max_);
     }
   }

@@ -88,20 +88,20 @@ std::string toJson(const RunSummary& s) {
 
 std::string toHuman(const RunSummary& s) {
   char buf[1024];
-  std::snprintf(
-      buf, sizeof buf,
-      "p3dxd: %s%s%s (%s, %s)\n"
-      "  final error %.3f m, odometry drift %.3f m, estimate rms %.3f / max %.3f m\n"
-      "  cross-track rms %.3f / max %.3f m, collisions %llu, min clearance %.3f m\n"
-      "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
-      "compute p99 %.1f us, overruns %llu\n",
-      outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(), s.driver.c_str(),
-      s.localization.c_str(), s.final_error_m, s.odometry_drift_m, s.estimate_rms_m,
-      s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
-      static_cast<unsigned long long>(s.collisions), s.min_clearance_m, s.duration_s,
-      s.distance_m, static_cast<unsigned long long>(s.loop.cycles), s.loop.lateness_p50_s * 1e6,
-      s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6, s.loop.compute_p99_s * 1e6,
-      static_cast<unsigned long long>(s.loop.overruns));
+  std::snprintf(buf, sizeof buf,
+                "p3dxd: %s%s%s (%s, %s)\n"
+                "  final error %.3f m, odometry drift %.3f m, estimate rms %.3f / max %.3f m\n"
+                "  cross-track rms %.3f / max %.3f m, collisions %llu, min clearance %.3f m\n"
+                "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
+                "compute p99 %.1f us, overruns %llu\n",
+                outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(),
+                s.driver.c_str(), s.localization.c_str(), s.final_error_m, s.odometry_drift_m,
+                s.estimate_rms_m, s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
+                static_cast<unsigned long long>(s.collisions), s.min_clearance_m, s.duration_s,
+                s.distance_m, static_cast<unsigned long long>(s.loop.cycles),
+                s.loop.lateness_p50_s * 1e6, s.loop.lateness_p99_s * 1e6,
+                s.loop.lateness_max_s * 1e6, s.loop.compute_p99_s * 1e6,
+                static_cast<unsigned long long>(s.loop.overruns));
   return buf;
 }
 

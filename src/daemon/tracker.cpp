@@ -8,8 +8,12 @@ namespace p3dx::daemon {
 
 namespace {
 
-control::Twist toTwist(const robot::VelocityCommand& c) { return {c.v, c.omega}; }
-robot::VelocityCommand toCommand(const control::Twist& t) { return {t.v, t.omega}; }
+control::Twist toTwist(const robot::VelocityCommand& c) {
+  return {c.v, c.omega};
+}
+robot::VelocityCommand toCommand(const control::Twist& t) {
+  return {t.v, t.omega};
+}
 
 }  // namespace
 
@@ -35,10 +39,9 @@ Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d&
   }
   for (std::size_t i = n; i-- > 0;) {
     const std::size_t j = pivot_end_[i];
-    const bool pivot =
-        j > i && j + 1 < n &&
-        std::fabs(geometry::wrapAngle(reference_[j].theta - reference_[i].theta)) >=
-            control_.pivot_min_angle;
+    const bool pivot = j > i && j + 1 < n &&
+                       std::fabs(geometry::wrapAngle(reference_[j].theta - reference_[i].theta)) >=
+                           control_.pivot_min_angle;
     next_pivot_[i] = pivot ? i : next_pivot_[i + 1];
   }
 }
@@ -69,9 +72,9 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   out.ref_index = search_.index;
   out.ref = reference_[search_.index];
   out.goal_distance = (Eigen::Vector2d(pose.x, pose.y) - goal_).norm();
-  out.progress =
-      total_length_ > 0.0 ? std::clamp((out.ref.s - reference_.front().s) / total_length_, 0.0, 1.0)
-                          : 1.0;
+  out.progress = total_length_ > 0.0
+                     ? std::clamp((out.ref.s - reference_.front().s) / total_length_, 0.0, 1.0)
+                     : 1.0;
 
   // (6) Sonar reactions on fresh readings (stale ones count as no echo).
   control::SonarRanges ranges{};
@@ -117,7 +120,8 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
     out.e_y = e.e_y;
     out.e_theta = err;
     out.v_ref = 0.0;
-    out.omega_ref = desired.omega;
+    out.omega_ref =
+        std::clamp(desired.omega, -control_.limits.omega_max, control_.limits.omega_max);
   } else if (phase_ == TrackPhase::kRegulating) {
     // Into the goal position; the heading of the last sample (the lab's direction).
     const geometry::Pose2 goal_pose{goal_.x(), goal_.y(), reference_.back().theta};
@@ -143,9 +147,8 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
     ref.v = v_ref;
     ref.omega = out.ref.curvature * v_ref;
     ref = control::scaleReference(ref, reaction.v_scale);
-    const control::TrackingOutput law =
-        control::trackingLaw(ref, pose, control_.law, sonar_.enabled ? reaction.inhibit
-                                                                      : control::TurnInhibit{});
+    const control::TrackingOutput law = control::trackingLaw(
+        ref, pose, control_.law, sonar_.enabled ? reaction.inhibit : control::TurnInhibit{});
     desired = law.command;
     out.e_x = law.errors.e_x;
     out.e_y = law.errors.e_y;

@@ -86,8 +86,8 @@ void Section::integer(const std::string& key, int& out, int lo, int hi) {
     fail(key, "'" + render(n) + "' is not an integer");
   }
   if (v < lo || v > hi) {
-    fail(key, render(n) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                  "]");
+    fail(key,
+         render(n) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   out = static_cast<int>(v);
 }
@@ -115,7 +115,8 @@ void Section::text(const std::string& key, std::string& out) {
 void Section::numbers(const std::string& key, std::vector<double>& out, std::size_t n) {
   const YAML::Node node = take(key);
   if (!node) return;
-  const std::string want = n == 0 ? "a list of numbers" : "a list of " + std::to_string(n) + " numbers";
+  const std::string want =
+      n == 0 ? "a list of numbers" : "a list of " + std::to_string(n) + " numbers";
   if (!node.IsSequence() || (n != 0 && node.size() != n) || node.size() == 0) {
     fail(key, render(node) + " is not " + want);
   }

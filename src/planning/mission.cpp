@@ -2,6 +2,7 @@
 // interpolated, time-parameterised trajectory whose every sample keeps clearance.
 
 #include "p3dx/planning/mission.hpp"
+#include "p3dx/planning/shortening.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -286,7 +287,12 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     }
     appendLeg(res.raw_path, leg.points);
     // Shortened leg by leg, so that every waypoint stays on the path.
-    appendLeg(res.path, options.shorten ? shortenPath(cspace, leg.points) : leg.points);
+    // The dense variant may cut corners between centroids, which keeps the path within a few
+    // percent of the shortest (bench/planning).
+    appendLeg(res.path, options.shorten ? shortenPathDense(cspace, leg.points) : leg.points);
+    if (leg.refined_min_cell_px > 0) {
+      res.refined_legs.push_back({static_cast<int>(i) + 1, leg.refined_min_cell_px});
+    }
   }
   res.path_length_m = polylineLength(res.path);
 

@@ -144,7 +144,8 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
       {"localization: {mode: gps}\n", "localization.mode: 'gps' is not one of odometry|mcl"},
       {"localization: {mcl: {alpha: [1, 2, 3]}}\n", "localization.mcl.alpha:"},
       {"localization: {mcl: {particles: 5}}\n", "localization.mcl.particles: 5 is out of range"},
-      {"sim: {odometry_error: bad}\n", "sim.odometry_error: 'bad' is not one of none|nominal|field"},
+      {"sim: {odometry_error: bad}\n",
+       "sim.odometry_error: 'bad' is not one of none|nominal|field"},
       {"sim: {obstacles: [{at: [1, 2]}]}\n", "sim.obstacles[0]: needs radius"},
       {"sim: {obstacles: [{at: [1, 2], radius: 0.2, colour: red}]}\n",
        "sim.obstacles[0].colour: unknown key"},
@@ -176,7 +177,8 @@ TEST(Config, BadOverridesAreNamed) {
   EXPECT_NE(errorOf(kMinimal, {"control.rate_hz"}).find("expected key.path=value"),
             std::string::npos);
   EXPECT_NE(errorOf(kMinimal, {"control..rate_hz=3"}).find("empty key"), std::string::npos);
-  EXPECT_NE(errorOf(kMinimal, {"map.x=3"}).find("map (maps/fifth_floor.yaml) is not a map of keys"), std::string::npos);
+  EXPECT_NE(errorOf(kMinimal, {"map.x=3"}).find("map (maps/fifth_floor.yaml) is not a map of keys"),
+            std::string::npos);
   EXPECT_NE(errorOf(kMinimal, {"control.rate_hz=0"}).find("control.rate_hz: 0 is out of range"),
             std::string::npos);
   EXPECT_NE(errorOf(kMinimal, {"control.bogus=1"}).find("control.bogus: unknown key"),

@@ -145,7 +145,7 @@ TEST(ControlLoop, FollowsALineIntoTheGoalOnAbsoluteDeadlines) {
 
 TEST(ControlLoop, AnOverrunIsCountedAndTheScheduleRebased) {
   Fixture f;
-  f.robot.slow_cycle = 5;       // the 5th cycle (t = 0.4) takes 0.25 s: 2.5 periods
+  f.robot.slow_cycle = 5;  // the 5th cycle (t = 0.4) takes 0.25 s: 2.5 periods
   f.robot.slow_seconds = 0.25;
   ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
   const RunSummary s = loop.run();

@@ -28,7 +28,9 @@ TEST(DaemonOverEmulator, ShortRouteOverAPtyReachesTheGoal) {
   const std::string text = "map: " + kSource + "/maps/corridor_test.yaml\n" +
                            "waypoints: " + waypoints + "\n" +
                            "driver: serial\n"
-                           "serial: {port: '" + pty + "', baud: 9600}\n"
+                           "serial: {port: '" +
+                           pty +
+                           "', baud: 9600}\n"
                            "control: {v_ref: 0.4, no_progress_timeout: 10}\n"
                            "localization: {mode: odometry}\n"
                            "telemetry: {enabled: false}\n";

@@ -56,7 +56,7 @@ TEST(Lap, UnmappedBenchInACorridorIsNotHit) {
 TEST(Lap, PersonCrossingTheWayIsNotHit) {
   const std::vector<std::string> person = {
       "sim.odometry_error=nominal", "localization.mode=odometry",
-      "sim.people=[{from: [16.0, 4.7], to: [16.0, 6.3], speed: 0.5, start_delay: 29.5, "
+      "sim.people=[{from: [16.0, 4.7], to: [16.0, 6.3], speed: 0.5, start_delay: 31, "
       "back_and_forth: false}]"};
   const RunSummary s = runLab(person);
   EXPECT_EQ(s.collisions, 0u) << toHuman(s);

@@ -1,8 +1,9 @@
 // Issue 6 end to end: the fifth-floor lap with the `field` odometry error over 20 seeds, with
 // map-based localization (mcl) and with dead reckoning; and a start whose believed pose is off.
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
@@ -17,7 +18,11 @@ namespace p3dx::daemon {
 namespace {
 
 const std::string kLab = std::string(P3DX_SOURCE_DIR) + "/config/lab.yaml";
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kSeeds = 4;  // the sanitizer build checks memory, not statistics: a few seeds
+#else
 constexpr int kSeeds = 20;
+#endif
 
 RunSummary runLab(std::vector<std::string> overrides) {
   overrides.push_back("telemetry.enabled=false");
@@ -60,7 +65,8 @@ TEST(LocalizationLap, FieldOdometryTwentySeedsMclSucceedsDeadReckoningFails) {
     EXPECT_LT(mcl[i].estimate_max_m, 0.30) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     if (!inTheLab(mcl[i])) ADD_FAILURE() << "mcl seed " << i + 1 << "\n" << toHuman(mcl[i]);
   }
-  EXPECT_GE(mcl_ok, 19);
+  std::printf("field lap, %d seeds: mcl %d in the lab, odometry %d\n", kSeeds, mcl_ok, odo_ok);
+  EXPECT_GE(mcl_ok, kSeeds - kSeeds / 20);  // >= 19 of 20
   EXPECT_LE(odo_ok, kSeeds / 2) << "dead reckoning should mostly fail with the field profile";
 }
 
@@ -72,11 +78,11 @@ TEST(LocalizationLap, AnInitialOffsetConvergesWithinFiveMetres) {
   options.fast = true;
   options.publisher = &publisher;
   const RunSummary s = runDaemon(
-      loadConfig(kLab, {"sim.odometry_error=field", "localization.mode=mcl",
-                        "localization.mcl.init_std_x=0.3", "localization.mcl.init_std_y=0.3",
-                        "localization.mcl.init_std_theta=0.2",
-                        "sim.initial_pose_offset=[0.21, -0.21, 0.1745]",
-                        "telemetry.queue_size=100000"}),
+      loadConfig(
+          kLab,
+          {"sim.odometry_error=field", "localization.mode=mcl", "localization.mcl.init_std_x=0.3",
+           "localization.mcl.init_std_y=0.3", "localization.mcl.init_std_theta=0.2",
+           "sim.initial_pose_offset=[0.21, -0.21, 0.1745]", "telemetry.queue_size=100000"}),
       options);
   EXPECT_TRUE(inTheLab(s)) << toHuman(s);
   const auto states = publisher.decoded<p3dx::state_t>(telemetry::kStateChannel);

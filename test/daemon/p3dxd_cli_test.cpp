@@ -1,7 +1,12 @@
 // p3dxd as a subprocess: every kind of invalid configuration is refused with a message naming
 // the key and the value and a non-zero exit status; a short fast run exits 0 and writes its
 // JSON summary.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cstdio>
 #include <fstream>
@@ -97,13 +102,37 @@ TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
   std::ifstream in(summary);
   std::stringstream json;
   json << in.rdbuf();
-  for (const char* key : {"\"goal_reached\": true", "\"final_error_m\"", "\"odometry_drift_m\"",
-                          "\"estimate_rms_m\"", "\"rms_cross_track_m\"", "\"max_cross_track_m\"",
-                          "\"collisions\": 0", "\"min_clearance_m\"", "\"duration_s\"",
-                          "\"cycles\"", "\"lateness_p99_s\"", "\"compute_p99_s\"",
-                          "\"overruns\""}) {
+  for (const char* key :
+       {"\"goal_reached\": true", "\"final_error_m\"", "\"odometry_drift_m\"", "\"estimate_rms_m\"",
+        "\"rms_cross_track_m\"", "\"max_cross_track_m\"", "\"collisions\": 0",
+        "\"min_clearance_m\"", "\"duration_s\"", "\"cycles\"", "\"lateness_p99_s\"",
+        "\"compute_p99_s\"", "\"overruns\""}) {
     EXPECT_NE(json.str().find(key), std::string::npos) << key << " in " << json.str();
   }
+}
+
+// SIGTERM in the middle of a real-time run: the robot is stopped, the summary says so, exit 0.
+TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
+  const std::string config = writeConfig("sigterm", "");
+  const std::string summary = testing::TempDir() + "/p3dxd_cli_sigterm.json";
+  std::remove(summary.c_str());
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(kBinary.c_str(), kBinary.c_str(), "--config", config.c_str(), "--summary",
+          summary.c_str(), "--log-level", "off", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // let it start driving
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream in(summary);
+  std::stringstream json;
+  json << in.rdbuf();
+  EXPECT_NE(json.str().find("\"outcome\": \"stopped\""), std::string::npos) << json.str();
 }
 
 }  // namespace

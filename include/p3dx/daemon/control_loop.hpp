@@ -44,15 +44,15 @@ class GroundTruth {
 
 /// What the loop is wired to. References must outlive run(); optional parts may be null.
 struct LoopWiring {
-  robot::RobotInterface* robot = nullptr;                ///< required; activated already
-  robot::Clock* clock = nullptr;                         ///< required
-  const trajectory::Trajectory* reference = nullptr;     ///< required, world frame
-  Eigen::Vector2d goal{0.0, 0.0};                        ///< the last waypoint, world
-  geometry::Pose2 initial_pose;                          ///< world pose of the odometry origin
+  robot::RobotInterface* robot = nullptr;                    ///< required; activated already
+  robot::Clock* clock = nullptr;                             ///< required
+  const trajectory::Trajectory* reference = nullptr;         ///< required, world frame
+  Eigen::Vector2d goal{0.0, 0.0};                            ///< the last waypoint, world
+  geometry::Pose2 initial_pose;                              ///< world pose of the odometry origin
   localization::LocalizationRunner* localization = nullptr;  ///< null: odometry only
-  telemetry::TelemetryWorker* telemetry = nullptr;       ///< null: no telemetry
-  const GroundTruth* truth = nullptr;                    ///< null: not simulated
-  const std::atomic<bool>* stop = nullptr;               ///< set by the signal thread
+  telemetry::TelemetryWorker* telemetry = nullptr;           ///< null: no telemetry
+  const GroundTruth* truth = nullptr;                        ///< null: not simulated
+  const std::atomic<bool>* stop = nullptr;                   ///< set by the signal thread
 };
 
 /// Loop options beyond the control section.

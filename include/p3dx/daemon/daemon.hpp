@@ -46,10 +46,10 @@ struct RunOptions {
 
 /// The mission's reference and its goal.
 struct Mission {
-  trajectory::Trajectory reference;     ///< world frame
+  trajectory::Trajectory reference;        ///< world frame
   std::vector<Eigen::Vector2d> waypoints;  ///< empty for a trajectory file (goal only)
-  Eigen::Vector2d goal{0.0, 0.0};       ///< the last waypoint (or the last sample)
-  geometry::Pose2 initial_pose;         ///< the configured one, or derived from the mission
+  Eigen::Vector2d goal{0.0, 0.0};          ///< the last waypoint (or the last sample)
+  geometry::Pose2 initial_pose;            ///< the configured one, or derived from the mission
 };
 
 /// Plans (or reads) the mission of a configuration. @throws DaemonError naming the problem.

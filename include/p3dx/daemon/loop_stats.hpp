@@ -29,15 +29,15 @@ class DurationHistogram {
 
 /// What the loop reports about its own timing (the `loop` object of the run summary).
 struct LoopFigures {
-  double period_s = 0.0;        ///< configured period
-  double period_mean_s = 0.0;   ///< measured mean period between cycle starts
+  double period_s = 0.0;       ///< configured period
+  double period_mean_s = 0.0;  ///< measured mean period between cycle starts
   double lateness_p50_s = 0.0;
   double lateness_p99_s = 0.0;
   double lateness_max_s = 0.0;
   double compute_p50_s = 0.0;
   double compute_p99_s = 0.0;
   double compute_max_s = 0.0;
-  std::uint64_t overruns = 0;   ///< cycles whose work passed the next deadline
+  std::uint64_t overruns = 0;  ///< cycles whose work passed the next deadline
   std::uint64_t cycles = 0;
 };
 

@@ -25,20 +25,20 @@ const char* outcomeName(RunOutcome outcome);
 /// without it (a real robot) they are negative (-1: unknown).
 struct RunSummary {
   RunOutcome outcome = RunOutcome::kFault;
-  std::string fault;               ///< why it failed (empty on success)
+  std::string fault;  ///< why it failed (empty on success)
   bool goal_reached = false;
-  double final_error_m = -1.0;     ///< true pose to the last waypoint
-  double final_pose_error_m = 0.0; ///< controller's pose to the last waypoint
-  double odometry_drift_m = -1.0;  ///< true vs odometry (world) pose at the end
-  double estimate_rms_m = -1.0;    ///< true vs controller pose, RMS over the run
+  double final_error_m = -1.0;      ///< true pose to the last waypoint
+  double final_pose_error_m = 0.0;  ///< controller's pose to the last waypoint
+  double odometry_drift_m = -1.0;   ///< true vs odometry (world) pose at the end
+  double estimate_rms_m = -1.0;     ///< true vs controller pose, RMS over the run
   double estimate_max_m = -1.0;
   double rms_cross_track_m = 0.0;  ///< after the first convergence
   double max_cross_track_m = 0.0;
   std::uint64_t collisions = 0;
   double min_clearance_m = -1.0;
-  double duration_s = 0.0;         ///< loop clock (simulated time when fast)
-  double distance_m = 0.0;         ///< driven (odometry)
-  double progress = 0.0;           ///< fraction of the reference's arc length covered
+  double duration_s = 0.0;  ///< loop clock (simulated time when fast)
+  double distance_m = 0.0;  ///< driven (odometry)
+  double progress = 0.0;    ///< fraction of the reference's arc length covered
   std::string localization = "odometry";
   std::string driver = "sim";
   std::uint64_t telemetry_dropped = 0;

@@ -31,16 +31,16 @@ enum class TrackPhase {
 struct TrackOutput {
   robot::VelocityCommand command;  ///< after every reaction and limit
   TrackPhase phase = TrackPhase::kTracking;
-  std::size_t ref_index = 0;       ///< nearest reference sample
-  trajectory::Sample ref;          ///< that sample
+  std::size_t ref_index = 0;                   ///< nearest reference sample
+  trajectory::Sample ref;                      ///< that sample
   double e_x = 0.0, e_y = 0.0, e_theta = 0.0;  ///< robot-frame errors (before the caps)
-  double v_ref = 0.0;              ///< after the sonar and turn reductions, m/s
-  double omega_ref = 0.0;          ///< rad/s
-  int danger_level = 0;            ///< 0, 1, 2
+  double v_ref = 0.0;                          ///< after the sonar and turn reductions, m/s
+  double omega_ref = 0.0;                      ///< rad/s
+  int danger_level = 0;                        ///< 0, 1, 2
   std::array<std::int8_t, robot::kNumFrontSonars> danger{};  ///< per sonar
-  double sonar_adjust = 0.0;       ///< rad/s added to omega (the turn-away correction)
-  double goal_distance = 0.0;      ///< m, pose to the goal
-  double progress = 0.0;           ///< arc length of the nearest sample / total, 0..1
+  double sonar_adjust = 0.0;   ///< rad/s added to omega (the turn-away correction)
+  double goal_distance = 0.0;  ///< m, pose to the goal
+  double progress = 0.0;       ///< arc length of the nearest sample / total, 0..1
 };
 
 /// The tracker. Construction validates; step() is real-time safe (no allocation, no throw).

@@ -44,6 +44,13 @@ struct MissionResult {
   int quadtree_free_leaves = 0;
   double plan_time_s = 0.0;
   double path_length_m = 0.0;
+  /// Legs (numbered from 1) the quadtree planner could pass only with a finer minimum cell
+  /// (a door narrower than the configured cell), with the cell size used, px.
+  struct RefinedLeg {
+    int leg = 0;
+    int min_cell_px = 0;
+  };
+  std::vector<RefinedLeg> refined_legs;
 };
 
 /// Plans through `waypoints` in order. Never throws for planning failures (returns ok=false);

@@ -1,0 +1,134 @@
+// The tracker's composition of the control functions: signs, sonar reactions, the stop and turn
+// on a corner, the ramp into the goal, and the end of the run.
+#include "p3dx/daemon/tracker.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/daemon/loop_stats.hpp"
+
+namespace p3dx::daemon {
+namespace {
+
+// Straight along +x from (0, 0) for `length` m, 3 cm apart, then (optionally) a turn on the spot
+// of +90 degrees and a straight along +y.
+trajectory::Trajectory corner(double length, bool with_turn) {
+  trajectory::Trajectory t;
+  double s = 0.0;
+  for (int i = 0; i * 0.03 <= length + 1e-9; ++i) {
+    t.push_back({0.1 * i, 0.03 * i, 0.0, 0.0, 0.3, 0.0, 0.0, s});
+    s += 0.03;
+  }
+  s -= 0.03;
+  if (!with_turn) return t;
+  const double x = t.back().x;
+  for (int k = 1; k <= 20; ++k) {
+    t.push_back({t.back().t + 0.1, x, 0.0, k * (geometry::kPi / 2) / 20, 0.0, 0.785, 0.0, s});
+  }
+  for (int i = 1; i <= 50; ++i) {
+    s += 0.03;
+    t.push_back({t.back().t + 0.1, x, 0.03 * i, geometry::kPi / 2, 0.3, 0.0, 0.0, s});
+  }
+  return t;
+}
+
+robot::RobotState clearSonar() {
+  robot::RobotState rs;
+  for (auto& s : rs.sonar) s = {robot::kSonarMaxRange, 0.0};
+  return rs;
+}
+
+TEST(Tracker, ARobotLeftOfThePathTurnsRight) {
+  const auto ref = corner(3.0, false);
+  ControlConfig c;
+  SonarConfig so;
+  Tracker tracker(ref, {3.0, 0.0}, c, so, 0.1);
+  tracker.setLastCommand({0.3, 0.0});
+  const TrackOutput out = tracker.step({0.5, 0.2, 0.0}, clearSonar(), 0.0);  // 0.2 m left
+  EXPECT_EQ(out.phase, TrackPhase::kTracking);
+  EXPECT_LT(out.e_y, 0.0);
+  EXPECT_LT(out.command.omega, 0.0);
+  EXPECT_GT(out.command.v, 0.0);
+  Tracker right(ref, {3.0, 0.0}, c, so, 0.1);
+  right.setLastCommand({0.3, 0.0});
+  EXPECT_GT(right.step({0.5, -0.2, 0.0}, clearSonar(), 0.0).command.omega, 0.0);
+}
+
+TEST(Tracker, SonarLevelsSlowDownAndTurnAway) {
+  const auto ref = corner(3.0, false);
+  ControlConfig c;
+  c.limits.accel_max = 100.0;  // see the reaction itself, not the acceleration limit
+  c.limits.alpha_max = 100.0;
+  SonarConfig so;
+  robot::RobotState rs = clearSonar();
+  Tracker free_run(ref, {3.0, 0.0}, c, so, 0.1);
+  const double v_free = free_run.step({0.5, 0.0, 0.0}, rs, 0.0).command.v;
+
+  rs.sonar[2] = {0.40, 0.0};  // +30 deg (left), level 1 only
+  Tracker level1(ref, {3.0, 0.0}, c, so, 0.1);
+  const TrackOutput o1 = level1.step({0.5, 0.0, 0.0}, rs, 0.0);
+  EXPECT_EQ(o1.danger_level, 1);
+  EXPECT_NEAR(o1.command.v, 0.5 * v_free, 1e-9);
+
+  rs.sonar[2] = {0.30, 0.0};  // level 2 on the left: a quarter of the speed, turn right
+  Tracker level2(ref, {3.0, 0.0}, c, so, 0.1);
+  const TrackOutput o2 = level2.step({0.5, 0.0, 0.0}, rs, 0.0);
+  EXPECT_EQ(o2.danger_level, 2);
+  EXPECT_NEAR(o2.command.v, 0.25 * v_free, 1e-9);
+  EXPECT_LT(o2.sonar_adjust, 0.0);
+  EXPECT_LT(o2.command.omega, 0.0);
+
+  rs.sonar[2] = {0.30, -10.0};  // the same reading, but stale: ignored
+  Tracker stale(ref, {3.0, 0.0}, c, so, 0.1);
+  EXPECT_EQ(stale.step({0.5, 0.0, 0.0}, rs, 0.0).danger_level, 0);
+}
+
+TEST(Tracker, StopsOnACornerTurnsOnTheSpotThenTracksOn) {
+  const auto ref = corner(1.0, true);
+  ControlConfig c;
+  SonarConfig so;
+  Tracker tracker(ref, {1.0, 1.5}, c, so, 0.1);
+  // Drive the ideal unicycle with the tracker's commands.
+  geometry::Pose2 pose{0.0, 0.0, 0.0};
+  bool pivoted = false;
+  double max_v_while_pivoting = 0.0;
+  TrackOutput out;
+  for (int k = 0; k < 400 && out.phase != TrackPhase::kDone; ++k) {
+    out = tracker.step(pose, clearSonar(), 0.1 * k);
+    if (out.phase == TrackPhase::kPivoting) {
+      pivoted = true;
+      max_v_while_pivoting = std::max(max_v_while_pivoting, std::fabs(out.command.v));
+    }
+    pose.theta += out.command.omega * 0.1;
+    pose.x += out.command.v * 0.1 * std::cos(pose.theta);
+    pose.y += out.command.v * 0.1 * std::sin(pose.theta);
+    EXPECT_LT(std::fabs(pose.x - 1.0) * (pose.y > 0.05 ? 1.0 : 0.0), 0.06) << "off the 2nd leg";
+  }
+  EXPECT_TRUE(pivoted);
+  EXPECT_LT(max_v_while_pivoting, 0.1);  // the slow approach speed, braking to 0
+  EXPECT_EQ(out.phase, TrackPhase::kDone);
+  EXPECT_LT(std::hypot(pose.x - 1.0, pose.y - 1.5), c.goal_tolerance);
+}
+
+TEST(Tracker, RefusesAShortReference) {
+  ControlConfig c;
+  SonarConfig so;
+  trajectory::Trajectory one(1);
+  EXPECT_THROW(Tracker(one, {0.0, 0.0}, c, so, 0.1), std::invalid_argument);
+}
+
+TEST(DurationHistogram, QuantilesAtBinResolution) {
+  DurationHistogram h;
+  EXPECT_DOUBLE_EQ(h.quantile(0.5), 0.0);
+  for (int i = 1; i <= 100; ++i) h.add(i * 1e-5);  // 10 us .. 1 ms
+  EXPECT_NEAR(h.quantile(0.5), 500e-6, 1.5e-6);
+  EXPECT_NEAR(h.quantile(0.99), 990e-6, 1.5e-6);
+  EXPECT_DOUBLE_EQ(h.max(), 1e-3);
+  h.add(0.5);  // coarse bins
+  EXPECT_NEAR(h.quantile(1.0), 0.5, 1e-3);
+  EXPECT_EQ(h.count(), 101u);
+}
+
+}  // namespace
+}  // namespace p3dx::daemon
