@@ -72,8 +72,20 @@ TEST(FifthFloorMap, LabDoorAndCorridorsStayOpenAfterInflation) {
   const ConfigSpace cs(loadMap(kMaps + "fifth_floor.yaml"), ConfigSpaceParams{});
   // Through the door, from inside the lab to the corridor centre line.
   EXPECT_TRUE(cs.segmentFree({10.5, 7.2}, {10.5, 5.5}));
-  // Free band through the door, at the wall: at least 0.8 m wide (x 10.1..10.9).
-  EXPECT_TRUE(cs.segmentFree({10.1, 6.47}, {10.9, 6.47}));
+  // The door is a real 0.9 m door (x 10.05..10.95): the wall is there just beside it ...
+  const OccupancyGrid& g = cs.grid();
+  auto state = [&g](double x, double y) {
+    int c = 0;
+    int r = 0;
+    EXPECT_TRUE(g.worldToCell({x, y}, c, r));
+    return g.at(c, r);
+  };
+  EXPECT_EQ(state(10.0, 6.47), CellState::kOccupied);
+  EXPECT_EQ(state(11.0, 6.47), CellState::kOccupied);
+  EXPECT_EQ(state(10.1, 6.47), CellState::kFree);
+  EXPECT_EQ(state(10.9, 6.47), CellState::kFree);
+  // ... and after inflation by 0.30 m a band of about 0.3 m stays open (x 10.35..10.65).
+  EXPECT_TRUE(cs.segmentFree({10.4, 6.47}, {10.6, 6.47}));
   // The lap's four corridor centre lines, past the cabinet and the bench.
   EXPECT_TRUE(cs.segmentFree({5.5, 5.5}, {34.5, 5.5}));
   EXPECT_TRUE(cs.segmentFree({34.5, 5.5}, {34.5, 19.5}));
