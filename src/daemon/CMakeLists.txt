@@ -25,7 +25,7 @@ foreach(m ${_daemon_loop_deps})
   endif()
 endforeach()
 if(P3DX_DAEMON_FULL)
-  list(APPEND _daemon_sources tracker.cpp control_loop.cpp daemon.cpp)
+  list(APPEND _daemon_sources tracker.cpp control_loop.cpp daemon.cpp command_listener.cpp)
   list(APPEND _daemon_public p3dx::control p3dx::sim p3dx::telemetry p3dx::arcos)
 endif()
 

@@ -161,11 +161,14 @@ RunSummary ControlLoop::run() {
     const double wake = clock.now();
     const SteadyTime::time_point c0 = SteadyTime::now();
 
-    if (w_.stop != nullptr && w_.stop->load(std::memory_order_relaxed)) {
+    const bool signal_stop = w_.stop != nullptr && w_.stop->load(std::memory_order_relaxed);
+    const bool command_stop =
+        w_.command_stop != nullptr && w_.command_stop->load(std::memory_order_relaxed);
+    if (signal_stop || command_stop) {
       safeStop();
       sum.outcome = RunOutcome::kStopped;
       mode = p3dx::status_t::MODE_STOPPED;
-      fault = "stop requested";
+      fault = signal_stop ? "stop requested" : "stop requested by command";
       break;
     }
 

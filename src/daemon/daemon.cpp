@@ -8,7 +8,10 @@
 #include <optional>
 #include <thread>
 
+#include <lcm/lcm-cpp.hpp>
+
 #include "p3dx/arcos/arcos_robot.hpp"
+#include "p3dx/daemon/command_listener.hpp"
 #include "p3dx/daemon/control_loop.hpp"
 #include "p3dx/localization/localization_runner.hpp"
 #include "p3dx/localization/particle_filter.hpp"
@@ -229,7 +232,47 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   wiring.stop = options.stop;
   LoopOptions lo;
   lo.link_timeout_s = config.control.link_timeout;
+  // Commands (P3DX_COMMAND) on the telemetry's LCM URL; with a caller's publisher only on the
+  // caller's LCM instance (tests: memq://), never on the configured URL.
+  std::atomic<bool> command_stop{false};
+  std::unique_ptr<lcm::LCM> own_command_lcm;
+  lcm::LCM* command_lcm = nullptr;
+  if (config.telemetry.enabled) {
+    command_lcm = options.command_lcm;
+    if (command_lcm == nullptr && options.publisher == nullptr) {
+      own_command_lcm = std::make_unique<lcm::LCM>(config.telemetry.lcm_url);
+      if (!own_command_lcm->good()) {
+        throw DaemonError("telemetry: cannot open '" + config.telemetry.lcm_url +
+                          "' for P3DX_COMMAND");
+      }
+      command_lcm = own_command_lcm.get();
+    }
+  }
+  wiring.command_stop = command_lcm != nullptr ? &command_stop : nullptr;
   ControlLoop loop(wiring, config.control, config.sonar, lo);
+  std::unique_ptr<CommandListener> listener;
+  if (command_lcm != nullptr) {
+    CommandHandlers handlers;
+    // The plan as published at start; its stamp is renewed in real time only (a ManualClock
+    // belongs to the loop thread, so in fast mode the re-offered plan keeps the start stamp).
+    const std::int64_t start_utime = static_cast<std::int64_t>(std::llround(clock->now() * 1e6));
+    handlers.publish_plan = [&worker, &mission, &clock, manual, start_utime] {
+      if (!worker) return;
+      std::int64_t utime = start_utime;
+      if (!manual) utime = static_cast<std::int64_t>(std::llround(clock->now() * 1e6));
+      worker->offer(makePlan(mission, utime));
+    };
+    handlers.stop = [&command_stop](const std::string&) { command_stop.store(true); };
+    try {
+      listener = std::make_unique<CommandListener>(*command_lcm, std::move(handlers));
+    } catch (const std::exception& e) {
+      throw DaemonError(std::string("telemetry: ") + e.what());
+    }
+    // Commands already waiting (a memq:// sender, a late subscriber's backlog) are handled
+    // here, before the loop starts, so a CMD_STOP sent before the run stops it at once.
+    listener->handlePending();
+    listener->start();
+  }
 
   // The control loop on its own thread: it owns the robot until it returns.
   RunSummary summary;
@@ -249,6 +292,17 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
 
   robot->deactivate();
   if (loc) loc->stop();
+  if (listener) {
+    // Publish everything first, so a command sent in reaction to the last messages is still
+    // handled (stop() handles what LCM already received), then end the listener.
+    if (worker) worker->flush(2.0);
+    listener->stop();
+    if (command_stop.load() && summary.outcome == RunOutcome::kStopped &&
+        summary.fault == "stop requested by command") {
+      const std::string reason = listener->lastStopReason();
+      if (!reason.empty()) summary.fault += ": " + reason;
+    }
+  }
   if (worker) {
     worker->flush(2.0);
     worker->stop();

@@ -120,6 +120,12 @@ void fieldsOf(const p3dx::status_t& m, Fields& f) {
   f.integer("cycles", m.cycles);
 }
 
+void fieldsOf(const p3dx::command_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.integer("command", m.command);
+  f.str("reason", m.reason);
+}
+
 template <class Msg>
 bool decodeAs(const void* data, std::size_t size, DecodedMessage& out) {
   Msg msg{};
@@ -141,6 +147,7 @@ const char* p3dxTypeName(const void* data, std::size_t size) noexcept {
   if (fp == p3dx::sonar_t::getHash()) return "p3dx.sonar_t";
   if (fp == p3dx::plan_t::getHash()) return "p3dx.plan_t";
   if (fp == p3dx::status_t::getHash()) return "p3dx.status_t";
+  if (fp == p3dx::command_t::getHash()) return "p3dx.command_t";
   return nullptr;
 }
 
@@ -151,6 +158,7 @@ bool decodeFields(const void* data, std::size_t size, DecodedMessage& out) {
   if (fp == p3dx::sonar_t::getHash()) return decodeAs<p3dx::sonar_t>(data, size, out);
   if (fp == p3dx::plan_t::getHash()) return decodeAs<p3dx::plan_t>(data, size, out);
   if (fp == p3dx::status_t::getHash()) return decodeAs<p3dx::status_t>(data, size, out);
+  if (fp == p3dx::command_t::getHash()) return decodeAs<p3dx::command_t>(data, size, out);
   return false;
 }
 

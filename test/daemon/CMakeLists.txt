@@ -6,11 +6,16 @@ if(P3DX_DAEMON_FULL)
   p3dx_add_test(daemon_tracker_test SOURCES tracker_test.cpp LIBS p3dx::daemon)
   p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp LIBS p3dx::daemon)
   p3dx_add_test(daemon_lap_test SOURCES lap_test.cpp LIBS p3dx::daemon)
+  p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp LIBS p3dx::daemon)
   # The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).
   p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
                 LIBS p3dx::daemon Threads::Threads)
   # Real time: the daemon over the ARCOS emulator's pty (about 6 s of wall time, little CPU).
   p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon)
+  if(TARGET p3cmd)
+    p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp)
+    add_dependencies(daemon_p3cmd_test p3cmd)
+  endif()
   if(TARGET p3dxd)
     p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS Threads::Threads)
     add_dependencies(daemon_p3dxd_cli_test p3dxd)

@@ -53,6 +53,9 @@ struct LoopWiring {
   telemetry::TelemetryWorker* telemetry = nullptr;           ///< null: no telemetry
   const GroundTruth* truth = nullptr;                        ///< null: not simulated
   const std::atomic<bool>* stop = nullptr;                   ///< set by the signal thread
+  /// Set by the command listener (CMD_STOP): the same safe stop, fault "stop requested by
+  /// command". Null: no command listener.
+  const std::atomic<bool>* command_stop = nullptr;
 };
 
 /// Loop options beyond the control section.

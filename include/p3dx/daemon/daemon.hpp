@@ -6,7 +6,8 @@
 ///
 /// Threads of a run: the caller's (it builds and joins), the control loop (owns the robot),
 /// the telemetry worker (publishes snapshots), the localization worker (real-time MCL only),
-/// the ARCOS I/O thread (serial/tcp drivers only). Signals are the caller's business: it sets
+/// the ARCOS I/O thread (serial/tcp drivers only), the command listener (P3DX_COMMAND, when
+/// telemetry is enabled: see command_listener.hpp). Signals are the caller's business: it sets
 /// the `stop` flag (p3dxd does it from a sigwait thread).
 
 #include <atomic>
@@ -20,6 +21,9 @@
 #include "p3dx/daemon/run_summary.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
+namespace lcm {
+class LCM;
+}
 namespace p3dx::telemetry {
 class Publisher;
 }
@@ -42,6 +46,11 @@ struct RunOptions {
   telemetry::Publisher* publisher = nullptr;
   /// Set by a signal thread: the loop stops the robot and the run ends as kStopped.
   const std::atomic<bool>* stop = nullptr;
+  /// Listen for P3DX_COMMAND on this LCM instance (tests: a memq:// one the test publishes on);
+  /// not owned; only the daemon handles it during the run. Null: with `publisher` null, an
+  /// instance on telemetry.lcm_url; with a `publisher` given, no command listener. Never a
+  /// listener when telemetry.enabled is false.
+  lcm::LCM* command_lcm = nullptr;
 };
 
 /// The mission's reference and its goal.

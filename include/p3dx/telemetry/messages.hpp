@@ -10,10 +10,11 @@
 #include <variant>
 #include <vector>
 
-#include "p3dx/plan_t.hpp"    // generated at build time from lcmtypes/plan_t.lcm
-#include "p3dx/sonar_t.hpp"   // generated from lcmtypes/sonar_t.lcm
-#include "p3dx/state_t.hpp"   // generated from lcmtypes/state_t.lcm
-#include "p3dx/status_t.hpp"  // generated from lcmtypes/status_t.lcm
+#include "p3dx/command_t.hpp"  // generated from lcmtypes/command_t.lcm (received, not published)
+#include "p3dx/plan_t.hpp"     // generated at build time from lcmtypes/plan_t.lcm
+#include "p3dx/sonar_t.hpp"    // generated from lcmtypes/sonar_t.lcm
+#include "p3dx/state_t.hpp"    // generated from lcmtypes/state_t.lcm
+#include "p3dx/status_t.hpp"   // generated from lcmtypes/status_t.lcm
 
 namespace p3dx::telemetry {
 
@@ -25,6 +26,8 @@ inline constexpr const char* kSonarChannel = "P3DX_SONAR";
 inline constexpr const char* kPlanChannel = "P3DX_PLAN";
 /// Channel of p3dx::status_t.
 inline constexpr const char* kStatusChannel = "P3DX_STATUS";
+/// Channel of p3dx::command_t: requests to the daemon (it subscribes; it never publishes there).
+inline constexpr const char* kCommandChannel = "P3DX_COMMAND";
 
 /// Default LCM URL: UDP multicast with ttl=0, so nothing leaves the host.
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";

@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// The daemon's command listener: a thread subscribed to P3DX_COMMAND (p3dx::command_t) on an
+/// lcm::LCM instance. It decodes each command and calls the matching handler; the handlers the
+/// daemon installs only set an atomic flag (CMD_STOP) or offer a message to the telemetry worker
+/// (CMD_PUBLISH_PLAN), so the listener never touches the control loop's state.
+///
+/// It handles LCM with a short timeout, so stop() joins it promptly. Subscribes through
+/// telemetry::LcmSubscription (LCM 1.3.1's C++ subscribe() trips UBSan).
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "p3dx/telemetry/lcm_subscriber.hpp"
+#include "p3dx/telemetry/messages.hpp"
+
+namespace p3dx::daemon {
+
+/// What to do on each command. Called on the listener's thread; an empty function ignores it.
+/// Handlers must not block for long and must not throw.
+struct CommandHandlers {
+  std::function<void()> publish_plan;                   ///< CMD_PUBLISH_PLAN
+  std::function<void(const std::string& reason)> stop;  ///< CMD_STOP, with its reason
+};
+
+/// Counters of a CommandListener (monotonic; read at any time from any thread).
+struct CommandStats {
+  std::uint64_t received = 0;       ///< messages on the channel
+  std::uint64_t plan_requests = 0;  ///< CMD_PUBLISH_PLAN handled
+  std::uint64_t stop_requests = 0;  ///< CMD_STOP handled
+  std::uint64_t unknown = 0;        ///< decoded, but an unknown command code
+  std::uint64_t malformed = 0;      ///< not a complete p3dx::command_t
+};
+
+/// Options of a CommandListener.
+struct CommandListenerOptions {
+  std::string channel = telemetry::kCommandChannel;  ///< the channel (an exact name)
+  int poll_timeout_ms = 50;                          ///< lcm_handle_timeout period (>= 1)
+};
+
+/// Subscribes at construction; start() runs the thread; stop() (or the destructor) joins it.
+class CommandListener {
+ public:
+  /// Subscribes on @p lcm (which must outlive this object; only this listener may call its
+  /// handle functions). @throws std::runtime_error when the LCM instance is not good or the
+  /// subscription fails; std::invalid_argument for a poll timeout < 1 ms.
+  CommandListener(lcm::LCM& lcm, CommandHandlers handlers, CommandListenerOptions options = {});
+
+  /// stop().
+  ~CommandListener();
+
+  CommandListener(const CommandListener&) = delete;
+  CommandListener& operator=(const CommandListener&) = delete;
+
+  /// Starts the thread (once; later calls do nothing).
+  void start();
+
+  /// Ends the thread and joins it (within about one poll timeout), then handles, on the calling
+  /// thread, the commands already received by LCM but not yet handled, so a command sent before
+  /// stop() is never lost. Idempotent; after it nothing is handled any more.
+  void stop();
+
+  /// Handles every command already waiting, on the calling thread, without blocking. Only when
+  /// the thread is not running (before start() or after stop()); returns the number handled.
+  int handlePending();
+
+  /// The counters so far.
+  CommandStats stats() const noexcept;
+
+  /// The reason of the last CMD_STOP handled (empty when none).
+  std::string lastStopReason() const;
+
+ private:
+  void run();
+  void onMessage(const void* data, std::size_t size);
+
+  lcm::LCM& lcm_;
+  CommandHandlers handlers_;
+  CommandListenerOptions options_;
+
+  std::atomic<bool> stopping_{false};
+  bool started_ = false;
+  bool stopped_ = false;
+
+  std::atomic<std::uint64_t> received_{0};
+  std::atomic<std::uint64_t> plan_requests_{0};
+  std::atomic<std::uint64_t> stop_requests_{0};
+  std::atomic<std::uint64_t> unknown_{0};
+  std::atomic<std::uint64_t> malformed_{0};
+
+  mutable std::mutex reason_mutex_;
+  std::string last_stop_reason_;
+
+  std::unique_ptr<telemetry::LcmSubscription> subscription_;
+  std::thread thread_;
+};
+
+}  // namespace p3dx::daemon

@@ -1,0 +1,288 @@
+// P3DX_COMMAND: the command listener on its own, then the daemon in fast simulation, all
+// in-process over memq:// (publisher and listener share one lcm::LCM instance).
+#include "p3dx/daemon/command_listener.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/control_loop.hpp"
+#include "p3dx/daemon/daemon.hpp"
+#include "p3dx/robot/clock.hpp"
+#include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/telemetry/lcm_subscriber.hpp"
+#include "p3dx/telemetry/memory_publisher.hpp"
+#include "p3dx/telemetry/message_json.hpp"
+
+namespace p3dx::daemon {
+namespace {
+
+const std::string kSource = P3DX_SOURCE_DIR;
+
+void sendCommand(lcm::LCM& lcm, std::int8_t code, const std::string& reason) {
+  p3dx::command_t cmd{};
+  cmd.utime = 1;
+  cmd.command = code;
+  cmd.reason = reason;
+  const std::vector<std::uint8_t> bytes = telemetry::encode(cmd);
+  ASSERT_FALSE(bytes.empty());
+  ASSERT_EQ(
+      lcm.publish(telemetry::kCommandChannel, bytes.data(), static_cast<unsigned>(bytes.size())),
+      0);
+}
+
+TEST(CommandListener, DispatchesEachCommandAndCountsTheRest) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  int plans = 0;
+  std::vector<std::string> stops;
+  CommandHandlers h;
+  h.publish_plan = [&plans] { ++plans; };
+  h.stop = [&stops](const std::string& reason) { stops.push_back(reason); };
+  CommandListener listener(lcm, h);
+
+  sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
+  sendCommand(lcm, p3dx::command_t::CMD_STOP, "operator");
+  sendCommand(lcm, 99, "no such command");
+  const std::uint8_t junk[3] = {1, 2, 3};
+  lcm.publish(telemetry::kCommandChannel, junk, sizeof junk);
+  lcm.publish("P3DX_COMMANDS", junk, sizeof junk);  // another channel: not ours
+
+  listener.start();
+  listener.stop();  // joins, then handles whatever the thread had not handled yet
+
+  EXPECT_EQ(plans, 1);
+  ASSERT_EQ(stops.size(), 1u);
+  EXPECT_EQ(stops[0], "operator");
+  EXPECT_EQ(listener.lastStopReason(), "operator");
+  const CommandStats s = listener.stats();
+  EXPECT_EQ(s.received, 4u);
+  EXPECT_EQ(s.plan_requests, 1u);
+  EXPECT_EQ(s.stop_requests, 1u);
+  EXPECT_EQ(s.unknown, 1u);
+  EXPECT_EQ(s.malformed, 1u);
+
+  // After stop() nothing is handled any more.
+  sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
+  EXPECT_EQ(listener.handlePending(), 0);
+  EXPECT_EQ(plans, 1);
+}
+
+TEST(CommandListener, HandlePendingRunsOnTheCallerBeforeStart) {
+  lcm::LCM lcm("memq://");
+  int plans = 0;
+  CommandHandlers h;
+  h.publish_plan = [&plans] { ++plans; };
+  CommandListener listener(lcm, h);
+  sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
+  sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
+  EXPECT_EQ(listener.handlePending(), 2);
+  EXPECT_EQ(plans, 2);
+  EXPECT_EQ(listener.handlePending(), 0);
+}
+
+TEST(CommandListener, RejectsABadPollTimeout) {
+  lcm::LCM lcm("memq://");
+  CommandListenerOptions o;
+  o.poll_timeout_ms = 0;
+  EXPECT_THROW(CommandListener(lcm, {}, o), std::invalid_argument);
+}
+
+TEST(CommandMessage, P3spyTablesDecodeIt) {
+  p3dx::command_t cmd{};
+  cmd.utime = 42;
+  cmd.command = p3dx::command_t::CMD_STOP;
+  cmd.reason = "test";
+  const std::vector<std::uint8_t> bytes = telemetry::encode(cmd);
+  ASSERT_STREQ(telemetry::p3dxTypeName(bytes.data(), bytes.size()), "p3dx.command_t");
+  telemetry::DecodedMessage m;
+  ASSERT_TRUE(telemetry::decodeFields(bytes.data(), bytes.size(), m));
+  EXPECT_EQ(telemetry::fieldsToJson(m.fields), R"({"utime":42,"command":2,"reason":"test"})");
+}
+
+// A robot on a straight line along +x that, at its Nth read, sends CMD_STOP and waits until the
+// listener has handled it: the stop lands mid-run at a known cycle.
+class StoppingRobot final : public robot::RobotInterface {
+ public:
+  StoppingRobot(robot::ManualClock& clock, lcm::LCM& lcm, const std::atomic<bool>& handled,
+                std::size_t stop_at_read)
+      : clock_(clock), lcm_(lcm), handled_(handled), stop_at_read_(stop_at_read) {}
+  robot::Status configure() override { return robot::Status::kOk; }
+  robot::Status activate() override { return robot::Status::kOk; }
+  robot::Status read(robot::RobotState& state) override {
+    const double t = clock_.now();
+    x_ += v_ * (t - last_t_);
+    last_t_ = t;
+    if (++reads == stop_at_read_) {
+      sendCommand(lcm_, p3dx::command_t::CMD_STOP, "mid-run");
+      // Bounded wait (no timing assertion: the test fails on the outcome if it never came).
+      for (int i = 0; i < 5000 && !handled_.load(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    state.stamp_s = t;
+    state.odom = {x_, 0.0, 0.0};
+    state.v = v_;
+    for (auto& s : state.sonar) s = {robot::kSonarMaxRange, t};
+    return robot::Status::kOk;
+  }
+  robot::Status write(const robot::VelocityCommand& c) override {
+    commands.push_back(c);
+    v_ = c.v;
+    return robot::Status::kOk;
+  }
+  robot::Status deactivate() override { return robot::Status::kOk; }
+  std::string name() const override { return "stopping"; }
+
+  std::vector<robot::VelocityCommand> commands;
+  std::size_t reads = 0;
+
+ private:
+  robot::ManualClock& clock_;
+  lcm::LCM& lcm_;
+  const std::atomic<bool>& handled_;
+  std::size_t stop_at_read_;
+  double x_ = 0.0, v_ = 0.0, last_t_ = 0.0;
+};
+
+TEST(ControlLoopCommands, AStopMidRunStopsTheRobotOnTheNextCycle) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  std::atomic<bool> command_stop{false};
+  CommandHandlers h;
+  h.stop = [&command_stop](const std::string&) { command_stop.store(true); };
+  CommandListener listener(lcm, h);
+  listener.start();
+
+  robot::ManualClock clock;
+  StoppingRobot robot(clock, lcm, command_stop, 20);
+  trajectory::Trajectory reference;  // 10 m along +x at 0.3 m/s
+  for (int i = 0; i <= 333; ++i) {
+    trajectory::Sample s;
+    s.t = 0.1 * i;
+    s.x = 0.03 * i;
+    s.v = 0.3;
+    s.s = s.x;
+    reference.push_back(s);
+  }
+  LoopWiring w;
+  w.robot = &robot;
+  w.clock = &clock;
+  w.reference = &reference;
+  w.goal = {reference.back().x, 0.0};
+  w.command_stop = &command_stop;
+  ControlLoop loop(w, ControlConfig{}, SonarConfig{});
+  const RunSummary s = loop.run();
+  listener.stop();
+
+  EXPECT_EQ(s.outcome, RunOutcome::kStopped) << toHuman(s);
+  EXPECT_EQ(s.fault, "stop requested by command");
+  EXPECT_EQ(listener.stats().stop_requests, 1u);
+  // 20 cycles driven (the 20th still commands motion), then the stop: v = 0, omega = 0.
+  ASSERT_EQ(robot.reads, 20u);
+  ASSERT_EQ(robot.commands.size(), 21u);
+  EXPECT_GT(robot.commands[19].v, 0.0);
+  EXPECT_EQ(robot.commands.back().v, 0.0);
+  EXPECT_EQ(robot.commands.back().omega, 0.0);
+}
+
+// The corridor mission (17 m) in simulated time, telemetry on a memq:// URL.
+DaemonConfig corridorConfig(bool telemetry_enabled) {
+  const std::string text =
+      "map: " + kSource + "/maps/corridor_test.yaml\n" + "waypoints: " + kSource +
+      "/maps/corridor_test_mission.txt\n" + "localization: {mode: odometry}\n" +
+      "telemetry: {enabled: " + (telemetry_enabled ? "true" : "false") + ", lcm_url: 'memq://'}\n";
+  return parseConfig(text, kSource);
+}
+
+// Records everything and, on the Nth P3DX_STATE, sends a command (the worker's thread).
+class HookPublisher final : public telemetry::Publisher {
+ public:
+  HookPublisher(lcm::LCM& lcm, std::size_t at_state, std::int8_t code)
+      : lcm_(lcm), at_state_(at_state), code_(code) {}
+  bool publish(const std::string& channel, const void* data, std::size_t size) override {
+    if (channel == telemetry::kStateChannel && ++states_ == at_state_) {
+      sendCommand(lcm_, code_, "hook");
+    }
+    return memory.publish(channel, data, size);
+  }
+  telemetry::MemoryPublisher memory;
+
+ private:
+  lcm::LCM& lcm_;
+  std::size_t at_state_;
+  std::int8_t code_;
+  std::size_t states_ = 0;
+};
+
+TEST(DaemonCommands, PublishPlanMidRunYieldsASecondPlan) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  HookPublisher publisher(lcm, 20, p3dx::command_t::CMD_PUBLISH_PLAN);
+  RunOptions options;
+  options.fast = true;
+  options.publisher = &publisher;
+  options.command_lcm = &lcm;
+  const RunSummary s = runDaemon(corridorConfig(true), options);
+  EXPECT_TRUE(s.goal_reached) << toHuman(s);
+
+  const auto plans = publisher.memory.decoded<p3dx::plan_t>(telemetry::kPlanChannel);
+  ASSERT_EQ(plans.size(), 2u);
+  EXPECT_GT(plans[0].n, 1);
+  EXPECT_EQ(plans[1].n, plans[0].n);
+  EXPECT_EQ(plans[1].x, plans[0].x);
+  EXPECT_EQ(plans[1].waypoint_x, plans[0].waypoint_x);
+  EXPECT_EQ(plans[1].utime, plans[0].utime);  // fast mode: the start stamp
+}
+
+TEST(DaemonCommands, StopEndsTheRunWithTheRobotStopped) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  telemetry::MemoryPublisher publisher;
+  RunOptions options;
+  options.fast = true;
+  options.publisher = &publisher;
+  options.command_lcm = &lcm;
+  // memq:// drops a message nobody subscribes to; with this subscriber it waits in the queue and
+  // the daemon's listener (subscribed by then) handles it before the loop starts.
+  telemetry::LcmRecorder sent(lcm, telemetry::kCommandChannel);
+  sendCommand(lcm, p3dx::command_t::CMD_STOP, "operator says stop");
+  const RunSummary s = runDaemon(corridorConfig(true), options);
+
+  EXPECT_EQ(s.outcome, RunOutcome::kStopped) << toHuman(s);
+  EXPECT_FALSE(s.goal_reached);
+  EXPECT_EQ(s.fault, "stop requested by command: operator says stop");
+  EXPECT_LT(s.progress, 0.5);
+  const auto status = publisher.decoded<p3dx::status_t>(telemetry::kStatusChannel);
+  ASSERT_FALSE(status.empty());
+  EXPECT_EQ(status.back().mode, p3dx::status_t::MODE_STOPPED);
+  // Handled before the loop started: the loop stopped the robot on its first cycle.
+  EXPECT_EQ(s.loop.cycles, 0u);
+  EXPECT_EQ(s.distance_m, 0.0);
+  EXPECT_EQ(publisher.count(telemetry::kStateChannel), 0u);
+}
+
+TEST(DaemonCommands, NoListenerWhenTelemetryIsDisabled) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  telemetry::MemoryPublisher publisher;
+  RunOptions options;
+  options.fast = true;
+  options.publisher = &publisher;
+  options.command_lcm = &lcm;
+  telemetry::LcmRecorder sent(lcm, telemetry::kCommandChannel);  // see the test above
+  sendCommand(lcm, p3dx::command_t::CMD_STOP, "ignored");
+  const RunSummary s = runDaemon(corridorConfig(false), options);
+  EXPECT_TRUE(s.goal_reached) << toHuman(s);
+  EXPECT_EQ(publisher.count(telemetry::kPlanChannel), 1u);
+}
+
+}  // namespace
+}  // namespace p3dx::daemon
