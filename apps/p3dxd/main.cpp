@@ -119,7 +119,9 @@ int main(int argc, char** argv) {
   spdlog::info("p3dxd: map {}, {} {}, {}", config.map,
                config.waypoints.empty() ? "trajectory" : "waypoints",
                config.waypoints.empty() ? config.trajectory : config.waypoints,
-               fast ? "fast (simulated time)" : "real time");
+               (fast || (config.driver == p3dx::daemon::DriverKind::kSim && !config.sim.realtime))
+                   ? "fast (simulated time)"
+                   : "real time");
   p3dx::daemon::RunSummary summary;
   try {
     summary = p3dx::daemon::runDaemon(config, options);
