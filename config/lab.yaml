@@ -1,6 +1,6 @@
 # The fifth-floor lap: out of the lab, around the four corridors, back into the lab, in the
 # simulator in real time. `p3dxd --config config/lab.yaml --fast` runs it in simulated time.
-# Every key is documented in docs/readme/daemon.md; paths are relative to this file.
+# Every key is documented in the README (the daemon section); paths are relative to this file.
 map: ../maps/fifth_floor.yaml
 waypoints: ../maps/fifth_floor_mission.txt
 # initial_pose: [10.5, 9.0, -1.5708]   # absent: the first waypoint, facing the second

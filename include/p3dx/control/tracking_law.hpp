@@ -22,7 +22,7 @@ enum class LawForm {
 
 /// Parameters of the tracking law. Defaults chosen on the planned fifth-floor lap at 0.3 m/s,
 /// 10 Hz, P3-DX limits (omega_max 1.2 rad/s): on a straight line the error dynamics have natural
-/// frequency sqrt(b) * v_ref = 1.9 rad/s and damping xi = 0.7 (docs/readme/control.md).
+/// frequency sqrt(b) * v_ref = 1.9 rad/s and damping xi = 0.7 (README, "Control maths").
 struct TrackingLawParams {
   double b = 40.0;  ///< gain b > 0, 1/m^2
   double xi = 0.7;  ///< damping xi in (0, 1)

@@ -21,7 +21,7 @@
 namespace p3dx::localization {
 
 /// Parameters of the particle filter. Defaults tuned for the P3-DX's 8 front sonars in 1.6-2 m
-/// corridors with the simulator's `field` odometry error (see docs/readme/localization.md).
+/// corridors with the simulator's `field` odometry error (see the README, "Localization").
 struct McLParams {
   int num_particles = 500;  ///< fixed particle count (when kld is off); also the initial count
 

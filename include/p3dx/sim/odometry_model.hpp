@@ -33,7 +33,7 @@ struct OdometryErrorParams {
 
 /// The preset of a named profile: kNone all zero; kNominal small random noise only;
 /// kField the systematic errors calibrated so that odometry alone drifts about 2 m over the
-/// fifth-floor lap (docs/readme/sim.md gives the calibration), plus the nominal noise.
+/// fifth-floor lap (README, "The simulator", gives the calibration), plus the nominal noise.
 OdometryErrorParams odometryErrorPreset(OdometryErrorKind kind);
 
 /// Parses "none" | "nominal" | "field"; false (output untouched) for anything else.
