@@ -16,6 +16,7 @@
 #include "p3dx/planning/quadtree.hpp"
 #include "p3dx/trajectory/path_curve.hpp"
 #include "p3dx/trajectory/time_parameterization.hpp"
+#include "waypoint_check.hpp"
 
 namespace p3dx::planning {
 namespace {
@@ -29,77 +30,8 @@ std::string fmt(const char* format, double a) {
   return buf;
 }
 
-std::string fmtPoint(const Eigen::Vector2d& p) {
-  char buf[80];
-  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
-  return buf;
-}
-
 std::string waypointName(std::size_t i, const Eigen::Vector2d& p) {
-  return "waypoint " + std::to_string(i + 1) + " " + fmtPoint(p);
-}
-
-// Distance (m) from cell (col, row) to the nearest cell where the robot centre may be; < 0
-// when there is none.
-double distanceToFreeSpace(const map::ConfigSpace& cspace, int col, int row) {
-  const map::OccupancyGrid& grid = cspace.grid();
-  const std::vector<std::uint8_t>& free = cspace.freeMask();
-  long best = std::numeric_limits<long>::max();
-  for (int r = 0; r < grid.height(); ++r) {
-    const long dr = r - row;
-    if (dr * dr >= best) continue;
-    const std::size_t base = static_cast<std::size_t>(r) * static_cast<std::size_t>(grid.width());
-    for (int c = 0; c < grid.width(); ++c) {
-      if (free[base + static_cast<std::size_t>(c)] == 0) continue;
-      const long dc = c - col;
-      best = std::min(best, dr * dr + dc * dc);
-    }
-  }
-  if (best == std::numeric_limits<long>::max()) return -1.0;
-  return std::sqrt(static_cast<double>(best)) * grid.resolution();
-}
-
-// Empty when the robot centre may be at waypoint i; else one phrase saying why not.
-std::string waypointProblem(const map::ConfigSpace& cspace, std::size_t i,
-                            const Eigen::Vector2d& p) {
-  const map::OccupancyGrid& grid = cspace.grid();
-  const std::string name = waypointName(i, p);
-  int col = 0;
-  int row = 0;
-  if (!p.allFinite() || !grid.worldToCell(p, col, row)) {
-    double x0 = std::numeric_limits<double>::infinity();
-    double y0 = x0;
-    double x1 = -x0;
-    double y1 = -x0;
-    for (const Eigen::Vector2d& uv :
-         {Eigen::Vector2d(0, 0), Eigen::Vector2d(grid.width(), 0),
-          Eigen::Vector2d(0, grid.height()), Eigen::Vector2d(grid.width(), grid.height())}) {
-      const Eigen::Vector2d w = grid.gridToWorld(uv);
-      x0 = std::min(x0, w.x());
-      x1 = std::max(x1, w.x());
-      y0 = std::min(y0, w.y());
-      y1 = std::max(y1, w.y());
-    }
-    char buf[160];
-    std::snprintf(buf, sizeof buf, " is outside the map (x %.2f..%.2f m, y %.2f..%.2f m)", x0, x1,
-                  y0, y1);
-    return name + buf;
-  }
-  if (cspace.isFree(col, row)) return {};
-  const double away = distanceToFreeSpace(cspace, col, row);
-  const std::string from_free = away < 0.0 ? "the map has no free space for the robot at all"
-                                           : fmt("%.2f m from free space", away);
-  switch (grid.at(col, row)) {
-    case map::CellState::kOccupied:
-      return name + " is inside an obstacle, " + from_free;
-    case map::CellState::kUnknown:
-      return name + " is in unknown space, " + from_free;
-    case map::CellState::kFree:
-      break;
-  }
-  return name + " is " + from_free + ": clearance " + fmt("%.2f m", cspace.clearance(col, row)) +
-         " is less than robot radius " + fmt("%.2f m", cspace.params().robot_radius) +
-         " + margin " + fmt("%.2f m", cspace.params().margin);
+  return "waypoint " + std::to_string(i + 1) + " " + detail::formatPoint(p);
 }
 
 std::string statusText(PlanStatus s) {
@@ -261,7 +193,8 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     return finish("a mission needs at least 2 waypoints, got " + std::to_string(waypoints.size()));
   }
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    std::string problem = waypointProblem(cspace, i, waypoints[i]);
+    std::string problem =
+        detail::waypointProblem(cspace, waypoints[i], "waypoint " + std::to_string(i + 1));
     if (!problem.empty()) return finish(problem);
   }
 

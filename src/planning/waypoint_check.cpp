@@ -1,7 +1,10 @@
 #include "waypoint_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <vector>
 
 namespace p3dx::planning::detail {
 namespace {
@@ -10,6 +13,26 @@ std::string fmtMetres(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f m", v);
   return buf;
+}
+
+// Distance (m) from cell (col, row) to the nearest cell where the robot centre may be; < 0
+// when there is none. Only on the error path, so a plain scan.
+double distanceToFreeSpace(const map::ConfigSpace& cspace, int col, int row) {
+  const map::OccupancyGrid& grid = cspace.grid();
+  const std::vector<std::uint8_t>& free = cspace.freeMask();
+  long best = std::numeric_limits<long>::max();
+  for (int r = 0; r < grid.height(); ++r) {
+    const long dr = r - row;
+    if (dr * dr >= best) continue;
+    const std::size_t base = static_cast<std::size_t>(r) * static_cast<std::size_t>(grid.width());
+    for (int c = 0; c < grid.width(); ++c) {
+      if (free[base + static_cast<std::size_t>(c)] == 0) continue;
+      const long dc = c - col;
+      best = std::min(best, dr * dr + dc * dc);
+    }
+  }
+  if (best == std::numeric_limits<long>::max()) return -1.0;
+  return std::sqrt(static_cast<double>(best)) * grid.resolution();
 }
 
 }  // namespace
@@ -23,19 +46,43 @@ std::string formatPoint(const Eigen::Vector2d& p) {
 std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
                             const std::string& what) {
   const map::OccupancyGrid& grid = cspace.grid();
-  const Eigen::Vector2d uv = grid.worldToGrid(p);
-  const int col = static_cast<int>(std::floor(uv.x()));
-  const int row = static_cast<int>(std::floor(uv.y()));
   const std::string name = what + " " + formatPoint(p);
-  if (!grid.inBounds(col, row)) return name + " is outside the map";
+  int col = 0;
+  int row = 0;
+  if (!p.allFinite() || !grid.worldToCell(p, col, row)) {
+    double x0 = std::numeric_limits<double>::infinity();
+    double y0 = x0;
+    double x1 = -x0;
+    double y1 = -x0;
+    for (const Eigen::Vector2d& uv :
+         {Eigen::Vector2d(0, 0), Eigen::Vector2d(grid.width(), 0),
+          Eigen::Vector2d(0, grid.height()), Eigen::Vector2d(grid.width(), grid.height())}) {
+      const Eigen::Vector2d w = grid.gridToWorld(uv);
+      x0 = std::min(x0, w.x());
+      x1 = std::max(x1, w.x());
+      y0 = std::min(y0, w.y());
+      y1 = std::max(y1, w.y());
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, " is outside the map (x %.2f..%.2f m, y %.2f..%.2f m)", x0, x1,
+                  y0, y1);
+    return name + buf;
+  }
   if (cspace.isFree(col, row)) return {};
-  const map::CellState cell = grid.at(col, row);
-  if (cell == map::CellState::kOccupied) return name + " is inside an obstacle";
-  if (cell == map::CellState::kUnknown) return name + " is in unknown space";
-  const double clearance = cspace.clearance(col, row);
-  return name + " is " + fmtMetres(cspace.inflation() - clearance) +
-         " from free space (clearance " + fmtMetres(clearance) + ", needs " +
-         fmtMetres(cspace.inflation()) + ")";
+  const double away = distanceToFreeSpace(cspace, col, row);
+  const std::string from_free = away < 0.0 ? "the map has no free space for the robot at all"
+                                           : fmtMetres(away) + " from free space";
+  switch (grid.at(col, row)) {
+    case map::CellState::kOccupied:
+      return name + " is inside an obstacle, " + from_free;
+    case map::CellState::kUnknown:
+      return name + " is in unknown space, " + from_free;
+    case map::CellState::kFree:
+      break;
+  }
+  return name + " is " + from_free + ": clearance " + fmtMetres(cspace.clearance(col, row)) +
+         " is less than robot radius " + fmtMetres(cspace.params().robot_radius) + " + margin " +
+         fmtMetres(cspace.params().margin);
 }
 
 }  // namespace p3dx::planning::detail
