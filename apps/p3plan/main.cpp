@@ -11,6 +11,8 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -23,6 +25,23 @@
 #include "render.hpp"
 
 namespace {
+
+// The names of a planning::plannerNames()-style table, for CLI11's IsMember check.
+template <typename E>
+std::vector<std::string> names(const std::vector<std::pair<std::string, E>>& table) {
+  std::vector<std::string> out;
+  for (const auto& entry : table) out.push_back(entry.first);
+  return out;
+}
+
+// The value of a name already checked by IsMember.
+template <typename E>
+E lookup(const std::vector<std::pair<std::string, E>>& table, const std::string& name) {
+  for (const auto& [n, e] : table) {
+    if (n == name) return e;
+  }
+  return table.front().second;
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -88,10 +107,10 @@ int main(int argc, char** argv) {
   app.add_option("WAYPOINTS", waypoints_path, "waypoints file: 'x y' in metres per line")
       ->required();
   app.add_option("--planner", planner_name, "quadtree | rrtstar | prm | bitstar")
-      ->check(CLI::IsMember({"quadtree", "rrtstar", "prm", "bitstar"}))
+      ->check(CLI::IsMember(names(planning::plannerNames())))
       ->capture_default_str();
   app.add_option("--interp", interp_name, "pchip | spline")
-      ->check(CLI::IsMember({"pchip", "spline"}))
+      ->check(CLI::IsMember(names(planning::interpNames())))
       ->capture_default_str();
   app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
   auto* cell_px = app.add_option("--min-cell", min_cell_px, "quadtree minimum cell side, pixels")
@@ -165,12 +184,8 @@ int main(int argc, char** argv) {
     return fail(e.what());
   }
 
-  opt.planner = planner_name == "rrtstar"   ? planning::PlannerKind::kRrtStar
-                : planner_name == "prm"     ? planning::PlannerKind::kPrm
-                : planner_name == "bitstar" ? planning::PlannerKind::kBitStar
-                                            : planning::PlannerKind::kQuadtree;
-  opt.interp =
-      interp_name == "spline" ? planning::InterpKind::kSpline : planning::InterpKind::kPchip;
+  opt.planner = lookup(planning::plannerNames(), planner_name);
+  opt.interp = lookup(planning::interpNames(), interp_name);
   opt.shorten = !raw;
   if (min_cell_m > 0.0) {
     const long px = std::lround(min_cell_m / res_m);

@@ -134,13 +134,8 @@ void readControl(Section s, ControlConfig& c) {
 }
 
 void readPlanner(Section s, planning::MissionOptions& m, map::ConfigSpaceParams& cs) {
-  s.choice("algorithm", m.planner,
-           {{"quadtree", planning::PlannerKind::kQuadtree},
-            {"rrtstar", planning::PlannerKind::kRrtStar},
-            {"prm", planning::PlannerKind::kPrm},
-            {"bitstar", planning::PlannerKind::kBitStar}});
-  s.choice("interp", m.interp,
-           {{"pchip", planning::InterpKind::kPchip}, {"spline", planning::InterpKind::kSpline}});
+  s.choice("algorithm", m.planner, planning::plannerNames());
+  s.choice("interp", m.interp, planning::interpNames());
   s.integer("min_cell_px", m.min_cell_px, 1, 1000);
   s.flag("shorten", m.shorten);
   s.number("ompl_time_limit", m.ompl_time_limit, 0.01, 600.0);

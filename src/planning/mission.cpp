@@ -176,6 +176,28 @@ bool buildTrajectory(const map::ConfigSpace& cspace, const std::vector<Eigen::Ve
 
 }  // namespace
 
+const std::vector<std::pair<std::string, PlannerKind>>& plannerNames() {
+  static const std::vector<std::pair<std::string, PlannerKind>> names{
+      {"quadtree", PlannerKind::kQuadtree},
+      {"rrtstar", PlannerKind::kRrtStar},
+      {"prm", PlannerKind::kPrm},
+      {"bitstar", PlannerKind::kBitStar}};
+  return names;
+}
+
+const std::vector<std::pair<std::string, InterpKind>>& interpNames() {
+  static const std::vector<std::pair<std::string, InterpKind>> names{
+      {"pchip", InterpKind::kPchip}, {"spline", InterpKind::kSpline}};
+  return names;
+}
+
+const std::string& plannerName(PlannerKind kind) {
+  for (const auto& [name, k] : plannerNames()) {
+    if (k == kind) return name;
+  }
+  return plannerNames().front().first;  // unreachable: every kind is in the table
+}
+
 MissionResult planMission(const map::ConfigSpace& cspace,
                           const std::vector<Eigen::Vector2d>& waypoints,
                           const MissionOptions& options) {

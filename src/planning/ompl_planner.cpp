@@ -30,20 +30,6 @@ constexpr double kCheckResolutionCells = 0.5;
 // The simplified path is interpolated so that consecutive points are at most this far apart (m).
 constexpr double kMaxPointSpacing = 0.5;
 
-const char* kindName(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kRrtStar:
-      return "rrtstar";
-    case PlannerKind::kPrm:
-      return "prm";
-    case PlannerKind::kBitStar:
-      return "bitstar";
-    case PlannerKind::kQuadtree:
-      break;
-  }
-  return "quadtree";
-}
-
 std::vector<Eigen::Vector2d> toPoints(const og::PathGeometric& path) {
   std::vector<Eigen::Vector2d> out;
   out.reserve(path.getStateCount());
@@ -147,8 +133,8 @@ class OmplPlanner final : public PathPlanner {
           status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
               ? PlanStatus::kTimeout
               : PlanStatus::kNoPath;
-      r.message = std::string(kindName(kind_)) + " found no path from " + leg + " within " + buf +
-                  " (" + status.asString() + ")";
+      r.message = plannerName(kind_) + " found no path from " + leg + " within " + buf + " (" +
+                  status.asString() + ")";
       return r;
     }
     const std::vector<Eigen::Vector2d> unsimplified = toPoints(setup_->getSolutionPath());
@@ -170,7 +156,7 @@ class OmplPlanner final : public PathPlanner {
       }
     }
     r.status = PlanStatus::kNoPath;
-    r.message = std::string(kindName(kind_)) + " path from " + leg +
+    r.message = plannerName(kind_) + " path from " + leg +
                 " crosses an obstacle of the configuration space";
     return r;
   }

@@ -25,20 +25,6 @@ std::unique_ptr<PathPlanner> make(const map::ConfigSpace& cs, PlannerKind kind) 
   return makeOmplPlanner(cs, kind, kOmplTime, 42);
 }
 
-std::string name(PlannerKind k) {
-  switch (k) {
-    case PlannerKind::kQuadtree:
-      return "quadtree";
-    case PlannerKind::kRrtStar:
-      return "rrtstar";
-    case PlannerKind::kPrm:
-      return "prm";
-    case PlannerKind::kBitStar:
-      return "bitstar";
-  }
-  return "?";
-}
-
 double length(const std::vector<Eigen::Vector2d>& p) {
   double l = 0;
   for (std::size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
@@ -128,7 +114,7 @@ TEST_P(PlannerContract, DisconnectedMapFails) {
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
                          ::testing::Values(PlannerKind::kQuadtree, PlannerKind::kRrtStar,
                                            PlannerKind::kPrm, PlannerKind::kBitStar),
-                         [](const auto& param_info) { return name(param_info.param); });
+                         [](const auto& param_info) { return plannerName(param_info.param); });
 
 TEST(QuadtreePlanner, PathRunsThroughLeafCentres) {
   const map::ConfigSpace cs = test::lCorridorMap();

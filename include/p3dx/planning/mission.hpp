@@ -5,6 +5,7 @@
 /// reference trajectory that keeps clearance at every sample.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,6 +17,14 @@ namespace p3dx::planning {
 
 enum class PlannerKind { kQuadtree, kRrtStar, kPrm, kBitStar };
 enum class InterpKind { kPchip, kSpline };
+
+/// The names users write for each planner ("quadtree", "rrtstar", "prm", "bitstar") and each
+/// interpolation ("pchip", "spline"): the one table p3plan, the daemon's configuration and the
+/// planners' messages use.
+const std::vector<std::pair<std::string, PlannerKind>>& plannerNames();
+const std::vector<std::pair<std::string, InterpKind>>& interpNames();
+/// The name of a planner in plannerNames().
+const std::string& plannerName(PlannerKind kind);
 
 /// Everything a user may choose about a mission plan.
 struct MissionOptions {
