@@ -19,7 +19,13 @@ LcmSubscription::~LcmSubscription() {
 
 void LcmSubscription::onMessage(const lcm_recv_buf_t* rbuf, const char* channel, void* user) {
   auto* self = static_cast<LcmSubscription*>(user);
-  self->callback_(channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+  // This is called from LCM's C code: an exception must not unwind through it. A handler
+  // that throws on one message (a malformed datagram, say) loses that message, nothing else.
+  try {
+    self->callback_(channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+  } catch (...) {
+    self->handler_errors_.fetch_add(1, std::memory_order_relaxed);
+  }
 }
 
 LcmRecorder::LcmRecorder(lcm::LCM& lcm, const std::string& channel_regex)

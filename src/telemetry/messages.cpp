@@ -33,6 +33,32 @@ std::int64_t fingerprintOf(const void* data, std::size_t size) noexcept {
   return static_cast<std::int64_t>(v);
 }
 
+namespace {
+
+// Big-endian int32 at byte @p at; false when it is not inside the buffer.
+bool readInt32(const std::uint8_t* p, std::size_t size, std::size_t at, std::int64_t& out) {
+  if (at + 4 > size) return false;
+  const std::uint32_t u = (std::uint32_t{p[at]} << 24) | (std::uint32_t{p[at + 1]} << 16) |
+                          (std::uint32_t{p[at + 2]} << 8) | std::uint32_t{p[at + 3]};
+  out = static_cast<std::int32_t>(u);
+  return true;
+}
+
+}  // namespace
+
+bool plausibleLengths(const p3dx::plan_t& /*tag*/, const void* data, std::size_t size) noexcept {
+  // Layout (lcmtypes/plan_t.lcm): fingerprint 8, utime 8, n 4, seven double[n], n_waypoints 4,
+  // two double[n_waypoints]. Each count must fit in the bytes that follow it.
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  std::int64_t n = 0;
+  if (!readInt32(p, size, 16, n) || n < 0) return false;
+  const std::size_t after_samples = 20 + static_cast<std::size_t>(n) * 7 * sizeof(double);
+  if (after_samples > size) return false;
+  std::int64_t n_waypoints = 0;
+  if (!readInt32(p, size, after_samples, n_waypoints) || n_waypoints < 0) return false;
+  return after_samples + 4 + static_cast<std::size_t>(n_waypoints) * 2 * sizeof(double) <= size;
+}
+
 const char* modeName(std::int8_t mode) noexcept {
   switch (mode) {
     case p3dx::status_t::MODE_IDLE:

@@ -88,6 +88,33 @@ TEST(CommandListener, HandlePendingRunsOnTheCallerBeforeStart) {
   EXPECT_EQ(listener.handlePending(), 0);
 }
 
+// One datagram used to kill the daemon: a command_t whose string length is 0 made the
+// generated decode throw through LCM's C dispatch. It is counted as malformed and the
+// listener goes on to obey the next command.
+TEST(CommandListener, SurvivesACommandWithAZeroStringLength) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  std::vector<std::string> stops;
+  CommandHandlers h;
+  h.stop = [&stops](const std::string& reason) { stops.push_back(reason); };
+  CommandListener listener(lcm, h);
+
+  p3dx::command_t cmd{};
+  cmd.command = p3dx::command_t::CMD_STOP;
+  cmd.reason = "x";
+  std::vector<std::uint8_t> bytes = telemetry::encode(cmd);
+  ASSERT_GE(bytes.size(), 21u);
+  for (const std::uint8_t len_byte : {0x00, 0xFF}) {  // length 0, then -1
+    for (int k = 17; k < 21; ++k) bytes[k] = len_byte;
+    lcm.publish(telemetry::kCommandChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  }
+  sendCommand(lcm, p3dx::command_t::CMD_STOP, "after the bad ones");
+  EXPECT_EQ(listener.handlePending(), 3);
+  EXPECT_EQ(listener.stats().malformed, 2u);
+  ASSERT_EQ(stops.size(), 1u);
+  EXPECT_EQ(stops[0], "after the bad ones");
+}
+
 TEST(CommandListener, RejectsABadPollTimeout) {
   lcm::LCM lcm("memq://");
   CommandListenerOptions o;

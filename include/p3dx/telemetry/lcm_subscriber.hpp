@@ -4,6 +4,7 @@
 /// callbacks trip UBSan's vptr check (-fsanitize=undefined aborts), so tools and tests subscribe
 /// through the C API here.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -32,12 +33,16 @@ class LcmSubscription {
   LcmSubscription(const LcmSubscription&) = delete;
   LcmSubscription& operator=(const LcmSubscription&) = delete;
 
+  /// Messages whose callback threw; each was dropped and the subscription goes on.
+  std::int64_t handlerErrors() const noexcept { return handler_errors_.load(); }
+
  private:
   static void onMessage(const lcm_recv_buf_t* rbuf, const char* channel, void* user);
 
   lcm::LCM& lcm_;
   Callback callback_;
   lcm_subscription_t* subscription_ = nullptr;
+  std::atomic<std::int64_t> handler_errors_{0};
 };
 
 /// Records every message received on the matching channels into a MemoryPublisher, for

@@ -60,12 +60,31 @@ std::vector<std::uint8_t> encode(const Msg& msg) {
 /// Encodes whichever message @p message holds. Returns false when it cannot be encoded.
 bool encode(const Message& message, std::vector<std::uint8_t>& out);
 
-/// Decodes @p size bytes at @p data into @p msg. Returns false when the bytes are not a
-/// complete message of type Msg (wrong fingerprint, truncated). Never throws.
+/// True when the array and string length fields of the encoded message at @p data could
+/// describe a message of @p size bytes. lcm-gen's decoders resize their vectors to the
+/// length field before they check it against the bytes left, so a datagram claiming 2^31
+/// samples would allocate gigabytes; this check runs first. Types without variable-length
+/// arrays always pass (their strings are bounded by the decoder itself).
+bool plausibleLengths(const p3dx::plan_t& /*tag*/, const void* data, std::size_t size) noexcept;
 template <class Msg>
-bool decode(const void* data, std::size_t size, Msg& msg) {
-  if (size > static_cast<std::size_t>(INT32_MAX)) return false;
-  return msg.decode(data, 0, static_cast<int>(size)) >= 0;
+bool plausibleLengths(const Msg& /*tag*/, const void* /*data*/, std::size_t /*size*/) noexcept {
+  return true;
+}
+
+/// Decodes @p size bytes at @p data into @p msg. Returns false when the bytes are not a
+/// complete, well-formed message of type Msg (wrong fingerprint, truncated, a length field
+/// that is negative, zero for a string or larger than the bytes). Never throws: every
+/// decoder of network and file input goes through here, and lcm-gen's own decode throws
+/// std::length_error on a string length of 0 or below.
+template <class Msg>
+bool decode(const void* data, std::size_t size, Msg& msg) noexcept {
+  if (data == nullptr || size > static_cast<std::size_t>(INT32_MAX)) return false;
+  if (!plausibleLengths(msg, data, size)) return false;
+  try {
+    return msg.decode(data, 0, static_cast<int>(size)) >= 0;
+  } catch (...) {
+    return false;  // std::length_error, std::bad_alloc: a malformed message, not ours to die of
+  }
 }
 
 /// Decodes @p bytes into @p msg; see decode(const void*, std::size_t, Msg&).
