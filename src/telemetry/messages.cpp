@@ -59,6 +59,39 @@ bool plausibleLengths(const p3dx::plan_t& /*tag*/, const void* data, std::size_t
   return after_samples + 4 + static_cast<std::size_t>(n_waypoints) * 2 * sizeof(double) <= size;
 }
 
+namespace {
+
+// A string whose length field (including the terminating NUL, as LCM encodes it) is at
+// @p at, followed by @p fixed_after bytes of fixed-size fields.
+bool plausibleString(const void* data, std::size_t size, std::size_t at,
+                     std::size_t fixed_after) noexcept {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  std::int64_t len = 0;
+  if (!readInt32(p, size, at, len) || len < 1) return false;
+  const std::size_t begin = at + 4;
+  const std::size_t end = begin + static_cast<std::size_t>(len);  // one past the NUL
+  if (end + fixed_after > size) return false;
+  // LCM strings are NUL-terminated text: a NUL inside, or none at the end, is not one (and
+  // would not encode back to the same bytes).
+  for (std::size_t i = begin; i + 1 < end; ++i) {
+    if (p[i] == 0) return false;
+  }
+  return p[end - 1] == 0;
+}
+
+}  // namespace
+
+bool plausibleLengths(const p3dx::command_t& /*tag*/, const void* data, std::size_t size) noexcept {
+  // lcmtypes/command_t.lcm: fingerprint 8, utime 8, command 1, reason (string), nothing after.
+  return plausibleString(data, size, 17, 0);
+}
+
+bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size_t size) noexcept {
+  // lcmtypes/status_t.lcm: fingerprint 8, utime 8, mode 1, fault (string), then fixed-size
+  // fields, which the decoder itself checks against the bytes left.
+  return plausibleString(data, size, 17, 0);
+}
+
 const char* modeName(std::int8_t mode) noexcept {
   switch (mode) {
     case p3dx::status_t::MODE_IDLE:

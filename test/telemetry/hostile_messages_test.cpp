@@ -106,13 +106,14 @@ TEST(HostileMessages, AThrowingHandlerLosesOneMessageNotTheProcess) {
   lcm::LCM lcm("memq://");
   ASSERT_TRUE(lcm.good());
   int delivered = 0;
-  LcmSubscription sub(lcm, "CH", [&delivered](const std::string&, const void* data,
-                                              std::size_t size, std::int64_t) {
-    ++delivered;
-    if (size == 1 && *static_cast<const std::uint8_t*>(data) == 0xFF) {
-      throw std::runtime_error("handler failed");
-    }
-  });
+  LcmSubscription sub(
+      lcm, "CH",
+      [&delivered](const std::string&, const void* data, std::size_t size, std::int64_t) {
+        ++delivered;
+        if (size == 1 && *static_cast<const std::uint8_t*>(data) == 0xFF) {
+          throw std::runtime_error("handler failed");
+        }
+      });
   const std::uint8_t bad = 0xFF;
   const std::uint8_t good = 0x01;
   lcm.publish("CH", &bad, 1);

@@ -64,8 +64,13 @@ bool encode(const Message& message, std::vector<std::uint8_t>& out);
 /// describe a message of @p size bytes. lcm-gen's decoders resize their vectors to the
 /// length field before they check it against the bytes left, so a datagram claiming 2^31
 /// samples would allocate gigabytes; this check runs first. Types without variable-length
-/// arrays always pass (their strings are bounded by the decoder itself).
+/// fields always pass.
 bool plausibleLengths(const p3dx::plan_t& /*tag*/, const void* data, std::size_t size) noexcept;
+/// The same for the string of a command_t; lcm-gen's decoder computes `length - 1` in int,
+/// which for INT32_MIN wraps to a 2 GB read past the buffer.
+bool plausibleLengths(const p3dx::command_t& /*tag*/, const void* data, std::size_t size) noexcept;
+/// The same for the fault string of a status_t.
+bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size_t size) noexcept;
 template <class Msg>
 bool plausibleLengths(const Msg& /*tag*/, const void* /*data*/, std::size_t /*size*/) noexcept {
   return true;
