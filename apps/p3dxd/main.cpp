@@ -6,10 +6,12 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -66,6 +68,24 @@ class SignalWatcher {
   std::thread thread_;
 };
 
+// Test hook, for the tests that kill the daemon mid-run (docs/daemon.md, "When the daemon
+// dies"): with P3DX_TEST_DIE_ON_SIGUSR1=1 in the environment, SIGUSR1 makes a thread of its
+// own throw an exception nobody catches, the way a failing worker would end the process.
+// Called first in main, so that every later thread inherits SIGUSR1 blocked.
+void armTestDeath() {
+  const char* armed = std::getenv("P3DX_TEST_DIE_ON_SIGUSR1");
+  if (armed == nullptr || std::string(armed) != "1") return;
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int sig = 0;
+    sigwait(&set, &sig);
+    throw std::runtime_error("P3DX_TEST_DIE_ON_SIGUSR1: the test asked the daemon to die");
+  }).detach();
+}
+
 std::string absolute(const std::string& path) {
   return std::filesystem::absolute(path).lexically_normal().string();
 }
@@ -73,6 +93,7 @@ std::string absolute(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  armTestDeath();
   std::atomic<bool> stop{false};
   SignalWatcher signals(stop);  // first: before any other thread starts, and as early as can be
 

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "p3dx/arcos/crash_stop.hpp"
+
 namespace p3dx::arcos {
 namespace {
 
@@ -114,10 +116,12 @@ bool SerialTransport::open(std::string& error) {
     return false;
   }
   tcflush(fd_, TCIOFLUSH);
+  crash_stop_ = std::make_unique<CrashStop>(fd_);
   return true;
 }
 
 void SerialTransport::close() {
+  crash_stop_.reset();
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
 }
@@ -174,10 +178,12 @@ bool TcpTransport::open(std::string& error) {
   int one = 1;
   setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
   fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);
+  crash_stop_ = std::make_unique<CrashStop>(fd_);
   return true;
 }
 
 void TcpTransport::close() {
+  crash_stop_.reset();
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
 }

@@ -1,5 +1,7 @@
 p3dx_add_test(arcos_packet_test SOURCES packet_test.cpp LIBS p3dx::arcos TIMEOUT 60)
 p3dx_add_test(arcos_sip_test SOURCES sip_test.cpp LIBS p3dx::arcos TIMEOUT 60)
+p3dx_add_test(arcos_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos Threads::Threads
+              TIMEOUT 60)
 p3dx_add_test(arcos_driver_emulator_test SOURCES driver_emulator_test.cpp LIBS p3dx::arcos
               TIMEOUT 120)
 if(TARGET p3dx::arcos_sim)

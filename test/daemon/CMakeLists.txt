@@ -19,6 +19,10 @@ if(P3DX_DAEMON_FULL)
   if(TARGET p3dxd)
     p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS Threads::Threads)
     add_dependencies(daemon_p3dxd_cli_test p3dxd)
+    # Real time: p3dxd over the emulator's pty, killed three ways (about 10 s of wall time).
+    p3dx_add_test(daemon_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos
+                  TIMEOUT 120)
+    add_dependencies(daemon_crash_stop_test p3dxd)
   endif()
   if(TARGET p3dxd AND TARGET p3spy AND TARGET p3report)
     # The real udpm transport between processes, inside a private network namespace.

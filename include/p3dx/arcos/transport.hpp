@@ -11,6 +11,8 @@
 
 namespace p3dx::arcos {
 
+class CrashStop;
+
 /// A bidirectional byte stream.
 class Transport {
  public:
@@ -59,6 +61,7 @@ class SerialTransport final : public Transport {
   std::string device_;
   int baud_;
   int fd_ = -1;
+  std::unique_ptr<CrashStop> crash_stop_;  // armed while open: a crashing process stops the robot
 };
 
 /// A TCP client connection (TCP_NODELAY).
@@ -80,6 +83,7 @@ class TcpTransport final : public Transport {
   std::string host_;
   int port_;
   int fd_ = -1;
+  std::unique_ptr<CrashStop> crash_stop_;  // armed while open: a crashing process stops the robot
 };
 
 /// Puts a terminal fd in raw 8N1 mode without flow control at `baud`; false on failure.
