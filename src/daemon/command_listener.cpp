@@ -9,6 +9,9 @@ namespace p3dx::daemon {
 CommandListener::CommandListener(lcm::LCM& lcm, CommandHandlers handlers,
                                  CommandListenerOptions options)
     : lcm_(lcm), handlers_(std::move(handlers)), options_(std::move(options)) {
+  if (!(options_.plan_min_interval_s >= 0.0)) {
+    throw std::invalid_argument("command listener: plan_min_interval_s must be >= 0");
+  }
   if (options_.poll_timeout_ms < 1) {
     throw std::invalid_argument("command listener: poll_timeout_ms " +
                                 std::to_string(options_.poll_timeout_ms) + " < 1");
@@ -64,10 +67,19 @@ void CommandListener::onMessage(const void* data, std::size_t size) {
     return;
   }
   switch (cmd.command) {
-    case p3dx::command_t::CMD_PUBLISH_PLAN:
+    case p3dx::command_t::CMD_PUBLISH_PLAN: {
+      const auto now = std::chrono::steady_clock::now();
+      if (plan_published_ && std::chrono::duration<double>(now - last_plan_time_).count() <
+                                 options_.plan_min_interval_s) {
+        rate_limited_.fetch_add(1);
+        break;
+      }
+      plan_published_ = true;
+      last_plan_time_ = now;
       plan_requests_.fetch_add(1);
       if (handlers_.publish_plan) handlers_.publish_plan();
       break;
+    }
     case p3dx::command_t::CMD_STOP: {
       {
         const std::lock_guard<std::mutex> lock(reason_mutex_);
@@ -90,6 +102,7 @@ CommandStats CommandListener::stats() const noexcept {
   s.stop_requests = stop_requests_.load();
   s.unknown = unknown_.load();
   s.malformed = malformed_.load();
+  s.rate_limited = rate_limited_.load();
   return s;
 }
 

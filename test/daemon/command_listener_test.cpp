@@ -80,7 +80,9 @@ TEST(CommandListener, HandlePendingRunsOnTheCallerBeforeStart) {
   int plans = 0;
   CommandHandlers h;
   h.publish_plan = [&plans] { ++plans; };
-  CommandListener listener(lcm, h);
+  CommandListenerOptions o;
+  o.plan_min_interval_s = 0.0;
+  CommandListener listener(lcm, h, o);
   sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
   sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
   EXPECT_EQ(listener.handlePending(), 2);
@@ -113,6 +115,23 @@ TEST(CommandListener, SurvivesACommandWithAZeroStringLength) {
   EXPECT_EQ(listener.stats().malformed, 2u);
   ASSERT_EQ(stops.size(), 1u);
   EXPECT_EQ(stops[0], "after the bad ones");
+}
+
+// A flood of plan requests (each answered by a plan of up to hundreds of KB) is cut to one
+// per interval; the rest are counted.
+TEST(CommandListener, PlanRequestsAreRateLimited) {
+  lcm::LCM lcm("memq://");
+  int plans = 0;
+  CommandHandlers h;
+  h.publish_plan = [&plans] { ++plans; };
+  CommandListenerOptions o;
+  o.plan_min_interval_s = 60.0;
+  CommandListener listener(lcm, h, o);
+  for (int i = 0; i < 50; ++i) sendCommand(lcm, p3dx::command_t::CMD_PUBLISH_PLAN, "");
+  EXPECT_EQ(listener.handlePending(), 50);
+  EXPECT_EQ(plans, 1);
+  EXPECT_EQ(listener.stats().plan_requests, 1u);
+  EXPECT_EQ(listener.stats().rate_limited, 49u);
 }
 
 TEST(CommandListener, RejectsABadPollTimeout) {

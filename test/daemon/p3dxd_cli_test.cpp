@@ -111,6 +111,19 @@ TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
   }
 }
 
+// True when process @p pid's main thread has SIGTERM in its blocked mask (/proc/PID/status).
+bool blocksSigterm(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("SigBlk:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (SIGTERM - 1)) & 1ULL;
+    }
+  }
+  return false;
+}
+
 // SIGTERM in the middle of a real-time run: the robot is stopped, the summary says so, exit 0.
 TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
   const std::string config = writeConfig("sigterm", "");
@@ -123,6 +136,12 @@ TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
           summary.c_str(), "--log-level", "off", static_cast<char*>(nullptr));
     _exit(127);
   }
+  // A loaded machine can take seconds to load the libraries and reach main: wait until the
+  // daemon has SIGTERM blocked (its signal thread takes it from then on), then let it drive.
+  for (int i = 0; i < 3000 && !blocksSigterm(pid); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(blocksSigterm(pid)) << "p3dxd never reached its signal handling";
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // let it start driving
   ASSERT_EQ(kill(pid, SIGTERM), 0);
   int status = 0;

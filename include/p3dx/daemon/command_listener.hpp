@@ -9,6 +9,7 @@
 /// telemetry::LcmSubscription (LCM 1.3.1's C++ subscribe() trips UBSan).
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -37,12 +38,16 @@ struct CommandStats {
   std::uint64_t stop_requests = 0;  ///< CMD_STOP handled
   std::uint64_t unknown = 0;        ///< decoded, but an unknown command code
   std::uint64_t malformed = 0;      ///< not a complete p3dx::command_t
+  std::uint64_t rate_limited = 0;   ///< CMD_PUBLISH_PLAN dropped: sooner than plan_min_interval
 };
 
 /// Options of a CommandListener.
 struct CommandListenerOptions {
   std::string channel = telemetry::kCommandChannel;  ///< the channel (an exact name)
   int poll_timeout_ms = 50;                          ///< lcm_handle_timeout period (>= 1)
+  /// CMD_PUBLISH_PLAN is a 30-byte request that puts a plan of up to hundreds of KB on the
+  /// network: at most one per this interval is honoured, the others are counted and dropped.
+  double plan_min_interval_s = 1.0;
 };
 
 /// Subscribes at construction; start() runs the thread; stop() (or the destructor) joins it.
@@ -94,6 +99,9 @@ class CommandListener {
   std::atomic<std::uint64_t> stop_requests_{0};
   std::atomic<std::uint64_t> unknown_{0};
   std::atomic<std::uint64_t> malformed_{0};
+  std::atomic<std::uint64_t> rate_limited_{0};
+  bool plan_published_ = false;                           // listener thread only
+  std::chrono::steady_clock::time_point last_plan_time_;  // listener thread only
 
   mutable std::mutex reason_mutex_;
   std::string last_stop_reason_;
