@@ -28,6 +28,7 @@
 
 #include "channel_table.hpp"
 #include "p3dx/telemetry/lcm_subscriber.hpp"
+#include "p3dx/telemetry/udpm_filter.hpp"
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
@@ -205,6 +206,13 @@ int runLive(const std::string& url, const ChannelFilter* follow, double duration
       [&live](const std::string& channel, const void* data, std::size_t size, std::int64_t t) {
         live.onMessage(channel, data, size, t);
       });
+  // Only what is sent to the group is shown: a unicast to the port is not telemetry.
+  try {
+    p3dx::telemetry::restrictUdpmReceivers(url);
+  } catch (const std::exception& e) {
+    std::cerr << "p3spy: " << e.what() << "\n";
+    return 1;
+  }
 
   const bool interactive = !follow && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
   std::optional<RawTerminal> terminal;

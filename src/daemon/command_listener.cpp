@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "p3dx/telemetry/udpm_filter.hpp"
+
 namespace p3dx::daemon {
 
 CommandListener::CommandListener(lcm::LCM& lcm, CommandHandlers handlers,
@@ -22,6 +24,11 @@ CommandListener::CommandListener(lcm::LCM& lcm, CommandHandlers handlers,
       [this](const std::string&, const void* data, std::size_t size, std::int64_t) {
         onMessage(data, size);
       });
+  if (!options_.lcm_url.empty() && telemetry::parseUdpmUrl(options_.lcm_url) &&
+      telemetry::restrictUdpmReceivers(options_.lcm_url) < 1) {
+    throw std::runtime_error("command listener: no udpm receive socket to filter for '" +
+                             options_.lcm_url + "'");
+  }
 }
 
 CommandListener::~CommandListener() {

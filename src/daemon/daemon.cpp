@@ -264,7 +264,10 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     };
     handlers.stop = [&command_stop](const std::string&) { command_stop.store(true); };
     try {
-      listener = std::make_unique<CommandListener>(*command_lcm, std::move(handlers));
+      CommandListenerOptions listener_options;
+      if (own_command_lcm) listener_options.lcm_url = config.telemetry.lcm_url;
+      listener =
+          std::make_unique<CommandListener>(*command_lcm, std::move(handlers), listener_options);
     } catch (const std::exception& e) {
       throw DaemonError(std::string("telemetry: ") + e.what());
     }

@@ -71,4 +71,5 @@ p3dx_add_library(telemetry
     telemetry_worker.cpp
     message_json.cpp
     lcm_subscriber.cpp
+    udpm_filter.cpp
   PUBLIC_DEPS p3dx::lcmtypes PkgConfig::LCM Threads::Threads)

@@ -1,4 +1,5 @@
 p3dx_add_test(telemetry_messages_test SOURCES messages_test.cpp LIBS p3dx::telemetry TIMEOUT 60)
+p3dx_add_test(telemetry_udpm_filter_test SOURCES udpm_filter_test.cpp LIBS p3dx::telemetry TIMEOUT 60)
 p3dx_add_test(telemetry_hostile_messages_test SOURCES hostile_messages_test.cpp LIBS p3dx::telemetry
               TIMEOUT 60)
 p3dx_add_test(telemetry_worker_test SOURCES telemetry_worker_test.cpp LIBS p3dx::telemetry

@@ -48,6 +48,10 @@ struct CommandListenerOptions {
   /// CMD_PUBLISH_PLAN is a 30-byte request that puts a plan of up to hundreds of KB on the
   /// network: at most one per this interval is honoured, the others are counted and dropped.
   double plan_min_interval_s = 1.0;
+  /// The URL the LCM instance was opened with. A udpm:// URL gets a socket filter that
+  /// drops every datagram not addressed to its group (telemetry/udpm_filter.hpp): a unicast
+  /// to the port is not a way in. Empty or another provider: no filter.
+  std::string lcm_url;
 };
 
 /// Subscribes at construction; start() runs the thread; stop() (or the destructor) joins it.
@@ -55,7 +59,7 @@ class CommandListener {
  public:
   /// Subscribes on @p lcm (which must outlive this object; only this listener may call its
   /// handle functions). @throws std::runtime_error when the LCM instance is not good or the
-  /// subscription fails; std::invalid_argument for a poll timeout < 1 ms.
+  /// subscription or the udpm filter fails; std::invalid_argument for a poll timeout < 1 ms.
   CommandListener(lcm::LCM& lcm, CommandHandlers handlers, CommandListenerOptions options = {});
 
   /// stop().
