@@ -29,8 +29,7 @@ void validate(const DriverParams& p) {
   if (p.link == LinkKind::kSerial) {
     if (p.serial_port.empty()) bad("serial.port", "''", "must name a device");
     if (hostBaudCode(p.serial_baud) < 0) {
-      bad("serial.baud", std::to_string(p.serial_baud),
-          "must be 9600, 19200, 38400, 57600 or 115200");
+      bad("serial.baud", std::to_string(p.serial_baud), "must be one of " + baudRateList(", "));
     }
     if (p.switch_baud != 0 && hostBaudCode(p.switch_baud) < 0) {
       bad("switch_baud", std::to_string(p.switch_baud), "must be 0 or a HOSTBAUD rate");
@@ -321,7 +320,7 @@ ArcosRobot::ConnectResult ArcosRobot::handshake() {
     if (++silent >= 2) {
       // Perhaps a session at another speed: close it at every rate (ARIA does the same).
       if (transport_->baud() > 0) {
-        for (int rate : {9600, 38400, 115200, 19200, 57600}) {
+        for (int rate : kBaudRates) {
           if (transport_->setBaud(rate)) send(encodeCommand(cmd::kClose));
         }
         transport_->setBaud(start_baud_);

@@ -1,99 +1,26 @@
 #include "p3dx/arcos/transport.hpp"
 
-#include <arpa/inet.h>
 #include <fcntl.h>
 #include <netdb.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 
+#include "p3dx/arcos/commands.hpp"
 #include "p3dx/arcos/crash_stop.hpp"
+#include "p3dx/arcos/fd_io.hpp"
 
 namespace p3dx::arcos {
 namespace {
 
-speed_t speedFor(int baud) {
-  switch (baud) {
-    case 9600:
-      return B9600;
-    case 19200:
-      return B19200;
-    case 38400:
-      return B38400;
-    case 57600:
-      return B57600;
-    case 115200:
-      return B115200;
-    default:
-      return B0;
-  }
-}
-
-int msFor(double timeout_s) {
-  if (timeout_s <= 0.0) return 0;
-  return static_cast<int>(std::ceil(timeout_s * 1000.0));
+bool isArcosBaud(int baud) {
+  return hostBaudCode(baud) >= 0;
 }
 
 }  // namespace
-
-bool configureRawTerminal(int fd, int baud) {
-  termios tio{};
-  if (tcgetattr(fd, &tio) != 0) return false;
-  cfmakeraw(&tio);  // no echo, no canonical mode, 8 bits, no parity
-  tio.c_cflag &= ~static_cast<tcflag_t>(PARENB | CSTOPB | CSIZE | CRTSCTS);
-  tio.c_cflag |= CS8 | CLOCAL | CREAD;
-  tio.c_iflag &= ~static_cast<tcflag_t>(IXON | IXOFF | IXANY);
-  tio.c_cc[VMIN] = 0;
-  tio.c_cc[VTIME] = 0;
-  const speed_t speed = speedFor(baud);
-  if (speed != B0) {
-    cfsetispeed(&tio, speed);
-    cfsetospeed(&tio, speed);
-  }
-  return tcsetattr(fd, TCSANOW, &tio) == 0;
-}
-
-long readWithTimeout(int fd, std::uint8_t* buffer, std::size_t n, double timeout_s) {
-  pollfd p{fd, POLLIN, 0};
-  const int r = ::poll(&p, 1, msFor(timeout_s));
-  if (r < 0) return errno == EINTR ? 0 : -1;
-  if (r == 0) return 0;
-  if (p.revents & POLLIN) {
-    const ssize_t got = ::read(fd, buffer, n);
-    if (got > 0) return got;
-    if (got == 0) return -1;  // EOF (peer closed)
-    return (errno == EAGAIN || errno == EINTR) ? 0 : -1;
-  }
-  if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) return -1;
-  return 0;
-}
-
-bool writeAll(int fd, const std::uint8_t* bytes, std::size_t n, double timeout_s) {
-  std::size_t done = 0;
-  while (done < n) {
-    const ssize_t w = ::send(fd, bytes + done, n - done, MSG_NOSIGNAL);
-    ssize_t wr = w;
-    if (w < 0 && errno == ENOTSOCK) wr = ::write(fd, bytes + done, n - done);
-    if (wr > 0) {
-      done += static_cast<std::size_t>(wr);
-      continue;
-    }
-    if (wr < 0 && (errno == EAGAIN || errno == EINTR)) {
-      pollfd p{fd, POLLOUT, 0};
-      if (::poll(&p, 1, msFor(timeout_s)) <= 0) return false;
-      continue;
-    }
-    return false;
-  }
-  return true;
-}
 
 SerialTransport::SerialTransport(std::string device, int baud)
     : device_(std::move(device)), baud_(baud) {}
@@ -122,8 +49,7 @@ bool SerialTransport::open(std::string& error) {
 
 void SerialTransport::close() {
   crash_stop_.reset();
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  closeFd(fd_);
 }
 
 long SerialTransport::read(std::uint8_t* buffer, std::size_t n, double timeout_s) {
@@ -139,7 +65,7 @@ bool SerialTransport::write(const std::uint8_t* bytes, std::size_t n) {
 }
 
 bool SerialTransport::setBaud(int baud) {
-  if (speedFor(baud) == B0) return false;
+  if (!isArcosBaud(baud)) return false;
   baud_ = baud;
   if (fd_ < 0) return true;
   tcdrain(fd_);
@@ -175,17 +101,15 @@ bool TcpTransport::open(std::string& error) {
     return false;
   }
   freeaddrinfo(res);
-  int one = 1;
-  setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
-  fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);
+  setTcpNoDelay(fd_);
+  setNonBlocking(fd_);
   crash_stop_ = std::make_unique<CrashStop>(fd_);
   return true;
 }
 
 void TcpTransport::close() {
   crash_stop_.reset();
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  closeFd(fd_);
 }
 
 long TcpTransport::read(std::uint8_t* buffer, std::size_t n, double timeout_s) {

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "p3dx/arcos/commands.hpp"
 #include "yaml_section.hpp"
 
 namespace p3dx::daemon {
@@ -338,12 +339,9 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
     ser.text("port", c.serial.port);
     ser.integer("baud", c.serial.baud, 1200, 115200);
     ser.finish();
-    const int bauds[] = {9600, 19200, 38400, 57600, 115200};
-    bool ok = false;
-    for (int b : bauds) ok = ok || b == c.serial.baud;
-    if (!ok) {
+    if (arcos::hostBaudCode(c.serial.baud) < 0) {
       ser.fail("baud",
-               std::to_string(c.serial.baud) + " is not one of 9600|19200|38400|57600|115200");
+               std::to_string(c.serial.baud) + " is not one of " + arcos::baudRateList("|"));
     }
   }
   {

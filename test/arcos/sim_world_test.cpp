@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "p3dx/arcos/arcos_robot.hpp"
+#include "p3dx/arcos/emulator.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::arcos {

@@ -11,7 +11,7 @@ if(P3DX_DAEMON_FULL)
   p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
                 LIBS p3dx::daemon Threads::Threads)
   # Real time: the daemon over the ARCOS emulator's pty (about 6 s of wall time, little CPU).
-  p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon)
+  p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon p3dx::arcos_emulator)
   if(TARGET p3cmd)
     p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp)
     add_dependencies(daemon_p3cmd_test p3cmd)
@@ -20,7 +20,7 @@ if(P3DX_DAEMON_FULL)
     p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS Threads::Threads)
     add_dependencies(daemon_p3dxd_cli_test p3dxd)
     # Real time: p3dxd over the emulator's pty, killed three ways (about 10 s of wall time).
-    p3dx_add_test(daemon_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos
+    p3dx_add_test(daemon_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos_emulator
                   TIMEOUT 120)
     add_dependencies(daemon_crash_stop_test p3dxd)
   endif()

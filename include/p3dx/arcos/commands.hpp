@@ -1,8 +1,13 @@
 #pragma once
 /// @file
-/// ARCOS client command numbers and server packet types (reference §3, §4; ARIA ArCommands.h).
+/// ARCOS client command numbers and server packet types (docs/arcos.md, "Commands" and
+/// "Server packets"; the numbers are those of ARIA's ArCommands.h).
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 namespace p3dx::arcos {
 
@@ -52,40 +57,32 @@ constexpr bool isSip(std::uint8_t type) {
 }
 }  // namespace pkt
 
-/// HOSTBAUD argument for a baud rate (0=9600 .. 4=115200); -1 for an unsupported rate.
+/// The line speeds an ARCOS controller supports, indexed by their HOSTBAUD code (0 = 9600 ..
+/// 4 = 115200; docs/arcos.md, "Baud rates"). The one list of them: the driver, the transport and
+/// the daemon's configuration check all use it.
+inline constexpr std::array<int, 5> kBaudRates{9600, 19200, 38400, 57600, 115200};
+
+/// HOSTBAUD argument for a baud rate; -1 for a rate ARCOS does not support.
 constexpr int hostBaudCode(int baud) {
-  switch (baud) {
-    case 9600:
-      return 0;
-    case 19200:
-      return 1;
-    case 38400:
-      return 2;
-    case 57600:
-      return 3;
-    case 115200:
-      return 4;
-    default:
-      return -1;
+  for (std::size_t i = 0; i < kBaudRates.size(); ++i) {
+    if (kBaudRates[i] == baud) return static_cast<int>(i);
   }
+  return -1;
 }
 
 /// Baud rate for a HOSTBAUD code; 0 for an unknown code.
 constexpr int baudForHostCode(int code) {
-  switch (code) {
-    case 0:
-      return 9600;
-    case 1:
-      return 19200;
-    case 2:
-      return 38400;
-    case 3:
-      return 57600;
-    case 4:
-      return 115200;
-    default:
-      return 0;
+  return code >= 0 && code < static_cast<int>(kBaudRates.size()) ? kBaudRates[code] : 0;
+}
+
+/// The supported rates for messages, joined by `separator` ("9600|19200|...").
+inline std::string baudRateList(std::string_view separator) {
+  std::string out;
+  for (int baud : kBaudRates) {
+    if (!out.empty()) out += separator;
+    out += std::to_string(baud);
   }
+  return out;
 }
 
 }  // namespace p3dx::arcos

@@ -2,14 +2,14 @@
 /// @file
 /// The emulator's world from the project's simulator physics (p3dx::sim::SimRobot): the same
 /// map, obstacles, odometry error and sonar model as `driver: sim`, so a lap can be driven
-/// through the emulator. Library target p3dx::arcos_sim (arcos + sim), kept apart so the driver
-/// does not depend on the simulator.
+/// through the emulator. Library target p3dx::arcos_sim (arcos_emulator + sim), kept apart so the
+/// driver and the emulator do not depend on the simulator.
 
 #include <cstdint>
 #include <memory>
 #include <random>
 
-#include "p3dx/arcos/emulator.hpp"
+#include "p3dx/arcos/emu_world.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/sim/sim_params.hpp"
 #include "p3dx/sim/sim_robot.hpp"

@@ -86,13 +86,4 @@ class TcpTransport final : public Transport {
   std::unique_ptr<CrashStop> crash_stop_;  // armed while open: a crashing process stops the robot
 };
 
-/// Puts a terminal fd in raw 8N1 mode without flow control at `baud`; false on failure.
-/// Shared by SerialTransport and the emulator's pseudo-terminal.
-bool configureRawTerminal(int fd, int baud);
-
-/// Waits up to timeout_s for fd to be readable, then reads; -1 on error/EOF, 0 on time-out.
-long readWithTimeout(int fd, std::uint8_t* buffer, std::size_t n, double timeout_s);
-/// Writes all bytes to a (possibly non-blocking) fd, polling for up to timeout_s.
-bool writeAll(int fd, const std::uint8_t* bytes, std::size_t n, double timeout_s);
-
 }  // namespace p3dx::arcos
