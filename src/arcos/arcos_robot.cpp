@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "p3dx/arcos/commands.hpp"
+#include "p3dx/arcos/handshake.hpp"
 
 namespace p3dx::arcos {
 namespace {
@@ -97,6 +98,15 @@ DriverDiagnostics ArcosRobot::diagnostics() const {
   return diag_;
 }
 
+LinkStats ArcosRobot::linkStats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return diag_;
+}
+
+bool ArcosRobot::connectAborted() const {
+  return stopping() || (params_.stop_request != nullptr && params_.stop_request->load());
+}
+
 robot::Status ArcosRobot::configure() {
   if (thread_.joinable()) return robot::Status::kError;
   std::string error;
@@ -133,6 +143,12 @@ robot::Status ArcosRobot::deactivate() {
   stop_ = true;
   thread_.join();
   std::lock_guard<std::mutex> lock(mutex_);
+  const LinkStats& l = diag_;
+  spdlog::info(
+      "arcos: {}: {} SIPs, {} checksum failures, {} resyncs ({} bytes skipped), {} connects, "
+      "{} link losses, {} stale sessions closed",
+      name_, l.sips, l.checksum_failures, l.resyncs, l.bytes_skipped, l.connects, l.link_losses,
+      l.stale_sessions_closed);
   phase_ = Phase::kIdle;
   link_up_ = false;
   diag_.connected = false;
@@ -166,15 +182,25 @@ bool ArcosRobot::send(const std::vector<std::uint8_t>& bytes) {
   return transport_->write(bytes.data(), bytes.size());
 }
 
+bool ArcosRobot::receive(double timeout_s) {
+  std::uint8_t buf[512];
+  const long n = transport_->read(buf, sizeof(buf), timeout_s);
+  packets_.clear();
+  if (n < 0) return false;
+  receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
+  const ReceiverStats& r = receiver_.stats();
+  std::lock_guard<std::mutex> lock(mutex_);
+  diag_.checksum_failures = r.checksum_failures;
+  diag_.resyncs = r.resyncs;
+  diag_.bytes_skipped = r.bytes_skipped;
+  return true;
+}
+
 bool ArcosRobot::pump(double timeout_s, int want, Packet* match) {
   const double deadline = monotonic() + timeout_s;
-  std::uint8_t buf[512];
   for (;;) {
     const double left = deadline - monotonic();
-    const long n = transport_->read(buf, sizeof(buf), std::max(0.0, std::min(left, 0.02)));
-    if (n < 0) return false;
-    packets_.clear();
-    receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
+    if (!receive(std::max(0.0, std::min(left, 0.02)))) return false;
     bool found = false;
     for (const Packet& p : packets_) {
       handlePacket(p);
@@ -184,7 +210,7 @@ bool ArcosRobot::pump(double timeout_s, int want, Packet* match) {
       }
     }
     if (found) return true;
-    if (monotonic() >= deadline || stopping()) return false;
+    if (monotonic() >= deadline || connectAborted()) return false;
   }
 }
 
@@ -202,28 +228,10 @@ void ArcosRobot::handlePacket(const Packet& packet) {
   const geometry::Pose2 pose = odometry_.update(sip, factors_);
   const double stamp = clock_.now();
   std::lock_guard<std::mutex> lock(mutex_);
-  state_.stamp_s = stamp;
-  state_.odom = pose;
-  state_.v = 0.5 * (sip.left_vel + sip.right_vel) * factors_.vel_mm_s_per_unit * 1e-3;
-  state_.omega = sip.has_rotvel ? sip.rotvel * 0.1 / kRadToDeg
-                                : 0.5 * (sip.right_vel - sip.left_vel) *
-                                      factors_.vel_mm_s_per_unit * factors_.diff_rad_s_per_mm_s;
-  for (std::size_t i = 0; i < sip.sonar_count; ++i) {
-    const SipSonar& s = sip.sonar[i];
-    if (s.number >= robot::kNumFrontSonars) continue;  // rear ring: not in RobotState
-    const double range_m = s.range * factors_.range_mm_per_unit * 1e-3;
-    state_.sonar[s.number].range_m = std::min(range_m, robot::kSonarMaxRange);
-    state_.sonar[s.number].stamp_s = stamp;
-  }
-  state_.motors_enabled = sip.motorsEnabled();
-  state_.stop_button = sip.stopButton();
-  state_.stalled = sip.stalled();
-  state_.bumped = sip.bumped();
+  state_ = toRobotState(sip, factors_, stamp, pose, state_);
   have_sip_ = true;
   last_sip_mono_s_ = monotonic();
   ++diag_.sips;
-  diag_.checksum_failures = receiver_.stats().checksum_failures;
-  diag_.bytes_skipped = receiver_.stats().bytes_skipped;
 }
 
 void ArcosRobot::sendCommand(double v, double omega) {
@@ -238,101 +246,111 @@ void ArcosRobot::sendCommand(double v, double omega) {
 }
 
 ArcosRobot::ConnectResult ArcosRobot::handshake() {
-  int step = 0;
-  int failures = 0;
-  int silent = 0;
-  std::uint8_t buf[512];
-  while (failures < params_.sync_attempts) {
-    if (stopping()) return ConnectResult::kStopped;
-    // A robot still in an open session (cable back after a cut) would revive its watchdog on
-    // our SYNC0 (= PULSE) and re-accelerate to the old setpoints: stop it first, before every
-    // SYNC0 (the previous STOP may have been lost). A robot in the wait state ignores it.
-    if (step == 0) send(encodeCommand(cmd::kStop));
-    if (!send(encodeCommand(static_cast<std::uint8_t>(step)))) {
-      setError("write failed on " + transport_->describe());
-      return ConnectResult::kRetry;
-    }
-    bool matched = false, stale = false;
-    Packet reply;
-    const double deadline = monotonic() + params_.sync_timeout_s;
-    while (!matched && !stale && monotonic() < deadline && !stopping()) {
-      const long n = transport_->read(buf, sizeof(buf), 0.02);
-      if (n < 0) {
-        setError("link failed during the handshake on " + transport_->describe());
+  SyncHandshake hs(params_.sync_attempts, params_.sync_timeout_s);
+  std::vector<HandshakeAction> actions = hs.start();
+  int stale_seen = 0;
+  for (;;) {
+    for (const HandshakeAction& a : actions) {
+      if (connectAborted()) return stoppedDuring("the handshake");
+      if (!perform(a)) {
+        setError("write failed on " + transport_->describe());
         return ConnectResult::kRetry;
       }
-      packets_.clear();
-      receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
-      for (const Packet& p : packets_) {
-        if (pkt::isSip(p.type)) {
-          stale = true;
-        } else if (p.type == step) {
-          matched = true;
-          reply = p;
-          break;
-        }
-      }
     }
-    if (matched) {
-      silent = 0;
-      if (step < 2) {
-        ++step;
-        continue;
-      }
-      RobotIdentity id;
-      if (!parseSync2(reply, id)) {
-        ++failures;
-        step = 0;
-        continue;
-      }
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        diag_.identity = id;
-      }
-      const auto factors = factorsForSubclass(id.subclass);
-      if (!factors) {
-        send(encodeCommand(cmd::kClose));
-        setError("robot '" + id.name + "' reports class '" + id.robot_class + "' subclass '" +
-                 id.subclass +
-                 "': not a P3-DX (known subclasses: p3dx-sh, p3dx); refusing to drive it");
-        return ConnectResult::kFatal;
-      }
-      factors_ = *factors;
+    if (hs.staleSessionsClosed() > stale_seen) {
+      ++stale_seen;
+      noteStaleSession();
+    }
+    if (hs.outcome() != SyncHandshake::Outcome::kPending) break;
+    const double wait_s = actions.back().seconds;  // a pending step ends with its await
+    if (const auto failed = awaitReply(hs, wait_s, actions)) return *failed;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (hs.outcome() != SyncHandshake::Outcome::kGaveUp) diag_.identity = hs.identity();
+  }
+  switch (hs.outcome()) {
+    case SyncHandshake::Outcome::kConnected:
+      factors_ = hs.factors();
       return ConnectResult::kOk;
+    case SyncHandshake::Outcome::kRefused: {
+      const RobotIdentity& id = hs.identity();
+      setError("robot '" + id.name + "' reports class '" + id.robot_class + "' subclass '" +
+               id.subclass +
+               "': not a P3-DX (known subclasses: p3dx-sh, p3dx); refusing to drive it");
+      return ConnectResult::kFatal;
     }
-    ++failures;
-    step = 0;
-    if (stale) {
-      // A previous session is still open (it answered with SIPs): close it and resync.
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++diag_.stale_sessions_closed;
-      }
-      spdlog::warn("arcos: {} is still in an open session; sending CLOSE and resyncing",
-                   transport_->describe());
-      send(encodeCommand(cmd::kClose));
-      const double drain_until = monotonic() + 0.2;
-      while (monotonic() < drain_until && transport_->read(buf, sizeof(buf), 0.02) >= 0) {
-      }
-      receiver_.reset();
-      continue;
+    default:
+      setError("no answer to the SYNC handshake on " + transport_->describe() + " after " +
+               std::to_string(params_.sync_attempts) + " tries");
+      return ConnectResult::kRetry;
+  }
+}
+
+bool ArcosRobot::perform(const HandshakeAction& action) {
+  switch (action.kind) {
+    case HandshakeAction::Kind::kSend:
+      return send(encodeCommand(action.command));
+    case HandshakeAction::Kind::kCloseAtEveryBaud:
+      closeAtEveryBaud();
+      return true;
+    case HandshakeAction::Kind::kDrain:
+      drain(action.seconds);
+      return true;
+    case HandshakeAction::Kind::kAwait:
+      return true;  // done by awaitReply()
+  }
+  return true;
+}
+
+std::optional<ArcosRobot::ConnectResult> ArcosRobot::awaitReply(
+    SyncHandshake& hs, double timeout_s, std::vector<HandshakeAction>& next) {
+  const double deadline = monotonic() + timeout_s;
+  while (monotonic() < deadline) {
+    if (connectAborted()) return stoppedDuring("the handshake");
+    if (!receive(0.02)) {
+      setError("link failed during the handshake on " + transport_->describe());
+      return ConnectResult::kRetry;
     }
-    if (++silent >= 2) {
-      // Perhaps a session at another speed: close it at every rate (ARIA does the same).
-      if (transport_->baud() > 0) {
-        for (int rate : kBaudRates) {
-          if (transport_->setBaud(rate)) send(encodeCommand(cmd::kClose));
-        }
-        transport_->setBaud(start_baud_);
-      } else {
-        send(encodeCommand(cmd::kClose));
-      }
-      silent = 0;
+    for (const Packet& p : packets_) {
+      next = hs.onPacket(p);
+      // The await is over: the rest of this read belongs to no step.
+      if (!next.empty() || hs.outcome() != SyncHandshake::Outcome::kPending) return std::nullopt;
     }
   }
-  setError("no answer to the SYNC handshake on " + transport_->describe() + " after " +
-           std::to_string(params_.sync_attempts) + " tries");
-  return ConnectResult::kRetry;
+  next = hs.onTimeout();
+  return std::nullopt;
+}
+
+void ArcosRobot::closeAtEveryBaud() {
+  if (transport_->baud() <= 0) {  // TCP: one CLOSE
+    send(encodeCommand(cmd::kClose));
+    return;
+  }
+  for (int rate : kBaudRates) {
+    if (transport_->setBaud(rate)) send(encodeCommand(cmd::kClose));
+  }
+  transport_->setBaud(start_baud_);
+}
+
+void ArcosRobot::drain(double seconds) {
+  std::uint8_t buf[512];
+  const double until = monotonic() + seconds;
+  while (monotonic() < until && transport_->read(buf, sizeof(buf), 0.02) >= 0) {
+  }
+  receiver_.reset();
+}
+
+void ArcosRobot::noteStaleSession() {
+  spdlog::warn("arcos: {} was still in an open session; sent CLOSE and resynced",
+               transport_->describe());
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++diag_.stale_sessions_closed;
+}
+
+ArcosRobot::ConnectResult ArcosRobot::stoppedDuring(const std::string& phase) {
+  setError("stop requested during " + phase + " on " + transport_->describe());
+  return ConnectResult::kStopped;
 }
 
 void ArcosRobot::maybeSwitchBaud(const ConfigPac& config) {
@@ -346,7 +364,7 @@ void ArcosRobot::maybeSwitchBaud(const ConfigPac& config) {
   send(encodeCommand(cmd::kHostBaud, code));
   if (!transport_->setBaud(params_.switch_baud)) return;
   send(encodeCommand(cmd::kPulse));
-  if (pump(0.9, kWantSip, nullptr) || stopping()) {
+  if (pump(0.9, kWantSip, nullptr) || connectAborted()) {
     spdlog::info("arcos: switched {} to {} baud", transport_->describe(), params_.switch_baud);
   } else {
     spdlog::warn("arcos: robot silent after HOSTBAUD {}; back to {} baud", params_.switch_baud,
@@ -392,7 +410,7 @@ ArcosRobot::ConnectResult ArcosRobot::connect() {
   } else {
     spdlog::warn("arcos: no CONFIGpac from {}", transport_->describe());
   }
-  if (stopping()) return ConnectResult::kStopped;
+  if (connectAborted()) return stoppedDuring("the connect");
   std::lock_guard<std::mutex> lock(mutex_);
   link_up_ = true;  // read() / write() report kOk from here on
   ++diag_.connects;
@@ -404,40 +422,21 @@ ArcosRobot::ConnectResult ArcosRobot::connect() {
 }
 
 void ArcosRobot::runSession() {
-  std::uint8_t buf[512];
   for (;;) {
     if (stopping()) return;
-    const long n = transport_->read(buf, sizeof(buf), 0.01);
-    if (n < 0) {
+    if (!receive(0.01)) {
       setError("link failed on " + transport_->describe());
       break;
     }
-    packets_.clear();
-    receiver_.feed(buf, static_cast<std::size_t>(n), packets_);
     for (const Packet& p : packets_) handlePacket(p);
-
     const double now = monotonic();
-    robot::VelocityCommand target;
     double since_sip = 0.0;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      since_sip = now - last_sip_mono_s_;
-      if (since_sip <= params_.sip_timeout_s &&
-          now - command_mono_s_ <= params_.command_timeout_s) {
-        target = command_;
-      }
-    }
+    const robot::VelocityCommand target = commandTarget(now, since_sip);
     if (since_sip > params_.link_timeout_s) {
       setError("no SIP for " + std::to_string(since_sip) + " s on " + transport_->describe());
       break;
     }
-    const int v_mm = static_cast<int>(std::lround(target.v * 1000.0));
-    const int rvel = static_cast<int>(std::lround(target.omega * kRadToDeg));
-    const bool changed = !sent_once_ || v_mm != last_v_mm_s_ || rvel != last_rvel_deg_s_;
-    if ((changed && now - last_sent_s_ >= params_.min_send_period_s) ||
-        now - last_sent_s_ >= params_.refresh_period_s) {
-      sendCommand(target.v, target.omega);
-    }
+    refreshCommand(now, target);
   }
   // Link lost: stop using it; the caller reconnects.
   spdlog::warn("arcos: link lost: {}", diagnostics().last_error);
@@ -445,9 +444,33 @@ void ArcosRobot::runSession() {
     std::lock_guard<std::mutex> lock(mutex_);
     link_up_ = false;
     diag_.connected = false;
+    ++diag_.link_losses;
     command_ = {};
   }
   transport_->close();
+}
+
+robot::VelocityCommand ArcosRobot::commandTarget(double now, double& since_sip) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  since_sip = now - last_sip_mono_s_;
+  // Zero on stale data, and while the control loop has not written for command_timeout_s
+  // (its heartbeat: a loop that hangs or died must not leave the robot on its last command).
+  if (since_sip > params_.sip_timeout_s || now - command_mono_s_ > params_.command_timeout_s) {
+    return {};
+  }
+  return command_;
+}
+
+void ArcosRobot::refreshCommand(double now, const robot::VelocityCommand& target) {
+  const int v_mm = static_cast<int>(std::lround(target.v * 1000.0));
+  const int rvel = static_cast<int>(std::lround(target.omega * kRadToDeg));
+  const bool changed = !sent_once_ || v_mm != last_v_mm_s_ || rvel != last_rvel_deg_s_;
+  // Changes at most every min_send_period_s; the same command again every refresh_period_s
+  // keeps the robot's watchdog fed (docs/arcos.md, "Watchdog").
+  if ((changed && now - last_sent_s_ >= params_.min_send_period_s) ||
+      now - last_sent_s_ >= params_.refresh_period_s) {
+    sendCommand(target.v, target.omega);
+  }
 }
 
 void ArcosRobot::shutdownSession() {
@@ -494,7 +517,7 @@ void ArcosRobot::ioThread() {
       transport_->close();
     }
     const double until = monotonic() + params_.reconnect_delay_s;
-    while (!stopping() && monotonic() < until) {
+    while (!connectAborted() && monotonic() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }

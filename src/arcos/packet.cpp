@@ -121,7 +121,16 @@ void PacketReceiver::emitAt(std::size_t pos, std::vector<Packet>& out) {
                 buffer_.begin() + static_cast<long>(pos + 3 + count - 2));
   out.push_back(std::move(p));
   ++stats_.packets;
+  in_sync_ = true;
   buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<long>(pos + 3 + count));
+}
+
+void PacketReceiver::skip(std::size_t n) {
+  if (n == 0) return;
+  if (in_sync_) ++stats_.resyncs;
+  in_sync_ = false;
+  stats_.bytes_skipped += n;
+  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<long>(n));
 }
 
 void PacketReceiver::process(std::vector<Packet>& out) {
@@ -133,15 +142,11 @@ void PacketReceiver::process(std::vector<Packet>& out) {
              (start + 1 == buffer_.size() || buffer_[start + 1] == kHeader1))) {
       ++start;
     }
-    if (start > 0) {
-      stats_.bytes_skipped += start;
-      buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<long>(start));
-    }
+    skip(start);
     if (buffer_.size() < 3) return;
     const std::size_t count = buffer_[2];
     if (count < kMinCount) {  // impossible count: not a real header
-      buffer_.erase(buffer_.begin());
-      ++stats_.bytes_skipped;
+      skip(1);
       continue;
     }
     if (3 + count <= buffer_.size()) {
@@ -149,8 +154,7 @@ void PacketReceiver::process(std::vector<Packet>& out) {
         emitAt(0, out);
       } else {
         ++stats_.checksum_failures;
-        buffer_.erase(buffer_.begin());  // rescan right after this header
-        ++stats_.bytes_skipped;
+        skip(1);  // rescan right after this header
       }
       continue;
     }
@@ -160,8 +164,7 @@ void PacketReceiver::process(std::vector<Packet>& out) {
     for (std::size_t q = 1; q + 3 <= buffer_.size(); ++q) {
       if (buffer_[q] == kHeader0 && buffer_[q + 1] == kHeader1 && validAt(q)) {
         ++stats_.checksum_failures;
-        stats_.bytes_skipped += q;
-        buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<long>(q));
+        skip(q);
         later = true;
         break;
       }

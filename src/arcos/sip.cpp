@@ -154,6 +154,30 @@ Packet makeSip(const Sip& s) {
   return Packet{s.type, std::move(w.d)};
 }
 
+robot::RobotState toRobotState(const Sip& sip, const ConversionFactors& f, double stamp_s,
+                               const geometry::Pose2& odom, const robot::RobotState& previous) {
+  constexpr double kRadToDeg = 180.0 / geometry::kPi;
+  robot::RobotState state = previous;
+  state.stamp_s = stamp_s;
+  state.odom = odom;
+  state.v = 0.5 * (sip.left_vel + sip.right_vel) * f.vel_mm_s_per_unit * 1e-3;
+  state.omega = sip.has_rotvel ? sip.rotvel * 0.1 / kRadToDeg
+                               : 0.5 * (sip.right_vel - sip.left_vel) * f.vel_mm_s_per_unit *
+                                     f.diff_rad_s_per_mm_s;
+  for (std::size_t i = 0; i < sip.sonar_count; ++i) {
+    const SipSonar& s = sip.sonar[i];
+    if (s.number >= robot::kNumFrontSonars) continue;  // rear ring: not in RobotState
+    const double range_m = s.range * f.range_mm_per_unit * 1e-3;
+    state.sonar[s.number].range_m = std::min(range_m, robot::kSonarMaxRange);
+    state.sonar[s.number].stamp_s = stamp_s;
+  }
+  state.motors_enabled = sip.motorsEnabled();
+  state.stop_button = sip.stopButton();
+  state.stalled = sip.stalled();
+  state.bumped = sip.bumped();
+  return state;
+}
+
 bool parseConfigPac(const Packet& packet, ConfigPac& out) {
   if (packet.type != pkt::kConfigPac) return false;
   Reader r(packet.data);

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <netdb.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <termios.h>
 #include <unistd.h>
@@ -20,6 +22,11 @@ bool isArcosBaud(int baud) {
   return hostBaudCode(baud) >= 0;
 }
 
+std::string inUse(const std::string& device) {
+  return "serial port '" + device +
+         "' is in use by another program (another p3dxd?); one client per robot";
+}
+
 }  // namespace
 
 SerialTransport::SerialTransport(std::string device, int baud)
@@ -33,9 +40,21 @@ bool SerialTransport::open(std::string& error) {
   close();
   fd_ = ::open(device_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
-    error = "cannot open serial port '" + device_ + "': " + std::strerror(errno);
+    error = errno == EBUSY ? inUse(device_)
+                           : "cannot open serial port '" + device_ + "': " + std::strerror(errno);
     return false;
   }
+  // One client per port: a second one would SYNC over the first one's session and knock it
+  // off its link. The advisory lock refuses it at once (also for root, whom TIOCEXCL lets
+  // through); TIOCEXCL makes other programs' open() fail with EBUSY.
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    error = errno == EWOULDBLOCK
+                ? inUse(device_)
+                : "cannot lock serial port '" + device_ + "': " + std::strerror(errno);
+    closeFd(fd_);
+    return false;
+  }
+  ioctl(fd_, TIOCEXCL);
   if (!configureRawTerminal(fd_, baud_)) {
     error = "cannot configure serial port '" + device_ + "' (raw 8N1 @ " + std::to_string(baud_) +
             "): " + std::strerror(errno);
@@ -49,6 +68,7 @@ bool SerialTransport::open(std::string& error) {
 
 void SerialTransport::close() {
   crash_stop_.reset();
+  if (fd_ >= 0) ioctl(fd_, TIOCNXCL);  // a terminal kept open elsewhere would stay exclusive
   closeFd(fd_);
 }
 

@@ -10,3 +10,4 @@ if(TARGET p3dx::arcos_sim)
 endif()
 p3dx_add_test(arcos_emulator_parts_test SOURCES emulator_parts_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 60)
+p3dx_add_test(arcos_handshake_test SOURCES handshake_test.cpp LIBS p3dx::arcos TIMEOUT 60)

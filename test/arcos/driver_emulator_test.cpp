@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,7 +51,7 @@ DriverParams testDriver() {
 struct Rig {
   explicit Rig(EmulatorParams ep = snappyRobot(), DriverParams dp = testDriver()) : emu(ep) {
     dp.link = LinkKind::kSerial;
-    dp.serial_port = emu.openPty();
+    dp.serial_port = port = emu.openPty();
     emu.start();
     driver = std::make_unique<ArcosRobot>(dp, clock);
   }
@@ -79,6 +80,7 @@ struct Rig {
 
   robot::SteadyClock clock;
   Emulator emu;
+  std::string port;
   std::unique_ptr<ArcosRobot> driver;
   robot::RobotState state;
 };
@@ -343,6 +345,120 @@ TEST(ArcosDriver, RejectsBadParameters) {
   ArcosRobot r(dp, clock);
   EXPECT_EQ(r.configure(), Status::kError);
   EXPECT_NE(r.diagnostics().last_error.find("/nonexistent/tty"), std::string::npos);
+}
+
+// Two daemons on one serial port: the second must be refused at open, before it sends a byte
+// (its SYNC0 and CLOSE would knock the first off its link).
+TEST(ArcosDriver, ASecondClientOnTheSamePortIsRefusedAtOnce) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  rig.drive({0.2, 0.0}, 0.3);
+  DriverParams dp = testDriver();
+  dp.serial_port = rig.port;
+  ArcosRobot second(dp, rig.clock);
+  const double t0 = monoNow();
+  EXPECT_EQ(second.configure(), Status::kError);
+  const double refused_s = monoNow() - t0;
+  std::printf("second client on %s refused after %.1f ms\n", rig.port.c_str(), refused_s * 1e3);
+  EXPECT_LT(refused_s, 0.1);
+  const std::string err = second.diagnostics().last_error;
+  EXPECT_NE(err.find("in use"), std::string::npos) << err;
+  EXPECT_NE(err.find(rig.port), std::string::npos) << err;
+  EXPECT_EQ(second.activate(), Status::kError);  // not configured: nothing is sent
+  // The first session never noticed.
+  EXPECT_EQ(rig.drive({0.2, 0.0}, 0.5), 0);
+  const EmulatorStatus st = rig.emu.status();
+  EXPECT_EQ(st.syncs_completed, 1);
+  EXPECT_EQ(st.closes, 0);
+  EXPECT_EQ(st.state, EmuState::kOpen);
+  // Once the first lets go, the port is free again.
+  rig.driver->deactivate();
+  rig.driver.reset();
+  EXPECT_EQ(second.configure(), Status::kOk) << second.diagnostics().last_error;
+}
+
+// The loop's heartbeat: a control loop that stops calling write() (hung, or its thread died)
+// must not leave the robot on its last command; the I/O thread commands zero and keeps the
+// robot fed with it.
+TEST(ArcosDriver, CommandsZeroItselfWhileTheLoopIsSilent) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  rig.drive({0.3, 0.2}, 0.5);
+  ASSERT_EQ(rig.emu.status().last_vel_mm_s, 300);
+  const double t0 = monoNow();  // the loop goes silent
+  ASSERT_TRUE(waitFor([&] { return rig.emu.status().last_vel_mm_s == 0; }, 1.0));
+  const double zero_s = monoNow() - t0;
+  std::printf("silent loop -> VEL 0 at the robot after %.0f ms (heartbeat %.0f ms)\n", zero_s * 1e3,
+              testDriver().command_timeout_s * 1e3);
+  EXPECT_LT(zero_s, testDriver().command_timeout_s + 0.1);
+  EXPECT_EQ(rig.emu.status().last_rvel_deg_s, 0);
+  const int vel_commands = rig.emu.status().vel_commands;
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // longer than the watchdog
+  const EmulatorStatus st = rig.emu.status();
+  EXPECT_GT(st.vel_commands, vel_commands + 3);  // zero, refreshed
+  EXPECT_EQ(st.last_vel_mm_s, 0);
+  EXPECT_EQ(st.watchdog_trips, 0);
+  EXPECT_TRUE(waitFor([&] { return std::abs(rig.emu.status().v) < 1e-9; }, 0.5));
+  // A loop that comes back drives again.
+  rig.drive({0.2, 0.0}, 0.3);
+  EXPECT_EQ(rig.emu.status().last_vel_mm_s, 200);
+}
+
+TEST(ArcosDriver, CountsChecksumFailuresAndResyncsOfTheReceiver) {
+  Rig rig;
+  ASSERT_TRUE(rig.up());
+  const LinkStats before = rig.driver->linkStats();
+  EXPECT_EQ(before.connects, 1);
+  EXPECT_EQ(before.checksum_failures, 0u);
+  for (int i = 0; i < 3; ++i) {  // three episodes of line noise, SIPs in between
+    rig.emu.injectGarbage(40);
+    rig.drive({}, 0.35);
+  }
+  FaultConfig f;
+  f.corrupt_fraction = 0.3;
+  f.seed = 3;
+  rig.emu.setFaults(f);
+  rig.drive({}, 1.5);
+  rig.emu.setFaults({});
+  rig.drive({}, 0.3);
+  const LinkStats after = rig.driver->linkStats();
+  std::printf("link: %zu SIPs, %zu checksum failures, %zu resyncs, %zu bytes skipped\n", after.sips,
+              after.checksum_failures, after.resyncs, after.bytes_skipped);
+  EXPECT_GE(after.resyncs, 3u + 1u);
+  EXPECT_GT(after.checksum_failures, 0u);
+  EXPECT_GE(after.bytes_skipped, 3u * 30u);
+  EXPECT_GT(after.sips, before.sips);
+  EXPECT_EQ(after.link_losses, 0u);
+  const DriverDiagnostics d = rig.driver->diagnostics();
+  EXPECT_EQ(d.resyncs, after.resyncs);
+  EXPECT_EQ(d.checksum_failures, after.checksum_failures);
+}
+
+// SIGTERM during the serial handshake: the daemon's stop flag reaches the driver, and
+// activate() gives up at once instead of trying every SYNC for 8 x 1 s.
+TEST(ArcosDriver, AStopRequestAbandonsTheHandshakeWithinASecond) {
+  Emulator emu;  // a pty nobody answers on
+  robot::SteadyClock clock;
+  std::atomic<bool> stop{false};
+  DriverParams dp;  // the daemon's handshake: 8 tries, 1 s each
+  dp.serial_port = emu.openPty();
+  dp.stop_request = &stop;
+  ArcosRobot driver(dp, clock);
+  ASSERT_EQ(driver.configure(), Status::kOk);
+  std::thread signal([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    stop.store(true);
+  });
+  const double t0 = monoNow();
+  EXPECT_EQ(driver.activate(), Status::kError);
+  const double took_s = monoNow() - t0;
+  signal.join();
+  std::printf("stop request 300 ms into the handshake -> activate returned after %.0f ms\n",
+              took_s * 1e3);
+  EXPECT_LT(took_s, 0.3 + 1.0);
+  EXPECT_NE(driver.diagnostics().last_error.find("stop requested"), std::string::npos)
+      << driver.diagnostics().last_error;
+  EXPECT_EQ(driver.deactivate(), Status::kOk);
 }
 
 }  // namespace

@@ -175,6 +175,25 @@ TEST(PacketReceiver, ACorruptedCountDoesNotSwallowTheFollowingPackets) {
   EXPECT_EQ(decodeArg(out[2]).value, 2);
 }
 
+TEST(PacketReceiver, CountsOneResyncPerLossOfFraming) {
+  const Bytes good = encodeCommand(cmd::kVel, 200);
+  Bytes bad = good;
+  bad[5] ^= 0x10;  // checksum fails
+  Bytes stream = good;
+  stream.insert(stream.end(), {0x13, 0x37, 0x00, 0x42});  // one episode of junk
+  stream.insert(stream.end(), good.begin(), good.end());
+  stream.insert(stream.end(), bad.begin(), bad.end());  // another: a corrupted packet
+  stream.insert(stream.end(), good.begin(), good.end());
+  stream.insert(stream.end(), good.begin(), good.end());  // in sync: no resync
+  PacketReceiver rx;
+  std::vector<Packet> out;
+  for (std::uint8_t b : stream) rx.feed(&b, 1, out);  // byte by byte, the worst chunking
+  EXPECT_EQ(out.size(), 4u);
+  EXPECT_EQ(rx.stats().checksum_failures, 1u);
+  EXPECT_EQ(rx.stats().resyncs, 2u);
+  EXPECT_EQ(rx.stats().bytes_skipped, 4u + bad.size());
+}
+
 TEST(PacketReceiver, AcceptsLongPacketsWithCountAbove128) {
   // Old ARIA read the count as a signed char and lost every packet >= 128 (AriaCoda #15).
   std::vector<std::uint8_t> data(200);

@@ -93,6 +93,42 @@ TEST(Sip, ParsesFlagsStallBumpersAndVelocities) {
   EXPECT_EQ(back.sonar[1].range, 321);
 }
 
+TEST(Sip, ToRobotStateConvertsUnitsAndKeepsTheDiscsTheSipDoesNotCarry) {
+  Sip s;
+  s.left_vel = 100;
+  s.right_vel = 300;
+  s.flags = 0x0001;          // motors on
+  s.stall_bumpers = 0x0101;  // both wheels stalled
+  s.sonar_count = 2;
+  s.sonar[0] = {3, 1234};
+  s.sonar[1] = {12, 321};  // rear ring: not in RobotState
+  ConversionFactors f = factorsForSubclass("p3dx-sh").value();
+  robot::RobotState before;
+  before.sonar[5] = {2.5, 1.0};
+  const geometry::Pose2 odom{1.0, 2.0, 0.5};
+  robot::RobotState st = toRobotState(s, f, 7.0, odom, before);
+  EXPECT_DOUBLE_EQ(st.stamp_s, 7.0);
+  EXPECT_DOUBLE_EQ(st.odom.x, 1.0);
+  EXPECT_DOUBLE_EQ(st.v, 0.2);
+  EXPECT_DOUBLE_EQ(st.omega, 100.0 * f.diff_rad_s_per_mm_s);  // no ROTVEL: wheel difference
+  EXPECT_DOUBLE_EQ(st.sonar[3].range_m, 1.234);
+  EXPECT_DOUBLE_EQ(st.sonar[3].stamp_s, 7.0);
+  EXPECT_DOUBLE_EQ(st.sonar[5].range_m, 2.5);  // kept with its own stamp
+  EXPECT_DOUBLE_EQ(st.sonar[5].stamp_s, 1.0);
+  EXPECT_TRUE(st.motors_enabled);
+  EXPECT_TRUE(st.stalled);
+  EXPECT_FALSE(st.bumped);
+  EXPECT_FALSE(st.stop_button);
+  s.has_rotvel = true;
+  s.rotvel = -125;  // 0.1 deg/s
+  f.vel_mm_s_per_unit = 2.0;
+  f.range_mm_per_unit = 10.0;
+  st = toRobotState(s, f, 8.0, odom, st);
+  EXPECT_NEAR(st.omega, -12.5 * geometry::kPi / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(st.v, 0.4);
+  EXPECT_DOUBLE_EQ(st.sonar[3].range_m, robot::kSonarMaxRange);  // 12.34 m: capped
+}
+
 TEST(Sip, TruncatedPacketsAreRejectedAndTheTailIsOptional) {
   Packet p = makeSip(Sip{});
   // Cut after DIGOUT: still a SIP, without BATTERYX10 / ROTVEL (p2os stops there).

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The Pioneer P3-DX over ARCOS: robot::RobotInterface on a serial port or TCP
-/// (reference §2-§6). An I/O thread owns the link; read()/write() only exchange snapshots
+/// (docs/arcos.md). An I/O thread owns the link; read()/write() only exchange snapshots
 /// under a mutex and never block on the port.
 ///
 /// Construction (the daemon's `driver: serial` / `driver: tcp`):
@@ -22,7 +22,9 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "p3dx/arcos/handshake.hpp"
 #include "p3dx/arcos/sip.hpp"
 #include "p3dx/arcos/transport.hpp"
 #include "p3dx/robot/clock.hpp"
@@ -53,26 +55,38 @@ struct DriverParams {
   bool auto_reconnect = true;       ///< reconnect in the background after a link loss
   double refresh_period_s = 0.4;    ///< resend VEL+RVEL at least this often (< 2 s watchdog)
   double min_send_period_s = 0.05;  ///< at most one VEL+RVEL pair per this period
-  /// No write() for this long -> the I/O thread commands zero velocity (hung loop guard).
-  double command_timeout_s = 1.0;
+  /// The control loop's heartbeat: no write() for this long -> the I/O thread commands zero
+  /// velocity itself, and keeps doing so until write() is called again (a hung or dead loop
+  /// never leaves the robot on its last command). Three periods of a 10 Hz loop.
+  double command_timeout_s = 0.3;
   bool enable_sonar = true;  ///< send SONAR 1 after ENABLE
   double max_v = 1.5;        ///< m/s, commands are clamped to this
   double max_omega = 5.2;    ///< rad/s (~300 deg/s), commands are clamped to this
+  /// Optional stop request from outside (e.g. the daemon's SIGTERM flag; it must outlive the
+  /// robot): while true, a connect in progress is abandoned within ~20 ms, so activate() and
+  /// background reconnects give up at once. A running session is left to deactivate().
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 /// Checks the parameters. @throws std::invalid_argument naming the key and the bad value.
 void validate(const DriverParams& params);
 
-/// Link and protocol counters, for logs and tests.
-struct DriverDiagnostics {
-  bool connected = false;  ///< handshake done and SIPs flowing
-  int connects = 0;        ///< successful handshakes (1 after activate)
-  std::size_t sips = 0;    ///< SIPs parsed
-  std::size_t checksum_failures = 0;
-  std::size_t bytes_skipped = 0;
+/// The link's counters since construction, for the daemon's status and run summary.
+struct LinkStats {
+  int connects = 0;                       ///< successful handshakes (1 after activate)
+  std::size_t link_losses = 0;            ///< sessions ended by a failed or silent link
+  std::size_t sips = 0;                   ///< SIPs parsed
+  std::size_t checksum_failures = 0;      ///< framed packets dropped for a bad checksum
+  std::size_t resyncs = 0;                ///< times the receiver lost framing and found it again
+  std::size_t bytes_skipped = 0;          ///< bytes dropped while resynchronising
   std::size_t stale_sessions_closed = 0;  ///< SYNC0 answered by a SIP -> CLOSE sent
-  int baud = 0;                           ///< current line speed (serial), 0 for TCP
-  RobotIdentity identity;                 ///< from SYNC2
+};
+
+/// Link and protocol counters, identity and errors, for logs and tests.
+struct DriverDiagnostics : LinkStats {
+  bool connected = false;  ///< handshake done and SIPs flowing
+  int baud = 0;            ///< current line speed (serial), 0 for TCP
+  RobotIdentity identity;  ///< from SYNC2
   std::optional<ConfigPac> config;
   std::string last_error;  ///< last connect / link failure, "" when none
 };
@@ -110,6 +124,8 @@ class ArcosRobot final : public robot::RobotInterface {
 
   /// Counters and identity (copy under the mutex).
   DriverDiagnostics diagnostics() const;
+  /// The counters alone (copy under the mutex); cheap enough for every status message.
+  LinkStats linkStats() const;
 
  private:
   enum class ConnectResult { kOk, kRetry, kFatal, kStopped };
@@ -117,10 +133,24 @@ class ArcosRobot final : public robot::RobotInterface {
   void ioThread();
   ConnectResult connect();
   ConnectResult handshake();
+  bool perform(const HandshakeAction& action);
+  /// Feeds what arrives to `hs` until its await ends; `next` gets its next actions. A result
+  /// only when the handshake cannot go on (link failure, stop request).
+  std::optional<ConnectResult> awaitReply(SyncHandshake& hs, double timeout_s,
+                                          std::vector<HandshakeAction>& next);
+  void closeAtEveryBaud();
+  void drain(double seconds);
+  void noteStaleSession();
+  ConnectResult stoppedDuring(const std::string& phase);
+  /// The command to send now: the loop's, or zero on stale data or a silent loop.
+  robot::VelocityCommand commandTarget(double now, double& since_sip) const;
+  void refreshCommand(double now, const robot::VelocityCommand& target);
   void runSession();
   void shutdownSession();
   void maybeSwitchBaud(const ConfigPac& config);
   bool send(const std::vector<std::uint8_t>& bytes);
+  /// One read of up to timeout_s into packets_ (counters updated); false when the link failed.
+  bool receive(double timeout_s);
   /// Reads for up to timeout_s, handling every packet (SIPs update the state); returns the
   /// first packet matching `want` (if given) in `match`.
   bool pump(double timeout_s, int want, Packet* match);
@@ -129,6 +159,8 @@ class ArcosRobot final : public robot::RobotInterface {
   double monotonic() const;
   void setError(const std::string& message);
   bool stopping() const { return stop_.load(); }
+  /// stopping() or the external stop request.
+  bool connectAborted() const;
 
   const DriverParams params_;
   const robot::Clock& clock_;

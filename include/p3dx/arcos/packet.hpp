@@ -70,6 +70,9 @@ struct ReceiverStats {
   std::size_t packets = 0;            ///< valid packets delivered
   std::size_t checksum_failures = 0;  ///< framed candidates dropped for a bad checksum
   std::size_t bytes_skipped = 0;      ///< bytes discarded while hunting for FA FB
+  /// Times framing was lost (bytes skipped or a candidate dropped after a good packet, or
+  /// before the first one) and hunting began; one per episode, however many bytes it took.
+  std::size_t resyncs = 0;
 };
 
 /// Streaming receiver: feed it whatever the port returns (any chunking); it emits complete
@@ -94,9 +97,12 @@ class PacketReceiver {
   /// True when a complete packet with a valid checksum starts at buffer_[pos].
   bool validAt(std::size_t pos) const;
   void emitAt(std::size_t pos, std::vector<Packet>& out);
+  /// Drops the first n bytes of the buffer as not part of any packet.
+  void skip(std::size_t n);
 
   std::vector<std::uint8_t> buffer_;
   ReceiverStats stats_;
+  bool in_sync_ = true;  ///< false from a skip until the next valid packet
 };
 
 }  // namespace p3dx::arcos

@@ -13,6 +13,7 @@
 
 #include "p3dx/arcos/packet.hpp"
 #include "p3dx/geometry/pose2.hpp"
+#include "p3dx/robot/robot_interface.hpp"
 
 namespace p3dx::arcos {
 
@@ -89,6 +90,14 @@ struct Sip {
 bool parseSip(const Packet& packet, Sip& out);
 /// Encodes a SIP through ROTVEL (the tail flags are ignored: all tail fields are written).
 Packet makeSip(const Sip& sip);
+
+/// The robot state after one SIP, in SI units (docs/arcos.md, "SIP"): `previous` with the
+/// stamp, the odometry pose `odom` (SipOdometry integrates it), v from the mean wheel speed,
+/// omega from ROTVEL (else from the wheel half-difference), the front sonar readings the SIP
+/// carries (each stamped; the others keep their last value; rear discs are dropped), and the
+/// motor, STOP button, stall and bumper flags. Pure.
+robot::RobotState toRobotState(const Sip& sip, const ConversionFactors& factors, double stamp_s,
+                               const geometry::Pose2& odom, const robot::RobotState& previous);
 
 /// CONFIGpac (0x20) fields the driver uses, plus the leading identity strings.
 struct ConfigPac {

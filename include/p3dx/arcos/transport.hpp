@@ -40,7 +40,9 @@ class Transport {
   virtual std::string describe() const = 0;
 };
 
-/// A serial device (or a pseudo-terminal slave) in raw mode, 8N1, no flow control.
+/// A serial device (or a pseudo-terminal slave) in raw mode, 8N1, no flow control. Open, it
+/// holds the port exclusively (flock + TIOCEXCL): a second client is refused at open() with
+/// "in use" and never gets to send a byte.
 class SerialTransport final : public Transport {
  public:
   /// `device` e.g. "/dev/ttyUSB0"; `baud` one of 9600, 19200, 38400, 57600, 115200.
