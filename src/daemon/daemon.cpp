@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -166,6 +167,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     dp.tcp_port = config.tcp.port;
     dp.max_v = config.control.limits.v_max;
     dp.max_omega = config.control.limits.omega_max;
+    dp.command_timeout_s = std::max(0.2, 3.0 / config.control.rate_hz);  // the loop's heartbeat
+    dp.stop_request = options.stop;  // SIGTERM during the handshake ends it at once
     try {
       robot = std::make_unique<arcos::ArcosRobot>(dp, *clock);
     } catch (const std::exception& e) {
