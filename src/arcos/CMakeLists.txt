@@ -1,5 +1,5 @@
 p3dx_add_library(arcos SOURCES packet.cpp sip.cpp fd_io.cpp transport.cpp crash_stop.cpp
-                 handshake.cpp arcos_robot.cpp
+                 handshake.cpp driver_params.cpp arcos_robot.cpp
                  PUBLIC_DEPS p3dx::robot p3dx::geometry Threads::Threads
                  PRIVATE_DEPS spdlog::spdlog)
 # The robot side (tests, p3dx-emu), kept out of the driver library.

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// The Pioneer P3-DX over ARCOS: robot::RobotInterface on a serial port or TCP
-/// (docs/arcos.md). An I/O thread owns the link; read()/write() only exchange snapshots
-/// under a mutex and never block on the port.
+/// (docs/arcos.md, "Handshake" to "Watchdog"). An I/O thread owns the link; read()/write() only
+/// exchange snapshots under a mutex and never block on the port.
 ///
 /// Construction (the daemon's `driver: serial` / `driver: tcp`):
 /// @code

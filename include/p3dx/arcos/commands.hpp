@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// ARCOS client command numbers and server packet types (docs/arcos.md, "Commands" and
-/// "Server packets"; the numbers are those of ARIA's ArCommands.h).
+/// ARCOS client command numbers and server packet types (docs/arcos.md, "Commands", "SIP",
+/// "Handshake"; the numbers are those of ARIA's ArCommands.h).
 
 #include <array>
 #include <cstddef>

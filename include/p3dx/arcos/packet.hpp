@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// ARCOS packet codec (../shared/reference/arcos-protocol.md §1): framing `FA FB count type data
-/// checksum`, the checksum (high byte first), argument encoding (0x3B / 0x1B sign-magnitude /
-/// 0x2B string) and a streaming receiver that resynchronises on `FA FB`.
+/// ARCOS packet codec (docs/arcos.md, "Packet format", "Checksum", "Arguments"): framing
+/// `FA FB count type data checksum`, the checksum (high byte first), argument encoding (0x3B /
+/// 0x1B sign-magnitude / 0x2B string) and a streaming receiver that resynchronises on `FA FB`.
 ///
 /// Everything here is pure or owns only its own buffer; nothing blocks, nothing throws except
 /// the encoders on out-of-range input (documented per function).
@@ -61,8 +61,8 @@ struct CommandArg {
   std::string text;  ///< kString: the N bytes
 };
 
-/// Decodes the argument of a client command. Lenient as the reference asks: a bare 0x3B with no
-/// value (SETO as ROS p2os sends it) is kNone; a truncated int or string is kOther.
+/// Decodes the argument of a client command, leniently (docs/arcos.md, "Arguments"): a bare 0x3B
+/// with no value (SETO as ROS p2os sends it) is kNone; a truncated int or string is kOther.
 CommandArg decodeArg(const Packet& packet);
 
 /// Statistics of a PacketReceiver.

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Server information packets (reference §4-§6): the standard SIP (0x32/0x33), the SYNC2 reply
-/// and its conversion factors, the CONFIGpac (0x20), and odometry from successive SIPs.
+/// Server information packets (docs/arcos.md, "SIP", "CONFIGpac", "Conversion factors"): the
+/// standard SIP (0x32/0x33) and the robot state it gives, the SYNC2 reply and its conversion
+/// factors, the CONFIGpac (0x20), and odometry from successive SIPs.
 /// Parsers are pure, bounds-checked and never throw; encoders are used by the emulator.
 
 #include <array>
@@ -17,7 +18,7 @@
 
 namespace p3dx::arcos {
 
-/// Unit conversions chosen from the SYNC2 subclass (ARIA params/<subclass>.p).
+/// Unit conversions chosen from the SYNC2 subclass (docs/arcos.md, "Conversion factors").
 struct ConversionFactors {
   double dist_mm_per_unit = 1.0;         ///< DistConvFactor (XPOS/YPOS)
   double vel_mm_s_per_unit = 1.0;        ///< VelConvFactor (L/R VEL)
@@ -50,8 +51,8 @@ struct SipSonar {
   std::uint16_t range = 0;  ///< raw units (x RangeConvFactor -> mm)
 };
 
-/// The standard SIP, raw fields (offsets of reference §4.1). Optional tail fields carry a
-/// has_ flag.
+/// The standard SIP, raw fields in wire order (docs/arcos.md, "SIP"). Optional tail fields carry
+/// a has_ flag.
 struct Sip {
   static constexpr std::size_t kMaxSonar = 32;  ///< more readings than this are ignored
 
