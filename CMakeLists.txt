@@ -35,15 +35,11 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 
 include(cmake/P3dxHelpers.cmake)
 
-# Modules in dependency order (see README, "Architecture").
-foreach(module geometry map trajectory planning robot control localization sim arcos telemetry daemon)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-  endif()
+# Modules in dependency order (docs/architecture.md).
+foreach(module geometry map trajectory planning mission robot control localization sim arcos
+               telemetry daemon)
+  add_subdirectory(src/${module})
 endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lcmtypes/CMakeLists.txt)
-  add_subdirectory(lcmtypes)
-endif()
 add_subdirectory(apps)
 
 if(P3DX_BUILD_TESTS)

@@ -22,11 +22,9 @@
 
 #include "p3dx/arcos/emulator.hpp"
 #include "p3dx/arcos/sim_world.hpp"
-#include "p3dx/map/occupancy_grid.hpp"
-#ifdef P3DX_EMU_WITH_DAEMON_CONFIG
 #include "p3dx/daemon/config.hpp"
-#include "p3dx/planning/mission.hpp"
-#endif
+#include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/waypoints.hpp"
 
 namespace {
 
@@ -83,11 +81,9 @@ int main(int argc, char** argv) {
   double stall_at = -1, stall_for = 1.0, drop_at = -1, drop_for = 1.0, stop_at = -1;
   double duration = 0.0, status_period = 1.0;
   app.add_option("--tcp", tcp_port, "listen on 127.0.0.1:PORT instead of a pty (0 = any)");
-#ifdef P3DX_EMU_WITH_DAEMON_CONFIG
   app.add_option("--config", config_path,
                  "daemon YAML: its map, sim world (obstacles, people, odometry error, limits) "
                  "and true start pose (initial_pose or the first waypoint, + sim offset)");
-#endif
   app.add_option("--map", map_path, "map YAML: the world of the simulator physics");
   app.add_option("--pose", pose_text, "true start pose x,y,theta (m, m, rad); default 0,0,0");
   app.add_option("--name", name, "robot name in the SYNC2 reply");
@@ -113,7 +109,6 @@ int main(int argc, char** argv) {
   p3dx::geometry::Pose2 pose;
   p3dx::sim::SimParams sim_params;
   sim_params.seed = seed;
-#ifdef P3DX_EMU_WITH_DAEMON_CONFIG
   if (!config_path.empty()) {
     try {
       const p3dx::daemon::DaemonConfig config = p3dx::daemon::loadConfig(config_path);
@@ -122,11 +117,7 @@ int main(int argc, char** argv) {
       if (config.initial_pose) {
         pose = *config.initial_pose;
       } else if (!config.waypoints.empty()) {
-        const auto w = p3dx::planning::readWaypoints(config.waypoints);
-        if (w.size() >= 2) {
-          const Eigen::Vector2d d = w[1] - w[0];
-          pose = {w[0].x(), w[0].y(), std::atan2(d.y(), d.x())};
-        }
+        pose = p3dx::mission::startPose(p3dx::mission::readWaypoints(config.waypoints));
       }
       const p3dx::geometry::Pose2& o = config.sim.initial_pose_offset;
       pose = {pose.x + o.x, pose.y + o.y, p3dx::geometry::wrapAngle(pose.theta + o.theta)};
@@ -145,10 +136,6 @@ int main(int argc, char** argv) {
     params.trans_decel = params.trans_accel;
     params.rot_decel = params.rot_accel;
   }
-#else
-  params.trans_decel = params.trans_accel;
-  params.rot_decel = params.rot_accel;
-#endif
   if (!pose_text.empty() && !parsePose(pose_text, pose)) {
     std::cerr << "p3dx-emu: --pose must be x,y,theta, got '" << pose_text << "'\n";
     return 2;

@@ -1,3 +1,1 @@
-if(TARGET p3dx::daemon AND P3DX_DAEMON_FULL)
-  p3dx_add_app(p3dxd SOURCES main.cpp LIBS p3dx::daemon CLI11::CLI11 spdlog::spdlog Threads::Threads)
-endif()
+p3dx_add_app(p3dxd SOURCES main.cpp LIBS p3dx::daemon CLI11::CLI11 spdlog::spdlog Threads::Threads)

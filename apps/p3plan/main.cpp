@@ -16,9 +16,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "p3dx/geometry/polyline.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "p3dx/planning/quadtree.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
@@ -59,12 +61,6 @@ int fail(const std::string& message, int status = 1) {
   return status;
 }
 
-double polylineLength(const std::vector<Eigen::Vector2d>& p) {
-  double l = 0.0;
-  for (std::size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
-  return l;
-}
-
 // "value must be > 0" (or >= 0) with the offending text, for CLI11.
 CLI::Validator numberAbove(double lo, bool inclusive) {
   return CLI::Validator(
@@ -98,7 +94,7 @@ int main(int argc, char** argv) {
   int min_cell_px = 10;
   double min_cell_m = 0.0;
   double margin = 0.05;
-  planning::MissionOptions opt;
+  mission::MissionOptions opt;
   double resolution = 0.05;
   std::string render_path;
   std::string output_path;
@@ -110,7 +106,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(names(planning::plannerNames())))
       ->capture_default_str();
   app.add_option("--interp", interp_name, "pchip | spline")
-      ->check(CLI::IsMember(names(planning::interpNames())))
+      ->check(CLI::IsMember(names(mission::interpNames())))
       ->capture_default_str();
   app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
   auto* cell_px = app.add_option("--min-cell", min_cell_px, "quadtree minimum cell side, pixels")
@@ -179,13 +175,13 @@ int main(int argc, char** argv) {
 
   std::vector<Eigen::Vector2d> waypoints;
   try {
-    waypoints = planning::readWaypoints(waypoints_path);
+    waypoints = mission::readWaypoints(waypoints_path);
   } catch (const std::exception& e) {
     return fail(e.what());
   }
 
   opt.planner = lookup(planning::plannerNames(), planner_name);
-  opt.interp = lookup(planning::interpNames(), interp_name);
+  opt.interp = lookup(mission::interpNames(), interp_name);
   opt.shorten = !raw;
   if (min_cell_m > 0.0) {
     const long px = std::lround(min_cell_m / res_m);
@@ -198,9 +194,9 @@ int main(int argc, char** argv) {
   }
   opt.min_cell_px = min_cell_px;
 
-  planning::MissionResult result;
+  mission::MissionResult result;
   try {
-    result = planning::planMission(*cspace, waypoints, opt);
+    result = mission::planMission(*cspace, waypoints, opt);
   } catch (const std::exception& e) {
     return fail(e.what(), 2);
   }
@@ -264,10 +260,10 @@ int main(int argc, char** argv) {
                     opt.ompl_time_limit, opt.ompl_seed);
     }
     diag << buf;
-    std::snprintf(buf, sizeof buf,
-                  "path: %zu waypoints, raw %zu points %.2f m, %s %zu points %.2f m\n",
-                  waypoints.size(), result.raw_path.size(), polylineLength(result.raw_path),
-                  raw ? "kept" : "shortened", result.path.size(), result.path_length_m);
+    std::snprintf(
+        buf, sizeof buf, "path: %zu waypoints, raw %zu points %.2f m, %s %zu points %.2f m\n",
+        waypoints.size(), result.raw_path.size(), geometry::polylineLength(result.raw_path),
+        raw ? "kept" : "shortened", result.path.size(), result.path_length_m);
     diag << buf;
     double min_clear = 1e9;
     double max_omega = 0.0;

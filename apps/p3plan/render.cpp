@@ -100,7 +100,7 @@ void renderMission(const RenderInput& in, const std::string& png_path) {
       cv::rectangle(img, fixed(a), fixed(b), kLeafLine, 1, cv::LINE_8, kShift);
     }
   }
-  const planning::MissionResult& res = *in.result;
+  const mission::MissionResult& res = *in.result;
   for (std::size_t i = 1; i < res.raw_path.size(); ++i) {
     cv::line(img, fixed(toPx(res.raw_path[i - 1])), fixed(toPx(res.raw_path[i])), kRawPath, 2,
              cv::LINE_AA, kShift);

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "p3dx/map/config_space.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
 #include "p3dx/planning/quadtree.hpp"
 
 namespace p3dx::apps {
@@ -16,7 +16,7 @@ namespace p3dx::apps {
 /// What to draw.
 struct RenderInput {
   const map::ConfigSpace* cspace = nullptr;
-  const planning::MissionResult* result = nullptr;
+  const mission::MissionResult* result = nullptr;
   const std::vector<Eigen::Vector2d>* waypoints = nullptr;
   const planning::Quadtree* tree = nullptr;  ///< nullptr: no leaves drawn
   std::string title;

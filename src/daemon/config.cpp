@@ -134,9 +134,9 @@ void readControl(Section s, ControlConfig& c) {
   }
 }
 
-void readPlanner(Section s, planning::MissionOptions& m, map::ConfigSpaceParams& cs) {
+void readPlanner(Section s, mission::MissionOptions& m, map::ConfigSpaceParams& cs) {
   s.choice("algorithm", m.planner, planning::plannerNames());
-  s.choice("interp", m.interp, planning::interpNames());
+  s.choice("interp", m.interp, mission::interpNames());
   s.integer("min_cell_px", m.min_cell_px, 1, 1000);
   s.flag("shorten", m.shorten);
   s.number("ompl_time_limit", m.ompl_time_limit, 0.01, 600.0);

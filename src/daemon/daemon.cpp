@@ -18,7 +18,8 @@
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/sim/simulator.hpp"
 #include "p3dx/telemetry/fanout_publisher.hpp"
@@ -83,7 +84,7 @@ Mission prepareMission(const DaemonConfig& config) {
   Mission m;
   if (!config.waypoints.empty()) {
     try {
-      m.waypoints = planning::readWaypoints(config.waypoints);
+      m.waypoints = mission::readWaypoints(config.waypoints);
     } catch (const std::exception& e) {
       throw DaemonError(std::string("waypoints: ") + e.what());
     }
@@ -94,17 +95,16 @@ Mission prepareMission(const DaemonConfig& config) {
       throw DaemonError(std::string("map: ") + e.what());
     }
     const map::ConfigSpace cspace(std::move(grid), config.cspace);
-    planning::MissionResult plan;
+    mission::MissionResult plan;
     try {
-      plan = planning::planMission(cspace, m.waypoints, config.planner);
+      plan = mission::planMission(cspace, m.waypoints, config.planner);
     } catch (const std::exception& e) {
       throw DaemonError(std::string("planner: ") + e.what());
     }
     if (!plan.ok) throw DaemonError("planner: " + plan.error);
     m.reference = std::move(plan.trajectory);
     m.goal = m.waypoints.back();
-    const Eigen::Vector2d d = m.waypoints[1] - m.waypoints[0];
-    m.initial_pose = {m.waypoints[0].x(), m.waypoints[0].y(), std::atan2(d.y(), d.x())};
+    m.initial_pose = mission::startPose(m.waypoints);
   } else {
     try {
       m.reference = trajectory::readCsv(config.trajectory);

@@ -17,7 +17,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "p3dx/planning/path_planner.hpp"
-#include "waypoint_check.hpp"
+#include "p3dx/planning/waypoint_check.hpp"
 
 namespace p3dx::planning {
 namespace {
@@ -105,17 +105,17 @@ class OmplPlanner final : public PathPlanner {
 
   LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) override {
     LegResult r;
-    r.message = detail::waypointProblem(cspace_, start, "start");
+    r.message = waypointProblem(cspace_, start, "start");
     if (!r.message.empty()) {
       r.status = PlanStatus::kStartInvalid;
       return r;
     }
-    r.message = detail::waypointProblem(cspace_, goal, "goal");
+    r.message = waypointProblem(cspace_, goal, "goal");
     if (!r.message.empty()) {
       r.status = PlanStatus::kGoalInvalid;
       return r;
     }
-    const std::string leg = detail::formatPoint(start) + " to " + detail::formatPoint(goal);
+    const std::string leg = formatPoint(start) + " to " + formatPoint(goal);
     const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
     setup_->clear();
     ob::ScopedState<> s(setup_->getStateSpace());

@@ -7,7 +7,7 @@
 
 #include "p3dx/planning/path_planner.hpp"
 #include "p3dx/planning/quadtree.hpp"
-#include "waypoint_check.hpp"
+#include "p3dx/planning/waypoint_check.hpp"
 
 namespace p3dx::planning {
 namespace {
@@ -15,10 +15,6 @@ namespace {
 // How far (in minimum cells) to look for a free leaf when a free waypoint lies in a blocked
 // (mixed, minimum-size) cell.
 constexpr int kConnectSearchCells = 2;
-
-std::string fmtPoint(const Eigen::Vector2d& p) {
-  return detail::formatPoint(p);
-}
 
 // One quadtree at one minimum cell size, with the leg search over it.
 class QuadtreeLevel {
@@ -53,7 +49,7 @@ class QuadtreeLevel {
     const AStarResult a = aStar(tree_.graph(), ls, lg);
     if (!a.found) {
       r.status = PlanStatus::kNoPath;
-      r.message = "no path from " + fmtPoint(start) + " to " + fmtPoint(goal) +
+      r.message = "no path from " + formatPoint(start) + " to " + formatPoint(goal) +
                   " through the quadtree (" + std::to_string(tree_.freeLeafCount()) +
                   " free cells): the free space is disconnected, or a passage is narrower than "
                   "the minimum cell of " +
@@ -74,7 +70,7 @@ class QuadtreeLevel {
 
   // True when the waypoint itself is fine and only this tree's cell size is in the way.
   bool waypointValid(const Eigen::Vector2d& p) const {
-    return detail::waypointProblem(cspace_, p, "waypoint").empty();
+    return waypointProblem(cspace_, p, "waypoint").empty();
   }
 
  private:
@@ -84,7 +80,7 @@ class QuadtreeLevel {
 
   // The free leaf a waypoint is connected to, or -1 with a message saying why there is none.
   int locate(const Eigen::Vector2d& p, const char* what, std::string& message) const {
-    const std::string problem = detail::waypointProblem(cspace_, p, what);
+    const std::string problem = waypointProblem(cspace_, p, what);
     if (!problem.empty()) {
       message = problem;
       return -1;
@@ -112,7 +108,7 @@ class QuadtreeLevel {
     for (const auto& [d2, j] : candidates) {
       if (cspace_.segmentFree(p, centerWorld(j))) return j;
     }
-    message = std::string(what) + " " + fmtPoint(p) +
+    message = std::string(what) + " " + formatPoint(p) +
               " is in free space but in a blocked minimum quadtree cell (" + std::to_string(m) +
               " px) with no free cell in line of sight; use a smaller "
               "minimum cell";

@@ -1,4 +1,4 @@
-#include "waypoint_check.hpp"
+#include "p3dx/planning/waypoint_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-namespace p3dx::planning::detail {
+namespace p3dx::planning {
 namespace {
 
 std::string fmtMetres(double v) {
@@ -85,4 +85,4 @@ std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2
          fmtMetres(cspace.params().margin);
 }
 
-}  // namespace p3dx::planning::detail
+}  // namespace p3dx::planning

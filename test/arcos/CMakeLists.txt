@@ -4,10 +4,8 @@ p3dx_add_test(arcos_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos
               TIMEOUT 60)
 p3dx_add_test(arcos_driver_emulator_test SOURCES driver_emulator_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 120)
-if(TARGET p3dx::arcos_sim)
-  p3dx_add_test(arcos_sim_world_test SOURCES sim_world_test.cpp LIBS p3dx::arcos_sim p3dx::map
-                TIMEOUT 60)
-endif()
+p3dx_add_test(arcos_sim_world_test SOURCES sim_world_test.cpp LIBS p3dx::arcos_sim p3dx::map
+              TIMEOUT 60)
 p3dx_add_test(arcos_emulator_parts_test SOURCES emulator_parts_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 60)
 p3dx_add_test(arcos_handshake_test SOURCES handshake_test.cpp LIBS p3dx::arcos TIMEOUT 60)

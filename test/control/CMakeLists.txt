@@ -5,6 +5,6 @@ p3dx_add_test(control_test
   TIMEOUT 60)
 # The project's maps as the map module reads them (maps/ belongs to the control engineer).
 p3dx_add_test(fifth_floor_map_test SOURCES fifth_floor_map_test.cpp LIBS p3dx::map TIMEOUT 60)
-# The default law on the planned fifth-floor mission (needs the planning library).
+# The default law on the planned fifth-floor mission (needs the mission library).
 p3dx_add_test(control_fifth_floor_lap_test SOURCES fifth_floor_lap_test.cpp
-  LIBS p3dx::control p3dx::planning p3dx::map TIMEOUT 120)
+  LIBS p3dx::control p3dx::mission p3dx::map TIMEOUT 120)

@@ -1,4 +1,4 @@
-// The control maths on the real mission: the fifth-floor lap planned by the planning library
+// The control maths on the real mission: the fifth-floor lap planned by the mission library
 // (quadtree + pchip, defaults), tracked at 10 Hz by the default law on an exact unicycle with
 // seeded actuation noise, then regulated into the goal. The robot never comes closer to a wall
 // than its radius, stays near the path, and ends on the goal.
@@ -16,7 +16,8 @@
 #include "p3dx/control/tracking_law.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "test_helpers.hpp"
 
 namespace p3dx::control {
@@ -25,8 +26,9 @@ namespace {
 TEST(FifthFloorLap, DefaultLawTracksThePlannedLapIntoTheLab) {
   const std::string maps = std::string(P3DX_SOURCE_DIR) + "/maps/";
   const map::ConfigSpace cs(map::loadMap(maps + "fifth_floor.yaml"), map::ConfigSpaceParams{});
-  const auto waypoints = planning::readWaypoints(maps + "fifth_floor_mission.txt");
-  const planning::MissionResult plan = planMission(cs, waypoints, planning::MissionOptions{});
+  const auto waypoints = mission::readWaypoints(maps + "fifth_floor_mission.txt");
+  const mission::MissionResult plan =
+      mission::planMission(cs, waypoints, mission::MissionOptions{});
   ASSERT_TRUE(plan.ok) << plan.error;
   const trajectory::Trajectory& ref = plan.trajectory;
   ASSERT_GT(ref.size(), 1000u);

@@ -73,7 +73,7 @@ TEST(Config, EverySectionIsRead) {
   EXPECT_DOUBLE_EQ(c.control.limits.v_max, 0.5);
   EXPECT_DOUBLE_EQ(c.planner.speed, 0.4);
   EXPECT_EQ(c.planner.planner, planning::PlannerKind::kRrtStar);
-  EXPECT_EQ(c.planner.interp, planning::InterpKind::kSpline);
+  EXPECT_EQ(c.planner.interp, mission::InterpKind::kSpline);
   EXPECT_DOUBLE_EQ(c.cspace.margin, 0.1);
   EXPECT_FALSE(c.sonar.enabled);
   EXPECT_EQ(c.localization.mode, LocalizationMode::kMcl);

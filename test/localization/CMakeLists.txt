@@ -7,7 +7,5 @@ p3dx_add_test(localization_particle_filter_test SOURCES particle_filter_test.cpp
               LIBS p3dx::localization)
 p3dx_add_test(localization_runner_test SOURCES localization_runner_test.cpp
               LIBS p3dx::localization)
-if(TARGET p3dx::sim AND EXISTS ${PROJECT_SOURCE_DIR}/maps/fifth_floor.yaml)
-  p3dx_add_test(localization_fifth_floor_lap_test SOURCES fifth_floor_lap_test.cpp
-                LIBS p3dx::localization p3dx::sim)
-endif()
+p3dx_add_test(localization_fifth_floor_lap_test SOURCES fifth_floor_lap_test.cpp
+              LIBS p3dx::localization p3dx::sim)

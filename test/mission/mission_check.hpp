@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "p3dx/map/config_space.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
 
-namespace p3dx::planning::testing {
+namespace p3dx::mission::testing {
 
 inline void expectValidMission(const map::ConfigSpace& cspace,
                                const std::vector<Eigen::Vector2d>& waypoints,
@@ -64,4 +64,4 @@ inline void expectValidMission(const map::ConfigSpace& cspace,
   }
 }
 
-}  // namespace p3dx::planning::testing
+}  // namespace p3dx::mission::testing

@@ -1,7 +1,7 @@
 // End to end: planMission on the fifth floor and on small maps, every planner and interpolation
 // through the same invariants (mission_check.hpp), and its error results.
 
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
 
 #include <fstream>
 #include <stdexcept>
@@ -11,9 +11,10 @@
 
 #include "mission_check.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "p3dx/trajectory/path_curve.hpp"
 
-namespace p3dx::planning {
+namespace p3dx::mission {
 namespace {
 
 using testing::expectValidMission;
@@ -248,4 +249,4 @@ TEST(Waypoints, StrictErrorsNameTheFileAndLine) {
 }
 
 }  // namespace
-}  // namespace p3dx::planning
+}  // namespace p3dx::mission

@@ -18,7 +18,7 @@
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/config_space.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/mission/mission.hpp"
 #include "p3dx/sim/sim_params.hpp"
 
 namespace p3dx::daemon {
@@ -113,8 +113,8 @@ struct DaemonConfig {
   SerialConfig serial;
   TcpConfig tcp;
   ControlConfig control;
-  planning::MissionOptions planner;  ///< `planner` (speed comes from control.v_ref)
-  map::ConfigSpaceParams cspace;     ///< `planner.margin`
+  mission::MissionOptions planner;  ///< `planner` (speed comes from control.v_ref)
+  map::ConfigSpaceParams cspace;    ///< `planner.margin`
   SonarConfig sonar;
   LocalizationConfig localization;
   SimConfig sim;

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Point-to-point planners over a configuration space. planMission (mission.hpp) chains them.
+/// Point-to-point planners over a configuration space. The mission (p3dx/mission/mission.hpp)
+/// chains them.
 
 #include <memory>
 #include <string>
@@ -9,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "p3dx/map/config_space.hpp"
-#include "p3dx/planning/mission.hpp"
+#include "p3dx/planning/planner_kind.hpp"
 
 namespace p3dx::planning {
 

@@ -1,5 +1,7 @@
 #pragma once
-// Private to the planning library: why a waypoint is not a valid robot position.
+/// @file
+/// Why a point is not a valid robot position: the one check (and its messages) the planners use
+/// for a leg's start and goal and the mission uses for every waypoint.
 
 #include <string>
 
@@ -7,7 +9,7 @@
 
 #include "p3dx/map/config_space.hpp"
 
-namespace p3dx::planning::detail {
+namespace p3dx::planning {
 
 /// "(12.00, 4.50)".
 std::string formatPoint(const Eigen::Vector2d& p);
@@ -18,4 +20,4 @@ std::string formatPoint(const Eigen::Vector2d& p);
 std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
                             const std::string& what);
 
-}  // namespace p3dx::planning::detail
+}  // namespace p3dx::planning

@@ -1,8 +1,7 @@
-// planMission (include/p3dx/planning/mission.hpp): waypoints -> legs -> shortened path ->
+// planMission (include/p3dx/mission/mission.hpp): waypoints -> legs -> shortened path ->
 // interpolated, time-parameterised trajectory whose every sample keeps clearance.
 
-#include "p3dx/planning/mission.hpp"
-#include "p3dx/planning/shortening.hpp"
+#include "p3dx/mission/mission.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,14 +11,20 @@
 #include <stdexcept>
 #include <string>
 
+#include "p3dx/geometry/polyline.hpp"
 #include "p3dx/planning/path_planner.hpp"
 #include "p3dx/planning/quadtree.hpp"
+#include "p3dx/planning/shortening.hpp"
+#include "p3dx/planning/waypoint_check.hpp"
 #include "p3dx/trajectory/path_curve.hpp"
 #include "p3dx/trajectory/time_parameterization.hpp"
-#include "waypoint_check.hpp"
 
-namespace p3dx::planning {
+namespace p3dx::mission {
 namespace {
+
+using planning::LegResult;
+using planning::PathPlanner;
+using planning::PlanStatus;
 
 // Rounds of knot refinement before an interpolation that leaves free space is given up.
 constexpr int kMaxRefinements = 12;
@@ -31,7 +36,7 @@ std::string fmt(const char* format, double a) {
 }
 
 std::string waypointName(std::size_t i, const Eigen::Vector2d& p) {
-  return "waypoint " + std::to_string(i + 1) + " " + detail::formatPoint(p);
+  return "waypoint " + std::to_string(i + 1) + " " + planning::formatPoint(p);
 }
 
 std::string statusText(PlanStatus s) {
@@ -48,12 +53,6 @@ std::string statusText(PlanStatus s) {
       return "no path found within the time limit";
   }
   return "unknown status";
-}
-
-double polylineLength(const std::vector<Eigen::Vector2d>& path) {
-  double l = 0.0;
-  for (std::size_t i = 1; i < path.size(); ++i) l += (path[i] - path[i - 1]).norm();
-  return l;
 }
 
 void appendLeg(std::vector<Eigen::Vector2d>& path, const std::vector<Eigen::Vector2d>& leg) {
@@ -176,26 +175,10 @@ bool buildTrajectory(const map::ConfigSpace& cspace, const std::vector<Eigen::Ve
 
 }  // namespace
 
-const std::vector<std::pair<std::string, PlannerKind>>& plannerNames() {
-  static const std::vector<std::pair<std::string, PlannerKind>> names{
-      {"quadtree", PlannerKind::kQuadtree},
-      {"rrtstar", PlannerKind::kRrtStar},
-      {"prm", PlannerKind::kPrm},
-      {"bitstar", PlannerKind::kBitStar}};
-  return names;
-}
-
 const std::vector<std::pair<std::string, InterpKind>>& interpNames() {
   static const std::vector<std::pair<std::string, InterpKind>> names{
       {"pchip", InterpKind::kPchip}, {"spline", InterpKind::kSpline}};
   return names;
-}
-
-const std::string& plannerName(PlannerKind kind) {
-  for (const auto& [name, k] : plannerNames()) {
-    if (k == kind) return name;
-  }
-  return plannerNames().front().first;  // unreachable: every kind is in the table
 }
 
 MissionResult planMission(const map::ConfigSpace& cspace,
@@ -216,20 +199,21 @@ MissionResult planMission(const map::ConfigSpace& cspace,
   }
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     std::string problem =
-        detail::waypointProblem(cspace, waypoints[i], "waypoint " + std::to_string(i + 1));
+        planning::waypointProblem(cspace, waypoints[i], "waypoint " + std::to_string(i + 1));
     if (!problem.empty()) return finish(problem);
   }
 
   std::unique_ptr<PathPlanner> planner;
   if (options.planner == PlannerKind::kQuadtree) {
-    planner = makeQuadtreePlanner(cspace, options.min_cell_px);
+    planner = planning::makeQuadtreePlanner(cspace, options.min_cell_px);
     // The planner keeps its tree private; one more decomposition gives the counts.
-    const Quadtree tree(cspace.freeMask(), cspace.grid().width(), cspace.grid().height(),
-                        options.min_cell_px);
+    const planning::Quadtree tree(cspace.freeMask(), cspace.grid().width(), cspace.grid().height(),
+                                  options.min_cell_px);
     res.quadtree_leaves = tree.leafCount();
     res.quadtree_free_leaves = tree.freeLeafCount();
   } else {
-    planner = makeOmplPlanner(cspace, options.planner, options.ompl_time_limit, options.ompl_seed);
+    planner = planning::makeOmplPlanner(cspace, options.planner, options.ompl_time_limit,
+                                        options.ompl_seed);
   }
 
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
@@ -244,12 +228,13 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     // Shortened leg by leg, so that every waypoint stays on the path.
     // The dense variant may cut corners between centroids, which keeps the path within a few
     // percent of the shortest (bench/planning).
-    appendLeg(res.path, options.shorten ? shortenPathDense(cspace, leg.points) : leg.points);
+    appendLeg(res.path,
+              options.shorten ? planning::shortenPathDense(cspace, leg.points) : leg.points);
     if (leg.refined_min_cell_px > 0) {
       res.refined_legs.push_back({static_cast<int>(i) + 1, leg.refined_min_cell_px});
     }
   }
-  res.path_length_m = polylineLength(res.path);
+  res.path_length_m = geometry::polylineLength(res.path);
 
   std::string error;
   if (!buildTrajectory(cspace, res.path, options, res.trajectory, error)) {
@@ -259,4 +244,4 @@ MissionResult planMission(const map::ConfigSpace& cspace,
   return finish({});
 }
 
-}  // namespace p3dx::planning
+}  // namespace p3dx::mission

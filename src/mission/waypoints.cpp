@@ -1,4 +1,6 @@
-// readWaypoints (include/p3dx/planning/mission.hpp): the waypoints file format.
+// readWaypoints and startPose (include/p3dx/mission/waypoints.hpp): the waypoints file format.
+
+#include "p3dx/mission/waypoints.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -9,9 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "p3dx/planning/mission.hpp"
-
-namespace p3dx::planning {
+namespace p3dx::mission {
 namespace {
 
 // Parses a whole token as a finite double.
@@ -59,4 +59,13 @@ std::vector<Eigen::Vector2d> readWaypoints(const std::string& path) {
   return out;
 }
 
-}  // namespace p3dx::planning
+geometry::Pose2 startPose(const std::vector<Eigen::Vector2d>& waypoints) {
+  if (waypoints.size() < 2) {
+    throw std::invalid_argument("a start pose needs at least 2 waypoints, got " +
+                                std::to_string(waypoints.size()));
+  }
+  const Eigen::Vector2d d = waypoints[1] - waypoints[0];
+  return {waypoints[0].x(), waypoints[0].y(), std::atan2(d.y(), d.x())};
+}
+
+}  // namespace p3dx::mission

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The whole planning pipeline used by p3plan and the daemon: waypoints -> collision-free
-/// path (quadtree A* or an OMPL planner) -> shortened path -> interpolated, time-parameterised
-/// reference trajectory that keeps clearance at every sample.
+/// The mission: waypoints -> legs planned by a point-to-point planner (quadtree A* or an OMPL
+/// planner) -> shortened path -> interpolated, time-parameterised reference trajectory that
+/// keeps clearance at every sample. Used by p3plan and the daemon.
 
 #include <string>
 #include <utility>
@@ -11,20 +11,18 @@
 #include <Eigen/Core>
 
 #include "p3dx/map/config_space.hpp"
+#include "p3dx/planning/planner_kind.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
-namespace p3dx::planning {
+namespace p3dx::mission {
 
-enum class PlannerKind { kQuadtree, kRrtStar, kPrm, kBitStar };
+using planning::PlannerKind;
+
 enum class InterpKind { kPchip, kSpline };
 
-/// The names users write for each planner ("quadtree", "rrtstar", "prm", "bitstar") and each
-/// interpolation ("pchip", "spline"): the one table p3plan, the daemon's configuration and the
-/// planners' messages use.
-const std::vector<std::pair<std::string, PlannerKind>>& plannerNames();
+/// The names users write for each interpolation ("pchip", "spline"): the one table p3plan and
+/// the daemon's configuration use.
 const std::vector<std::pair<std::string, InterpKind>>& interpNames();
-/// The name of a planner in plannerNames().
-const std::string& plannerName(PlannerKind kind);
 
 /// Everything a user may choose about a mission plan.
 struct MissionOptions {
@@ -68,9 +66,4 @@ MissionResult planMission(const map::ConfigSpace& cspace,
                           const std::vector<Eigen::Vector2d>& waypoints,
                           const MissionOptions& options);
 
-/// Reads a waypoints file: `x y` per line, metres, `#` comments and blank lines ignored.
-/// @throws std::runtime_error naming the file and line number for a malformed line, or when
-/// fewer than two waypoints are given.
-std::vector<Eigen::Vector2d> readWaypoints(const std::string& path);
-
-}  // namespace p3dx::planning
+}  // namespace p3dx::mission
