@@ -42,9 +42,13 @@ foreach(module geometry map trajectory planning mission robot control localizati
 endforeach()
 add_subdirectory(apps)
 
+# test/support: what tests and benches share (the benches use its lap driver and publishers).
+if(P3DX_BUILD_TESTS OR P3DX_BUILD_BENCH)
+  find_package(GTest REQUIRED)
+  add_subdirectory(test/support)
+endif()
 if(P3DX_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(test)
 endif()
 if(P3DX_BUILD_BENCH)

@@ -17,6 +17,7 @@
 #include "p3dx/localization/odometry_only.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "p3dx/sim/sonar_model.hpp"
 #include "p3dx/sim/world.hpp"
 #include "sim_lap.hpp"
@@ -77,8 +78,8 @@ McLParams paramsFrom(const std::map<std::string, std::string>& kv) {
 int lap(const std::map<std::string, std::string>& kv) {
   const std::string root = P3DX_SOURCE_DIR;
   const map::OccupancyGrid grid = map::loadMap(root + "/maps/fifth_floor.yaml");
-  const auto wp = localization::testing::readWaypoints(root + "/maps/fifth_floor_mission.txt");
-  const geometry::Pose2 start = localization::testing::startPose(wp);
+  const auto wp = mission::readWaypoints(root + "/maps/fifth_floor_mission.txt");
+  const geometry::Pose2 start = mission::startPose(wp);
   const int seeds = static_cast<int>(get(kv, "seeds", 5));
   const McLParams p = paramsFrom(kv);
   localization::testing::LapOptions opt;

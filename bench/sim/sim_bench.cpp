@@ -7,6 +7,7 @@
 
 #include "lap_driver.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "p3dx/sim/sim_robot.hpp"
 #include "p3dx/sim/sonar_model.hpp"
 
@@ -21,8 +22,7 @@ const map::OccupancyGrid& fifthFloor() {
 }
 
 std::vector<Eigen::Vector2d> waypoints() {
-  return sim::testing::readWaypointFile(std::string(P3DX_SOURCE_DIR) +
-                                        "/maps/fifth_floor_mission.txt");
+  return mission::readWaypoints(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor_mission.txt");
 }
 
 // The whole lap, `rays` rays a sonar, with a bench, a box and two people in the world.
@@ -31,7 +31,7 @@ void BM_Lap(benchmark::State& state) {
   sim::SimParams p;
   p.odometry = sim::odometryErrorPreset(sim::OdometryErrorKind::kField);
   p.sonar.rays = static_cast<int>(state.range(0));
-  p.initial_pose = sim::testing::startPose(wp);
+  p.initial_pose = mission::startPose(wp);
   sim::BoxObstacle bench;
   bench.pose = {20.0, 20.3, 0.0};
   bench.length = 1.5;

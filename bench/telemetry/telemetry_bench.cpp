@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "p3dx/telemetry/telemetry_worker.hpp"
+#include "support/blocking_publisher.hpp"
 
 namespace p3dx::telemetry {
 namespace {
@@ -31,24 +32,7 @@ BENCHMARK(BM_OfferState);
 
 void BM_OfferStateQueueFull(benchmark::State& bench) {
   // The worst case for the loop short of contention: the queue is full and offer() drops.
-  class Blocked final : public Publisher {
-   public:
-    bool publish(const std::string&, const void*, std::size_t) override {
-      std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait(lock, [this] { return released_; });
-      return true;
-    }
-    void release() {
-      std::lock_guard<std::mutex> lock(mutex_);
-      released_ = true;
-      cv_.notify_all();
-    }
-
-   private:
-    std::mutex mutex_;
-    std::condition_variable cv_;
-    bool released_ = false;
-  } blocked;
+  test_support::BlockingPublisher blocked;
   TelemetryWorkerOptions options;
   options.capacity = 4;
   TelemetryWorker worker(blocked, options);

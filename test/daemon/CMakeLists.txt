@@ -1,6 +1,7 @@
 p3dx_add_test(daemon_config_test SOURCES config_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_tracker_test SOURCES tracker_test.cpp LIBS p3dx::daemon)
-p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp LIBS p3dx::daemon)
+p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp
+              LIBS p3dx::daemon p3dx_test_support)
 p3dx_add_test(daemon_lap_test SOURCES lap_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp LIBS p3dx::daemon)
 # The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).
@@ -8,14 +9,14 @@ p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
               LIBS p3dx::daemon Threads::Threads)
 # Real time: the daemon over the ARCOS emulator's pty (about 6 s of wall time, little CPU).
 p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon p3dx::arcos_emulator)
-p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp)
+p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp LIBS p3dx_test_support)
 add_dependencies(daemon_p3cmd_test p3cmd)
-p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS Threads::Threads)
+p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS p3dx_test_support Threads::Threads)
 add_dependencies(daemon_p3dxd_cli_test p3dxd)
 # Real time: p3dxd over the emulator's pty, killed three ways (about 10 s of wall time).
 p3dx_add_test(daemon_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 120)
 add_dependencies(daemon_crash_stop_test p3dxd)
 # The real udpm transport between processes, inside a private network namespace.
-p3dx_add_test(daemon_udpm_netns_test SOURCES udpm_netns_test.cpp TIMEOUT 120)
+p3dx_add_test(daemon_udpm_netns_test SOURCES udpm_netns_test.cpp LIBS p3dx_test_support TIMEOUT 120)
 add_dependencies(daemon_udpm_netns_test p3dxd p3spy p3report)

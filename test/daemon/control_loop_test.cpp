@@ -4,14 +4,13 @@
 
 #include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <mutex>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "p3dx/telemetry/memory_publisher.hpp"
 #include "p3dx/telemetry/telemetry_worker.hpp"
+#include "support/blocking_publisher.hpp"
 
 namespace p3dx::daemon {
 namespace {
@@ -243,32 +242,12 @@ TEST(ControlLoop, PublishesEveryCycleOnTheLoopClock) {
   EXPECT_EQ(status.back().cycles, static_cast<std::int64_t>(s.loop.cycles));
 }
 
-// A publisher that blocks until released: a subscriber that stopped reading.
-class StalledPublisher final : public telemetry::Publisher {
- public:
-  bool publish(const std::string&, const void*, std::size_t) override {
-    std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait(lock, [this] { return released_; });
-    return true;
-  }
-  void release() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    released_ = true;
-    cv_.notify_all();
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool released_ = false;
-};
-
 TEST(ControlLoop, AStalledPublisherNeverStallsTheLoop) {
   Fixture plain;
   const RunSummary reference = ControlLoop(plain.wiring(), plain.control, plain.sonar).run();
 
   Fixture f;
-  StalledPublisher publisher;
+  test_support::BlockingPublisher publisher;  // a subscriber that stopped reading
   telemetry::TelemetryWorker worker(publisher, {8, {}});
   LoopWiring w = f.wiring();
   w.telemetry = &worker;

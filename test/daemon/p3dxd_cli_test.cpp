@@ -10,33 +10,23 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "support/subprocess.hpp"
 
 namespace {
 
 const std::string kSource = P3DX_SOURCE_DIR;
 const std::string kBinary = std::string(P3DX_BINARY_DIR) + "/apps/p3dxd/p3dxd";
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout + stderr
-};
+using Result = p3dx::test_support::CommandResult;
 
+// stdout and stderr together in `out`.
 Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = kBinary + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return p3dx::test_support::runMerged(kBinary + " " + args);
 }
 
 std::string writeConfig(const std::string& name, const std::string& extra) {
@@ -79,16 +69,16 @@ TEST(P3dxdCli, InvalidConfigurationsAreNamedAndFail) {
   };
   for (const auto& c : cases) {
     const Result r = run("--config " + writeConfig(c.name, c.extra) + " " + c.args);
-    EXPECT_NE(r.status, 0) << c.name << ": " << r.output;
-    EXPECT_NE(r.output.find(c.expected), std::string::npos)
-        << c.name << ": expected '" << c.expected << "' in: " << r.output;
+    EXPECT_NE(r.status, 0) << c.name << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos)
+        << c.name << ": expected '" << c.expected << "' in: " << r.out;
   }
 }
 
 TEST(P3dxdCli, AMissingConfigFileIsNamed) {
   const Result r = run("--config /nonexistent/p3dx.yaml");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("/nonexistent/p3dx.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("/nonexistent/p3dx.yaml"), std::string::npos) << r.out;
   EXPECT_NE(run("").status, 0);  // --config is required
 }
 
@@ -97,17 +87,15 @@ TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
   std::remove(summary.c_str());
   const Result r =
       run("--config " + writeConfig("ok", "") + " --fast --seed 4 --summary " + summary);
-  EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("goal_reached"), std::string::npos) << r.output;
-  std::ifstream in(summary);
-  std::stringstream json;
-  json << in.rdbuf();
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("goal_reached"), std::string::npos) << r.out;
+  const std::string json = p3dx::test_support::readText(summary);
   for (const char* key :
        {"\"goal_reached\": true", "\"final_error_m\"", "\"odometry_drift_m\"", "\"estimate_rms_m\"",
         "\"rms_cross_track_m\"", "\"max_cross_track_m\"", "\"collisions\": 0",
         "\"min_clearance_m\"", "\"duration_s\"", "\"cycles\"", "\"lateness_p99_s\"",
         "\"compute_p99_s\"", "\"overruns\""}) {
-    EXPECT_NE(json.str().find(key), std::string::npos) << key << " in " << json.str();
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
 }
 
@@ -148,10 +136,8 @@ TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
-  std::ifstream in(summary);
-  std::stringstream json;
-  json << in.rdbuf();
-  EXPECT_NE(json.str().find("\"outcome\": \"stopped\""), std::string::npos) << json.str();
+  const std::string json = p3dx::test_support::readText(summary);
+  EXPECT_NE(json.find("\"outcome\": \"stopped\""), std::string::npos) << json;
 }
 
 }  // namespace

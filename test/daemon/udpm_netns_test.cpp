@@ -2,16 +2,15 @@
 // (nothing can leave it) p3dxd publishes on udpm://, lcm-logger records, then p3spy --log and
 // p3report read the recording. Skipped when network namespaces are not permitted.
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "support/subprocess.hpp"
 
 namespace {
 
@@ -20,18 +19,13 @@ namespace fs = std::filesystem;
 const std::string kBin = P3DX_BINARY_DIR "/apps";
 const std::string kSrc = P3DX_SOURCE_DIR;
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using p3dx::test_support::readText;
 
 // Runs a shell command; returns its exit status, stdout+stderr in `out`.
-int run(const std::string& command, const std::string& out_path, std::string& out) {
-  const int raw = std::system(("{ " + command + "; } >" + out_path + " 2>&1").c_str());
-  out = readText(out_path);
-  return raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+int run(const std::string& command, std::string& out) {
+  const p3dx::test_support::CommandResult r = p3dx::test_support::runMerged(command);
+  out = r.out;
+  return r.status;
 }
 
 TEST(DaemonUdpm, PublishesALapThatLcmLoggerRecordsAndTheToolsRead) {
@@ -39,11 +33,11 @@ TEST(DaemonUdpm, PublishesALapThatLcmLoggerRecordsAndTheToolsRead) {
       fs::path(testing::TempDir()) / ("p3dx_daemon_udpm_" + std::to_string(getpid()));
   fs::create_directories(dir);
   std::string out;
-  if (run("unshare -n true", (dir / "probe.txt").string(), out) != 0) {
+  if (run("unshare -n true", out) != 0) {
     GTEST_SKIP() << "unshare -n is not permitted here; this test never publishes on udpm "
                     "outside a private network namespace";
   }
-  if (run("command -v ip && command -v lcm-logger", (dir / "probe.txt").string(), out) != 0) {
+  if (run("command -v ip && command -v lcm-logger", out) != 0) {
     GTEST_SKIP() << "ip (iproute2) or lcm-logger (liblcm-bin) is not installed";
   }
   const std::string url = "udpm://239.255.76.67:7667?ttl=0";
@@ -67,24 +61,20 @@ TEST(DaemonUdpm, PublishesALapThatLcmLoggerRecordsAndTheToolsRead) {
       << "' --summary '" << (dir / "summary.json").string() << "'; echo daemon=$?\n"
       << "sleep 0.5\nkill -INT $LOGGER\nwait $LOGGER || true\n";
   }
-  ASSERT_EQ(
-      run("unshare -n sh '" + (dir / "run.sh").string() + "'", (dir / "run.txt").string(), out), 0)
-      << out;
+  ASSERT_EQ(run("unshare -n sh '" + (dir / "run.sh").string() + "'", out), 0) << out;
   EXPECT_NE(out.find("daemon=0"), std::string::npos) << out;
   EXPECT_NE(readText((dir / "summary.json").string()).find("\"goal_reached\": true"),
             std::string::npos);
 
   // The recording, read by the tools: every daemon channel with our types, and a plan.
-  ASSERT_EQ(run("'" + kBin + "/p3spy/p3spy' --log '" + log + "'", (dir / "spy.txt").string(), out),
-            0)
-      << out;
+  ASSERT_EQ(run("'" + kBin + "/p3spy/p3spy' --log '" + log + "'", out), 0) << out;
   for (const char* expected : {"P3DX_STATE", "p3dx.state_t", "P3DX_SONAR", "p3dx.sonar_t",
                                "P3DX_PLAN", "p3dx.plan_t", "P3DX_STATUS", "p3dx.status_t"}) {
     EXPECT_NE(out.find(expected), std::string::npos) << expected << " missing in\n" << out;
   }
   ASSERT_EQ(run("'" + kBin + "/p3report/p3report' '" + log + "' --out '" +
                     (dir / "report").string() + "' --map '" + kSrc + "/maps/corridor_test.yaml'",
-                (dir / "report.txt").string(), out),
+                out),
             0)
       << out;
   EXPECT_TRUE(fs::exists(dir / "report" / "map.png"));

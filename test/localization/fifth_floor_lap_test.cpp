@@ -10,6 +10,7 @@
 #include "p3dx/localization/odometry_only.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "sim_lap.hpp"
 
 namespace p3dx::localization {
@@ -25,8 +26,8 @@ const Mission& mission() {
   static const Mission m = [] {
     Mission out;
     out.grid = map::loadMap(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor.yaml");
-    out.wp = testing::readWaypoints(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor_mission.txt");
-    out.start = testing::startPose(out.wp);
+    out.wp = mission::readWaypoints(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor_mission.txt");
+    out.start = mission::startPose(out.wp);
     return out;
   }();
   return m;

@@ -1,14 +1,11 @@
 #pragma once
 // Test and trial support: drives the simulator (p3dx::sim::Simulator on a ManualClock) through
-// mission waypoints with a simple heading controller on a localizer's ESTIMATE (closed loop, as
+// mission waypoints with the tests' waypoint follower on a localizer's ESTIMATE (closed loop, as
 // the daemon does), and measures the estimate against the simulator's truth.
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <functional>
-#include <sstream>
-#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,28 +13,9 @@
 #include "p3dx/localization/localizer.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/sim/simulator.hpp"
+#include "support/waypoint_follower.hpp"
 
 namespace p3dx::localization::testing {
-
-// `x y` per line, `#` comments.
-inline std::vector<Eigen::Vector2d> readWaypoints(const std::string& path) {
-  std::vector<Eigen::Vector2d> out;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    line = line.substr(0, line.find('#'));
-    std::istringstream ls(line);
-    double x = 0.0, y = 0.0;
-    if (ls >> x >> y) out.emplace_back(x, y);
-  }
-  return out;
-}
-
-// The initial pose: at the first waypoint, heading to the second.
-inline geometry::Pose2 startPose(const std::vector<Eigen::Vector2d>& wp) {
-  const Eigen::Vector2d d = wp[1] - wp[0];
-  return {wp[0].x(), wp[0].y(), std::atan2(d.y(), d.x())};
-}
 
 struct LapOptions {
   double cruise = 0.4;     // m/s
@@ -75,7 +53,8 @@ inline LapResult runLap(const map::OccupancyGrid& grid, const std::vector<Eigen:
     return res;
   }
   const double dt = 1.0 / opt.rate_hz;
-  std::size_t target = 1;
+  test_support::WaypointFollower follower(wp, opt.cruise, opt.max_omega);
+  using Step = test_support::WaypointFollower::Step;
   double t = clock.now();
   double sum_sq = 0.0;
   geometry::Pose2 last_truth = simulator.truePose();
@@ -98,21 +77,15 @@ inline LapResult runLap(const map::OccupancyGrid& grid, const std::vector<Eigen:
       if (res.error_at_5m < 0.0) res.error_at_5m = e;
       res.estimate_max_after_5m = std::max(res.estimate_max_after_5m, e);
     }
-    const Eigen::Vector2d to = wp[target] - Eigen::Vector2d(est.x, est.y);
-    const bool last = target + 1 == wp.size();
-    if (to.norm() < (last ? 0.05 : 0.3)) {
-      if (last) {
-        res.reached = true;
-        break;
-      }
-      ++target;
-      continue;
+    double v = 0.0;
+    double omega = 0.0;
+    const Step step = follower.step(est, v, omega);
+    if (step == Step::kArrived) {
+      res.reached = true;
+      break;
     }
-    const double he = geometry::wrapAngle(std::atan2(to.y(), to.x()) - est.theta);
-    const double c = std::max(0.0, std::cos(he));
-    double v = opt.cruise * c * c * c;
-    if (last) v = std::min(v, 0.5 * to.norm());
-    simulator.write({v, std::clamp(1.5 * he, -opt.max_omega, opt.max_omega)});
+    if (step == Step::kNextWaypoint) continue;
+    simulator.write({v, omega});
   }
   simulator.write({0.0, 0.0});
   clock.sleepUntil(t + 1.0);

@@ -1,36 +1,24 @@
 // p3plan as a user runs it: success writes the CSV on stdout; every bad input gives one line on
 // stderr naming the file, line or value, a non-zero exit status and nothing on stdout.
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "p3dx/trajectory/trajectory.hpp"
+#include "support/subprocess.hpp"
 
 namespace {
 
 const std::string kBinary = P3DX_BINARY_DIR "/apps/p3plan/p3plan";
 const std::string kMaps = P3DX_SOURCE_DIR "/maps/";
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using CliRun = p3dx::test_support::CommandResult;
+using p3dx::test_support::readText;
 
 class P3planCli : public ::testing::Test {
  protected:
@@ -64,14 +52,7 @@ class P3planCli : public ::testing::Test {
   }
 
   CliRun run(const std::string& args) const {
-    const std::string out = dir_ + "stdout.txt";
-    const std::string err = dir_ + "stderr.txt";
-    CliRun r;
-    const int s = std::system((kBinary + " " + args + " > '" + out + "' 2> '" + err + "'").c_str());
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return p3dx::test_support::run(kBinary + " " + args);
   }
 
   // The bad-input contract: non-zero exit, nothing on stdout, one stderr line holding `key`.
@@ -97,7 +78,7 @@ TEST_F(P3planCli, PlansTheFifthFloorAndRenders) {
   EXPECT_EQ(r.out.rfind("t,x,y,theta,v,omega,curvature,s\n", 0), 0u);
   EXPECT_NE(r.err.find("leaves"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("min clearance"), std::string::npos) << r.err;
-  const std::string bytes = slurp(png);
+  const std::string bytes = readText(png);
   ASSERT_GT(bytes.size(), 1000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
   // stdout is a valid trajectory file.

@@ -6,6 +6,7 @@
 
 #include "lap_driver.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/waypoints.hpp"
 #include "p3dx/sim/sim_robot.hpp"
 
 namespace p3dx::sim {
@@ -21,11 +22,11 @@ LapResult runLap(OdometryErrorKind kind, std::uint64_t seed) {
   static const map::OccupancyGrid grid =
       map::loadMap(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor.yaml");
   const auto wp =
-      testing::readWaypointFile(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor_mission.txt");
+      mission::readWaypoints(std::string(P3DX_SOURCE_DIR) + "/maps/fifth_floor_mission.txt");
   SimParams p;
   p.seed = seed;
   p.odometry = odometryErrorPreset(kind);
-  p.initial_pose = testing::startPose(wp);
+  p.initial_pose = mission::startPose(wp);
   SimRobot robot(World(grid, {}, {}, {}), p);
   LapResult r;
   r.duration = testing::driveLap(robot, wp);

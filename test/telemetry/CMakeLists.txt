@@ -2,7 +2,8 @@ p3dx_add_test(telemetry_messages_test SOURCES messages_test.cpp LIBS p3dx::telem
 p3dx_add_test(telemetry_udpm_filter_test SOURCES udpm_filter_test.cpp LIBS p3dx::telemetry TIMEOUT 60)
 p3dx_add_test(telemetry_hostile_messages_test SOURCES hostile_messages_test.cpp LIBS p3dx::telemetry
               TIMEOUT 60)
-p3dx_add_test(telemetry_worker_test SOURCES telemetry_worker_test.cpp LIBS p3dx::telemetry
+p3dx_add_test(telemetry_worker_test SOURCES telemetry_worker_test.cpp
+              LIBS p3dx::telemetry p3dx_test_support
               TIMEOUT 60)
 p3dx_add_test(telemetry_log_file_test SOURCES log_file_test.cpp LIBS p3dx::telemetry TIMEOUT 60)
 p3dx_add_test(telemetry_lcm_publisher_test SOURCES lcm_publisher_test.cpp LIBS p3dx::telemetry
@@ -13,12 +14,13 @@ add_executable(p3dx_fake_run fake_run.cpp)
 target_link_libraries(p3dx_fake_run PRIVATE p3dx::telemetry p3dx_warnings)
 
 # The tools as a user runs them (subprocesses).
-p3dx_add_test(telemetry_tools_test SOURCES tools_test.cpp LIBS p3dx::telemetry TIMEOUT 120)
+p3dx_add_test(telemetry_tools_test SOURCES tools_test.cpp LIBS p3dx::telemetry p3dx_test_support
+              TIMEOUT 120)
 add_dependencies(telemetry_tools_test p3spy p3report p3dx_fake_run)
 
 # The real udpm transport between processes, inside a private network namespace (unshare -n).
-p3dx_add_test(telemetry_udpm_netns_test SOURCES udpm_netns_test.cpp LIBS p3dx::telemetry
-              TIMEOUT 120)
+p3dx_add_test(telemetry_udpm_netns_test SOURCES udpm_netns_test.cpp
+              LIBS p3dx::telemetry p3dx_test_support TIMEOUT 120)
 add_dependencies(telemetry_udpm_netns_test p3spy p3report p3dx_fake_run)
 
 # The logic inside the tools (compiled from their sources).

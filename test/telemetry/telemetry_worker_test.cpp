@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <condition_variable>
-#include <mutex>
 #include <stdexcept>
 
 #include "p3dx/telemetry/memory_publisher.hpp"
+#include "support/blocking_publisher.hpp"
 
 namespace p3dx::telemetry {
 namespace {
@@ -18,33 +17,7 @@ p3dx::state_t stateAt(std::int64_t utime) {
   return s;
 }
 
-/// A publisher that blocks every publish until release() (a subscriber that stopped reading).
-class BlockingPublisher final : public Publisher {
- public:
-  bool publish(const std::string&, const void*, std::size_t) override {
-    std::unique_lock<std::mutex> lock(mutex_);
-    ++entered_;
-    entered_cv_.notify_all();
-    cv_.wait(lock, [this] { return released_; });
-    return true;
-  }
-  void waitEntered() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    entered_cv_.wait(lock, [this] { return entered_ > 0; });
-  }
-  void release() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    released_ = true;
-    cv_.notify_all();
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::condition_variable entered_cv_;
-  int entered_ = 0;
-  bool released_ = false;
-};
+using test_support::BlockingPublisher;
 
 class ThrowingPublisher final : public Publisher {
  public:
