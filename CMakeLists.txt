@@ -37,7 +37,7 @@ include(cmake/P3dxHelpers.cmake)
 
 # Modules in dependency order (docs/architecture.md).
 foreach(module geometry map trajectory planning mission robot control localization sim arcos
-               telemetry daemon)
+               telemetry report daemon)
   add_subdirectory(src/${module})
 endforeach()
 add_subdirectory(apps)

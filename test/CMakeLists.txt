@@ -1,4 +1,4 @@
 foreach(module geometry map trajectory planning mission robot control localization sim arcos
-               telemetry daemon)
+               telemetry report daemon)
   add_subdirectory(${module})
 endforeach()

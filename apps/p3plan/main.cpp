@@ -22,9 +22,9 @@
 #include "p3dx/mission/mission.hpp"
 #include "p3dx/mission/waypoints.hpp"
 #include "p3dx/planning/quadtree.hpp"
+#include "p3dx/report/mission_render.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
-#include "render.hpp"
 
 namespace {
 
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
         tree = std::make_unique<planning::Quadtree>(cspace->freeMask(), cspace->grid().width(),
                                                     cspace->grid().height(), opt.min_cell_px);
       }
-      apps::RenderInput in;
+      report::RenderInput in;
       in.cspace = cspace.get();
       in.result = &result;
       in.waypoints = &waypoints;
@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
                     raw ? " (raw)" : "", result.path_length_m, result.trajectory.back().t);
       in.title = buf;
       in.cruise_speed = opt.speed;
-      apps::renderMission(in, render_path);
+      report::renderMission(in, render_path);
     } catch (const std::exception& e) {
       return fail(e.what());
     }

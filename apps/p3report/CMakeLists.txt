@@ -1,2 +1,1 @@
-p3dx_add_app(p3report SOURCES main.cpp plot.cpp
-             LIBS p3dx::telemetry opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp CLI11::CLI11)
+p3dx_add_app(p3report SOURCES main.cpp LIBS p3dx::report CLI11::CLI11)

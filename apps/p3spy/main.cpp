@@ -26,7 +26,7 @@
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
 
-#include "channel_table.hpp"
+#include "p3dx/telemetry/channel_table.hpp"
 #include "p3dx/telemetry/lcm_subscriber.hpp"
 #include "p3dx/telemetry/udpm_filter.hpp"
 #include "p3dx/telemetry/log_file.hpp"
@@ -149,7 +149,8 @@ std::string moveSelection(const std::vector<std::string>& names, const std::stri
   return names[static_cast<std::size_t>(((index % n) + n) % n)];
 }
 
-std::string defaultSelection(const p3dx::spy::ChannelTable& table, const std::string& wanted) {
+std::string defaultSelection(const p3dx::telemetry::ChannelTable& table,
+                             const std::string& wanted) {
   if (!wanted.empty()) return wanted;
   if (table.find(p3dx::telemetry::kStateChannel) != nullptr) {
     return p3dx::telemetry::kStateChannel;
@@ -159,7 +160,8 @@ std::string defaultSelection(const p3dx::spy::ChannelTable& table, const std::st
 }
 
 /// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged.
-int readLog(const std::string& path, const ChannelFilter* follow, p3dx::spy::ChannelTable& table) {
+int readLog(const std::string& path, const ChannelFilter* follow,
+            p3dx::telemetry::ChannelTable& table) {
   using namespace p3dx::telemetry;
   LogReader reader(path);  // throws when it cannot be opened
   LogEvent event;
@@ -181,7 +183,7 @@ int readLog(const std::string& path, const ChannelFilter* follow, p3dx::spy::Cha
 
 /// Live subscriber state.
 struct Live {
-  p3dx::spy::ChannelTable table;
+  p3dx::telemetry::ChannelTable table;
   const ChannelFilter* follow = nullptr;
   void onMessage(const std::string& channel, const void* data, std::size_t size,
                  std::int64_t recv_utime) {
@@ -290,7 +292,7 @@ int main(int argc, char** argv) {
   installSignalHandlers();
   try {
     if (log_path.empty()) return runLive(url, follow, duration_s, channel);
-    p3dx::spy::ChannelTable table;
+    p3dx::telemetry::ChannelTable table;
     const int rc = readLog(log_path, follow, table);
     if (!follow) {
       const std::string sel = defaultSelection(table, channel);

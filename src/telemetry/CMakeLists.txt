@@ -72,4 +72,5 @@ p3dx_add_library(telemetry
     message_json.cpp
     lcm_subscriber.cpp
     udpm_filter.cpp
+    channel_table.cpp
   PUBLIC_DEPS p3dx::lcmtypes PkgConfig::LCM Threads::Threads)

@@ -23,8 +23,5 @@ p3dx_add_test(telemetry_udpm_netns_test SOURCES udpm_netns_test.cpp
               LIBS p3dx::telemetry p3dx_test_support TIMEOUT 120)
 add_dependencies(telemetry_udpm_netns_test p3spy p3report p3dx_fake_run)
 
-# The logic inside the tools (compiled from their sources).
-p3dx_add_test(telemetry_tool_parts_test
-              SOURCES tool_parts_test.cpp ${PROJECT_SOURCE_DIR}/apps/p3report/plot.cpp
-                      ${PROJECT_SOURCE_DIR}/apps/p3spy/channel_table.cpp
-              LIBS p3dx::telemetry opencv_core opencv_imgproc opencv_imgcodecs TIMEOUT 60)
+p3dx_add_test(telemetry_channel_table_test SOURCES channel_table_test.cpp LIBS p3dx::telemetry
+              TIMEOUT 60)

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// A small plotting helper over OpenCV for p3report: a figure of stacked panels, each with
-/// axes, "nice" ticks (1-2-5 steps), a grid, labelled axes with units, lines, horizontal
-/// reference lines, markers, an optional raster background (a map) and a legend.
+/// A small plotting helper over OpenCV for the figures of a run (p3report): a figure of stacked
+/// panels, each with axes, "nice" ticks (1-2-5 steps), a grid, labelled axes with units, lines,
+/// horizontal reference lines, markers, an optional raster background (a map) and a legend.
 
 #include <deque>
 #include <string>

@@ -1,4 +1,4 @@
-#include "channel_table.hpp"
+#include "p3dx/telemetry/channel_table.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -7,16 +7,16 @@
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
 
-namespace p3dx::spy {
+namespace p3dx::telemetry {
 
 namespace {
 
 std::string typeOf(const void* data, std::size_t size) {
-  if (const char* name = telemetry::p3dxTypeName(data, size)) return name;
+  if (const char* name = p3dxTypeName(data, size)) return name;
   if (size < 8) return "foreign (short)";
   char buf[40];
   std::snprintf(buf, sizeof(buf), "foreign 0x%016llx",
-                static_cast<unsigned long long>(telemetry::fingerprintOf(data, size)));
+                static_cast<unsigned long long>(fingerprintOf(data, size)));
   return buf;
 }
 
@@ -61,9 +61,9 @@ void ChannelTable::add(const std::string& channel, std::int64_t t_us, const void
   s.last_us = t_us;
   const auto* p = static_cast<const std::uint8_t*>(data);
   s.latest.assign(p, p + size);
-  if (telemetry::p3dxTypeName(data, size) != nullptr) {
-    telemetry::DecodedMessage decoded;
-    if (!telemetry::decodeFields(data, size, decoded)) ++s.decode_errors;
+  if (p3dxTypeName(data, size) != nullptr) {
+    DecodedMessage decoded;
+    if (!decodeFields(data, size, decoded)) ++s.decode_errors;
   }
   s.window.emplace_back(t_us, size);
   while (!s.window.empty() && s.window.front().first < t_us - kWindowUs) s.window.pop_front();
@@ -134,9 +134,9 @@ std::string ChannelTable::renderLatest(const std::string& channel, int width) co
   if (s == nullptr) return "";
   std::string out =
       "-- " + channel + " (" + s->type + "), latest of " + std::to_string(s->count) + " --\n";
-  telemetry::DecodedMessage decoded;
-  if (!telemetry::decodeFields(s->latest.data(), s->latest.size(), decoded)) {
-    out += telemetry::p3dxTypeName(s->latest.data(), s->latest.size()) != nullptr
+  DecodedMessage decoded;
+  if (!decodeFields(s->latest.data(), s->latest.size(), decoded)) {
+    out += p3dxTypeName(s->latest.data(), s->latest.size()) != nullptr
                ? "  (does not decode: malformed message)\n"
                : "  (not a p3dx type: " + std::to_string(s->latest.size()) + " bytes)\n";
     return out;
@@ -170,4 +170,4 @@ std::string ChannelTable::renderLatest(const std::string& channel, int width) co
   return out;
 }
 
-}  // namespace p3dx::spy
+}  // namespace p3dx::telemetry

@@ -1,6 +1,7 @@
 #pragma once
-// p3plan's --render: a PNG of the map, the quadtree, the raw path, the trajectory and the
-// waypoints, with a scale bar and a legend.
+/// @file
+/// The picture of a planned mission (p3plan --render): a PNG of the map, the quadtree, the raw
+/// path, the trajectory coloured by speed and the waypoints, with a scale bar and a legend.
 
 #include <string>
 #include <vector>
@@ -11,7 +12,7 @@
 #include "p3dx/mission/mission.hpp"
 #include "p3dx/planning/quadtree.hpp"
 
-namespace p3dx::apps {
+namespace p3dx::report {
 
 /// What to draw.
 struct RenderInput {
@@ -27,4 +28,4 @@ struct RenderInput {
 /// written.
 void renderMission(const RenderInput& in, const std::string& png_path);
 
-}  // namespace p3dx::apps
+}  // namespace p3dx::report

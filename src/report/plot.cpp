@@ -1,4 +1,4 @@
-#include "plot.hpp"
+#include "p3dx/report/plot.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// p3spy's model: per-channel statistics (type by fingerprint, count, rate, bandwidth) and the
-/// latest message, rendered as a text table.
+/// What p3spy shows of the channels: per-channel statistics (type by fingerprint, count, rate,
+/// bandwidth) and the latest message, rendered as a text table.
 
 #include <cstdint>
 #include <deque>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace p3dx::spy {
+namespace p3dx::telemetry {
 
 /// Statistics of one channel.
 struct ChannelStats {
@@ -62,4 +62,4 @@ class ChannelTable {
   std::map<std::string, ChannelStats> channels_;
 };
 
-}  // namespace p3dx::spy
+}  // namespace p3dx::telemetry

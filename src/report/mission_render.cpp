@@ -1,4 +1,4 @@
-#include "render.hpp"
+#include "p3dx/report/mission_render.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace p3dx::apps {
+namespace p3dx::report {
 namespace {
 
 const cv::Scalar kBlack(0, 0, 0);
@@ -193,4 +193,4 @@ void renderMission(const RenderInput& in, const std::string& png_path) {
   if (!written) throw std::runtime_error(png_path + ": cannot write the render");
 }
 
-}  // namespace p3dx::apps
+}  // namespace p3dx::report

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The figures of a run (p3report): map.png (reference, true, odometry and estimated paths over
+/// the map), omega.png, v.png, sonar.png (ranges with the danger distances, beside omega) and
+/// cross_track.png.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "p3dx/report/run_record.hpp"
+
+namespace p3dx::report {
+
+/// A map in the ROS map_server YAML + image convention, lightened to draw paths over it.
+struct MapImage {
+  cv::Mat bgr;
+  double resolution = 0;
+  double origin_x = 0, origin_y = 0;
+};
+
+/// Reads a map YAML and its image. @throws std::runtime_error (or YAML::Exception) naming
+/// the file when it cannot be read or lacks image, resolution or origin.
+MapImage loadMapImage(const std::string& yaml_path);
+
+/// The files written and the files that could not be written, in order.
+struct FigureLog {
+  std::vector<std::string> written;
+  std::vector<std::string> failed;
+};
+
+/// Writes every figure of @p run into @p dir (which exists); @p map (may be null) is drawn
+/// under the paths. Returns false when a figure could not be written (the others still are).
+bool writeRunFigures(const RunRecord& run, const MapImage* map, const std::filesystem::path& dir,
+                     FigureLog& log);
+
+}  // namespace p3dx::report

@@ -1,0 +1,61 @@
+#include "p3dx/report/run_record.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "p3dx/telemetry/log_file.hpp"
+#include "p3dx/telemetry/messages.hpp"
+
+namespace p3dx::report {
+namespace {
+
+template <class Msg>
+bool decodeInto(const telemetry::LogEvent& e, std::vector<Msg>& out, RunRecord& run) {
+  Msg msg{};
+  if (!telemetry::decode(e.data, msg)) {
+    ++run.undecodable;
+    return false;
+  }
+  out.push_back(std::move(msg));
+  return true;
+}
+
+}  // namespace
+
+bool readRunLog(const std::string& path, RunRecord& run, std::string& error) {
+  using namespace p3dx::telemetry;
+  LogReader reader(path);
+  LogEvent e;
+  LogStatus status;
+  while ((status = reader.next(e)) == LogStatus::kOk) {
+    const std::int64_t fp = fingerprintOf(e.data.data(), e.data.size());
+    if (fp == p3dx::state_t::getHash()) {
+      decodeInto(e, run.states, run);
+    } else if (fp == p3dx::sonar_t::getHash()) {
+      decodeInto(e, run.sonars, run);
+    } else if (fp == p3dx::status_t::getHash()) {
+      decodeInto(e, run.statuses, run);
+    } else if (fp == p3dx::plan_t::getHash()) {
+      p3dx::plan_t plan{};
+      if (decode(e.data, plan)) {
+        run.plan = std::move(plan);
+        run.has_plan = true;
+      } else {
+        ++run.undecodable;
+      }
+    } else {
+      ++run.foreign;
+    }
+  }
+  if (!run.states.empty()) {
+    run.t0_us = run.states.front().utime;
+    if (!run.sonars.empty()) run.t0_us = std::min(run.t0_us, run.sonars.front().utime);
+  }
+  if (status != LogStatus::kEnd) {
+    error = reader.error();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace p3dx::report
