@@ -8,7 +8,6 @@
 /// log is truncated or corrupt (what could be read is still printed).
 
 #include <poll.h>
-#include <regex.h>
 #include <signal.h>
 #include <sys/ioctl.h>
 #include <termios.h>
@@ -28,10 +27,10 @@
 
 #include "p3dx/telemetry/channel_table.hpp"
 #include "p3dx/telemetry/lcm_subscriber.hpp"
-#include "p3dx/telemetry/udpm_filter.hpp"
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
+#include "p3dx/telemetry/udpm_filter.hpp"
 
 namespace {
 
@@ -52,54 +51,6 @@ void installSignalHandlers() {
 
 std::int64_t nowUs() {
   return p3dx::telemetry::wallClockUs();
-}
-
-/// A channel filter: a POSIX extended regex matched against the whole channel name, as LCM
-/// subscriptions are. (POSIX regex rather than std::regex: GCC 12's <regex> trips
-/// -Wmaybe-uninitialized under the sanitizers.)
-class ChannelFilter {
- public:
-  /// Throws std::invalid_argument naming @p pattern when it does not compile.
-  explicit ChannelFilter(const std::string& pattern) {
-    const std::string anchored = "^(" + pattern + ")$";
-    const int rc = regcomp(&regex_, anchored.c_str(), REG_EXTENDED | REG_NOSUB);
-    if (rc != 0) {
-      char buf[256];
-      regerror(rc, &regex_, buf, sizeof(buf));
-      throw std::invalid_argument("bad regex '" + pattern + "': " + buf);
-    }
-  }
-  ~ChannelFilter() { regfree(&regex_); }
-  ChannelFilter(const ChannelFilter&) = delete;
-  ChannelFilter& operator=(const ChannelFilter&) = delete;
-  /// True when @p channel matches the whole pattern.
-  bool matches(const std::string& channel) const {
-    return regexec(&regex_, channel.c_str(), 0, nullptr, 0) == 0;
-  }
-
- private:
-  regex_t regex_{};
-};
-
-/// One JSON line for a message.
-std::string jsonLine(const std::string& channel, std::int64_t t_us, const void* data,
-                     std::size_t size) {
-  using namespace p3dx::telemetry;
-  std::string line = "{\"channel\":" + jsonString(channel) +
-                     ",\"timestamp_us\":" + std::to_string(t_us) + ",\"type\":";
-  DecodedMessage decoded;
-  if (decodeFields(data, size, decoded)) {
-    line += jsonString(decoded.type) + ",\"msg\":" + fieldsToJson(decoded.fields);
-  } else if (const char* type = p3dxTypeName(data, size)) {
-    line += jsonString(type) + ",\"error\":\"does not decode\",\"size\":" + std::to_string(size);
-  } else {
-    char fp[24];
-    std::snprintf(fp, sizeof(fp), "0x%016llx",
-                  static_cast<unsigned long long>(fingerprintOf(data, size)));
-    line += "null,\"fingerprint\":\"" + std::string(fp) + "\",\"size\":" + std::to_string(size);
-  }
-  line += '}';
-  return line;
 }
 
 /// The terminal in non-canonical, no-echo mode for the lifetime of the object (Ctrl-C still
@@ -160,7 +111,7 @@ std::string defaultSelection(const p3dx::telemetry::ChannelTable& table,
 }
 
 /// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged.
-int readLog(const std::string& path, const ChannelFilter* follow,
+int readLog(const std::string& path, const p3dx::telemetry::ChannelFilter* follow,
             p3dx::telemetry::ChannelTable& table) {
   using namespace p3dx::telemetry;
   LogReader reader(path);  // throws when it cannot be opened
@@ -169,7 +120,8 @@ int readLog(const std::string& path, const ChannelFilter* follow,
   while ((status = reader.next(event)) == LogStatus::kOk) {
     table.add(event.channel, event.timestamp_us, event.data.data(), event.data.size());
     if (follow && follow->matches(event.channel)) {
-      std::cout << jsonLine(event.channel, event.timestamp_us, event.data.data(), event.data.size())
+      std::cout << p3dx::telemetry::messageJsonLine(event.channel, event.timestamp_us,
+                                                    event.data.data(), event.data.size())
                 << '\n';
     }
   }
@@ -184,17 +136,17 @@ int readLog(const std::string& path, const ChannelFilter* follow,
 /// Live subscriber state.
 struct Live {
   p3dx::telemetry::ChannelTable table;
-  const ChannelFilter* follow = nullptr;
+  const p3dx::telemetry::ChannelFilter* follow = nullptr;
   void onMessage(const std::string& channel, const void* data, std::size_t size,
                  std::int64_t recv_utime) {
     table.add(channel, recv_utime, data, size);
     if (follow && follow->matches(channel)) {
-      std::cout << jsonLine(channel, recv_utime, data, size) << std::endl;
+      std::cout << p3dx::telemetry::messageJsonLine(channel, recv_utime, data, size) << std::endl;
     }
   }
 };
 
-int runLive(const std::string& url, const ChannelFilter* follow, double duration_s,
+int runLive(const std::string& url, const p3dx::telemetry::ChannelFilter* follow, double duration_s,
             const std::string& wanted_channel) {
   lcm::LCM lcm(url);
   if (!lcm.good()) {
@@ -279,16 +231,16 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
-  std::unique_ptr<ChannelFilter> filter;
+  std::unique_ptr<p3dx::telemetry::ChannelFilter> filter;
   if (!follow_regex.empty()) {
     try {
-      filter = std::make_unique<ChannelFilter>(follow_regex);
+      filter = std::make_unique<p3dx::telemetry::ChannelFilter>(follow_regex);
     } catch (const std::invalid_argument& e) {
       std::cerr << "p3spy: --follow: " << e.what() << '\n';
       return 1;
     }
   }
-  const ChannelFilter* follow = filter.get();
+  const p3dx::telemetry::ChannelFilter* follow = filter.get();
   installSignalHandlers();
   try {
     if (log_path.empty()) return runLive(url, follow, duration_s, channel);

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/report/plot.hpp"
 
 namespace p3dx::report {
@@ -185,20 +186,22 @@ bool drawSeries(const RunRecord& run, const std::filesystem::path& out, FigureLo
 }  // namespace
 
 MapImage loadMapImage(const std::string& yaml_path) {
-  const YAML::Node node = YAML::LoadFile(yaml_path);
-  if (!node["image"] || !node["resolution"] || !node["origin"]) {
-    throw std::runtime_error(yaml_path + ": a map YAML needs image, resolution and origin");
+  // The map as the planner and the daemon read it (map::loadMap), drawn free white, occupied
+  // black and unknown grey as in a map_server image.
+  const map::OccupancyGrid grid = map::loadMap(yaml_path);
+  cv::Mat gray(grid.height(), grid.width(), CV_8UC1);
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      const map::CellState state = grid.at(c, r);
+      gray.at<std::uint8_t>(r, c) = state == map::CellState::kFree       ? 254
+                                    : state == map::CellState::kOccupied ? 0
+                                                                         : 205;
+    }
   }
-  std::filesystem::path image = node["image"].as<std::string>();
-  if (image.is_relative()) image = std::filesystem::path(yaml_path).parent_path() / image;
-  cv::Mat gray = cv::imread(image.string(), cv::IMREAD_GRAYSCALE);
-  if (gray.empty()) throw std::runtime_error("cannot read map image '" + image.string() + "'");
-  if (node["negate"] && node["negate"].as<int>() != 0) gray = 255 - gray;
   MapImage m;
-  m.resolution = node["resolution"].as<double>();
-  if (!(m.resolution > 0)) throw std::runtime_error(yaml_path + ": resolution must be > 0");
-  m.origin_x = node["origin"][0].as<double>();
-  m.origin_y = node["origin"][1].as<double>();
+  m.resolution = grid.resolution();
+  m.origin_x = grid.origin().x;
+  m.origin_y = grid.origin().y;
   // Lighten it so the paths stand out: free stays white, walls become mid grey.
   gray.convertTo(gray, CV_8U, 0.55, 255 * 0.45);
   cv::cvtColor(gray, m.bgr, cv::COLOR_GRAY2BGR);

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
@@ -168,6 +169,24 @@ std::string ChannelTable::renderLatest(const std::string& channel, int width) co
   }
   if (col != 0) out += '\n';
   return out;
+}
+
+ChannelFilter::ChannelFilter(const std::string& pattern) {
+  const std::string anchored = "^(" + pattern + ")$";
+  const int rc = regcomp(&regex_, anchored.c_str(), REG_EXTENDED | REG_NOSUB);
+  if (rc != 0) {
+    char buf[256];
+    regerror(rc, &regex_, buf, sizeof(buf));
+    throw std::invalid_argument("bad regex '" + pattern + "': " + buf);
+  }
+}
+
+ChannelFilter::~ChannelFilter() {
+  regfree(&regex_);
+}
+
+bool ChannelFilter::matches(const std::string& channel) const {
+  return regexec(&regex_, channel.c_str(), 0, nullptr, 0) == 0;
 }
 
 }  // namespace p3dx::telemetry

@@ -218,4 +218,23 @@ std::string jsonNumber(double value) {
   return buf;
 }
 
+std::string messageJsonLine(const std::string& channel, std::int64_t t_us, const void* data,
+                            std::size_t size) {
+  std::string line = "{\"channel\":" + jsonString(channel) +
+                     ",\"timestamp_us\":" + std::to_string(t_us) + ",\"type\":";
+  DecodedMessage decoded;
+  if (decodeFields(data, size, decoded)) {
+    line += jsonString(decoded.type) + ",\"msg\":" + fieldsToJson(decoded.fields);
+  } else if (const char* type = p3dxTypeName(data, size)) {
+    line += jsonString(type) + ",\"error\":\"does not decode\",\"size\":" + std::to_string(size);
+  } else {
+    char fp[24];
+    std::snprintf(fp, sizeof(fp), "0x%016llx",
+                  static_cast<unsigned long long>(fingerprintOf(data, size)));
+    line += "null,\"fingerprint\":\"" + std::string(fp) + "\",\"size\":" + std::to_string(size);
+  }
+  line += '}';
+  return line;
+}
+
 }  // namespace p3dx::telemetry

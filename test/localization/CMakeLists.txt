@@ -4,8 +4,8 @@ p3dx_add_test(localization_likelihood_field_test SOURCES likelihood_field_test.c
               LIBS p3dx::localization)
 p3dx_add_test(localization_resampling_test SOURCES resampling_test.cpp LIBS p3dx::localization)
 p3dx_add_test(localization_particle_filter_test SOURCES particle_filter_test.cpp
-              LIBS p3dx::localization)
+              LIBS p3dx::localization p3dx_test_support)
 p3dx_add_test(localization_runner_test SOURCES localization_runner_test.cpp
-              LIBS p3dx::localization)
+              LIBS p3dx::localization p3dx_test_support)
 p3dx_add_test(localization_fifth_floor_lap_test SOURCES fifth_floor_lap_test.cpp
               LIBS p3dx::localization p3dx::sim p3dx::mission p3dx_test_support)

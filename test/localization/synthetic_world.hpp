@@ -11,6 +11,7 @@
 #include "p3dx/localization/localizer.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
+#include "support/grids.hpp"
 
 namespace p3dx::localization::testing {
 
@@ -20,12 +21,7 @@ using map::OccupancyGrid;
 
 /// Marks the free rectangle [x0, x1] x [y0, y1] (world, origin 0) and keeps the rest.
 inline void carve(OccupancyGrid& g, double x0, double y0, double x1, double y1) {
-  for (int r = 0; r < g.height(); ++r) {
-    for (int c = 0; c < g.width(); ++c) {
-      const Eigen::Vector2d p = g.cellCenter(c, r);
-      if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) g.set(c, r, CellState::kFree);
-    }
-  }
+  test_support::fillRect(g, x0, y0, x1, y1, CellState::kFree);
 }
 
 /// Occupied walls: every non-free cell next to a free one becomes occupied; the rest unknown.

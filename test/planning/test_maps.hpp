@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "p3dx/map/config_space.hpp"
+#include "support/grids.hpp"
 
 namespace p3dx::planning::test {
 
@@ -35,16 +36,7 @@ inline map::OccupancyGrid freeGrid(int w, int h, double res = 0.05) {
   return map::OccupancyGrid(w, h, res, geometry::Pose2{}, map::CellState::kFree);
 }
 
-/// Marks the cells whose centres lie in the world rectangle [x0, x1] x [y0, y1] occupied.
-inline void fillRect(map::OccupancyGrid& g, double x0, double y0, double x1, double y1) {
-  for (int r = 0; r < g.height(); ++r) {
-    for (int c = 0; c < g.width(); ++c) {
-      const Eigen::Vector2d p = g.cellCenter(c, r);
-      if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1)
-        g.set(c, r, map::CellState::kOccupied);
-    }
-  }
-}
+using test_support::fillRect;
 
 /// 6 x 4 m room split by a vertical wall at x = 3 m with a door gap of `door` m centred at
 /// y = 2 m. Start on the left, goal on the right.

@@ -5,6 +5,7 @@
 
 #include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/sim/world.hpp"
+#include "support/grids.hpp"
 
 namespace p3dx::sim::testing {
 
@@ -14,15 +15,6 @@ inline map::OccupancyGrid freeGrid(double w, double h, double res = 0.05) {
                             {0.0, 0.0, 0.0}, map::CellState::kFree);
 }
 
-// Marks the cells whose centres lie in [x0, x1] x [y0, y1] (world metres) occupied.
-inline void fillRect(map::OccupancyGrid& g, double x0, double y0, double x1, double y1) {
-  for (int r = 0; r < g.height(); ++r) {
-    for (int c = 0; c < g.width(); ++c) {
-      const double x = (c + 0.5) * g.resolution();
-      const double y = (g.height() - r - 0.5) * g.resolution();
-      if (x >= x0 && x <= x1 && y >= y0 && y <= y1) g.set(c, r, map::CellState::kOccupied);
-    }
-  }
-}
+using test_support::fillRect;
 
 }  // namespace p3dx::sim::testing

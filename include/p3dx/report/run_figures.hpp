@@ -14,15 +14,15 @@
 
 namespace p3dx::report {
 
-/// A map in the ROS map_server YAML + image convention, lightened to draw paths over it.
+/// A map as a picture, lightened to draw paths over it.
 struct MapImage {
   cv::Mat bgr;
   double resolution = 0;
   double origin_x = 0, origin_y = 0;
 };
 
-/// Reads a map YAML and its image. @throws std::runtime_error (or YAML::Exception) naming
-/// the file when it cannot be read or lacks image, resolution or origin.
+/// Reads a map as map::loadMap does (ROS map_server YAML, or a PGM/PNG image).
+/// @throws map::MapError naming the file and the problem.
 MapImage loadMapImage(const std::string& yaml_path);
 
 /// The files written and the files that could not be written, in order.

@@ -3,6 +3,8 @@
 /// What p3spy shows of the channels: per-channel statistics (type by fingerprint, count, rate,
 /// bandwidth) and the latest message, rendered as a text table.
 
+#include <regex.h>
+
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -60,6 +62,23 @@ class ChannelTable {
 
  private:
   std::map<std::string, ChannelStats> channels_;
+};
+
+/// A channel filter: a POSIX extended regex matched against the whole channel name, as LCM
+/// subscriptions are. (POSIX regex rather than std::regex: GCC 12's <regex> trips
+/// -Wmaybe-uninitialized under the sanitizers.)
+class ChannelFilter {
+ public:
+  /// @throws std::invalid_argument naming @p pattern when it does not compile.
+  explicit ChannelFilter(const std::string& pattern);
+  ~ChannelFilter();
+  ChannelFilter(const ChannelFilter&) = delete;
+  ChannelFilter& operator=(const ChannelFilter&) = delete;
+  /// True when @p channel matches the whole pattern.
+  bool matches(const std::string& channel) const;
+
+ private:
+  regex_t regex_{};
 };
 
 }  // namespace p3dx::telemetry

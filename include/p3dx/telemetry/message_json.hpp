@@ -41,4 +41,10 @@ std::string jsonString(const std::string& text);
 /// @p value as a JSON number (shortest round-trip form; null for NaN and infinities).
 std::string jsonNumber(double value);
 
+/// One JSON line for a message received at @p t_us on @p channel (p3spy --follow):
+/// {"channel":..,"timestamp_us":..,"type":"p3dx.state_t","msg":{..}}; a p3dx message that does
+/// not decode gets "error" and "size", a foreign one a null type, its "fingerprint" and "size".
+std::string messageJsonLine(const std::string& channel, std::int64_t t_us, const void* data,
+                            std::size_t size);
+
 }  // namespace p3dx::telemetry
