@@ -186,12 +186,18 @@ void readMcl(Section s, localization::McLParams& m) {
   s.number("update_min_a", m.update_min_a, 0.0, geometry::kPi);
   s.number("sigma_hit", m.field.sigma_hit, 0.001, 5.0);
   s.number("max_dist", m.field.max_dist, 0.01, 20.0);
+  s.flag("unknown_reflects", m.field.unknown_reflects);
+  s.number("unknown_weight", m.field.unknown_weight, 0.001, 1.0);
   s.number("z_hit", m.z_hit, 0.0, 1.0);
   s.number("z_rand", m.z_rand, 0.0, 1.0);
   s.number("max_usable_range", m.max_usable_range, 0.1, 5.0);
   s.integer("cone_rays", m.cone_rays, 1, 51);
   s.integer("beams", m.max_beams, 1, 8);
   s.number("beam_exponent", m.beam_exponent, 0.0, 1.0);
+  s.flag("beam_skip", m.beam_skip);
+  s.number("beam_skip_distance", m.beam_skip_distance, 0.01, 5.0);
+  s.number("beam_skip_threshold", m.beam_skip_threshold, 0.0, 1.0);
+  s.number("beam_skip_error_threshold", m.beam_skip_error_threshold, 0.0, 1.0);
   s.number("resample_threshold", m.resample_threshold, 0.0, 1.0);
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);

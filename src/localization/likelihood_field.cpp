@@ -12,7 +12,8 @@ namespace p3dx::localization {
 
 namespace {
 
-// Per cell, the world-frame normal of the nearest wall ((0, 0) for corners and specks).
+// Per cell, the world-frame normal of the nearest reflector surface ((0, 0) for corners and
+// specks) and its position. `mask` is 0 on reflector cells.
 void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
                     const LikelihoodFieldParams& params_, std::vector<float>& normal_x_,
                     std::vector<float>& normal_y_, std::vector<float>& wall_x_,
@@ -26,7 +27,7 @@ void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
   normal_y_.assign(n, 0.0f);
   wall_x_.assign(n, 0.0f);
   wall_y_.assign(n, 0.0f);
-  // Normal of every occupied cell from the principal axes of its occupied neighbourhood, in
+  // Normal of every reflector cell from the principal axes of its occupied neighbourhood, in
   // grid (col, row) axes first.
   std::vector<float> occ_nx(n, 0.0f), occ_ny(n, 0.0f);
   const int w = std::max(1, params_.normal_window);
@@ -34,7 +35,7 @@ void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
   // surface cells exposed on the same side (thick walls have two faces).
   std::vector<std::uint8_t> surface(n, 0);
   auto occupied = [&](int c, int r) {
-    return grid.inBounds(c, r) && grid.at(c, r) == map::CellState::kOccupied;
+    return grid.inBounds(c, r) && mask.at<std::uint8_t>(r, c) == 0;
   };
   bool any = false;
   for (int r = 0; r < height_; ++r) {
@@ -137,8 +138,12 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     throw std::invalid_argument("LikelihoodField: max_dist must be > 0, got " +
                                 std::to_string(params.max_dist));
   }
+  if (!(params.unknown_weight > 0.0 && params.unknown_weight <= 1.0)) {
+    throw std::invalid_argument("LikelihoodField: unknown_weight must be in (0, 1], got " +
+                                std::to_string(params.unknown_weight));
+  }
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  // distanceTransform measures the distance to the nearest zero pixel: occupied cells are 0.
+  // distanceTransform measures the distance to the nearest zero pixel: reflector cells are 0.
   cv::Mat mask(height_, width_, CV_8UC1);
   state_.assign(n, 0);
   bool any_occupied = false;
@@ -146,15 +151,18 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     auto* row = mask.ptr<std::uint8_t>(r);
     for (int c = 0; c < width_; ++c) {
       const map::CellState s = grid.at(c, r);
-      row[c] = s == map::CellState::kOccupied ? 0 : 255;
-      any_occupied = any_occupied || s == map::CellState::kOccupied;
+      const bool reflector = s == map::CellState::kOccupied ||
+                             (s == map::CellState::kUnknown && params.unknown_reflects);
+      row[c] = reflector ? 0 : 255;
+      any_occupied = any_occupied || reflector;
       state_[static_cast<std::size_t>(r) * width_ + c] = s == map::CellState::kFree ? kFreeCell
                                                          : s == map::CellState::kOccupied
                                                              ? kOccupiedCell
-                                                             : 0;
+                                                             : kUnknownCell;
     }
   }
   dist_m_.assign(n, static_cast<float>(params.max_dist));
+  nearest_unknown_.assign(n, 0);
   if (any_occupied) {
     // Outside the walls: the distance to the nearest occupied cell. Inside a thick wall: the
     // depth below its surface (distance to the nearest non-occupied cell minus one cell), so
@@ -176,6 +184,33 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
         dist_m_[static_cast<std::size_t>(r) * width_ + c] = static_cast<float>(d);
       }
     }
+    // Which reflector explains a cell: a wall when an occupied cell is (about) as near as the
+    // nearest reflector, else unknown space. Measured against the occupied cells alone, so
+    // that the unknown band behind a thin wall (end points a little too long) counts as the
+    // wall, and unknown weighting does not push end points in front of walls.
+    if (params.unknown_reflects) {
+      cv::Mat occ_mask(height_, width_, CV_8UC1), occ_dist;
+      bool any_wall = false;
+      for (int r = 0; r < height_; ++r) {
+        auto* row = occ_mask.ptr<std::uint8_t>(r);
+        for (int c = 0; c < width_; ++c) {
+          const bool wall = grid.at(c, r) == map::CellState::kOccupied;
+          row[c] = wall ? 0 : 255;
+          any_wall = any_wall || wall;
+        }
+      }
+      if (any_wall) {
+        cv::distanceTransform(occ_mask, occ_dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+      }
+      for (int r = 0; r < height_; ++r) {
+        const float* orow = any_wall ? occ_dist.ptr<float>(r) : nullptr;
+        for (int c = 0; c < width_; ++c) {
+          const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
+          const double to_wall = orow != nullptr ? orow[c] * resolution_ : 1e300;
+          nearest_unknown_[i] = to_wall > dist_m_[i] + 1.5 * resolution_ ? 1 : 0;
+        }
+      }
+    }
   }
   computeNormals(grid, mask, params_, normal_x_, normal_y_, wall_x_, wall_y_);
   hit_.resize(n);
@@ -184,7 +219,9 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     const double d = dist_m_[i];
     // Far from every wall (clamped) means "no wall explains this echo": likelihood 0, the
     // random term of the mixture takes over.
-    hit_[i] = d >= params.max_dist ? 0.0f : static_cast<float>(std::exp(-d * d * inv_two_sigma2));
+    const double scale = nearest_unknown_[i] != 0 ? params.unknown_weight : 1.0;
+    hit_[i] =
+        d >= params.max_dist ? 0.0f : static_cast<float>(scale * std::exp(-d * d * inv_two_sigma2));
   }
 }
 

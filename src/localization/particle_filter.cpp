@@ -61,6 +61,13 @@ void validate(const McLParams& p) {
   require(p.beam_exponent > 0.0, "beam_exponent", p.beam_exponent, "must be > 0");
   require(p.non_free_weight > 0.0 && p.non_free_weight <= 1.0, "non_free_weight", p.non_free_weight,
           "must be in (0, 1]");
+  require(p.beam_skip_distance > 0.0, "beam_skip_distance", p.beam_skip_distance, "must be > 0");
+  require(p.beam_skip_threshold >= 0.0 && p.beam_skip_threshold <= 1.0, "beam_skip_threshold",
+          p.beam_skip_threshold, "must be in [0, 1]");
+  require(p.beam_skip_error_threshold >= 0.0 && p.beam_skip_error_threshold <= 1.0,
+          "beam_skip_error_threshold", p.beam_skip_error_threshold, "must be in [0, 1]");
+  require(p.field.unknown_weight > 0.0 && p.field.unknown_weight <= 1.0, "field.unknown_weight",
+          p.field.unknown_weight, "must be in (0, 1]");
   require(p.resample_threshold >= 0.0 && p.resample_threshold <= 1.0, "resample_threshold",
           p.resample_threshold, "must be in [0, 1]");
   if (p.kld) {
@@ -78,6 +85,8 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
                                const Pose2& initial_world, std::uint64_t seed)
     : params_((validate(params), params)), field_(grid, params.field), rng_(seed) {
   cos_max_incidence_ = std::cos(params_.max_incidence);
+  explained_hit_ =
+      std::exp(-0.5 * std::pow(params_.beam_skip_distance / params_.field.sigma_hit, 2));
   const int n_rays = params_.cone_rays;
   for (int k = 0; k < n_rays; ++k) {
     const double a =
@@ -94,6 +103,8 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   log_w_.reserve(capacity);
   indices_.reserve(capacity);
   kld_bins_.reserve(capacity);
+  beam_p_.reserve(capacity * robot::kNumFrontSonars);
+  beam_ok_.reserve(capacity * robot::kNumFrontSonars);
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
   last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
   correction_ = initial_world;
@@ -211,15 +222,16 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
   }
 }
 
-double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
-                                           const std::vector<RayPoint>& points) const {
+std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
+                                              const std::vector<RayPoint>& points, double* out_p,
+                                              std::uint8_t* explained) const {
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
   const std::size_t rays = cone_cos_.size();
   const double p_rand = params_.z_rand / params_.sonar_max_range;
   const bool specular = params_.specular_weight < 1.0;
   const bool through = params_.through_wall_weight < 1.0;
-  double ll = 0.0;
+  std::size_t n_beams = 0;
   for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
     double best = 0.0;
     bool through_wall = false;
@@ -230,9 +242,12 @@ double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
       const int idx = field_.cellIndex(ex, ey);
       if (idx < 0) continue;
       double h = field_.hitLikelihood(idx);
+      // Deep inside a wall: the ray went through its surface. Walls only: unknown space may be
+      // open in the world (an unexplored room), and a cone's side rays end deep behind a wall
+      // the axis meets obliquely (the side test below weighs those by incidence).
       if (through && field_.isOccupied(idx) &&
           field_.distanceOfCell(idx) > params_.through_margin) {
-        through_wall = true;  // deep inside an obstacle: the ray went through its surface
+        through_wall = true;
       }
       if (!specular && !through) {
         best = std::max(best, h);
@@ -270,11 +285,43 @@ double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
     }
     double p = params_.z_hit * best;
     if (through_wall) p *= params_.through_wall_weight;
-    ll += std::log(p + p_rand);
+    out_p[n_beams] = p + p_rand;
+    // An unknown reflector scores unknown_weight at best: the threshold scales with it.
+    explained[n_beams] = !through_wall && best >= explained_hit_ * params_.field.unknown_weight;
+    ++n_beams;
+  }
+  return n_beams;
+}
+
+double ParticleFilter::combine(const Pose2& pose, const double* p, std::size_t n_beams,
+                               const std::uint8_t* skip) const {
+  double ll = 0.0;
+  for (std::size_t b = 0; b < n_beams; ++b) {
+    if (skip == nullptr || skip[b] == 0) ll += std::log(p[b]);
   }
   ll *= params_.beam_exponent;
   if (!field_.isFreeAt(pose.x, pose.y)) ll += std::log(params_.non_free_weight);
   return ll;
+}
+
+double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
+                                           const std::vector<RayPoint>& points) const {
+  std::array<double, robot::kNumFrontSonars> p{};
+  std::array<std::uint8_t, robot::kNumFrontSonars> ok{};
+  std::vector<double> pv;
+  std::vector<std::uint8_t> okv;
+  const std::size_t rays = cone_cos_.size();
+  const std::size_t beams = points.size() / rays;
+  double* pp = p.data();
+  std::uint8_t* po = ok.data();
+  if (beams > p.size()) {  // logLikelihood() may get more beams than a sonar ring has
+    pv.resize(beams);
+    okv.resize(beams);
+    pp = pv.data();
+    po = okv.data();
+  }
+  const std::size_t n = beamProbabilities(pose, points, pp, po);
+  return combine(pose, pp, n, nullptr);
 }
 
 double ParticleFilter::logLikelihood(const Pose2& pose, const std::vector<Beam>& beams) const {
@@ -295,11 +342,42 @@ double ParticleFilter::logLikelihood(const Pose2& pose, const std::vector<Beam>&
 
 void ParticleFilter::weigh() {
   const std::size_t n = particles_.size();
+  const std::size_t beams = ray_points_.size() / cone_cos_.size();
   log_w_.resize(n);
+  beam_p_.resize(n * beams);
+  beam_ok_.resize(n * beams);
+  for (std::size_t i = 0; i < n; ++i) {
+    beamProbabilities(particles_[i].pose, ray_points_, &beam_p_[i * beams], &beam_ok_[i * beams]);
+  }
+  // Beam skipping: the weight fraction of the particles that explain each beam.
+  skip_.fill(0);
+  if (params_.beam_skip && beams > 0) {
+    std::array<double, robot::kNumFrontSonars> explained{};
+    double total_w = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double w = particles_[i].weight;
+      total_w += w;
+      for (std::size_t b = 0; b < beams; ++b) {
+        if (beam_ok_[i * beams + b]) explained[b] += w;
+      }
+    }
+    std::size_t n_skip = 0;
+    for (std::size_t b = 0; b < beams; ++b) {
+      skip_[b] = explained[b] < params_.beam_skip_threshold * total_w ? 1 : 0;
+      n_skip += skip_[b];
+    }
+    if (static_cast<double>(n_skip) >
+        params_.beam_skip_error_threshold * static_cast<double>(beams)) {
+      skip_.fill(0);
+      n_skip = 0;
+    }
+    beams_skipped_ += n_skip;
+  }
+  beams_used_ += beams;
   double max_lw = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     const double prior = particles_[i].weight > 0.0 ? std::log(particles_[i].weight) : -1e300;
-    log_w_[i] = prior + pointsLogLikelihood(particles_[i].pose, ray_points_);
+    log_w_[i] = prior + combine(particles_[i].pose, &beam_p_[i * beams], beams, skip_.data());
     max_lw = std::max(max_lw, log_w_[i]);
   }
   double total = 0.0;

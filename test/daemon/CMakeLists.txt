@@ -7,6 +7,13 @@ p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp LIB
 # The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).
 p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
               LIBS p3dx::daemon Threads::Threads)
+# Round trips on the public scan-built maps (not in the repository; skipped without them):
+# 22 fast-mode runs on every core, about 30 s of CPU on 2 cores in RelWithDebInfo.
+set(P3DX_SHARED_MAPS "${PROJECT_SOURCE_DIR}/../shared/maps"
+    CACHE PATH "folder holding the public ROS maps (willow_garage.yaml, ...)")
+p3dx_add_test(daemon_public_maps_test SOURCES public_maps_test.cpp
+              LIBS p3dx::daemon Threads::Threads)
+target_compile_definitions(daemon_public_maps_test PRIVATE P3DX_SHARED_MAPS="${P3DX_SHARED_MAPS}")
 # Real time: the daemon over the ARCOS emulator's pty (about 6 s of wall time, little CPU).
 p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon p3dx::arcos_emulator)
 p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp LIBS p3dx_test_support)

@@ -21,15 +21,24 @@ OccupancyGrid wallGrid() {
   return g;
 }
 
+// The field with unknown space transparent (only occupied cells reflect).
+LikelihoodFieldParams wallsOnly(double sigma_hit, double max_dist) {
+  LikelihoodFieldParams p;
+  p.sigma_hit = sigma_hit;
+  p.max_dist = max_dist;
+  p.unknown_reflects = false;
+  return p;
+}
+
 TEST(LikelihoodField, DistanceToAKnownWall) {
   const OccupancyGrid g = wallGrid();
-  const LikelihoodField f(g, LikelihoodFieldParams{0.08, 1.0});
+  const LikelihoodField f(g, wallsOnly(0.08, 1.0));
   EXPECT_DOUBLE_EQ(f.distance(40, 30), 0.0);
   for (int k = 1; k <= 19; ++k) {
     EXPECT_NEAR(f.distance(40 + k, 30), 0.05 * k, 1e-4) << k;
     EXPECT_NEAR(f.distance(40 - k, 30), 0.05 * k, 1e-4) << k;
   }
-  // Clamped at max_dist; unknown cells are not obstacles for the sonar model.
+  // Clamped at max_dist; unknown cells are not reflectors with unknown_reflects off.
   EXPECT_DOUBLE_EQ(f.distance(70, 30), 1.0);
   EXPECT_DOUBLE_EQ(f.distance(90, 30), 1.0);
   EXPECT_DOUBLE_EQ(f.distance(-1, 30), 1.0);
@@ -56,12 +65,46 @@ TEST(LikelihoodField, InsideAThickWallTheDistanceIsTheDepth) {
 TEST(LikelihoodField, HitLikelihoodIsTheGaussianOfTheDistance) {
   const OccupancyGrid g = wallGrid();
   const double sigma = 0.1;
-  const LikelihoodField f(g, LikelihoodFieldParams{sigma, 1.0});
+  const LikelihoodField f(g, wallsOnly(sigma, 1.0));
   const double wall_x = -1.0 + 40.5 * 0.05;
   EXPECT_NEAR(f.hitLikelihoodAt(wall_x, 3.0), 1.0, 1e-6);
   EXPECT_NEAR(f.hitLikelihoodAt(wall_x + 0.2, 3.0), std::exp(-0.04 / (2 * sigma * sigma)), 1e-5);
   EXPECT_EQ(f.hitLikelihoodAt(wall_x + 1.5, 3.0), 0.0);  // beyond max_dist
   EXPECT_EQ(f.hitLikelihoodAt(-50.0, 3.0), 0.0);         // outside the map
+}
+
+// Scan-built maps: unknown space next to free space echoes (docs/localization.md), at
+// unknown_weight of a wall's likelihood; the unknown band right behind a wall counts as the wall.
+TEST(LikelihoodField, UnknownSpaceReflectsAtItsOwnWeight) {
+  OccupancyGrid g = wallGrid();  // wall in column 40, unknown from column 80
+  for (int r = 0; r < g.height(); ++r) g.set(41, r, CellState::kUnknown);  // behind the wall
+  LikelihoodFieldParams p;
+  p.sigma_hit = 0.1;
+  p.max_dist = 1.0;
+  p.unknown_weight = 0.4;
+  const LikelihoodField f(g, p);
+  // The unknown boundary at column 80 is a surface: distances fall towards it.
+  EXPECT_DOUBLE_EQ(f.distance(80, 30), 0.0);
+  EXPECT_NEAR(f.distance(75, 30), 0.25, 1e-4);
+  EXPECT_NEAR(f.distance(90, 30), 0.50, 1e-4);  // inside: the depth below its surface
+  const int at_boundary = f.cellIndex(g.cellCenter(80, 30).x(), g.cellCenter(80, 30).y());
+  EXPECT_TRUE(f.nearestIsUnknown(at_boundary));
+  EXPECT_NEAR(f.hitLikelihood(at_boundary), 0.4, 1e-6);
+  const Eigen::Vector2d near_unknown = g.cellCenter(76, 30);  // 0.2 m in front of it
+  EXPECT_NEAR(f.hitLikelihoodAt(near_unknown.x(), near_unknown.y()), 0.4 * std::exp(-2.0), 1e-5);
+  // The wall and the unknown cell right behind it: a wall (weight 1).
+  for (int c : {38, 40, 41}) {
+    const Eigen::Vector2d q = g.cellCenter(c, 30);
+    EXPECT_FALSE(f.nearestIsUnknown(f.cellIndex(q.x(), q.y()))) << c;
+  }
+  EXPECT_NEAR(f.hitLikelihoodAt(g.cellCenter(40, 30).x(), 3.0), 1.0, 1e-6);
+  // Turned off, the same cells are transparent; a bad weight is refused.
+  const LikelihoodField off(g, wallsOnly(0.1, 1.0));
+  EXPECT_DOUBLE_EQ(off.distance(80, 30), 1.0);
+  p.unknown_weight = 0.0;
+  EXPECT_THROW(LikelihoodField(g, p), std::invalid_argument);
+  p.unknown_weight = 1.5;
+  EXPECT_THROW(LikelihoodField(g, p), std::invalid_argument);
 }
 
 TEST(LikelihoodField, CellIndexMatchesTheGridForARotatedOrigin) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -174,6 +175,47 @@ TEST(ParticleFilter, RobustToPeopleAndSpecularMisses) {
       [&](const Pose2& truth) { err.add(std::abs(pf.estimate().y - truth.y)); });
   std::printf("clutter: lateral rms %.3f max %.3f\n", err.rms, err.max);
   EXPECT_LT(err.max, 0.2);
+}
+
+// A reading the map cannot explain (a person 1 m ahead, 0.85 m before the end wall) that only a
+// minority of the particles explain (those 0.6 m or more too far along): beam skipping leaves it
+// out, exactly as if the sonar had heard no echo; without it, it moves the weights towards them.
+TEST(ParticleFilter, BeamSkippingLeavesOutWhatFewParticlesExplain) {
+  const auto grid = testing::corridor(10.0, 4.0);  // a hall, free x in [1, 11], y in [1, 5]
+  const Pose2 start{9.0, 3.0, 0.0};
+  auto run = [&](bool skip, bool person) {
+    McLParams p;
+    p.beam_skip = skip;
+    p.init_std_x = 0.3;
+    auto pf = std::make_unique<ParticleFilter>(grid, p, start, 5);
+    SonarArray sonar{};
+    for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+      const bool front = i == 3 || i == 4;  // the two sonars at +-10 degrees
+      const bool side = i == 0 || i == 7;   // +-90 degrees: the side walls, 2 m away
+      sonar[i] = {side ? 2.0 - 0.136 : front && person ? 1.0 : robot::kSonarMaxRange, 0.1};
+    }
+    pf->update(Pose2{0.06, 0.0, 0.0}, sonar, 0.1);
+    return pf;
+  };
+  const auto skip_person = run(true, true);
+  const auto skip_none = run(true, false);
+  const auto all_person = run(false, true);
+  EXPECT_GT(skip_person->beamsSkipped(), 0u);
+  EXPECT_EQ(skip_none->beamsSkipped(), 0u);
+  EXPECT_EQ(all_person->beamsSkipped(), 0u);
+  const auto& a = skip_person->particles();
+  const auto& b = skip_none->particles();
+  const auto& c = all_person->particles();
+  ASSERT_EQ(a.size(), b.size());
+  double max_diff = 0.0, max_diff_unskipped = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    max_diff = std::max(
+        {max_diff, std::abs(a[i].weight - b[i].weight), geometry::distance(a[i].pose, b[i].pose)});
+    max_diff_unskipped = std::max({max_diff_unskipped, std::abs(c[i].weight - b[i].weight),
+                                   geometry::distance(c[i].pose, b[i].pose)});
+  }
+  EXPECT_EQ(max_diff, 0.0);
+  EXPECT_GT(max_diff_unskipped, 1e-4);
 }
 
 TEST(ParticleFilter, StaleAndNoEchoReadingsCarryNoWeight) {

@@ -2,14 +2,18 @@
 /// @file
 /// The likelihood field of a range sensor over an occupancy grid (Thrun, Burgard, Fox,
 /// "Probabilistic Robotics", 2005, sec. 6.4): for every cell, the distance to the nearest
-/// wall surface (outside walls: to the nearest OCCUPIED cell; inside thick walls: the depth)
-/// (unknown cells are not obstacles here: sonars echo off walls, not off unexplored space),
+/// reflector surface (outside: to the nearest reflector cell; inside thick walls: the depth),
 /// computed once with a Euclidean distance transform, and the Gaussian hit likelihood of that
-/// distance. Sonar specular reflection (a wall seen at a grazing angle does not echo) is modelled
-/// by storing, per cell, the surface normal of the nearest wall (the principal axis of the occupied
-/// cells around it, world frame), so that the filter can discount end points on walls the beam
-/// meets at a grazing angle.
+/// distance. Reflectors are the OCCUPIED cells and, with `unknown_reflects`, the UNKNOWN cells:
+/// on a scan-built map unknown space next to free space is what the scan did not resolve
+/// (unexplored rooms, glass, clutter, speckle), and a sonar does get echoes from it; an echo
+/// whose nearest reflector is unknown scores `unknown_weight` times a wall's (docs/localization.md,
+/// "Unknown space"). Sonar specular reflection (a wall seen at a grazing angle does not echo) is
+/// modelled by storing, per cell, the surface normal of the nearest wall (the principal axis of the
+/// occupied cells around it, world frame), so that the filter can discount end points on walls the
+/// beam meets at a grazing angle.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,6 +32,10 @@ struct LikelihoodFieldParams {
   /// Occupied patterns whose eigenvalue ratio (small / large) exceeds this are corners or
   /// clutter: they echo from every direction (no normal).
   double corner_ratio = 0.2;
+  /// Unknown cells are reflectors too (false: only occupied cells, unknown is transparent).
+  bool unknown_reflects = true;
+  /// Hit likelihood factor of a cell whose nearest reflector is unknown, (0, 1].
+  double unknown_weight = 0.5;
 };
 
 /// Distance to the nearest occupied cell and hit likelihood per cell. Immutable after
@@ -36,7 +44,8 @@ class LikelihoodField {
  public:
   /// Builds the field (one distance transform). A grid without occupied cells gives max_dist
   /// everywhere.
-  /// @throws std::invalid_argument for an empty grid or non-positive sigma_hit / max_dist.
+  /// @throws std::invalid_argument for an empty grid, non-positive sigma_hit / max_dist or an
+  /// unknown_weight outside (0, 1].
   LikelihoodField(const map::OccupancyGrid& grid, const LikelihoodFieldParams& params);
 
   const LikelihoodFieldParams& params() const { return params_; }
@@ -44,14 +53,15 @@ class LikelihoodField {
   int height() const { return height_; }
   double resolution() const { return resolution_; }
 
-  /// Distance (m) from the cell centre to the nearest occupied cell centre, clamped to
-  /// max_dist; for an occupied cell its depth below the wall surface (0 on the surface, one
+  /// Distance (m) from the cell centre to the nearest reflector cell centre, clamped to
+  /// max_dist; for a reflector cell its depth below the surface (0 on the surface, one
   /// resolution per cell deeper); max_dist outside the map.
   double distance(int col, int row) const;
   /// distance() of the cell holding a world point (nearest-cell lookup).
   double distanceAt(const Eigen::Vector2d& p_world) const;
-  /// exp(-d^2 / (2 sigma_hit^2)) of the cell holding a world point (x, y in metres); 0 when
-  /// d = max_dist (outside the map, or far from any wall). Hot path of the particle filter.
+  /// exp(-d^2 / (2 sigma_hit^2)) of the cell holding a world point (x, y in metres), times
+  /// unknown_weight when the nearest reflector is unknown; 0 when d = max_dist (outside the
+  /// map, or far from any reflector). Hot path of the particle filter.
   double hitLikelihoodAt(double x, double y) const {
     const int idx = cellIndex(x, y);
     return idx < 0 ? 0.0 : static_cast<double>(hit_[static_cast<std::size_t>(idx)]);
@@ -62,7 +72,7 @@ class LikelihoodField {
     nx = normal_x_[static_cast<std::size_t>(idx)];
     ny = normal_y_[static_cast<std::size_t>(idx)];
   }
-  /// World position (wx, wy) of the centre of the occupied cell nearest to cell `idx`; false
+  /// World position (wx, wy) of the centre of the reflector cell nearest to cell `idx`; false
   /// when there is none within max_dist. Precondition: idx valid.
   bool nearestWall(int idx, double& wx, double& wy) const {
     const auto i = static_cast<std::size_t>(idx);
@@ -84,6 +94,9 @@ class LikelihoodField {
   double distanceOfCell(int idx) const { return dist_m_[static_cast<std::size_t>(idx)]; }
   /// True when cell `idx` is occupied (precondition: idx valid).
   bool isOccupied(int idx) const { return state_[static_cast<std::size_t>(idx)] == kOccupiedCell; }
+  /// True when cell `idx` is explained by unknown space rather than a wall: no occupied cell
+  /// about as near as its nearest reflector (precondition: idx valid).
+  bool nearestIsUnknown(int idx) const { return nearest_unknown_[static_cast<std::size_t>(idx)]; }
 
   /// Row-major index of the cell holding (x, y) (row 0 at the top, as OccupancyGrid), or -1
   /// outside the map.
@@ -108,12 +121,14 @@ class LikelihoodField {
   double sin_ = 0.0;
   std::vector<float> dist_m_;  // row-major, clamped
   std::vector<float> hit_;     // row-major, Gaussian of dist
+  static constexpr std::uint8_t kUnknownCell = 0;
   static constexpr std::uint8_t kFreeCell = 1;
   static constexpr std::uint8_t kOccupiedCell = 2;
-  std::vector<std::uint8_t> state_;  // row-major: 0 unknown, kFreeCell, kOccupiedCell
-  std::vector<float> normal_x_;      // row-major, normal of the nearest wall ((0, 0): none)
+  std::vector<std::uint8_t> state_;            // row-major: kUnknownCell, kFreeCell, kOccupiedCell
+  std::vector<std::uint8_t> nearest_unknown_;  // row-major, 1: the nearest reflector is unknown
+  std::vector<float> normal_x_;  // row-major, normal of the nearest wall ((0, 0): none)
   std::vector<float> normal_y_;
-  std::vector<float> wall_x_;  // row-major, world position of the nearest occupied cell
+  std::vector<float> wall_x_;  // row-major, world position of the nearest reflector cell
   std::vector<float> wall_y_;
 };
 

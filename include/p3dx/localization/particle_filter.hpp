@@ -63,6 +63,20 @@ struct McLParams {
   /// Weight factor of a particle whose cell is not free (inside a wall or outside the map).
   double non_free_weight = 0.05;
 
+  // Beam skipping (ROS AMCL's do_beamskip): a reading that almost no particle explains is an
+  // unexpected obstacle (a person, unmapped clutter, a cross-talk or multipath echo) and is
+  // left out for every particle instead of pulling the set towards poses where some wall
+  // happens to lie at that range (docs/localization.md, "Readings the map cannot explain").
+  bool beam_skip = true;
+  /// m: a particle explains a beam when some ray of its cone ends within this of a reflector
+  /// (and is not a specular or through-wall miss).
+  double beam_skip_distance = 0.25;
+  /// A beam is skipped when the particles explaining it hold less than this weight fraction.
+  double beam_skip_threshold = 0.3;
+  /// When more than this fraction of an update's beams would be skipped, none is: the set
+  /// itself is probably wrong and needs the evidence.
+  double beam_skip_error_threshold = 0.9;
+
   /// Resample when n_eff < resample_threshold * particle count.
   double resample_threshold = 0.5;
 
@@ -114,6 +128,9 @@ class ParticleFilter final : public Localizer {
   const LikelihoodField& field() const { return field_; }
   /// Number of resamplings done.
   std::uint64_t resamplings() const { return resamplings_; }
+  /// Beams weighed and beams skipped (beam skipping) so far.
+  std::uint64_t beamsUsed() const { return beams_used_; }
+  std::uint64_t beamsSkipped() const { return beams_skipped_; }
 
   /// Log-likelihood (with beam_exponent) of the given beams for a robot at world pose `pose`.
   /// `beams` are sensor poses in the robot frame with their ranges. For tests and tools.
@@ -134,6 +151,14 @@ class ParticleFilter final : public Localizer {
   };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
+  // Per beam of `points` (cone_rays consecutive points each), the mixture probability
+  // z_hit * hit + z_rand / max_range into `p`, and whether the particle explains it into
+  // `explained`. Returns the number of beams.
+  std::size_t beamProbabilities(const geometry::Pose2& pose, const std::vector<RayPoint>& points,
+                                double* p, std::uint8_t* explained) const;
+  // Log-likelihood of a pose from its beam probabilities, skipping the beams `skip` marks.
+  double combine(const geometry::Pose2& pose, const double* p, std::size_t n_beams,
+                 const std::uint8_t* skip) const;
   double pointsLogLikelihood(const geometry::Pose2& pose,
                              const std::vector<RayPoint>& points) const;
   void weigh();
@@ -153,6 +178,12 @@ class ParticleFilter final : public Localizer {
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;
   double cos_max_incidence_ = 0.5;
+  double explained_hit_ = 0.0;         // hit likelihood at beam_skip_distance
+  std::vector<double> beam_p_;         // particles x beams, row-major
+  std::vector<std::uint8_t> beam_ok_;  // particles x beams: explained
+  std::array<std::uint8_t, robot::kNumFrontSonars> skip_{};
+  std::uint64_t beams_used_ = 0;
+  std::uint64_t beams_skipped_ = 0;
 
   // Odometry history (ring) for the sonar time compensation.
   static constexpr std::size_t kHistory = 64;
