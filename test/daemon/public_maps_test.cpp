@@ -38,7 +38,7 @@ bool haveMaps() {
   return true;
 }
 
-struct Run {
+struct Trip {
   std::string map;
   std::vector<std::string> overrides;
   RunSummary summary;
@@ -55,7 +55,7 @@ RunSummary roundTrip(const std::string& map, std::vector<std::string> overrides)
 }
 
 // Independent, deterministic runs on every core.
-void runAll(std::vector<Run>& runs) {
+void runAll(std::vector<Trip>& runs) {
   std::atomic<std::size_t> next{0};
   const unsigned n_threads = std::max(2u, std::thread::hardware_concurrency());
   std::vector<std::thread> threads;
@@ -76,7 +76,7 @@ bool home(const RunSummary& s) {
 TEST(PublicMaps, FieldDriftRoundTripsComeHomeWithTheEstimateWithinHalfAMetre) {
   if (!haveMaps())
     GTEST_SKIP() << "public maps not found in " << kMaps << " (set P3DX_SHARED_MAPS)";
-  std::vector<Run> runs;
+  std::vector<Trip> runs;
   for (const auto& m : kMapNames) {
     for (int seed = 1; seed <= kSeeds; ++seed) {
       runs.push_back({m,
@@ -87,7 +87,7 @@ TEST(PublicMaps, FieldDriftRoundTripsComeHomeWithTheEstimateWithinHalfAMetre) {
   }
   runAll(runs);
   int good = 0;
-  for (const Run& r : runs) {
+  for (const Trip& r : runs) {
     const RunSummary& s = r.summary;
     std::printf("%-20s %s home %d final %.3f est rms %.3f max %.3f drift %.2f contacts %llu\n",
                 r.map.c_str(), r.overrides.back().c_str(), home(s), s.final_error_m,
@@ -107,7 +107,7 @@ TEST(PublicMaps, FieldDriftRoundTripsComeHomeWithTheEstimateWithinHalfAMetre) {
 TEST(PublicMaps, WillowWithPerfectOdometryTheFilterIsNoWorseThanDeadReckoning) {
   if (!haveMaps())
     GTEST_SKIP() << "public maps not found in " << kMaps << " (set P3DX_SHARED_MAPS)";
-  std::vector<Run> runs = {
+  std::vector<Trip> runs = {
       {"willow_garage", {"sim.odometry_error=none", "localization.mode=mcl"}, {}},
       {"willow_garage", {"sim.odometry_error=none", "localization.mode=odometry"}, {}}};
   runAll(runs);
