@@ -163,7 +163,5 @@ int main(int argc, char** argv) {
     }
   }
   std::cerr << p3dx::daemon::toHuman(summary);
-  const bool ok = summary.outcome == p3dx::daemon::RunOutcome::kGoalReached ||
-                  summary.outcome == p3dx::daemon::RunOutcome::kStopped;
-  return ok ? 0 : kExitFailure;
+  return p3dx::daemon::isSuccess(summary.outcome) ? 0 : kExitFailure;
 }

@@ -189,8 +189,7 @@ int maps(const std::map<std::string, std::string>& kv) {
       const geometry::Pose2 pose{xy.x(), xy.y(), ut(rng)};
       std::vector<localization::ParticleFilter::Beam> bs;
       for (int i = 0; i < robot::kNumFrontSonars; ++i) {
-        const double z =
-            sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+        const double z = sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], sonar, rng);
         ++beams;
         if (z < sonar.max_range) ++echoes;
         if (z >= p.min_range && z < p.max_usable_range) {
@@ -259,8 +258,7 @@ int profile(const std::map<std::string, std::string>& kv) {
   }
   std::vector<localization::ParticleFilter::Beam> bs;
   for (int i = 0; i < robot::kNumFrontSonars; ++i) {
-    const double z =
-        sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+    const double z = sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], sonar, rng);
     std::printf("sonar %d: %.3f\n", i, z);
     if (z >= p.min_range && z < p.max_usable_range) bs.push_back({robot::kFrontSonarMounts[i], z});
   }
@@ -272,8 +270,7 @@ int profile(const std::map<std::string, std::string>& kv) {
       int n = 0, used = 0;
       for (double s = 0.0; s < len; s += 0.07) {
         const geometry::Pose2 q = geometry::compose(pose, {s, 0.0, 0.0});
-        const double z =
-            sim::sonarRangeNoisy(world, q, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+        const double z = sim::sonarRangeNoisy(world, q, robot::kFrontSonarMounts[i], sonar, rng);
         ++n;
         if (!(z >= p.min_range && z < p.max_usable_range)) continue;
         ++used;
@@ -296,8 +293,7 @@ int profile(const std::map<std::string, std::string>& kv) {
       const geometry::Pose2 q = geometry::compose(pose, {s, 0.0, 0.0});
       bs.clear();
       for (int i = 0; i < robot::kNumFrontSonars; ++i) {
-        const double z =
-            sim::sonarRangeNoisy(world, q, robot::kFrontSonarMounts[i], 0.0, sonar, rng);
+        const double z = sim::sonarRangeNoisy(world, q, robot::kFrontSonarMounts[i], sonar, rng);
         if (z >= p.min_range && z < p.max_usable_range)
           bs.push_back({robot::kFrontSonarMounts[i], z});
       }

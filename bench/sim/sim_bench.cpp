@@ -66,7 +66,7 @@ void BM_SonarReading(benchmark::State& state) {
   int i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(
-        sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], 0.0, params, rng));
+        sim::sonarRangeNoisy(world, pose, robot::kFrontSonarMounts[i], params, rng));
     i = (i + 1) % robot::kNumFrontSonars;
   }
 }
@@ -77,7 +77,7 @@ void BM_FootprintClearance(benchmark::State& state) {
   const sim::World world(fifthFloor(), {}, {}, {});
   const sim::Footprint fp;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(world.footprintClearance({20.0, 5.0, 0.3}, fp, 0.0, 2.0));
+    benchmark::DoNotOptimize(world.footprintClearance({20.0, 5.0, 0.3}, fp, 2.0));
   }
 }
 BENCHMARK(BM_FootprintClearance);

@@ -23,7 +23,7 @@ void SimCoreWorld::step(double v, double omega, double dt) {
 double SimCoreWorld::sonarRange(int i) const {
   if (i < 0 || i >= robot::kNumFrontSonars) return robot::kSonarMaxRange;
   return sim::sonarRangeNoisy(robot_->world(), robot_->truePose(), robot::kFrontSonarMounts[i],
-                              robot_->time(), robot_->params().sonar, sonar_rng_);
+                              robot_->params().sonar, sonar_rng_);
 }
 
 }  // namespace p3dx::arcos

@@ -175,6 +175,8 @@ robot::RobotState toRobotState(const Sip& sip, const ConversionFactors& f, doubl
   state.stop_button = sip.stopButton();
   state.stalled = sip.stalled();
   state.bumped = sip.bumped();
+  state.bump_front = (sip.stall_bumpers & 0xFE00) != 0;  // bits 9-15: front bumper segments
+  state.bump_rear = (sip.stall_bumpers & 0x00FE) != 0;   // bits 1-7: rear bumper segments
   return state;
 }
 

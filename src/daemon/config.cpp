@@ -253,10 +253,13 @@ void readObstacle(Section s, sim::SimParams& c) {
 void readPerson(Section s, sim::Person& p) {
   p.a = readPoint(s, "from", true);
   p.b = readPoint(s, "to", true);
-  s.number("speed", p.speed, 0.01, 5.0);
+  s.number("speed", p.speed, 0.0, 5.0);
   s.number("radius", p.radius, 0.05, 2.0);
   s.number("start_delay", p.start_delay, 0.0, 1e6);
   s.flag("back_and_forth", p.back_and_forth);
+  s.choice("behavior", p.behavior,
+           {{"yielding", sim::PersonBehavior::kYielding}, {"blind", sim::PersonBehavior::kBlind}});
+  s.number("duration", p.duration, 0.0, 1e6);
   s.finish();
 }
 

@@ -302,6 +302,10 @@ RunSummary ControlLoop::run() {
     sum.estimate_rms_m = est_n > 0 ? std::sqrt(est_sq / static_cast<double>(est_n)) : 0.0;
     sum.estimate_max_m = est_max;
     sum.collisions = w_.truth->collisions();
+    sum.collisions_moving = w_.truth->collisionsMoving();
+    if (sum.outcome == RunOutcome::kGoalReached && sum.collisions_moving > 0) {
+      sum.outcome = RunOutcome::kGoalReachedWithCollisions;
+    }
     sum.min_clearance_m = w_.truth->minClearance();
   }
   sum.loop = stats.figures();

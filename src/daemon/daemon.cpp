@@ -39,6 +39,9 @@ class SimGroundTruth final : public GroundTruth {
   std::uint64_t collisions() const override {
     return static_cast<std::uint64_t>(sim_.collisions());
   }
+  std::uint64_t collisionsMoving() const override {
+    return static_cast<std::uint64_t>(sim_.collisionsMoving());
+  }
   double minClearance() const override { return sim_.minClearance(); }
 
  private:

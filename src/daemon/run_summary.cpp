@@ -9,6 +9,10 @@ const char* outcomeName(RunOutcome outcome) {
   switch (outcome) {
     case RunOutcome::kGoalReached:
       return "goal_reached";
+    case RunOutcome::kGoalReachedWithCollisions:
+      return "goal_reached_with_collisions";
+    case RunOutcome::kBlocked:
+      return "blocked";
     case RunOutcome::kStopped:
       return "stopped";
     case RunOutcome::kNoProgress:
@@ -17,6 +21,10 @@ const char* outcomeName(RunOutcome outcome) {
       return "fault";
   }
   return "fault";
+}
+
+bool isSuccess(RunOutcome outcome) {
+  return outcome == RunOutcome::kGoalReached || outcome == RunOutcome::kStopped;
 }
 
 namespace {
@@ -60,6 +68,11 @@ std::string toJson(const RunSummary& s) {
     << "  \"rms_cross_track_m\": " << num(s.rms_cross_track_m) << ",\n"
     << "  \"max_cross_track_m\": " << num(s.max_cross_track_m) << ",\n"
     << "  \"collisions\": " << s.collisions << ",\n"
+    << "  \"collisions_moving\": " << s.collisions_moving << ",\n"
+    << "  \"replans\": " << s.replans << ",\n"
+    << "  \"detours\": " << s.detours << ",\n"
+    << "  \"wait_s\": " << num(s.wait_s) << ",\n"
+    << "  \"bumps\": " << s.bumps << ",\n"
     << "  \"min_clearance_m\": " << num(s.min_clearance_m) << ",\n"
     << "  \"duration_s\": " << num(s.duration_s) << ",\n"
     << "  \"distance_m\": " << num(s.distance_m) << ",\n"
@@ -91,17 +104,22 @@ std::string toHuman(const RunSummary& s) {
   std::snprintf(buf, sizeof buf,
                 "p3dxd: %s%s%s (%s, %s)\n"
                 "  final error %.3f m, odometry drift %.3f m, estimate rms %.3f / max %.3f m\n"
-                "  cross-track rms %.3f / max %.3f m, collisions %llu, min clearance %.3f m\n"
+                "  cross-track rms %.3f / max %.3f m, collisions %llu (moving %llu), min clearance "
+                "%.3f m\n"
+                "  replans %llu, detours %llu, waited %.1f s, bumps %llu\n"
                 "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
                 "compute p99 %.1f us, overruns %llu\n",
                 outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(),
                 s.driver.c_str(), s.localization.c_str(), s.final_error_m, s.odometry_drift_m,
                 s.estimate_rms_m, s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
-                static_cast<unsigned long long>(s.collisions), s.min_clearance_m, s.duration_s,
-                s.distance_m, static_cast<unsigned long long>(s.loop.cycles),
-                s.loop.lateness_p50_s * 1e6, s.loop.lateness_p99_s * 1e6,
-                s.loop.lateness_max_s * 1e6, s.loop.compute_p99_s * 1e6,
-                static_cast<unsigned long long>(s.loop.overruns));
+                static_cast<unsigned long long>(s.collisions),
+                static_cast<unsigned long long>(s.collisions_moving), s.min_clearance_m,
+                static_cast<unsigned long long>(s.replans),
+                static_cast<unsigned long long>(s.detours), s.wait_s,
+                static_cast<unsigned long long>(s.bumps), s.duration_s, s.distance_m,
+                static_cast<unsigned long long>(s.loop.cycles), s.loop.lateness_p50_s * 1e6,
+                s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6,
+                s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns));
   return buf;
 }
 

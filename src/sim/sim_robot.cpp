@@ -84,11 +84,15 @@ SimRobot::SimRobot(World world, const SimParams& params, double start_time)
       min_clearance_(params.clearance_cap) {
   odom_sample_.stamp_s = start_time_;
   fireSonar();
-  const double c =
-      world_.footprintClearance(true_pose_, params_.footprint, 0.0, params_.clearance_cap);
+  const double c = world_.footprintClearance(true_pose_, params_.footprint, params_.clearance_cap);
   min_clearance_ = std::max(0.0, c);
-  in_contact_ = c <= 0.0;
+  clearance_ = c;
+  in_contact_ = c <= kContactDistance;
   collisions_ = in_contact_ ? 1 : 0;
+}
+
+double SimRobot::clearance(const geometry::Pose2& pose, double cap) const {
+  return world_.footprintClearance(pose, params_.footprint, cap);
 }
 
 void SimRobot::setCommand(const robot::VelocityCommand& command) {
@@ -112,19 +116,80 @@ void SimRobot::advanceTo(double t) {
 
 void SimRobot::step() {
   const double dt = params_.step;
-  velocity_ = limitVelocity(velocity_, command_, params_.limits, dt);
-  true_pose_ = integrateTwist(true_pose_, velocity_.v, velocity_.omega, dt);
-  odometer_.step(velocity_.v, velocity_.omega, dt);
   ++steps_;
   const double sim_t = steps_ * dt;  // world time: s since power-up
+  world_.advancePeople(sim_t, dt, true_pose_, params_.footprint, kContactSkin);
 
-  // Collisions: a cap just above zero still tells contact from no contact exactly.
-  const double cap = std::max(min_clearance_, 1e-3);
-  const double c = world_.footprintClearance(true_pose_, params_.footprint, sim_t, cap);
-  const bool contact = c <= 0.0;
-  if (contact && !in_contact_) ++collisions_;
+  // Clearances are exact below the cap; a cap just above the smallest clearance so far (and the
+  // contact distance) keeps the query cheap.
+  const double cap = std::max(min_clearance_, 2.0 * kContactDistance);
+  const double c_now = clearance(true_pose_, cap);  // people have moved
+  velocity_ = limitVelocity(velocity_, command_, params_.limits, dt);
+  const geometry::Pose2 full = integrateTwist(true_pose_, velocity_.v, velocity_.omega, dt);
+  double c_full = clearance(full, cap);
+  // A motion is free when it keeps the skin, or does not bring the robot closer (sliding along
+  // or leaving what it touches).
+  auto allowed = [&](double c) { return c > 0.0 && (c >= kContactSkin || c >= c_now - 1e-9); };
+  geometry::Pose2 next = full;
+  double c_next = c_full;
+  bool cut = false;
+  if (!allowed(c_full)) {
+    // Cut at contact: the largest fraction of the step's arc that is allowed.
+    double lo = 0.0, hi = 1.0;
+    c_next = c_now;
+    for (int k = 0; k < 12; ++k) {
+      const double f = 0.5 * (lo + hi);
+      const double c =
+          clearance(integrateTwist(true_pose_, velocity_.v, velocity_.omega, f * dt), cap);
+      if (allowed(c)) {
+        lo = f;
+        c_next = c;
+      } else {
+        hi = f;
+      }
+    }
+    next = integrateTwist(true_pose_, velocity_.v, velocity_.omega, lo * dt);
+    if (lo == 0.0) next = true_pose_;
+    cut = true;
+  }
+  // The approach speed along the contact normal: how fast the intended motion closes the gap.
+  const double approach = (c_now - c_full) / dt;
+  const double ds = (next.x - true_pose_.x) * std::cos(true_pose_.theta) +
+                    (next.y - true_pose_.y) * std::sin(true_pose_.theta);
+  const double dth = geometry::wrapAngle(next.theta - true_pose_.theta);
+  true_pose_ = next;
+  if (cut) {
+    // The encoders see what the wheels really turned; the wheels stop against the obstacle.
+    odometer_.step(ds / dt, dth / dt, dt);
+    velocity_ = {};
+  } else {
+    odometer_.step(velocity_.v, velocity_.omega, dt);
+  }
+  clearance_ = c_next;
+
+  const bool contact = c_next <= kContactDistance;
+  if (contact && !in_contact_) {
+    ++collisions_;
+    event_moving_ = false;
+  }
+  if (contact && !event_moving_ && approach > kMovingContactSpeed) {
+    ++collisions_moving_;
+    event_moving_ = true;
+  }
   in_contact_ = contact;
-  min_clearance_ = std::min(min_clearance_, std::max(0.0, c));
+  min_clearance_ = std::min(min_clearance_, std::max(0.0, c_next));
+  if (contact) {
+    // Which bumper: the half of the footprint that touches.
+    Footprint front_half = params_.footprint;
+    front_half.rear = 0.0;
+    Footprint rear_half = params_.footprint;
+    rear_half.front = 0.0;
+    const double cf = world_.footprintClearance(true_pose_, front_half, 2.0 * kContactDistance);
+    const double cr = world_.footprintClearance(true_pose_, rear_half, 2.0 * kContactDistance);
+    flags_now_.bump_front = flags_now_.bump_front || cf <= kContactDistance;
+    flags_now_.bump_rear = flags_now_.bump_rear || cr <= kContactDistance;
+  }
+  flags_now_.stalled = flags_now_.stalled || cut;
 
   if (steps_ % odom_every_ == 0) {
     odom_sample_.stamp_s = time();
@@ -133,15 +198,16 @@ void SimRobot::step() {
     odom_sample_.omega = odometer_.omega();
     odom_sample_.left_travel = odometer_.leftTravel();
     odom_sample_.right_travel = odometer_.rightTravel();
+    flags_sample_ = flags_now_;
+    flags_now_ = {};
   }
   if (steps_ % sonar_every_ == 0) fireSonar();
 }
 
 void SimRobot::fireSonar() {
   const int index = static_cast<int>(firings_ % robot::kNumFrontSonars);
-  const double sim_t = steps_ * params_.step;
   sonar_[index].range_m = sonarRangeNoisy(world_, true_pose_, robot::kFrontSonarMounts[index],
-                                          sim_t, params_.sonar, sonar_rng_);
+                                          params_.sonar, sonar_rng_);
   sonar_[index].stamp_s = time();
   ++firings_;
 }

@@ -51,8 +51,11 @@ robot::Status Simulator::read(robot::RobotState& state) {
   state.sonar = robot_->sonar();
   state.motors_enabled = true;
   state.stop_button = false;
-  state.stalled = false;
-  state.bumped = false;
+  const ContactFlags& flags = robot_->contactFlags();
+  state.stalled = flags.stalled;
+  state.bump_front = flags.bump_front;
+  state.bump_rear = flags.bump_rear;
+  state.bumped = flags.bump_front || flags.bump_rear;
   return robot::Status::kOk;
 }
 
@@ -82,6 +85,10 @@ int Simulator::collisions() const {
   return robot_ ? robot_->collisions() : 0;
 }
 
+int Simulator::collisionsMoving() const {
+  return robot_ ? robot_->collisionsMoving() : 0;
+}
+
 double Simulator::minClearance() const {
   return robot_ ? robot_->minClearance() : params_.clearance_cap;
 }
@@ -99,6 +106,7 @@ SimTruth Simulator::truth() const {
   t.odometry_world = robot_->odometryInWorld();
   t.odometry_drift_m = geometry::distance(t.true_pose, t.odometry_world);
   t.collisions = robot_->collisions();
+  t.collisions_moving = robot_->collisionsMoving();
   t.in_contact = robot_->inContact();
   t.min_clearance_m = robot_->minClearance();
   return t;

@@ -184,10 +184,10 @@ bool rayBox(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const BoxObstacl
 
 }  // namespace
 
-Eigen::Vector2d personPosition(const Person& person, double t) {
+Eigen::Vector2d personPathPoint(const Person& person, double walked) {
   const double len = (person.b - person.a).norm();
-  const double walked = std::max(0.0, t - person.start_delay) * person.speed;
-  if (len <= 0.0) return person.a;
+  if (len <= 0.0 || person.speed <= 0.0) return person.a;
+  walked = std::max(0.0, walked);
   double s;
   if (person.back_and_forth) {
     const double phase = std::fmod(walked, 2.0 * len);
@@ -196,6 +196,73 @@ Eigen::Vector2d personPosition(const Person& person, double t) {
     s = std::min(walked, len);
   }
   return person.a + (person.b - person.a) * (s / len);
+}
+
+Eigen::Vector2d personPosition(const Person& person, double t) {
+  return personPathPoint(person, std::max(0.0, t - person.start_delay) * person.speed);
+}
+
+namespace {
+
+// Distance from point p to the robot's footprint rectangle at `pose`, and the nearest point of
+// the rectangle (p itself when inside).
+double pointFootprintDistance(const Eigen::Vector2d& p, const geometry::Pose2& pose,
+                              const Footprint& fp, Eigen::Vector2d& nearest) {
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  const Eigen::Vector2d rel(p.x() - pose.x, p.y() - pose.y);
+  const double x = c * rel.x() + s * rel.y();
+  const double y = -s * rel.x() + c * rel.y();
+  const double half_w = 0.5 * fp.width;
+  const double nx = std::clamp(x, -fp.rear, fp.front);
+  const double ny = std::clamp(y, -half_w, half_w);
+  nearest = Eigen::Vector2d(pose.x + c * nx - s * ny, pose.y + s * nx + c * ny);
+  return std::hypot(x - nx, y - ny);
+}
+
+// A yielding person's speed factor: full speed with the robot 1 m or more ahead (gap between
+// the bodies), stopped at 0.4 m.
+constexpr double kYieldFullGap = 1.0;
+constexpr double kYieldStopGap = 0.4;
+constexpr double kYieldLateral = 0.3;  // m beyond the person's radius counts as "ahead"
+
+}  // namespace
+
+void World::advancePeople(double t, double dt, const geometry::Pose2& robot,
+                          const Footprint& footprint, double skin) {
+  for (std::size_t i = 0; i < people_.size(); ++i) {
+    const Person& p = people_[i];
+    PersonState& st = crowd_[i];
+    if (!st.present) continue;
+    const double len = (p.b - p.a).norm();
+    const bool walker = p.speed > 0.0 && len > 0.0;
+    const bool arrived = !walker || (!p.back_and_forth && st.walked >= len);
+    if (arrived || t < p.start_delay) {
+      if (arrived && st.standing_since < 0.0 && t >= p.start_delay) st.standing_since = t;
+      if (st.standing_since >= 0.0 && p.duration >= 0.0 && t - st.standing_since >= p.duration) {
+        st.present = false;
+      }
+      continue;
+    }
+    // Heading of the current leg.
+    const double phase = p.back_and_forth ? std::fmod(st.walked, 2.0 * len) : st.walked;
+    const Eigen::Vector2d dir = (phase < len ? (p.b - p.a) : (p.a - p.b)) / len;
+    Eigen::Vector2d nearest;
+    const double gap = pointFootprintDistance(st.position, robot, footprint, nearest) - p.radius;
+    const Eigen::Vector2d rel = nearest - st.position;
+    const double along = rel.dot(dir);
+    const double lateral = std::abs(rel.x() * dir.y() - rel.y() * dir.x());
+    double step = p.speed * dt;
+    if (along > 0.0) {
+      if (p.behavior == PersonBehavior::kYielding && lateral < p.radius + kYieldLateral) {
+        step *= std::clamp((gap - kYieldStopGap) / (kYieldFullGap - kYieldStopGap), 0.0, 1.0);
+      }
+      // Nobody walks through the robot: stop `skin` short of its body.
+      step = std::min(step, std::max(0.0, gap - skin));
+    }
+    st.walked += step;
+    st.position = personPathPoint(p, st.walked);
+  }
 }
 
 World::World(map::OccupancyGrid grid, std::vector<BoxObstacle> boxes,
@@ -222,10 +289,14 @@ World::World(map::OccupancyGrid grid, std::vector<BoxObstacle> boxes,
     }
   }
   for (std::size_t i = 0; i < people_.size(); ++i) {
-    if (!(people_[i].radius > 0.0) || !(people_[i].speed > 0.0)) {
+    if (!(people_[i].radius > 0.0) || !(people_[i].speed >= 0.0)) {
       throw std::invalid_argument("sim::World: person " + std::to_string(i) +
-                                  " needs radius > 0 and speed > 0");
+                                  " needs radius > 0 and speed >= 0");
     }
+  }
+  crowd_.resize(people_.size());
+  for (std::size_t i = 0; i < people_.size(); ++i) {
+    crowd_[i].position = personPosition(people_[i], 0.0);
   }
   cos_yaw_ = std::cos(grid_.origin().theta);
   sin_yaw_ = std::sin(grid_.origin().theta);
@@ -299,7 +370,7 @@ double World::gridClearance(const Eigen::Vector2d& p_world, double cap) const {
   return std::min(cap, best * grid_.resolution());
 }
 
-double World::footprintClearance(const geometry::Pose2& pose, const Footprint& fp, double t,
+double World::footprintClearance(const geometry::Pose2& pose, const Footprint& fp,
                                  double cap) const {
   const double half_w = 0.5 * fp.width;
   const double circum = std::hypot(std::max(fp.front, fp.rear), half_w);
@@ -317,8 +388,9 @@ double World::footprintClearance(const geometry::Pose2& pose, const Footprint& f
     return std::hypot(ex, ey) - radius;
   };
   for (const auto& disc : discs_) best = std::min(best, discClearance(disc.center, disc.radius));
-  for (const auto& person : people_) {
-    best = std::min(best, discClearance(personPosition(person, t), person.radius));
+  for (std::size_t i = 0; i < people_.size(); ++i) {
+    if (!crowd_[i].present) continue;
+    best = std::min(best, discClearance(crowd_[i].position, people_[i].radius));
   }
   if (!boxes_.empty()) {
     const Quad robot = rectCorners(pose, -fp.rear, fp.front, -half_w, half_w);
@@ -433,8 +505,7 @@ RayHit World::castGrid(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir
   }
 }
 
-RayHit World::castRay(const Eigen::Vector2d& origin, double heading, double max_range,
-                      double t) const {
+RayHit World::castRay(const Eigen::Vector2d& origin, double heading, double max_range) const {
   const Eigen::Vector2d dir(std::cos(heading), std::sin(heading));
   RayHit best = castGrid(origin, dir, max_range);
   double t_hit = 0.0, cos_inc = 1.0;
@@ -449,8 +520,9 @@ RayHit World::castRay(const Eigen::Vector2d& origin, double heading, double max_
   for (const auto& disc : discs_) {
     consider(rayDisc(origin, dir, disc.center, disc.radius, t_hit, cos_inc));
   }
-  for (const auto& person : people_) {
-    consider(rayDisc(origin, dir, personPosition(person, t), person.radius, t_hit, cos_inc));
+  for (std::size_t i = 0; i < people_.size(); ++i) {
+    if (!crowd_[i].present) continue;
+    consider(rayDisc(origin, dir, crowd_[i].position, people_[i].radius, t_hit, cos_inc));
   }
   return best;
 }

@@ -57,7 +57,7 @@ TEST(Lap, PersonCrossingTheWayIsNotHit) {
   const std::vector<std::string> person = {
       "sim.odometry_error=nominal", "localization.mode=odometry",
       "sim.people=[{from: [16.0, 4.7], to: [16.0, 6.3], speed: 0.5, start_delay: 31, "
-      "back_and_forth: false}]"};
+      "back_and_forth: false, behavior: blind}]"};
   const RunSummary s = runLab(person);
   EXPECT_EQ(s.collisions, 0u) << toHuman(s);
   EXPECT_TRUE(s.goal_reached) << toHuman(s);

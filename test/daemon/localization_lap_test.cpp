@@ -60,7 +60,9 @@ TEST(LocalizationLap, FieldOdometryTwentySeedsMclSucceedsDeadReckoningFails) {
   for (int i = 0; i < kSeeds; ++i) {
     mcl_ok += inTheLab(mcl[i]) ? 1 : 0;
     odo_ok += inTheLab(odo[i]) ? 1 : 0;
-    EXPECT_GT(odo[i].odometry_drift_m, 1.0) << "seed " << i + 1 << ": the field profile drifts";
+    // Dead reckoning drifts until the robot touches a wall, where the run ends (a bump), often
+    // before the whole lap's drift has built up.
+    EXPECT_GT(odo[i].odometry_drift_m, 0.5) << "seed " << i + 1 << ": the field profile drifts";
     EXPECT_LT(mcl[i].estimate_rms_m, 0.10) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     EXPECT_LT(mcl[i].estimate_max_m, 0.30) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     if (!inTheLab(mcl[i])) ADD_FAILURE() << "mcl seed " << i + 1 << "\n" << toHuman(mcl[i]);

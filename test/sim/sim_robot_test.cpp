@@ -29,20 +29,60 @@ World hall(const SimParams& p) {
   return World(freeGrid(20, 6), p.boxes, p.discs, p.people);
 }
 
-TEST(SimRobot, DrivingIntoABoxCountsOneCollisionEventPerContact) {
+TEST(SimRobot, DrivingIntoABoxStopsAtContactWithTheFrontBumperAndAStall) {
   const SimParams p = boxParams();
   SimRobot robot(hall(p), p);
   EXPECT_EQ(robot.collisions(), 0);
   robot.setCommand({0.5, 0.0});
-  robot.advanceTo(20.0);  // drives into and through the box (the simulator does not stop it)
+  // Drives into the box face at x = 5.7 and keeps pushing: the motion is cut at contact.
+  bool bumped = false, stalled = false;
+  for (double t = 0.1; t <= 20.0 + 1e-9; t += 0.1) {
+    robot.advanceTo(t);
+    ASSERT_LE(robot.truePose().x + p.footprint.front, 5.7 + 1e-9) << "overlap at " << t;
+    bumped = bumped || robot.contactFlags().bump_front;
+    stalled = stalled || robot.contactFlags().stalled;
+    EXPECT_FALSE(robot.contactFlags().bump_rear);
+  }
+  EXPECT_NEAR(robot.truePose().x + p.footprint.front, 5.7 - kContactSkin, 2e-3);
+  EXPECT_TRUE(bumped);
+  EXPECT_TRUE(stalled);
+  EXPECT_TRUE(robot.contactFlags().stalled);  // still pushing
+  EXPECT_TRUE(robot.inContact());
   EXPECT_EQ(robot.collisions(), 1);
-  EXPECT_DOUBLE_EQ(robot.minClearance(), 0.0);
-  // Back out and in again: a second event.
+  EXPECT_EQ(robot.collisionsMoving(), 1);  // it drove in at speed: its fault
+  EXPECT_LT(robot.minClearance(), kContactDistance);
+  // The encoders report what the wheels really did: nothing while pushing.
+  const double x_odom = robot.odometry().pose.x;
+  robot.advanceTo(25.0);
+  EXPECT_NEAR(robot.odometry().pose.x, x_odom, 1e-3);
+  // Backing out is free; the bumper and stall clear; a second drive in is a second event.
   robot.setCommand({-0.5, 0.0});
-  robot.advanceTo(40.0);
+  robot.advanceTo(35.0);
+  EXPECT_FALSE(robot.inContact());
+  EXPECT_FALSE(robot.contactFlags().bump_front);
+  EXPECT_FALSE(robot.contactFlags().stalled);
   robot.setCommand({0.5, 0.0});
   robot.advanceTo(60.0);
-  EXPECT_GE(robot.collisions(), 2);
+  EXPECT_EQ(robot.collisions(), 2);
+  EXPECT_EQ(robot.collisionsMoving(), 2);
+}
+
+TEST(SimRobot, BackingIntoAWallPressesTheRearBumper) {
+  SimParams p;
+  p.initial_pose = {3.0, 3.0, 0.0};
+  map::OccupancyGrid g = freeGrid(10, 6);
+  fillRect(g, 0.0, 0.0, 2.0, 6.0);  // a wall face at x = 2
+  SimRobot robot(World(g, {}, {}, {}), p);
+  robot.setCommand({-0.3, 0.0});
+  bool rear = false;
+  for (double t = 0.1; t <= 10.0; t += 0.1) {
+    robot.advanceTo(t);
+    ASSERT_GT(robot.truePose().x - p.footprint.rear, 2.0 - 0.03) << "overlap at " << t;
+    rear = rear || robot.contactFlags().bump_rear;
+    EXPECT_FALSE(robot.contactFlags().bump_front);
+  }
+  EXPECT_TRUE(rear);
+  EXPECT_EQ(robot.collisions(), 1);
 }
 
 TEST(SimRobot, StoppingShortOfTheBoxIsNoCollisionAndClearanceIsTracked) {
@@ -72,7 +112,8 @@ TEST(SimRobot, SonarsFireInTurnEvery40ms) {
   EXPECT_NEAR(robot.sonar()[2].stamp_s, 100.08, 1e-9);
 }
 
-TEST(SimRobot, PeopleCollideToo) {
+// A robot standing at (5, 3) and a person walking across it from (5, 0.5) to (5, 5.5).
+SimRobot crossedBy(PersonBehavior behavior) {
   SimParams p;
   p.initial_pose = {5.0, 3.0, 0.0};
   Person person;
@@ -80,12 +121,28 @@ TEST(SimRobot, PeopleCollideToo) {
   person.b = {5.0, 5.5};
   person.speed = 1.0;
   person.back_and_forth = false;
+  person.behavior = behavior;
   p.people = {person};
-  SimRobot robot(World(freeGrid(10, 6), {}, {}, p.people), p);
+  return SimRobot(World(freeGrid(10, 6), {}, {}, p.people), p);
+}
+
+TEST(SimRobot, ABlindPersonWalkingIntoTheStandingRobotIsNotTheRobotsFault) {
+  SimRobot robot = crossedBy(PersonBehavior::kBlind);
   robot.advanceTo(1.0);
   EXPECT_EQ(robot.collisions(), 0);
-  robot.advanceTo(10.0);  // the person walks through the standing robot
+  robot.advanceTo(10.0);  // the person walks into the standing robot's side and is stopped
   EXPECT_EQ(robot.collisions(), 1);
+  EXPECT_EQ(robot.collisionsMoving(), 0);
+  EXPECT_TRUE(robot.inContact());
+  EXPECT_GT(robot.minClearance(), 0.0);  // touching, never overlapping
+  EXPECT_NEAR(robot.truePose().x, 5.0, 1e-12);
+}
+
+TEST(SimRobot, AYieldingPersonStopsForTheStandingRobot) {
+  SimRobot robot = crossedBy(PersonBehavior::kYielding);
+  robot.advanceTo(10.0);
+  EXPECT_EQ(robot.collisions(), 0);
+  EXPECT_GT(robot.minClearance(), 0.3);
 }
 
 // A fixed command program with turns.

@@ -38,6 +38,8 @@ class GroundTruth {
   virtual geometry::Pose2 truePose() const = 0;
   /// Collisions (contacts begun) so far.
   virtual std::uint64_t collisions() const = 0;
+  /// Collisions with the robot moving towards what it touched.
+  virtual std::uint64_t collisionsMoving() const = 0;
   /// Smallest footprint clearance seen so far, m.
   virtual double minClearance() const = 0;
 };

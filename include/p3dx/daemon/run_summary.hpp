@@ -13,12 +13,16 @@ namespace p3dx::daemon {
 /// How a run ended.
 enum class RunOutcome {
   kGoalReached,  ///< within the goal tolerance of the last waypoint
-  kStopped,      ///< asked to stop (SIGINT / SIGTERM)
-  kNoProgress,   ///< no progress for control.no_progress_timeout
-  kFault,        ///< link lost, robot fault, bad start
+  /// The goal reached, but the robot drove into something on the way (collisions_moving > 0):
+  /// not a success.
+  kGoalReachedWithCollisions,
+  kBlocked,     ///< no way to the goal (every way round is shut); stopped safely
+  kStopped,     ///< asked to stop (SIGINT / SIGTERM)
+  kNoProgress,  ///< no progress for control.no_progress_timeout
+  kFault,       ///< link lost, robot fault, bad start
 };
 
-/// "goal_reached", "stopped", "no_progress", "fault".
+/// "goal_reached", "goal_reached_with_collisions", "blocked", "stopped", "no_progress", "fault".
 const char* outcomeName(RunOutcome outcome);
 
 /// Figures of one run. Distances in m, times in s. "true" figures need the simulator's truth;
@@ -34,7 +38,12 @@ struct RunSummary {
   double estimate_max_m = -1.0;
   double rms_cross_track_m = 0.0;  ///< after the first convergence
   double max_cross_track_m = 0.0;
-  std::uint64_t collisions = 0;
+  std::uint64_t collisions = 0;         ///< every contact (simulator truth)
+  std::uint64_t collisions_moving = 0;  ///< contacts with the robot moving into them (its fault)
+  std::uint64_t replans = 0;            ///< new plans around a blocked way
+  std::uint64_t detours = 0;            ///< local detours driven
+  double wait_s = 0.0;                  ///< time stopped waiting for the way to clear, s
+  std::uint64_t bumps = 0;              ///< bumper events handled
   double min_clearance_m = -1.0;
   double duration_s = 0.0;  ///< loop clock (simulated time when fast)
   double distance_m = 0.0;  ///< driven (odometry)
@@ -47,6 +56,9 @@ struct RunSummary {
   bool realtime_scheduling = false;  ///< the control thread ran under SCHED_FIFO
   LoopFigures loop;
 };
+
+/// True for the outcomes that are a success (the goal reached cleanly, or a requested stop).
+bool isSuccess(RunOutcome outcome);
 
 /// The summary as a JSON object (one line per key, stable key order).
 std::string toJson(const RunSummary& summary);

@@ -36,8 +36,10 @@ struct RobotState {
   std::array<SonarReading, kNumFrontSonars> sonar{};  ///< front ring, index 0 = +90 deg
   bool motors_enabled = true;
   bool stop_button = false;  ///< latched red STOP button
-  bool stalled = false;      ///< a wheel stall
-  bool bumped = false;       ///< a bumper pressed
+  bool stalled = false;      ///< a wheel stall (pushing against something)
+  bool bumped = false;       ///< a bumper pressed (bump_front || bump_rear)
+  bool bump_front = false;   ///< a front bumper segment pressed
+  bool bump_rear = false;    ///< a rear bumper segment pressed
 };
 
 /// A velocity command in the robot frame.

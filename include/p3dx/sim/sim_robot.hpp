@@ -2,9 +2,15 @@
 /// @file
 /// The physics core of the simulated P3-DX, usable without the robot interface (the ARCOS
 /// emulator drives it with its own clock): true pose, limited velocities, encoders and the
-/// firmware-style odometry, sequential sonar firing, collision counting. Time advances on a
-/// fixed grid of `SimParams::step` from the power-up time, so a run is deterministic for a
-/// seed whatever the pattern of advanceTo() calls; a command takes effect at the next step.
+/// firmware-style odometry, sequential sonar firing, physical contact and collision counting.
+///
+/// Contact is physical: a step that would bring the footprint closer than kContactSkin to
+/// anything (wall, box, disc, person) is cut where it would (bisection of the step's arc), and
+/// the wheels stop; the robot never overlaps anything. Touching (clearance <= kContactDistance)
+/// presses the front or rear bumper by which half of the footprint touches; a cut motion is a
+/// stall (the wheels pushing). People move first in each step and stop short of the robot. Time
+/// advances on a fixed grid of `SimParams::step` from the power-up time, so a run is deterministic
+/// for a seed whatever the pattern of advanceTo() calls; a command takes effect at the next step.
 
 #include <array>
 #include <random>
@@ -25,6 +31,21 @@ struct OdometrySample {
   double omega = 0.0;         ///< rad/s measured by the encoders
   double left_travel = 0.0;   ///< m, accumulated encoder travel of the left wheel
   double right_travel = 0.0;  ///< m, accumulated encoder travel of the right wheel
+};
+
+/// A step is cut this far (m) short of contact.
+inline constexpr double kContactSkin = 0.005;
+/// Clearance (m) at or below which the robot touches something (bumper pressed).
+inline constexpr double kContactDistance = 0.01;
+/// Approach speed (m/s, along the contact normal) above which a contact is the robot's fault.
+inline constexpr double kMovingContactSpeed = 0.05;
+
+/// Bumpers and stall as the firmware reports them: latched over an odometry period (so a touch
+/// between two samples is not lost), renewed with each odometry sample.
+struct ContactFlags {
+  bool bump_front = false;  ///< the front bumper touched something
+  bool bump_rear = false;   ///< the rear bumper touched something
+  bool stalled = false;     ///< the wheels pushed against something (a motion was cut)
 };
 
 /// The simulated robot in its world.
@@ -64,6 +85,11 @@ class SimRobot {
   long sonarFirings() const { return firings_; }
   /// Number of collision events (contact starting), not steps in contact.
   int collisions() const { return collisions_; }
+  /// Collision events during which the robot moved towards what it touched faster than
+  /// kMovingContactSpeed (the robot's fault, not a person walking into it).
+  int collisionsMoving() const { return collisions_moving_; }
+  /// Bumper and stall flags of the latest odometry period.
+  const ContactFlags& contactFlags() const { return flags_sample_; }
   /// True while the footprint touches something.
   bool inContact() const { return in_contact_; }
   /// Smallest footprint clearance seen so far, m (capped at params.clearance_cap).
@@ -76,6 +102,7 @@ class SimRobot {
  private:
   void step();
   void fireSonar();
+  double clearance(const geometry::Pose2& pose, double cap) const;
 
   World world_;
   SimParams params_;
@@ -92,7 +119,12 @@ class SimRobot {
   std::array<robot::SonarReading, robot::kNumFrontSonars> sonar_{};
   long firings_ = 0;
   int collisions_ = 0;
+  int collisions_moving_ = 0;
   bool in_contact_ = false;
+  bool event_moving_ = false;  // the current contact event counted as moving already
+  double clearance_ = 0.0;     // at true_pose_ (capped at max(min_clearance_, kContactDistance))
+  ContactFlags flags_now_;     // latched since the last odometry sample
+  ContactFlags flags_sample_;
   double min_clearance_;
 };
 

@@ -23,6 +23,7 @@ struct SimTruth {
   geometry::Pose2 odometry_world;  ///< odometry pose mapped into the world by the initial pose
   double odometry_drift_m = 0.0;   ///< |true - odometry_world| (position)
   int collisions = 0;              ///< collision events
+  int collisions_moving = 0;       ///< collision events with the robot moving into the contact
   bool in_contact = false;         ///< touching something now
   double min_clearance_m = 0.0;    ///< smallest footprint clearance so far (capped)
 };
@@ -55,6 +56,8 @@ class Simulator final : public robot::RobotInterface {
   geometry::Pose2 truePose() const;
   /// Collision events so far.
   int collisions() const;
+  /// Collision events so far with the robot moving towards what it touched.
+  int collisionsMoving() const;
   /// Smallest footprint clearance so far, m.
   double minClearance() const;
   /// Everything above at once.

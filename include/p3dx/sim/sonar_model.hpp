@@ -26,15 +26,16 @@ struct SonarParams {
   double period = robot::kSonarFiringPeriod;  ///< s between successive firings (one sonar each)
 };
 
-/// Noise-free reading of one sonar at `mount` (robot frame) on a robot at `pose` (world) at
-/// time t: the shortest echoing ray's range, or max_range. Pure and real-time safe.
+/// Noise-free reading of one sonar at `mount` (robot frame) on a robot at `pose` (world), the
+/// people where they are now: the shortest echoing ray's range, or max_range. Pure and real-time
+/// safe.
 double sonarRangeExact(const World& world, const geometry::Pose2& pose,
-                       const geometry::Pose2& mount, double t, const SonarParams& params);
+                       const geometry::Pose2& mount, const SonarParams& params);
 
 /// A noisy reading: sonarRangeExact plus noise and dropout from `rng`, clamped to
 /// [min_range, max_range] (a no-echo reading stays exactly max_range).
 double sonarRangeNoisy(const World& world, const geometry::Pose2& pose,
-                       const geometry::Pose2& mount, double t, const SonarParams& params,
+                       const geometry::Pose2& mount, const SonarParams& params,
                        std::mt19937_64& rng);
 
 }  // namespace p3dx::sim
