@@ -8,3 +8,6 @@ p3dx_add_test(fifth_floor_map_test SOURCES fifth_floor_map_test.cpp LIBS p3dx::m
 # The default law on the planned fifth-floor mission (needs the mission library).
 p3dx_add_test(control_fifth_floor_lap_test SOURCES fifth_floor_lap_test.cpp
   LIBS p3dx::control p3dx::mission p3dx::map TIMEOUT 120)
+# The collision monitor (the stop zone of the avoidance).
+p3dx_add_test(control_collision_monitor_test SOURCES collision_monitor_test.cpp
+  LIBS p3dx::control TIMEOUT 60)

@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// The avoidance step of the control loop: between the tracker's command and the robot. Each
+/// cycle it
+///
+/// 1. feeds the new sonar readings into the local layer (at the localization pose);
+/// 2. keeps the latest return of each sonar in the odometry frame, and hands them, moved into
+///    the robot frame of now, to the collision monitor (the stop zone), which gets the last word
+///    on the command;
+/// 3. counts the time the robot is held by the stop zone while the tracker wants to go on, and
+///    asks for a new plan after `wait_timeout`;
+/// 4. handles a bump: stop, back off a little when the map and the layer say the rear is clear,
+///    mark the place in the layer, go on; `max_bumps` bumps within `bump_radius` end the run.
+///
+/// Real-time safe after construction (no allocation in step()); a cycle costs tens of µs.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "p3dx/avoidance/local_layer.hpp"
+#include "p3dx/control/collision_monitor.hpp"
+#include "p3dx/geometry/pose2.hpp"
+#include "p3dx/map/config_space.hpp"
+#include "p3dx/robot/robot_interface.hpp"
+
+namespace p3dx::avoidance {
+
+/// `avoidance:` in the daemon's configuration.
+struct AvoidanceParams {
+  bool enabled = true;                      ///< false: the sonar reactions of table 1 alone
+  control::CollisionMonitorParams monitor;  ///< stop zone and slowdown
+  LocalLayerParams layer;                   ///< the rolling grid
+  double sonar_max_age = 0.5;               ///< s: older returns are not in the stop zone
+  double wait_timeout = 8.0;                ///< s held by the stop zone before replanning
+  int max_replans = 4;                      ///< replans in a run before `blocked`
+  double backoff_distance = 0.15;           ///< m backed off after a front bump
+  double backoff_speed = 0.1;               ///< m/s
+  int max_bumps = 3;                        ///< bumps within bump_radius that end the run
+  double bump_radius = 0.5;                 ///< m
+};
+
+/// What the guard is doing.
+enum class GuardMode : std::int8_t {
+  kClear,       ///< the command passes (maybe slowed)
+  kWaiting,     ///< held by the stop zone, waiting for the way to clear
+  kReplanDue,   ///< held for wait_timeout: the loop should replan
+  kBackingOff,  ///< after a bump
+  kBumpFault,   ///< too many bumps at one place
+};
+
+/// One cycle's decision.
+struct GuardOutput {
+  robot::VelocityCommand command;
+  GuardMode mode = GuardMode::kClear;
+  control::MonitorState monitor = control::MonitorState::kFree;
+  double travel_to_contact = 1e9;  ///< m along the commanded arc to the nearest return
+  bool bumped = false;             ///< a new bump this cycle
+};
+
+/// The avoidance step. Not thread-safe (the loop thread owns it).
+class Guard {
+ public:
+  /// @param map the static map (explains echoes, tells a clear rear); may be null; must
+  /// outlive the guard.
+  Guard(const AvoidanceParams& params, const map::ConfigSpace* map);
+
+  /// One cycle: `pose` the world pose the controller trusts, `state` the robot's report (odom,
+  /// sonar, bumpers), `now_s` the loop clock, `desired` the tracker's command.
+  GuardOutput step(const geometry::Pose2& pose, const robot::RobotState& state, double now_s,
+                   const robot::VelocityCommand& desired);
+
+  /// The loop has replanned (or decided not to): the wait starts again.
+  void resetWait() { held_since_ = -1.0; }
+
+  const LocalLayer& layer() const { return layer_; }
+  LocalLayer& layer() { return layer_; }
+  const AvoidanceParams& params() const { return params_; }
+  /// Time held by the stop zone so far (s), bumps handled so far.
+  double waitedSeconds() const { return waited_s_; }
+  std::uint64_t bumps() const { return bumps_; }
+
+ private:
+  bool rearClear(const geometry::Pose2& pose, double now_s) const;
+
+  AvoidanceParams params_;
+  const map::ConfigSpace* map_;
+  LocalLayer layer_;
+  std::array<double, robot::kNumFrontSonars> last_stamp_{};
+  // Latest return points of each sonar (axis and two off-axis points), odometry frame.
+  static constexpr int kPointsPerSonar = 3;
+  std::array<Eigen::Vector2d, robot::kNumFrontSonars * kPointsPerSonar> odom_points_{};
+  std::array<bool, robot::kNumFrontSonars> has_return_{};
+  std::array<double, robot::kNumFrontSonars> return_stamp_{};
+  std::array<Eigen::Vector2d, robot::kNumFrontSonars * kPointsPerSonar> robot_points_{};
+  double held_since_ = -1.0;
+  double last_now_ = -1.0;
+  double waited_s_ = 0.0;
+  std::uint64_t bumps_ = 0;
+  bool was_bumped_ = false;
+  bool backing_off_ = false;
+  geometry::Pose2 backoff_start_;
+  double pause_until_ = -1.0;
+  std::vector<Eigen::Vector2d> bump_places_;
+};
+
+}  // namespace p3dx::avoidance

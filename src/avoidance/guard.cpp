@@ -1,0 +1,144 @@
+#include "p3dx/avoidance/guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace p3dx::avoidance {
+
+namespace {
+
+// The robot is held when the tracker asks to go forward and the stop zone says no.
+constexpr double kWantsToMove = 0.02;  // m/s
+// After backing off, a short pause lets the sonars look again before going on.
+constexpr double kBumpPause = 1.0;  // s
+
+}  // namespace
+
+Guard::Guard(const AvoidanceParams& params, const map::ConfigSpace* map)
+    : params_(params), map_(map), layer_(params.layer, map) {
+  last_stamp_.fill(-1.0);
+  return_stamp_.fill(-1.0);
+  bump_places_.reserve(64);
+}
+
+bool Guard::rearClear(const geometry::Pose2& pose, double now_s) const {
+  // Points just behind the rear edge, across the width, for the back-off distance plus a margin.
+  const auto& f = params_.monitor.footprint;
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  for (double x = -f.rear - 0.05; x >= -f.rear - params_.backoff_distance - 0.15; x -= 0.05) {
+    for (double y = -0.5 * f.width; y <= 0.5 * f.width + 1e-9; y += 0.5 * f.width) {
+      const Eigen::Vector2d p(pose.x + c * x - s * y, pose.y + s * x + c * y);
+      if (map_ != nullptr && map_->clearanceAt(p) <= 0.0) return false;
+      if (layer_.occupied(p, now_s)) return false;
+    }
+  }
+  return true;
+}
+
+GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& state, double now_s,
+                        const robot::VelocityCommand& desired) {
+  GuardOutput out;
+  out.command = desired;
+  const double dt = last_now_ < 0.0 ? 0.0 : std::max(0.0, now_s - last_now_);
+  last_now_ = now_s;
+
+  // 1-2. New readings: into the layer (world) and the stop zone's memory (odometry frame).
+  layer_.recenter({pose.x, pose.y});
+  const double off = 0.5 * params_.layer.half_angle;
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    const robot::SonarReading& r = state.sonar[i];
+    if (r.stamp_s < 0.0 || r.stamp_s <= last_stamp_[i]) continue;
+    last_stamp_[i] = r.stamp_s;
+    const geometry::Pose2& mount = robot::kFrontSonarMounts[i];
+    layer_.addReading(geometry::compose(pose, mount), r.range_m, robot::kSonarMaxRange, r.stamp_s);
+    has_return_[i] =
+        std::isfinite(r.range_m) && r.range_m > 0.0 && r.range_m < robot::kSonarMaxRange;
+    return_stamp_[i] = r.stamp_s;
+    if (!has_return_[i]) continue;
+    const double angles[kPointsPerSonar] = {0.0, -off, off};
+    for (int k = 0; k < kPointsPerSonar; ++k) {
+      const double a = mount.theta + angles[k];
+      const geometry::Pose2 p_robot{mount.x + r.range_m * std::cos(a),
+                                    mount.y + r.range_m * std::sin(a), 0.0};
+      const geometry::Pose2 p_odom = geometry::compose(state.odom, p_robot);
+      odom_points_[i * kPointsPerSonar + k] = {p_odom.x, p_odom.y};
+    }
+  }
+  std::size_t n = 0;
+  const double c = std::cos(state.odom.theta);
+  const double s = std::sin(state.odom.theta);
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    if (!has_return_[i] || now_s - return_stamp_[i] > params_.sonar_max_age) continue;
+    for (int k = 0; k < kPointsPerSonar; ++k) {
+      const Eigen::Vector2d d =
+          odom_points_[i * kPointsPerSonar + k] - Eigen::Vector2d(state.odom.x, state.odom.y);
+      robot_points_[n++] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+    }
+  }
+
+  // 4. Bumps: stop, back off if the rear is clear, mark, go on.
+  const bool bumped = state.bumped || state.stalled;
+  if (bumped && !was_bumped_ && !backing_off_) {
+    ++bumps_;
+    out.bumped = true;
+    const double ahead = state.bump_rear ? -(params_.monitor.footprint.rear + 0.05)
+                                         : params_.monitor.footprint.front + 0.05;
+    const Eigen::Vector2d place(pose.x + ahead * std::cos(pose.theta),
+                                pose.y + ahead * std::sin(pose.theta));
+    layer_.markStatic(place, now_s);
+    int near = 0;
+    for (const auto& q : bump_places_) near += (q - place).norm() <= params_.bump_radius ? 1 : 0;
+    if (bump_places_.size() < bump_places_.capacity()) bump_places_.push_back(place);
+    if (near + 1 >= params_.max_bumps) {
+      was_bumped_ = bumped;
+      out.command = {};
+      out.mode = GuardMode::kBumpFault;
+      return out;
+    }
+    if (!state.bump_rear && rearClear(pose, now_s)) {
+      backing_off_ = true;
+      backoff_start_ = state.odom;
+    } else {
+      pause_until_ = now_s + kBumpPause;
+    }
+  }
+  was_bumped_ = bumped;
+  if (backing_off_) {
+    if (geometry::distance(state.odom, backoff_start_) >= params_.backoff_distance ||
+        state.bump_rear) {
+      backing_off_ = false;
+      pause_until_ = now_s + kBumpPause;
+    } else {
+      out.command = {-params_.backoff_speed, 0.0};
+      out.mode = GuardMode::kBackingOff;
+      return out;
+    }
+  }
+  if (now_s < pause_until_) {
+    out.command = {};
+    out.mode = GuardMode::kBackingOff;
+    return out;
+  }
+
+  // The stop zone.
+  const control::MonitorResult m =
+      control::monitorCommand(desired, robot_points_.data(), n, params_.monitor);
+  out.command = m.command;
+  out.monitor = m.state;
+  out.travel_to_contact = m.travel_to_contact;
+
+  // 3. Held by the stop zone while the tracker wants to go on: waiting.
+  const bool held = m.state == control::MonitorState::kStop && desired.v > kWantsToMove;
+  if (held) {
+    if (held_since_ < 0.0) held_since_ = now_s;
+    waited_s_ += dt;
+    out.mode =
+        now_s - held_since_ >= params_.wait_timeout ? GuardMode::kReplanDue : GuardMode::kWaiting;
+  } else {
+    held_since_ = -1.0;
+  }
+  return out;
+}
+
+}  // namespace p3dx::avoidance

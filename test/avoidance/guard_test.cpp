@@ -1,0 +1,112 @@
+// The guard step: the stop zone on real sonar readings, waiting then asking for a replan, bumps.
+
+#include "p3dx/avoidance/guard.hpp"
+
+#include <gtest/gtest.h>
+
+namespace p3dx::avoidance {
+namespace {
+
+// A 20 x 10 m free map.
+map::ConfigSpace openMap() {
+  return map::ConfigSpace(
+      map::OccupancyGrid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree), {});
+}
+
+// The robot at (5, 5) facing +x, every front sonar reading `range` now.
+robot::RobotState stateAt(double now, double front_range) {
+  robot::RobotState s;
+  s.stamp_s = now;
+  s.odom = {0.0, 0.0, 0.0};
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    const bool front = i == 3 || i == 4;
+    s.sonar[i] = {front ? front_range : robot::kSonarMaxRange, now};
+  }
+  return s;
+}
+
+const geometry::Pose2 kPose{5.0, 5.0, 0.0};
+
+TEST(Guard, StopsForAReturnInsideTheStopZoneWaitsThenAsksForAReplan) {
+  const map::ConfigSpace map = openMap();
+  AvoidanceParams p;
+  p.wait_timeout = 3.0;
+  Guard guard(p, &map);
+  // Something 0.25 m ahead of the front sonars (0.2 m of travel): inside the stop zone.
+  GuardOutput out;
+  double t = 0.0;
+  for (; t < 2.0; t += 0.1) {
+    out = guard.step(kPose, stateAt(t, 0.25), t, {0.3, 0.0});
+    ASSERT_DOUBLE_EQ(out.command.v, 0.0) << t;
+  }
+  EXPECT_EQ(out.mode, GuardMode::kWaiting);
+  for (; t < 3.2; t += 0.1) out = guard.step(kPose, stateAt(t, 0.25), t, {0.3, 0.0});
+  EXPECT_EQ(out.mode, GuardMode::kReplanDue);
+  EXPECT_NEAR(guard.waitedSeconds(), 3.1, 0.15);
+  // The unexplained echo is in the local layer.
+  EXPECT_TRUE(guard.layer().occupied({5.0 + 0.166 + 0.25, 5.0}, t));
+  // The way clears: the command passes again.
+  t += 0.1;
+  out = guard.step(kPose, stateAt(t, robot::kSonarMaxRange), t, {0.3, 0.0});
+  EXPECT_EQ(out.mode, GuardMode::kClear);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+}
+
+TEST(Guard, StaleReturnsDoNotStopTheRobot) {
+  AvoidanceParams p;
+  Guard guard(p, nullptr);
+  guard.step(kPose, stateAt(0.0, 0.35), 0.0, {0.3, 0.0});
+  const GuardOutput out = guard.step(kPose, stateAt(0.0, 0.35), 1.0, {0.3, 0.0});
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+}
+
+TEST(Guard, ABumpBacksOffWhenTheRearIsClearThenGoesOnAndRepeatedBumpsAreAFault) {
+  const map::ConfigSpace map = openMap();
+  AvoidanceParams p;
+  p.max_bumps = 2;
+  Guard guard(p, &map);
+  robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  s.bumped = s.bump_front = true;
+  GuardOutput out = guard.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_TRUE(out.bumped);
+  EXPECT_EQ(out.mode, GuardMode::kBackingOff);
+  EXPECT_LT(out.command.v, 0.0);
+  EXPECT_EQ(guard.bumps(), 1u);
+  // Backing off (odometry moving back), then a pause, then the tracker's command again.
+  double t = 0.0, x = 0.0;
+  s.bumped = s.bump_front = false;
+  while (out.mode == GuardMode::kBackingOff && t < 10.0) {
+    t += 0.1;
+    x += 0.1 * out.command.v;
+    s = stateAt(t, robot::kSonarMaxRange);
+    s.odom = {x, 0.0, 0.0};
+    out = guard.step(kPose, s, t, {0.3, 0.0});
+  }
+  EXPECT_NEAR(x, -p.backoff_distance, 0.02);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+  // The place is marked.
+  EXPECT_TRUE(guard.layer().occupied({5.0 + 0.26, 5.0}, t));
+  // A second bump at the same place ends it.
+  s.bumped = s.bump_front = true;
+  out = guard.step(kPose, s, t + 0.1, {0.3, 0.0});
+  EXPECT_EQ(out.mode, GuardMode::kBumpFault);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+}
+
+TEST(Guard, NoBackingOffIntoAWallBehind) {
+  // A wall 0.2 m behind the rear edge.
+  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 0; c < 90; ++c) g.set(c, r, map::CellState::kOccupied);  // x < 4.5
+  }
+  const map::ConfigSpace map(std::move(g), {});
+  Guard guard({}, &map);
+  robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  s.bumped = s.bump_front = true;
+  const GuardOutput out = guard.step({4.8, 5.0, 0.0}, s, 0.0, {0.3, 0.0});
+  EXPECT_EQ(out.mode, GuardMode::kBackingOff);  // stopped, pausing
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+}
+
+}  // namespace
+}  // namespace p3dx::avoidance

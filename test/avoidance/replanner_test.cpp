@@ -1,0 +1,105 @@
+// Replanning on the fifth floor: the north corridor closed by a box -> the other way round.
+
+#include "p3dx/avoidance/replanner.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/map/occupancy_grid.hpp"
+
+namespace p3dx::avoidance {
+namespace {
+
+mission::MissionOptions options() {
+  mission::MissionOptions o;
+  o.min_cell_px = 1;
+  return o;
+}
+
+// The box of the closed-corridor scenario: 0.4 m deep across the whole north corridor at x = 20,
+// as the local layer's cells would hold it (its east face, every 0.1 m).
+std::vector<Eigen::Vector2d> boxFace() {
+  std::vector<Eigen::Vector2d> pts;
+  for (double y = 18.6; y <= 20.41; y += 0.1) pts.emplace_back(20.2, y);
+  return pts;
+}
+
+TEST(Replanner, AClosedNorthCorridorSendsTheRobotTheOtherWayRound) {
+  map::ConfigSpaceParams cs;
+  cs.margin = 0.1;
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options());
+  ReplanRequest req;
+  req.start = {21.2, 19.5, geometry::kPi};  // heading west, stopped before the box
+  req.waypoints = {{20.0, 19.5}, {5.5, 19.5}, {5.5, 12.5}, {5.5, 5.5},
+                   {10.5, 5.5},  {10.5, 7.2}, {10.5, 9.5}};
+  req.obstacles = boxFace();
+  const ReplanResult r = replanner.plan(req);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.dropped, 1u);  // (20, 19.5) lies in the box
+  // The way round: back east along the north corridor and down the east corridor; never past
+  // the box.
+  bool east_corridor = false;
+  for (const auto& s : r.reference) {
+    east_corridor = east_corridor || (s.x > 33.5 && s.y > 8.0 && s.y < 17.0);
+    for (const auto& p : req.obstacles) {
+      ASSERT_GT(std::hypot(s.x - p.x(), s.y - p.y()), 0.3) << "through the box at t = " << s.t;
+    }
+  }
+  EXPECT_TRUE(east_corridor);
+  // It starts with a turn on the spot from west to east.
+  EXPECT_NEAR(r.reference.front().theta, geometry::kPi, 1e-9);
+  EXPECT_NEAR(r.reference.front().x, 21.2, 1e-9);
+  const auto& goal = r.reference.back();
+  EXPECT_NEAR(goal.x, 10.5, 0.05);
+  EXPECT_NEAR(goal.y, 9.5, 0.05);
+  // The box stays in the map for the next replan.
+  int c, row;
+  ASSERT_TRUE(replanner.grid().worldToCell({20.2, 19.5}, c, row));
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kOccupied);
+}
+
+TEST(Replanner, NoWayAtAllIsAnErrorNamingThePlace) {
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), {}, options());
+  ReplanRequest req;
+  req.start = {10.5, 9.0, -geometry::kPi / 2};  // in the lab
+  req.waypoints = {{10.5, 5.5}, {20.0, 5.5}};
+  // The lab door shut.
+  for (double x = 10.0; x <= 11.01; x += 0.1) req.obstacles.emplace_back(x, 6.5);
+  const ReplanResult r = replanner.plan(req);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("(10.50, 9.00)"), std::string::npos) << r.error;
+}
+
+TEST(Replanner, WaypointSamplesFollowTheReference) {
+  trajectory::Trajectory ref;
+  for (int i = 0; i <= 20; ++i) {
+    trajectory::Sample s;
+    s.x = i < 10 ? 0.1 * i : 1.0;
+    s.y = i < 10 ? 0.0 : 0.1 * (i - 10);
+    ref.push_back(s);
+  }
+  const auto idx = waypointSamples(ref, {{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}});
+  ASSERT_EQ(idx.size(), 3u);
+  EXPECT_EQ(idx[0], 0u);
+  EXPECT_EQ(idx[1], 10u);
+  EXPECT_EQ(idx[2], 20u);
+}
+
+TEST(Replanner, PrependTurnAddsATurnOnTheSpot) {
+  trajectory::Trajectory ref(3);
+  for (int i = 0; i < 3; ++i) {
+    ref[i].x = 0.1 * i;
+    ref[i].t = 0.1 * i;
+    ref[i].s = 0.1 * i;
+  }
+  prependTurn(ref, geometry::kPi / 2, 0.8, 0.1);
+  ASSERT_GT(ref.size(), 3u);
+  EXPECT_NEAR(ref.front().theta, geometry::kPi / 2, 1e-12);
+  EXPECT_LT(ref.front().omega, 0.0);  // to heading 0: clockwise
+  for (std::size_t i = 1; i < ref.size(); ++i) EXPECT_GT(ref[i].t, ref[i - 1].t);
+  EXPECT_NEAR(ref.back().x, 0.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace p3dx::avoidance
