@@ -67,6 +67,11 @@ bool ArcosRobot::connectAborted() const {
   return stopping() || (params_.stop_request != nullptr && params_.stop_request->load());
 }
 
+std::string ArcosRobot::lastError() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return diag_.last_error;
+}
+
 robot::Status ArcosRobot::configure() {
   if (thread_.joinable()) return robot::Status::kError;
   std::string error;

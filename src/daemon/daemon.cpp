@@ -179,14 +179,10 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     }
   }
   if (robot->configure() != robot::Status::kOk) {
-    throw DaemonError("robot " + robot->name() + ": configure failed" +
-                      (simulator != nullptr ? ": " + simulator->lastError() : std::string()));
+    throw DaemonError("robot " + robot->name() + ": configure failed: " + robot->lastError());
   }
   if (robot->activate() != robot::Status::kOk) {
-    const std::string why = simulator != nullptr
-                                ? simulator->lastError()
-                                : static_cast<arcos::ArcosRobot&>(*robot).diagnostics().last_error;
-    throw DaemonError("robot " + robot->name() + ": activate failed: " + why);
+    throw DaemonError("robot " + robot->name() + ": activate failed: " + robot->lastError());
   }
 
   // Localization: MCL against the map, inline when fast, on its own thread in real time.

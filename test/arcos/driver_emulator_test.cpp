@@ -315,14 +315,19 @@ TEST(ArcosDriver, SpeaksTcpLikeMobileSim) {
   EXPECT_TRUE(waitFor([&] { return emu.status().closes == 1; }, 0.5));
 }
 
-TEST(ArcosDriver, ActivateFailsWithAMessageWhenTheRobotIsSilent) {
-  Emulator emu;  // a pty nobody answers on (the controller thread is not started)
-  robot::SteadyClock clock;
+/// A quick handshake on the pty of `emu`, which nobody answers (its thread is not started).
+DriverParams silentRobotDriver(Emulator& emu) {
   DriverParams dp = testDriver();
   dp.serial_port = emu.openPty();
   dp.sync_timeout_s = 0.05;
   dp.sync_attempts = 3;
-  ArcosRobot driver(dp, clock);
+  return dp;
+}
+
+TEST(ArcosDriver, ActivateFailsWithAMessageWhenTheRobotIsSilent) {
+  Emulator emu;
+  robot::SteadyClock clock;
+  ArcosRobot driver(silentRobotDriver(emu), clock);
   ASSERT_EQ(driver.configure(), Status::kOk);
   EXPECT_EQ(driver.activate(), Status::kError);
   EXPECT_NE(driver.diagnostics().last_error.find("no answer"), std::string::npos)
@@ -459,6 +464,20 @@ TEST(ArcosDriver, AStopRequestAbandonsTheHandshakeWithinASecond) {
   EXPECT_NE(driver.diagnostics().last_error.find("stop requested"), std::string::npos)
       << driver.diagnostics().last_error;
   EXPECT_EQ(driver.deactivate(), Status::kOk);
+}
+
+// The daemon reads why a robot failed through the interface, without knowing its type.
+TEST(ArcosDriver, TheInterfaceSaysWhyActivateFailed) {
+  Emulator emu;
+  robot::SteadyClock clock;
+  ArcosRobot driver(silentRobotDriver(emu), clock);
+  robot::RobotInterface& robot = driver;
+  EXPECT_EQ(robot.lastError(), "");
+  ASSERT_EQ(robot.configure(), Status::kOk);
+  EXPECT_EQ(robot.activate(), Status::kError);
+  EXPECT_NE(robot.lastError().find("no answer to the SYNC handshake"), std::string::npos)
+      << robot.lastError();
+  EXPECT_EQ(robot.lastError(), driver.diagnostics().last_error);
 }
 
 }  // namespace

@@ -121,6 +121,8 @@ class ArcosRobot final : public robot::RobotInterface {
   robot::Status deactivate() override;
   /// "serial:/dev/ttyUSB0@9600" or "tcp:127.0.0.1:8101".
   std::string name() const override;
+  /// The last connect / link failure (diagnostics().last_error), "" when none.
+  std::string lastError() const override;
 
   /// Counters and identity (copy under the mutex).
   DriverDiagnostics diagnostics() const;

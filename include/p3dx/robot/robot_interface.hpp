@@ -64,6 +64,9 @@ class RobotInterface {
   virtual Status deactivate() = 0;
   /// Short name for logs ("sim", "serial:/dev/ttyUSB0").
   virtual std::string name() const = 0;
+  /// Why the last call failed (configure, activate, a lost link), for the operator; empty when
+  /// nothing failed. May be called from any thread that also calls the lifecycle methods.
+  virtual std::string lastError() const { return {}; }
 };
 
 }  // namespace p3dx::robot

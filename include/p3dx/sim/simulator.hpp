@@ -65,7 +65,7 @@ class Simulator final : public robot::RobotInterface {
   /// The physics core (nullptr before activate()).
   const SimRobot* robot() const { return robot_.get(); }
   /// Last error of configure()/activate(), empty when none.
-  const std::string& lastError() const { return error_; }
+  std::string lastError() const override { return error_; }
 
  private:
   std::optional<map::OccupancyGrid> grid_;
