@@ -87,8 +87,17 @@ Outcome runAndKill(Death how, const std::string& tag) {
 
 class DaemonDeath : public testing::TestWithParam<Death> {};
 
+// AddressSanitizer keeps SIGSEGV for itself in the sanitizer build (its report pre-empts the
+// daemon's handler), so that one case is checked in the plain build only.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsanOwnsSegv = true;
+#else
+constexpr bool kAsanOwnsSegv = false;
+#endif
+
 TEST_P(DaemonDeath, TheRobotGetsAStopWithin300Ms) {
   const Death how = GetParam();
+  if (how == Death::kSegv && kAsanOwnsSegv) GTEST_SKIP() << "ASan build: SIGSEGV is ASan's";
   const std::string tag = std::to_string(static_cast<int>(how));
   const Outcome o = runAndKill(how, tag);
   ASSERT_TRUE(o.moving) << "the daemon never drove the emulator";
