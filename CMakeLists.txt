@@ -36,7 +36,7 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 include(cmake/P3dxHelpers.cmake)
 
 # Modules in dependency order (docs/architecture.md).
-foreach(module geometry map trajectory planning mission robot control avoidance localization sim
+foreach(module io geometry map trajectory planning mission robot control avoidance localization sim
                arcos telemetry report daemon)
   add_subdirectory(src/${module})
 endforeach()

@@ -1,4 +1,4 @@
-foreach(module geometry map trajectory planning mission robot control avoidance localization sim
+foreach(module io geometry map trajectory planning mission robot control avoidance localization sim
                arcos telemetry report daemon)
   add_subdirectory(${module})
 endforeach()

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -22,6 +21,7 @@
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
 #include "p3dx/daemon/run_summary.hpp"
+#include "p3dx/io/files.hpp"
 
 namespace {
 
@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
   } catch (const p3dx::daemon::ConfigError& e) {
     std::cerr << "p3dxd: " << e.what() << "\n";
     return kExitConfig;
+  } catch (const std::exception& e) {
+    std::cerr << "p3dxd: --config " << config_path << ": " << e.what() << "\n";
+    return kExitConfig;
   }
 
   p3dx::daemon::RunOptions options;
@@ -151,17 +154,22 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
 
+  bool written = true;
   if (!summary_path.empty()) {
     const std::filesystem::path parent = std::filesystem::path(summary_path).parent_path();
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-    std::ofstream out(summary_path);
-    out << p3dx::daemon::toJson(summary);
-    if (!out) {
-      std::cerr << "p3dxd: --summary: cannot write '" << summary_path << "'\n";
-      return kExitFailure;
+    try {
+      p3dx::io::writeFileAtomic(summary_path, p3dx::daemon::toJson(summary));
+    } catch (const p3dx::io::FileError& e) {
+      std::cerr << "p3dxd: --summary: " << e.what() << "\n";
+      written = false;
     }
   }
   std::cerr << p3dx::daemon::toHuman(summary);
-  return p3dx::daemon::isSuccess(summary.outcome) ? 0 : kExitFailure;
+  if (!summary.record_error.empty()) {
+    std::cerr << "p3dxd: --record: " << summary.record_error << "\n";
+    written = false;
+  }
+  return p3dx::daemon::isSuccess(summary.outcome) && written ? 0 : kExitFailure;
 }

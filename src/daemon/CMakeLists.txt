@@ -5,4 +5,4 @@ p3dx_add_library(daemon
   PUBLIC_DEPS p3dx::geometry p3dx::robot p3dx::map p3dx::planning p3dx::mission p3dx::trajectory
               p3dx::localization p3dx::control p3dx::sim p3dx::telemetry p3dx::arcos
               Threads::Threads
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS p3dx::io yaml-cpp)

@@ -1,12 +1,12 @@
 #include "p3dx/daemon/config.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "p3dx/arcos/commands.hpp"
+#include "p3dx/io/files.hpp"
 #include "yaml_section.hpp"
 
 namespace p3dx::daemon {
@@ -387,9 +387,19 @@ DaemonConfig defaultConfig() {
 
 DaemonConfig parseConfig(const std::string& yaml_text, const std::string& base_dir,
                          const std::vector<std::string>& overrides) {
+  if (yaml_text.size() > kMaxConfigBytes) {
+    throw ConfigError("config: larger than the limit of " + std::to_string(kMaxConfigBytes) +
+                      " bytes");
+  }
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    // All documents: yaml-cpp's Load reads the first and silently ignores the rest.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    if (docs.size() > 1) {
+      throw ConfigError("config: a second YAML document at line " +
+                        std::to_string(docs[1].Mark().line + 1) + " (a config is one document)");
+    }
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::Exception& e) {
     throw ConfigError("config: YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                       ": " + e.msg);
@@ -401,13 +411,15 @@ DaemonConfig parseConfig(const std::string& yaml_text, const std::string& base_d
 }
 
 DaemonConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("--config: cannot read '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = io::readFile(path, kMaxConfigBytes);
+  } catch (const io::FileError& e) {
+    throw ConfigError(std::string("--config: ") + e.what());
+  }
   const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   try {
-    return parseConfig(text.str(), dir.string(), overrides);
+    return parseConfig(text, dir.string(), overrides);
   } catch (const ConfigError& e) {
     throw ConfigError(path + ": " + e.what());
   }

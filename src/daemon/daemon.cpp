@@ -200,6 +200,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
 
   // Telemetry: LCM (or the caller's publisher) and the --record log, behind one worker.
   auto fanout = std::make_unique<telemetry::FanoutPublisher>();
+  telemetry::LogPublisher* record = nullptr;  // owned by fanout
   try {
     if (options.publisher != nullptr) {
       fanout->add(std::make_unique<BorrowedPublisher>(*options.publisher));
@@ -207,7 +208,9 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
       fanout->add(std::make_unique<telemetry::LcmPublisher>(config.telemetry.lcm_url));
     }
     if (!options.record_path.empty()) {
-      fanout->add(std::make_unique<telemetry::LogPublisher>(options.record_path));
+      auto log = std::make_unique<telemetry::LogPublisher>(options.record_path);
+      record = log.get();
+      fanout->add(std::move(log));
     }
   } catch (const std::exception& e) {
     throw DaemonError(std::string("telemetry: ") + e.what());
@@ -313,6 +316,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     worker->stop();
     summary.telemetry_dropped = worker->dropped();
   }
+  if (record != nullptr && !record->close()) summary.record_error = record->error();
   return summary;
 }
 

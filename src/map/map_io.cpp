@@ -1,13 +1,14 @@
 // Map loading in the ROS map_server / Nav2 convention.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "p3dx/io/files.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::map {
@@ -88,9 +89,18 @@ long long pnmNumber(std::istream& in, const std::string& file, const char* what)
   return v;
 }
 
-GreyImage readPgm(const std::string& file, const LoadOptions& opt) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail(file, "cannot open the image");
+// The file's bytes: a regular file (a FIFO or device is refused without blocking), at most
+// max_bytes.
+std::string readBytes(const std::string& file, std::size_t max_bytes, const char* what) {
+  try {
+    return io::readFile(file, max_bytes);
+  } catch (const io::FileError& e) {
+    throw MapError(std::string(what) + " " + e.what());
+  }
+}
+
+GreyImage readPgm(const std::string& file, const std::string& bytes, const LoadOptions& opt) {
+  std::istringstream in(bytes);
   std::string magic;
   if (!pnmToken(in, magic) || (magic != "P5" && magic != "P2")) {
     fail(file, "not a PGM image (expected P5 or P2)");
@@ -101,27 +111,30 @@ GreyImage readPgm(const std::string& file, const LoadOptions& opt) {
   checkSize(file, w, h, opt);
   if (maxval < 1 || maxval > 65535)
     fail(file, "PGM maxval " + std::to_string(maxval) + " is invalid");
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const std::size_t bpp = maxval < 256 ? 1 : 2;
+  // The declared size must fit in the file before anything is allocated for it: P5 holds
+  // n * bpp pixel bytes, P2 at least one digit and one separator per pixel.
+  const std::streamoff at = in.tellg();
+  const std::size_t left = at < 0 ? 0 : bytes.size() - static_cast<std::size_t>(at);
+  const std::size_t need = magic == "P5" ? n * bpp : 2 * n - 1;
+  if (need > left) {
+    fail(file, "truncated PGM: " + std::to_string(w) + " x " + std::to_string(h) + " px need " +
+                   std::to_string(need) + " pixel bytes, the file has " + std::to_string(left));
+  }
   GreyImage img;
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   img.grey.resize(n);
   auto scale = [maxval](long long v) {
     return static_cast<std::uint8_t>(std::lround(255.0 * static_cast<double>(v) / maxval));
   };
   if (magic == "P5") {
     // The header ends with exactly one whitespace byte, already consumed by pnmToken.
-    const std::size_t bpp = maxval < 256 ? 1 : 2;
-    std::vector<char> raw(n * bpp);
-    in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    if (got != raw.size()) {
-      fail(file, "truncated PGM: " + std::to_string(got) + " of " + std::to_string(raw.size()) +
-                     " pixel bytes");
-    }
+    const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
     for (std::size_t i = 0; i < n; ++i) {
-      long long v = static_cast<unsigned char>(raw[i * bpp]);
-      if (bpp == 2) v = (v << 8) | static_cast<unsigned char>(raw[i * bpp + 1]);
+      long long v = raw[i * bpp];
+      if (bpp == 2) v = (v << 8) | raw[i * bpp + 1];
       if (v > maxval) fail(file, "PGM pixel value " + std::to_string(v) + " exceeds maxval");
       img.grey[i] = scale(v);
     }
@@ -141,30 +154,38 @@ GreyImage readPgm(const std::string& file, const LoadOptions& opt) {
 }
 
 GreyImage readImage(const std::string& file, const LoadOptions& opt) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) fail(file, "no such image file");
+  if (!io::nonRegularKind(file).empty() || !fs::exists(file)) {
+    const std::string kind = io::nonRegularKind(file);
+    fail(file, kind.empty() ? "no such image file" : "is " + kind + ", not an image file");
+  }
+  const std::string bytes = readBytes(file, opt.max_file_bytes, "image");
   const std::string ext = lower(fs::path(file).extension().string());
-  if (ext == ".pgm") return readPgm(file, opt);
+  if (ext == ".pgm") return readPgm(file, bytes, opt);
+  const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() < 24 || u[0] != 0x89 || u[1] != 'P' || u[2] != 'N' || u[3] != 'G') {
+    fail(file, "not a readable image (PGM or PNG expected)");
+  }
   {
-    // Check the size before decoding so an absurd image is refused without allocating it.
-    std::ifstream probe(file, std::ios::binary);
-    char sig[8] = {};
-    probe.read(sig, 8);
-    if (probe.gcount() == 8 && static_cast<unsigned char>(sig[0]) == 0x89 && sig[1] == 'P' &&
-        sig[2] == 'N' && sig[3] == 'G') {
-      unsigned char ihdr[16] = {};
-      probe.read(reinterpret_cast<char*>(ihdr), 16);
-      if (probe.gcount() == 16) {
-        auto be32 = [](const unsigned char* p) {
-          return (static_cast<long long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
-        };
-        checkSize(file, be32(ihdr + 8), be32(ihdr + 12), opt);
-      }
+    // Check the size before decoding so an absurd image is refused without allocating it:
+    // the side limit, and the deflate bound (at most 1032 bytes out per byte in, RFC 1951) on
+    // the smallest raw PNG of that size (1 bit a pixel, one filter byte a row).
+    auto be32 = [](const unsigned char* p) {
+      return (static_cast<long long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
+    };
+    const long long w = be32(u + 16);
+    const long long h = be32(u + 20);
+    checkSize(file, w, h, opt);
+    const long long smallest = h * ((w + 7) / 8 + 1);
+    if (smallest > 1032LL * static_cast<long long>(bytes.size())) {
+      fail(file, "PNG of " + std::to_string(w) + " x " + std::to_string(h) +
+                     " px cannot be held in " + std::to_string(bytes.size()) + " bytes");
     }
   }
   cv::Mat m;
   try {
-    m = cv::imread(file, cv::IMREAD_UNCHANGED);
+    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U,
+                      const_cast<char*>(bytes.data()));  // imdecode only reads it
+    m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     m = cv::Mat();
   }
@@ -207,15 +228,31 @@ T yamlValue(const YAML::Node& root, const std::string& key, const std::string& f
 }
 
 MapMeta readYaml(const std::string& file) {
+  const std::string text = readBytes(file, io::kMaxTextFileBytes, "map YAML");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    fail(file, "cannot open the map YAML");
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      fail(file, "a second YAML document at line " + std::to_string(docs[1].Mark().line + 1) +
+                     " (a map YAML is one document)");
+    }
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::Exception& e) {
     fail(file, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) fail(file, "the map YAML is not a mapping of keys");
+  {
+    // yaml-cpp keeps the first of two equal keys silently; a user means one of them.
+    std::vector<std::string> seen;
+    for (const auto& kv : root) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        fail(file,
+             "duplicate key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) + ")");
+      }
+      seen.push_back(key);
+    }
+  }
   MapMeta m;
   m.image = yamlValue<std::string>(root, "image", file, "a file name");
   m.resolution = yamlValue<double>(root, "resolution", file, "a number");
@@ -284,6 +321,8 @@ CellState classify(const MapMeta& m, std::uint8_t v, std::uint8_t alpha) {
 OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) fail(path, "no such file");
+  const std::string kind = io::nonRegularKind(path);
+  if (!kind.empty()) fail(path, "is " + kind + ", not a map file");
   const fs::path p(path);
   const std::string ext = lower(p.extension().string());
   MapMeta meta;
@@ -319,29 +358,25 @@ void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {
   fs::path yaml(yaml_path);
   fs::path pgm = yaml;
   pgm.replace_extension(".pgm");
-  {
-    std::ofstream out(pgm, std::ios::binary);
-    if (!out) throw MapError(pgm.string() + ": cannot write");
-    out << "P5\n" << grid.width() << " " << grid.height() << "\n255\n";
-    std::vector<char> row(static_cast<std::size_t>(grid.width()));
-    for (int r = 0; r < grid.height(); ++r) {
-      for (int c = 0; c < grid.width(); ++c) {
-        const CellState s = grid.at(c, r);
-        row[c] = static_cast<char>(s == CellState::kFree       ? 254
-                                   : s == CellState::kOccupied ? 0
-                                                               : 205);
-      }
-      out.write(row.data(), static_cast<std::streamsize>(row.size()));
-    }
-    if (!out) throw MapError(pgm.string() + ": write failed");
+  std::string image =
+      "P5\n" + std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
+  image.reserve(image.size() + grid.cells().size());
+  for (const CellState s : grid.cells()) {
+    image.push_back(static_cast<char>(s == CellState::kFree       ? 254
+                                      : s == CellState::kOccupied ? 0
+                                                                  : 205));
   }
-  std::ofstream out(yaml);
-  if (!out) throw MapError(yaml.string() + ": cannot write");
+  std::ostringstream out;
   out.precision(10);
   out << "image: " << pgm.filename().string() << "\nresolution: " << grid.resolution()
       << "\norigin: [" << grid.origin().x << ", " << grid.origin().y << ", " << grid.origin().theta
       << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
-  if (!out) throw MapError(yaml.string() + ": write failed");
+  try {
+    io::writeFileAtomic(pgm.string(), image);
+    io::writeFileAtomic(yaml.string(), out.str());
+  } catch (const io::FileError& e) {
+    throw MapError(e.what());
+  }
 }
 
 }  // namespace p3dx::map

@@ -73,4 +73,4 @@ p3dx_add_library(telemetry
     lcm_subscriber.cpp
     udpm_filter.cpp
     channel_table.cpp
-  PUBLIC_DEPS p3dx::lcmtypes PkgConfig::LCM Threads::Threads)
+  PUBLIC_DEPS p3dx::io p3dx::lcmtypes PkgConfig::LCM Threads::Threads)

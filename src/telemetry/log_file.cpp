@@ -2,6 +2,8 @@
 
 #include "p3dx/telemetry/messages.hpp"
 
+#include <stdio.h>
+
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -48,42 +50,70 @@ bool p3dxMessage(const void* data, std::size_t size) {
 
 }  // namespace
 
-LogWriter::LogWriter(const std::string& path) : header_(kLogHeaderSize) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) {
-    throw std::runtime_error("cannot create log file '" + path + "': " + std::strerror(errno));
+namespace {
+
+io::AtomicWriter createLog(const std::string& path) {
+  try {
+    return io::AtomicWriter(path);
+  } catch (const io::FileError& e) {
+    throw std::runtime_error(std::string("cannot create log file ") + e.what());
   }
 }
 
+}  // namespace
+
+LogWriter::LogWriter(const std::string& path) : file_(createLog(path)), header_(kLogHeaderSize) {}
+
 LogWriter::~LogWriter() {
-  if (file_ != nullptr) std::fclose(file_);
+  close();
 }
 
 bool LogWriter::write(std::int64_t timestamp_us, const std::string& channel, const void* data,
                       std::size_t size) {
-  if (channel.size() > kLogMaxChannelLength || size > kLogMaxDataLength) return false;
+  if (closed_ || channel.size() > kLogMaxChannelLength || size > kLogMaxDataLength) return false;
   std::uint8_t* h = header_.data();
   putU32(h, kLogSyncWord);
   putI64(h + 4, next_event_);
   putI64(h + 12, timestamp_us);
   putU32(h + 20, static_cast<std::uint32_t>(channel.size()));
   putU32(h + 24, static_cast<std::uint32_t>(size));
-  if (std::fwrite(h, 1, kLogHeaderSize, file_) != kLogHeaderSize) return false;
-  if (std::fwrite(channel.data(), 1, channel.size(), file_) != channel.size()) return false;
-  if (size > 0 && std::fwrite(data, 1, size, file_) != size) return false;
+  if (!file_.write(h, kLogHeaderSize) || !file_.write(channel.data(), channel.size())) return false;
+  if (size > 0 && !file_.write(data, size)) return false;
   ++next_event_;
   return true;
 }
 
 bool LogWriter::flush() {
-  return std::fflush(file_) == 0;
+  return !closed_ && file_.flush();
+}
+
+bool LogWriter::close() {
+  if (closed_) return close_error_.empty();
+  closed_ = true;
+  try {
+    file_.commit();
+  } catch (const std::exception& e) {
+    close_error_ = e.what();
+  }
+  return close_error_.empty();
+}
+
+const std::string& LogWriter::error() const noexcept {
+  return close_error_.empty() ? file_.error() : close_error_;
 }
 
 LogReader::LogReader(const std::string& path) {
-  file_ = std::fopen(path.c_str(), "rb");
+  io::Fd fd;
+  try {
+    fd = io::openRegularFile(path);
+  } catch (const io::FileError& e) {
+    throw std::runtime_error(std::string("cannot open log file ") + e.what());
+  }
+  file_ = ::fdopen(fd.get(), "rb");
   if (file_ == nullptr) {
     throw std::runtime_error("cannot open log file '" + path + "': " + std::strerror(errno));
   }
+  fd.release();
 }
 
 LogReader::~LogReader() {
@@ -166,6 +196,16 @@ std::int64_t messageUtime(const void* data, std::size_t size, std::int64_t fallb
 bool LogPublisher::flush() {
   std::lock_guard<std::mutex> lock(mutex_);
   return writer_.flush();
+}
+
+bool LogPublisher::close() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return writer_.close();
+}
+
+std::string LogPublisher::error() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return writer_.error();
 }
 
 std::int64_t wallClockUs() noexcept {

@@ -28,6 +28,8 @@ add_dependencies(daemon_crash_stop_test p3dxd)
 p3dx_add_test(daemon_serial_port_test SOURCES serial_port_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 120)
 add_dependencies(daemon_serial_port_test p3dxd)
+p3dx_add_test(daemon_p3dxd_input_test SOURCES p3dxd_input_test.cpp TIMEOUT 120)
+add_dependencies(daemon_p3dxd_input_test p3dxd)
 # The real udpm transport between processes, inside a private network namespace.
 p3dx_add_test(daemon_udpm_netns_test SOURCES udpm_netns_test.cpp LIBS p3dx_test_support TIMEOUT 120)
 add_dependencies(daemon_udpm_netns_test p3dxd p3spy p3report)

@@ -5,6 +5,7 @@
 /// message names the full key path and the value, e.g.
 /// `control.rate_hz: 500 is out of range [1, 100]`.
 
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -121,13 +122,18 @@ struct DaemonConfig {
   TelemetryConfig telemetry;
 };
 
-/// Parses and validates YAML text. `base_dir` resolves relative paths; each override is
-/// `key.path=value` (value in YAML syntax) applied onto the tree before validation.
+/// Largest configuration accepted, bytes (a real one is a few KB).
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
+
+/// Parses and validates YAML text (one document, at most kMaxConfigBytes). `base_dir` resolves
+/// relative paths; each override is `key.path=value` (value in YAML syntax) applied onto the tree
+/// before validation.
 /// @throws ConfigError naming the key and the value.
 DaemonConfig parseConfig(const std::string& yaml_text, const std::string& base_dir,
                          const std::vector<std::string>& overrides = {});
 
-/// Reads and parses a file (relative paths resolved against its folder).
+/// Reads and parses a file (relative paths resolved against its folder). Only a regular file is
+/// read: a FIFO or a device (/dev/zero) is refused without blocking.
 /// @throws ConfigError for an unreadable file or any parseConfig error.
 DaemonConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 

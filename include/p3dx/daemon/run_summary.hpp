@@ -51,6 +51,7 @@ struct RunSummary {
   std::string localization = "odometry";
   std::string driver = "sim";
   std::uint64_t telemetry_dropped = 0;
+  std::string record_error;  ///< why the --record log could not be written (empty: written)
   std::uint64_t sonar_level1_cycles = 0;
   std::uint64_t sonar_level2_cycles = 0;
   bool realtime_scheduling = false;  ///< the control thread ran under SCHED_FIFO

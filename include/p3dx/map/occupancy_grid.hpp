@@ -79,13 +79,17 @@ struct LoadOptions {
   double default_resolution = 0.05;
   /// Refuse images with more pixels than this on either side (absurd dimensions).
   int max_side_px = 20000;
+  /// Refuse image files larger than this, bytes (a 20000 x 20000 px 8-bit PGM is 400 MB).
+  std::size_t max_file_bytes = 512u * 1024u * 1024u;
 };
 
 /// Loads a map. `path` is a `.yaml` (ROS map_server format: image, resolution, origin, negate,
 /// occupied_thresh, free_thresh, optional mode trinary|scale|raw) or an image (`.pgm` P5/P2,
 /// `.png`); for an image, the `.yaml` of the same stem beside it is used when it exists, else
 /// default_resolution and origin (0, 0, 0) with the map_server default thresholds
-/// (0.65 / 0.196).
+/// (0.65 / 0.196). Only regular files are read (a FIFO or device is refused without blocking);
+/// the YAML is at most 1 MiB, one document, without duplicate keys; an image's declared size
+/// must fit in its file before any pixel is allocated (docs/robustness.md).
 /// @throws MapError with a one-line message naming the file and the problem.
 OccupancyGrid loadMap(const std::string& path, const LoadOptions& options = {});
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "p3dx/io/files.hpp"
 #include "p3dx/telemetry/publisher.hpp"
 
 namespace p3dx::telemetry {
@@ -36,26 +37,40 @@ struct LogEvent {
 };
 
 /// Appends events to an LCM log file. Not thread-safe (LogPublisher adds a lock).
+/// The events go to a temporary beside @p path, renamed onto it by close() (or the destructor)
+/// once every write succeeded (io::AtomicWriter): a full disk never leaves a half log where a
+/// good one was.
 class LogWriter {
  public:
-  /// Creates (truncates) @p path. Throws std::runtime_error naming the path on failure.
+  /// Creates the temporary of @p path. Throws std::runtime_error naming the path on failure.
   explicit LogWriter(const std::string& path);
+  /// close() unless already closed; errors are then only in error().
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
 
-  /// Writes one event with the next event number. Returns false on a write error.
+  /// Writes one event with the next event number. Returns false on a write error (the first
+  /// one stays in error(); later writes are refused).
   bool write(std::int64_t timestamp_us, const std::string& channel, const void* data,
              std::size_t size);
 
   /// Flushes buffered events to the file. Returns false on a write error.
   bool flush();
 
+  /// Flushes, fsyncs and puts the file in place. Returns false (see error()) when any write
+  /// failed: then the target is left as it was.
+  bool close();
+
+  /// The first write error, "<path>: <what>"; empty while all went well.
+  const std::string& error() const noexcept;
+
   /// Number of events written.
   std::int64_t count() const noexcept { return next_event_; }
 
  private:
-  std::FILE* file_ = nullptr;
+  io::AtomicWriter file_;
+  bool closed_ = false;
+  std::string close_error_;
   std::int64_t next_event_ = 0;
   std::vector<std::uint8_t> header_;
 };
@@ -71,7 +86,8 @@ enum class LogStatus {
 /// Reads the events of an LCM log file in order. Never throws after construction.
 class LogReader {
  public:
-  /// Opens @p path. Throws std::runtime_error naming the path when it cannot be opened.
+  /// Opens @p path. Throws std::runtime_error naming the path when it cannot be opened or is
+  /// not a regular file (a FIFO or device is refused without blocking).
   explicit LogReader(const std::string& path);
   ~LogReader();
   LogReader(const LogReader&) = delete;
@@ -121,6 +137,11 @@ class LogPublisher final : public Publisher {
 
   /// Flushes to the file. Returns false on a write error.
   bool flush();
+
+  /// Puts the complete log in place (LogWriter::close). Returns false on any write error,
+  /// described by error().
+  bool close();
+  std::string error();
 
  private:
   std::mutex mutex_;
