@@ -2,11 +2,13 @@
 // Plans a P3-DX mission through the waypoints and writes the reference trajectory as CSV.
 // Every error is one line on stderr with a non-zero exit status and nothing on stdout.
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -17,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "p3dx/geometry/polyline.hpp"
+#include "p3dx/io/files.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/mission/mission.hpp"
@@ -61,28 +64,30 @@ int fail(const std::string& message, int status = 1) {
   return status;
 }
 
-// "value must be > 0" (or >= 0) with the offending text, for CLI11.
-CLI::Validator numberAbove(double lo, bool inclusive) {
+// "value must be a number in (lo, hi]" (or [lo, hi]) with the offending text, for CLI11.
+// The ranges are the P3-DX's (include/p3dx/robot/p3dx_params.hpp) and the daemon
+// configuration's for the same keys (docs/robustness.md), so that no option can make a plan
+// run for minutes and die of bad_alloc.
+CLI::Validator numberIn(double lo, bool lo_inclusive, double hi) {
   return CLI::Validator(
-      [lo, inclusive](std::string& text) -> std::string {
+      [lo, lo_inclusive, hi](std::string& text) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
         const bool parsed = !text.empty() && end == text.c_str() + text.size() && std::isfinite(v);
-        if (parsed && (inclusive ? v >= lo : v > lo)) return {};
-        char msg[128];
-        std::snprintf(msg, sizeof msg, "must be a number %s %g, got '%s'", inclusive ? ">=" : ">",
-                      lo, text.c_str());
+        if (parsed && (lo_inclusive ? v >= lo : v > lo) && v <= hi) return {};
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "must be a number in %s%g, %g], got '%s'",
+                      lo_inclusive ? "[" : "(", lo, hi, text.c_str());
         return msg;
       },
-      inclusive ? "NONNEGATIVE" : "POSITIVE");
+      "NUMBER");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace p3dx;
-  const CLI::Validator positive = numberAbove(0.0, false);
-  const CLI::Validator non_negative = numberAbove(0.0, true);
+  const CLI::Validator positive = numberIn(0.0, false, 1e9);
   CLI::App app{
       "p3plan: plans a Pioneer P3-DX mission through waypoints on an occupancy map and writes "
       "the reference trajectory (t,x,y,theta,v,omega,curvature,s) as CSV on stdout."};
@@ -110,24 +115,28 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
   auto* cell_px = app.add_option("--min-cell", min_cell_px, "quadtree minimum cell side, pixels")
-                      ->check(positive)
+                      ->check(numberIn(0.0, false, 1000.0))
                       ->capture_default_str();
   app.add_option("--min-cell-m", min_cell_m, "quadtree minimum cell side, metres")
       ->check(positive)
       ->excludes(cell_px);
   app.add_option("--margin", margin, "clearance kept beyond the robot radius, m")
-      ->check(non_negative)
+      ->check(numberIn(0.0, true, 2.0))
       ->capture_default_str();
-  app.add_option("--speed", opt.speed, "cruise speed, m/s")->check(positive)->capture_default_str();
+  app.add_option("--speed", opt.speed, "cruise speed, m/s")
+      ->check(numberIn(0.01, true, robot::kMaxVelocity))
+      ->capture_default_str();
   app.add_option("--max-omega", opt.max_omega, "|omega| limit, rad/s")
-      ->check(positive)
+      ->check(numberIn(0.01, true, robot::kMaxOmega))
       ->capture_default_str();
   app.add_option("--max-accel", opt.max_accel, "acceleration limit, m/s^2")
-      ->check(positive)
+      ->check(numberIn(0.01, true, 10.0))
       ->capture_default_str();
-  app.add_option("--dt", opt.dt, "sample period, s")->check(positive)->capture_default_str();
+  app.add_option("--dt", opt.dt, "sample period, s")
+      ->check(numberIn(0.001, true, 1.0))
+      ->capture_default_str();
   app.add_option("--time-limit", opt.ompl_time_limit, "OMPL time limit per leg, s")
-      ->check(positive)
+      ->check(numberIn(0.0, false, 600.0))
       ->capture_default_str();
   app.add_option("--seed", opt.ompl_seed, "OMPL random seed")->capture_default_str();
   app.add_option("--resolution", resolution, "m/px for a bare image without a YAML")
@@ -232,14 +241,18 @@ int main(int argc, char** argv) {
     diag << buf;
   }
 
+  // Every write checked; a file is replaced only whole (docs/robustness.md).
   if (!output_path.empty()) {
-    std::ofstream out(output_path, std::ios::binary);
-    out << csv.str();
-    out.close();
-    if (!out) return fail(output_path + ": cannot write the trajectory");
+    try {
+      io::writeFileAtomic(output_path, csv.str());
+    } catch (const io::FileError& e) {
+      return fail(std::string("cannot write the trajectory: ") + e.what());
+    }
   } else {
-    std::cout << csv.str() << std::flush;
-    if (!std::cout) return fail("cannot write the trajectory to stdout");
+    const std::string text = csv.str();
+    const int err = io::writeAll(STDOUT_FILENO, text.data(), text.size());
+    if (err != 0)
+      return fail(std::string("cannot write the trajectory to stdout: ") + std::strerror(err));
   }
 
   if (!quiet) {

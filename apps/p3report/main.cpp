@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
     std::string damage;
     const int rc = p3dx::report::readRunLog(log_path, run, damage) ? 0 : 2;
     if (rc != 0) std::cerr << "p3report: " << log_path << ": " << damage << '\n';
+    for (const std::string& bad : run.malformed) {
+      std::cerr << "p3report: " << log_path << ": " << bad << "; skipped\n";
+    }
     if (run.states.empty()) {
       std::cerr << "p3report: " << log_path << ": no P3DX_STATE messages"
                 << (rc != 0 ? " before the damage" : "") << "; nothing to plot\n";
@@ -50,7 +53,7 @@ int main(int argc, char** argv) {
     std::cout << run.states.size() << " states, " << run.sonars.size() << " sonar, "
               << run.statuses.size() << " status, " << (run.has_plan ? 1 : 0) << " plan";
     if (run.foreign > 0) std::cout << ", " << run.foreign << " foreign";
-    if (run.undecodable > 0) std::cout << ", " << run.undecodable << " undecodable";
+    if (run.undecodable > 0) std::cout << ", " << run.undecodable << " malformed (skipped)";
     std::cout << '\n';
     if (rc != 0) {
       std::cerr << "p3report: the log is damaged; the figures show what was read before it\n";

@@ -13,9 +13,11 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -110,7 +112,23 @@ std::string defaultSelection(const p3dx::telemetry::ChannelTable& table,
   return names.empty() ? std::string() : names.front();
 }
 
-/// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged.
+/// Flushes stdout; false (and a message on stderr) when a write to it failed, e.g. ENOSPC of
+/// `> /dev/full` (a closed pipe ends p3spy by SIGPIPE).
+bool stdoutWritten() {
+  // errno still holds the failed write's error when the stream went bad on an earlier write.
+  if (std::cout) {
+    errno = 0;
+    std::cout.flush();
+  }
+  if (std::cout) return true;
+  const int err = errno;
+  std::cerr << "p3spy: cannot write to stdout"
+            << (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) << '\n';
+  return false;
+}
+
+/// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged, or 1
+/// when stdout cannot be written.
 int readLog(const std::string& path, const p3dx::telemetry::ChannelFilter* follow,
             p3dx::telemetry::ChannelTable& table) {
   using namespace p3dx::telemetry;
@@ -123,9 +141,10 @@ int readLog(const std::string& path, const p3dx::telemetry::ChannelFilter* follo
       std::cout << p3dx::telemetry::messageJsonLine(event.channel, event.timestamp_us,
                                                     event.data.data(), event.data.size())
                 << '\n';
+      if (!std::cout) break;
     }
   }
-  std::cout.flush();
+  if (!stdoutWritten()) return 1;
   if (status != LogStatus::kEnd) {
     std::cerr << "p3spy: " << path << ": " << reader.error() << '\n';
     return 2;
@@ -137,11 +156,13 @@ int readLog(const std::string& path, const p3dx::telemetry::ChannelFilter* follo
 struct Live {
   p3dx::telemetry::ChannelTable table;
   const p3dx::telemetry::ChannelFilter* follow = nullptr;
+  bool write_failed = false;  ///< stdout could not be written: the run ends with an error
   void onMessage(const std::string& channel, const void* data, std::size_t size,
                  std::int64_t recv_utime) {
     table.add(channel, recv_utime, data, size);
     if (follow && follow->matches(channel)) {
       std::cout << p3dx::telemetry::messageJsonLine(channel, recv_utime, data, size) << std::endl;
+      if (!std::cout) write_failed = true;
     }
   }
 };
@@ -174,7 +195,7 @@ int runLive(const std::string& url, const p3dx::telemetry::ChannelFilter* follow
   std::string selected = wanted_channel;
   const std::int64_t start_us = nowUs();
   std::int64_t next_draw_us = 0;
-  while (g_stop == 0) {
+  while (g_stop == 0 && !live.write_failed) {
     if (duration_s > 0 && nowUs() - start_us >= static_cast<std::int64_t>(duration_s * 1e6)) {
       break;
     }
@@ -210,7 +231,7 @@ int runLive(const std::string& url, const p3dx::telemetry::ChannelFilter* follow
     std::cout << live.table.renderTable(sel, true, nowUs()) << '\n'
               << live.table.renderLatest(sel, terminalWidth());
   }
-  return 0;
+  return stdoutWritten() ? 0 : 1;
 }
 
 }  // namespace
@@ -248,9 +269,10 @@ int main(int argc, char** argv) {
     const int rc = readLog(log_path, follow, table);
     if (!follow) {
       const std::string sel = defaultSelection(table, channel);
-      std::cout << "p3spy  " << log_path << "\n\n"
+      std::cout << "p3spy  " << p3dx::telemetry::printable(log_path) << "\n\n"
                 << table.renderTable(sel, false, 0) << '\n'
                 << table.renderLatest(sel, 100);
+      if (!stdoutWritten()) return 1;
     }
     return rc;
   } catch (const std::exception& e) {

@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "p3dx/io/files.hpp"
 
 namespace p3dx::report {
 namespace {
@@ -184,13 +188,15 @@ void renderMission(const RenderInput& in, const std::string& png_path) {
   text(img, "0", cv::Point(bx - 4, by - 10), 0.45);
   text(img, buf, cv::Point(bx + bar_px - 12, by - 10), 0.45);
 
-  bool written = false;
+  std::vector<std::uint8_t> png;
   try {
-    written = cv::imwrite(png_path, img);
+    if (!cv::imencode(".png", img, png)) png.clear();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(png_path + ": cannot write the render (" + e.msg + ")");
+    throw std::runtime_error(png_path + ": cannot encode the render (" + e.msg + ")");
   }
-  if (!written) throw std::runtime_error(png_path + ": cannot write the render");
+  if (png.empty()) throw std::runtime_error(png_path + ": cannot encode the render");
+  // A full disk or a closed pipe is an error, and never leaves half a PNG (docs/robustness.md).
+  io::writeFileAtomic(png_path, {reinterpret_cast<const char*>(png.data()), png.size()});
 }
 
 }  // namespace p3dx::report

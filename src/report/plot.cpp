@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "p3dx/io/files.hpp"
 
 namespace p3dx::report {
 
@@ -19,7 +23,9 @@ constexpr int kMarginLeft = 86;
 constexpr int kMarginRight = 24;
 constexpr int kMarginTop = 34;
 constexpr int kMarginBottom = 56;
-constexpr int kShift = 4;  // sub-pixel bits of cv::line coordinates
+constexpr int kShift = 4;             // sub-pixel bits of cv::line coordinates
+constexpr double kDashOn = 10.0;      // px drawn of each dash period
+constexpr double kDashPeriod = 16.0;  // px
 const cv::Scalar kBlack(0, 0, 0);
 const cv::Scalar kGrid(225, 225, 225);
 
@@ -43,15 +49,52 @@ cv::Size textSize(const std::string& s, double scale, int thickness = 1) {
   return cv::getTextSize(s, kFont, scale, thickness, &baseline);
 }
 
-/// Draws a dashed or solid segment (ROI pixel coordinates, doubles).
+/// Clips the segment to the rectangle [lo, hi]^2 (Liang-Barsky); false when nothing is left.
+bool clip(double& u0, double& v0, double& u1, double& v1, double u_lo, double v_lo, double u_hi,
+          double v_hi) {
+  const double du = u1 - u0, dv = v1 - v0;
+  double a = 0.0, b = 1.0;
+  const double p[4] = {-du, du, -dv, dv};
+  const double q[4] = {u0 - u_lo, u_hi - u0, v0 - v_lo, v_hi - v0};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+      continue;
+    }
+    const double r = q[i] / p[i];
+    if (p[i] < 0.0) {
+      a = std::max(a, r);
+    } else {
+      b = std::min(b, r);
+    }
+  }
+  if (a > b) return false;
+  const double su = u0, sv = v0;
+  u0 = su + a * du;
+  v0 = sv + a * dv;
+  u1 = su + b * du;
+  v1 = sv + b * dv;
+  return true;
+}
+
+/// Draws a dashed or solid segment (ROI pixel coordinates, doubles). The segment is first
+/// clipped to the image (with a margin for the line width), so the dash loop is bounded by the
+/// panel whatever the data: a point 10^13 px away (one state with a huge utime) made it spin.
 void segment(cv::Mat& img, double u0, double v0, double u1, double v1, const Style& style,
              double& dash_phase) {
+  if (!std::isfinite(u0) || !std::isfinite(v0) || !std::isfinite(u1) || !std::isfinite(v1)) return;
+  const double pad = 2.0 * style.thickness + 2.0;
+  const double len_before = std::hypot(u1 - u0, v1 - v0);
+  if (!clip(u0, v0, u1, v1, -pad, -pad, img.cols + pad, img.rows + pad)) {
+    if (std::isfinite(len_before)) dash_phase = std::fmod(dash_phase + len_before, kDashPeriod);
+    return;
+  }
   if (!style.dashed) {
     cv::line(img, toPoint(u0, v0), toPoint(u1, v1), style.color, style.thickness, cv::LINE_AA,
              kShift);
     return;
   }
-  const double on = 10.0, period = 16.0;
+  const double on = kDashOn, period = kDashPeriod;
   const double len = std::hypot(u1 - u0, v1 - v0);
   double d = 0.0;
   while (d < len) {
@@ -326,11 +369,19 @@ cv::Mat Figure::render() const {
 }
 
 bool Figure::save(const std::string& path) const {
+  std::vector<std::uint8_t> png;
   try {
-    return cv::imwrite(path, render());
+    if (!cv::imencode(".png", render(), png)) return false;
   } catch (const cv::Exception&) {
     return false;
   }
+  // Checked and whole: a full disk is an error, never half a PNG (docs/robustness.md).
+  try {
+    io::writeFileAtomic(path, {reinterpret_cast<const char*>(png.data()), png.size()});
+  } catch (const io::FileError&) {
+    return false;
+  }
+  return true;
 }
 
 cv::Scalar paletteColor(int index) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -171,10 +172,18 @@ bool drawSeries(const RunRecord& run, const std::filesystem::path& out, FigureLo
     bottom.line(t, column(st, [](const auto& s) { return 0.1 * s.danger_level; }),
                 Style{cv::Scalar(0, 0, 200), 1, true}, "danger level x 0.1");
     bottom.autoLimits(0.05, true);
-    double t_lo = t.empty() ? 0.0 : t.front(), t_hi = t.empty() ? 1.0 : t.back();
-    if (!ts.empty()) {
-      t_lo = std::min(t_lo, ts.front());
-      t_hi = std::max(t_hi, ts.back());
+    // The range of the times, not the first and last: one message's utime may be anything.
+    double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo;
+    for (const std::vector<double>& times : {std::cref(t), std::cref(ts)}) {
+      for (double x : times) {
+        if (!std::isfinite(x)) continue;
+        t_lo = std::min(t_lo, x);
+        t_hi = std::max(t_hi, x);
+      }
+    }
+    if (!(t_lo <= t_hi)) {
+      t_lo = 0.0;
+      t_hi = 1.0;
     }
     top.setLimits(t_lo, t_hi, 0.0, std::min(5.2, range_max * 1.1));
     bottom.setXLimits(t_lo, t_hi);

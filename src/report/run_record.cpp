@@ -4,16 +4,27 @@
 #include <utility>
 
 #include "p3dx/telemetry/log_file.hpp"
+#include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
 
 namespace p3dx::report {
 namespace {
 
+// A message with our fingerprint that does not decode (a bad array or string length): counted,
+// described for the first few, skipped; the rest of the log is still read.
+void badMessage(const telemetry::LogEvent& e, const char* type, RunRecord& run) {
+  constexpr std::size_t kDescribed = 3;
+  if (++run.undecodable <= kDescribed) {
+    run.malformed.push_back("event " + std::to_string(e.event_number) + " on " +
+                            telemetry::printable(e.channel) + " is not a valid " + type);
+  }
+}
+
 template <class Msg>
 bool decodeInto(const telemetry::LogEvent& e, std::vector<Msg>& out, RunRecord& run) {
   Msg msg{};
   if (!telemetry::decode(e.data, msg)) {
-    ++run.undecodable;
+    badMessage(e, Msg::getTypeName(), run);
     return false;
   }
   out.push_back(std::move(msg));
@@ -41,7 +52,7 @@ bool readRunLog(const std::string& path, RunRecord& run, std::string& error) {
         run.plan = std::move(plan);
         run.has_plan = true;
       } else {
-        ++run.undecodable;
+        badMessage(e, p3dx::plan_t::getTypeName(), run);
       }
     } else {
       ++run.foreign;

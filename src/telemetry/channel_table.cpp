@@ -121,8 +121,9 @@ std::string ChannelTable::renderTable(const std::string& selected, bool live,
     const ChannelRate r = live ? liveRate(name, now_us) : averageRate(name);
     std::string type = s.type;
     if (s.decode_errors > 0) type += " (bad)";
+    // Channel names come from the network: no control character reaches the terminal.
     std::snprintf(line, sizeof(line), "%c %-24s %-26s %9llu %10.2f %12.2f\n",
-                  name == selected ? '>' : ' ', name.c_str(), type.c_str(),
+                  name == selected ? '>' : ' ', telemetry::printable(name).c_str(), type.c_str(),
                   static_cast<unsigned long long>(s.count), r.hz, r.bytes_per_s / 1024.0);
     out += line;
   }
@@ -133,8 +134,8 @@ std::string ChannelTable::renderTable(const std::string& selected, bool live,
 std::string ChannelTable::renderLatest(const std::string& channel, int width) const {
   const ChannelStats* s = find(channel);
   if (s == nullptr) return "";
-  std::string out =
-      "-- " + channel + " (" + s->type + "), latest of " + std::to_string(s->count) + " --\n";
+  std::string out = "-- " + printable(channel) + " (" + s->type + "), latest of " +
+                    std::to_string(s->count) + " --\n";
   DecodedMessage decoded;
   if (!decodeFields(s->latest.data(), s->latest.size(), decoded)) {
     out += p3dxTypeName(s->latest.data(), s->latest.size()) != nullptr

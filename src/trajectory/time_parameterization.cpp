@@ -51,6 +51,12 @@ void headingChange(const PathCurve& c, int piece, double ua, double ub, double t
 }
 
 Grid buildGrid(const PathCurve& curve, double step) {
+  if (curve.endParam() / step > static_cast<double>(kMaxGridPoints)) {
+    std::ostringstream os;
+    os << "time parameterisation: a " << curve.endParam() << " m path at a " << step
+       << " m grid step exceeds " << kMaxGridPoints << " grid points";
+    throw TrajectoryError(os.str());
+  }
   Grid g;
   g.pts = curve.sample(step);
   const std::size_t n = g.pts.size() - 1;  // intervals
@@ -133,7 +139,16 @@ Profile speedProfile(const Grid& g, const TimingParams& p, double omega_eff) {
 Trajectory sampleProfile(const PathCurve& curve, const Grid& g, const Profile& pr,
                          const TimingParams& p, double omega_eff) {
   const std::size_t n = g.dsigma.size();
+  // Checked before allocating: --dt 1e-6 on a long lap would be billions of samples.
+  const double count = pr.t_end / p.dt + 2.0;
+  if (!(count <= static_cast<double>(kMaxTrajectorySamples))) {
+    std::ostringstream os;
+    os << "time parameterisation: " << pr.t_end << " s at dt " << p.dt << " s is "
+       << static_cast<double>(count) << " samples, more than the cap of " << kMaxTrajectorySamples;
+    throw TrajectoryError(os.str());
+  }
   std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(count));
   for (long k = 0;; ++k) {
     const double tk = static_cast<double>(k) * p.dt;
     if (k > 0 && tk >= pr.t_end - 2e-6) break;  // distinct at 6 decimals

@@ -24,7 +24,9 @@ struct RunRecord {
   bool has_plan = false;
   std::int64_t t0_us = 0;       ///< time origin of the figures (set by readRunLog)
   std::size_t foreign = 0;      ///< messages of other types
-  std::size_t undecodable = 0;  ///< messages of our types that did not decode
+  std::size_t undecodable = 0;  ///< messages of our types that did not decode (skipped)
+  /// The first few of them, "event 41 on P3DX_PLAN is not a valid plan_t" (channel printable).
+  std::vector<std::string> malformed;
 };
 
 /// Reads the log at @p path into @p run; t0_us is the first state or sonar stamp (when there

@@ -38,6 +38,11 @@ std::string fieldsToJson(const std::vector<DecodedField>& fields);
 /// @p text as a JSON string literal (quoted, escaped).
 std::string jsonString(const std::string& text);
 
+/// @p text safe to print on a terminal: every byte outside printable ASCII (control characters
+/// such as ESC, DEL, and bytes >= 0x80) written as \xNN, and a backslash as \\. Channel names
+/// come from the network: an "ESC[2J" in one must not reach the terminal.
+std::string printable(const std::string& text);
+
 /// @p value as a JSON number (shortest round-trip form; null for NaN and infinities).
 std::string jsonNumber(double value);
 

@@ -5,10 +5,18 @@
 /// within max_accel (forward-backward pass over a fine arc-length grid), and in-place turns
 /// (v = 0) at corners where the curve's tangent is discontinuous (pchip's stationary knots).
 
+#include <cstddef>
+
 #include "p3dx/trajectory/path_curve.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
 namespace p3dx::trajectory {
+
+/// Most samples a trajectory may have (28 h at dt = 0.1 s, an 80 MB CSV): a plan that would
+/// need more is refused before anything is allocated for it (docs/robustness.md).
+inline constexpr std::size_t kMaxTrajectorySamples = 1'000'000;
+/// Most points of the fine arc-length grid (200 km of path at the default 0.01 m step).
+inline constexpr std::size_t kMaxGridPoints = 20'000'000;
 
 /// Limits of the time parameterisation, SI.
 struct TimingParams {
@@ -29,7 +37,8 @@ void validate(const TimingParams& params);
 /// ends), so it is consistent with them; |omega| <= max_omega, 0 <= v <= speed, |dv/dt| <=
 /// max_accel between samples; curvature = omega / v where v > 0 (0 in place turns); s is the arc
 /// length travelled.
-/// @throws std::invalid_argument for invalid params; TrajectoryError if the limits cannot be met.
+/// @throws std::invalid_argument for invalid params; TrajectoryError if the limits cannot be met
+/// or the trajectory would exceed kMaxTrajectorySamples (or its grid kMaxGridPoints).
 Trajectory timeParameterize(const PathCurve& curve, const TimingParams& params);
 
 }  // namespace p3dx::trajectory
