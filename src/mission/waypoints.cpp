@@ -4,12 +4,14 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "p3dx/io/files.hpp"
 
 namespace p3dx::mission {
 namespace {
@@ -26,9 +28,17 @@ bool parseNumber(const std::string& token, double& value) {
 }  // namespace
 
 std::vector<Eigen::Vector2d> readWaypoints(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open waypoints file");
+  // A regular file of at most 1 MiB (a FIFO or /dev/zero is refused without blocking), at most
+  // kMaxWaypoints points (docs/robustness.md).
+  std::string text;
+  try {
+    text = io::readFile(path, io::kMaxTextFileBytes);
+  } catch (const io::FileError& e) {
+    throw std::runtime_error(std::string(e.what()) + " (cannot open the waypoints file)");
+  }
+  std::istringstream in(text);
   std::vector<Eigen::Vector2d> out;
+  int previous_line = 0;
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -49,9 +59,22 @@ std::vector<Eigen::Vector2d> readWaypoints(const std::string& path) {
       throw std::runtime_error(path + ":" + std::to_string(line_no) +
                                ": expected 'x y' (two numbers, metres), got '" + shown + "'");
     }
-    out.emplace_back(x, y);
+    const Eigen::Vector2d p(x, y);
+    if (out.size() == kMaxWaypoints) {
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": more than " +
+                               std::to_string(kMaxWaypoints) + " waypoints");
+    }
+    // A leg of zero length cannot be interpolated ("fewer than two distinct knots").
+    if (!out.empty() && (p - out.back()).norm() < kMinWaypointSpacing) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", x, y);
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": waypoint " + buf +
+                               " repeats the one on line " + std::to_string(previous_line) +
+                               " (consecutive waypoints must differ)");
+    }
+    out.push_back(p);
+    previous_line = line_no;
   }
-  if (in.bad()) throw std::runtime_error(path + ": read error");
   if (out.size() < 2) {
     throw std::runtime_error(path + ": " + std::to_string(out.size()) +
                              " waypoint(s), a mission needs at least 2");

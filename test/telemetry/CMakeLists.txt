@@ -17,7 +17,8 @@ target_link_libraries(p3dx_fake_run PRIVATE p3dx::telemetry p3dx_warnings)
 p3dx_add_test(telemetry_tools_test SOURCES tools_test.cpp LIBS p3dx::telemetry p3dx_test_support
               TIMEOUT 120)
 add_dependencies(telemetry_tools_test p3spy p3report p3dx_fake_run)
-p3dx_add_test(telemetry_tools_hostile_test SOURCES tools_hostile_test.cpp LIBS p3dx::telemetry
+p3dx_add_test(telemetry_tools_hostile_test SOURCES tools_hostile_test.cpp
+              LIBS p3dx::telemetry p3dx_test_support
               TIMEOUT 300)
 add_dependencies(telemetry_tools_hostile_test p3spy p3report)
 
