@@ -97,8 +97,7 @@ TEST(ToolsHostile, MalformedMessagesAreSkippedAndNamed) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("40 states"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2 malformed (skipped)"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("event 41 on P3DX_PLAN is not a valid plan_t"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("event 41 on P3DX_PLAN is not a valid plan_t"), std::string::npos) << r.err;
   const auto spy = runTool(kP3spy + " --log " + path);
   EXPECT_EQ(spy.status, 0) << spy.err;
   EXPECT_NE(spy.out.find("p3dx.plan_t (bad)"), std::string::npos) << spy.out;
