@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::map {
@@ -11,22 +13,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class MapIoTest : public ::testing::Test {
+class MapIoTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("p3dx_map_io_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& content) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
+  MapIoTest() : TempDirTest("p3dx_map_io_") {}
   // A 4 x 1 P5 image with the given grey values.
   std::string pgm4(const std::string& name, unsigned char a, unsigned char b, unsigned char c,
                    unsigned char d) {
@@ -40,8 +29,6 @@ class MapIoTest : public ::testing::Test {
   std::string yaml(const std::string& name, const std::string& image, const std::string& extra) {
     return write(name, "image: " + image + "\nresolution: 0.1\norigin: [1.0, 2.0, 0.0]\n" + extra);
   }
-
-  fs::path dir_;
 };
 
 std::string messageOf(const std::string& path) {

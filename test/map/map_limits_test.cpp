@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::map {
@@ -17,22 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class MapLimits : public ::testing::Test {
+class MapLimits : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("p3dx_map_limits_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& content) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-  fs::path dir_;
+  MapLimits() : TempDirTest("p3dx_map_limits_") {}
 };
 
 std::string messageOf(const std::string& path) {
