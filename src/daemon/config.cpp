@@ -7,6 +7,7 @@
 
 #include "p3dx/arcos/commands.hpp"
 #include "p3dx/io/files.hpp"
+#include "p3dx/robot/p3dx_params.hpp"
 #include "yaml_section.hpp"
 
 namespace p3dx::daemon {
@@ -70,8 +71,8 @@ std::string resolvePath(Section& s, const std::string& key, const std::string& b
 }
 
 void readLimits(Section s, control::VelocityLimits& c) {
-  s.number("v_max", c.v_max, 0.01, 2.2);
-  s.number("omega_max", c.omega_max, 0.01, 8.7);
+  s.number("v_max", c.v_max, 0.01, robot::kMaxVelocity);
+  s.number("omega_max", c.omega_max, 0.01, robot::kMaxOmega);
   s.number("accel_max", c.accel_max, 0.01, 10.0);
   s.number("alpha_max", c.alpha_max, 0.01, 50.0);
   s.flag("preserve_curvature", c.preserve_curvature);
@@ -82,7 +83,7 @@ void readPosture(Section s, control::PostureParams& p) {
   s.number("k_rho", p.k_rho, 0.001, 100.0);
   s.number("k_alpha", p.k_alpha, 0.001, 100.0);
   s.number("k_phi", p.k_phi, 0.0, 100.0);
-  s.number("v_max", p.v_max, 0.01, 2.2);
+  s.number("v_max", p.v_max, 0.01, robot::kMaxVelocity);
   s.flag("allow_reverse", p.allow_reverse);
   s.number("position_tolerance", p.position_tolerance, 0.0, 1.0);
   s.number("heading_gain", p.heading_gain, 0.0, 100.0);
@@ -95,7 +96,7 @@ void readPosture(Section s, control::PostureParams& p) {
 
 void readControl(Section s, ControlConfig& c) {
   s.number("rate_hz", c.rate_hz, 1, 100);
-  s.number("v_ref", c.v_ref, 0.01, 2.2);
+  s.number("v_ref", c.v_ref, 0.01, robot::kMaxVelocity);
   control::TrackingLawParams& law = c.law;
   s.number("b", law.b, 1e-6, 1000.0);
   s.number("xi", law.xi, 1e-6, 0.999999);
@@ -143,7 +144,7 @@ void readPlanner(Section s, mission::MissionOptions& m, map::ConfigSpaceParams& 
   int seed = static_cast<int>(m.ompl_seed);
   s.integer("ompl_seed", seed, 0, 2000000000);
   m.ompl_seed = static_cast<unsigned>(seed);
-  s.number("max_omega", m.max_omega, 0.01, 8.7);
+  s.number("max_omega", m.max_omega, 0.01, robot::kMaxOmega);
   s.number("max_accel", m.max_accel, 0.01, 10.0);
   s.number("dt", m.dt, 0.001, 1.0);
   s.number("margin", cs.margin, 0.0, 2.0);

@@ -6,17 +6,6 @@
 
 namespace p3dx::daemon {
 
-namespace {
-
-control::Twist toTwist(const robot::VelocityCommand& c) {
-  return {c.v, c.omega};
-}
-robot::VelocityCommand toCommand(const control::Twist& t) {
-  return {t.v, t.omega};
-}
-
-}  // namespace
-
 Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d& goal,
                  const ControlConfig& control, const SonarConfig& sonar, double period_s)
     : reference_(reference), goal_(goal), control_(control), sonar_(sonar), period_s_(period_s) {
@@ -159,11 +148,9 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   if (phase_ != TrackPhase::kDone) desired.omega += out.sonar_adjust;
 
   // (7) Limits on v, omega and their rates of change.
-  const control::Twist limited =
-      phase_ == TrackPhase::kDone
-          ? control::Twist{}
-          : control::applyLimits(desired, toTwist(last_command_), period_s_, control_.limits);
-  out.command = toCommand(limited);
+  out.command = phase_ == TrackPhase::kDone
+                    ? robot::VelocityCommand{}
+                    : control::applyLimits(desired, last_command_, period_s_, control_.limits);
   last_command_ = out.command;
   return out;
 }

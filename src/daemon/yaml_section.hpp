@@ -9,7 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/config_error.hpp"
 
 namespace p3dx::daemon::detail {
 

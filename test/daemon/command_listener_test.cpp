@@ -186,6 +186,7 @@ class StoppingRobot final : public robot::RobotInterface {
   }
   robot::Status deactivate() override { return robot::Status::kOk; }
   std::string name() const override { return "stopping"; }
+  std::string lastError() const override { return ""; }
 
   std::vector<robot::VelocityCommand> commands;
   std::size_t reads = 0;

@@ -57,6 +57,7 @@ class FakeRobot final : public robot::RobotInterface {
   }
   robot::Status deactivate() override { return robot::Status::kOk; }
   std::string name() const override { return "fake"; }
+  std::string lastError() const override { return ""; }
 
   const geometry::Pose2& pose() const { return pose_; }
   std::vector<double> reads, command_times;

@@ -1,14 +1,13 @@
 #pragma once
 /// @file
-/// A velocity command of a unicycle / differential-drive robot in its own frame.
+/// The control module's name for the velocity command it computes: the robot's own
+/// robot::VelocityCommand (one type, so a command goes to RobotInterface::write unconverted).
+
+#include "p3dx/robot/velocity_command.hpp"
 
 namespace p3dx::control {
 
-/// Forward and yaw velocity (robot frame). The control module's own type so that it does not
-/// depend on the robot module; it maps 1:1 onto robot::VelocityCommand.
-struct Twist {
-  double v = 0.0;      ///< m/s, + forward
-  double omega = 0.0;  ///< rad/s, + counter-clockwise (turning left)
-};
+/// Forward and yaw velocity (robot frame): v m/s, + forward; omega rad/s, + counter-clockwise.
+using Twist = robot::VelocityCommand;
 
 }  // namespace p3dx::control

@@ -7,7 +7,6 @@
 
 #include <cstddef>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +15,7 @@
 #include "p3dx/control/posture_regulation.hpp"
 #include "p3dx/control/sonar_reaction.hpp"
 #include "p3dx/control/tracking_law.hpp"
+#include "p3dx/daemon/config_error.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/config_space.hpp"
@@ -23,12 +23,6 @@
 #include "p3dx/sim/sim_params.hpp"
 
 namespace p3dx::daemon {
-
-/// A configuration problem; what() is one line naming the key path and the value.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Which robot the loop drives.
 enum class DriverKind { kSim, kSerial, kTcp };

@@ -11,6 +11,7 @@
 
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
+#include "p3dx/robot/velocity_command.hpp"
 
 namespace p3dx::robot {
 
@@ -40,12 +41,6 @@ struct RobotState {
   bool bumped = false;       ///< a bumper pressed (bump_front || bump_rear)
   bool bump_front = false;   ///< a front bumper segment pressed
   bool bump_rear = false;    ///< a rear bumper segment pressed
-};
-
-/// A velocity command in the robot frame.
-struct VelocityCommand {
-  double v = 0.0;      ///< m/s
-  double omega = 0.0;  ///< rad/s, + counter-clockwise
 };
 
 /// The robot. Lifecycle: configure -> activate -> (read/write)* -> deactivate.

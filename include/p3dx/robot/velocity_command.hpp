@@ -1,0 +1,14 @@
+#pragma once
+/// @file
+/// The one velocity command of the project: what the control module computes and what a robot
+/// (robot::RobotInterface::write) executes.
+
+namespace p3dx::robot {
+
+/// Forward and yaw velocity in the robot frame.
+struct VelocityCommand {
+  double v = 0.0;      ///< m/s, + forward
+  double omega = 0.0;  ///< rad/s, + counter-clockwise (turning left)
+};
+
+}  // namespace p3dx::robot
