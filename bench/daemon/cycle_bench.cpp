@@ -4,16 +4,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
-#include "p3dx/daemon/tracker.hpp"
 
 namespace {
 
 void BM_TrackerCycle(benchmark::State& state) {
   const auto config = p3dx::daemon::loadConfig(std::string(P3DX_SOURCE_DIR) + "/config/lab.yaml");
   const p3dx::daemon::Mission mission = p3dx::daemon::prepareMission(config);
-  std::optional<p3dx::daemon::Tracker> tracker;
+  std::optional<p3dx::control::Tracker> tracker;
   auto make = [&] {
     tracker.emplace(mission.reference, mission.goal, config.control, config.sonar,
                     1.0 / config.control.rate_hz);

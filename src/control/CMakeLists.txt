@@ -1,6 +1,7 @@
-# Control maths: tracking laws, nearest point, sonar reactions, posture regulation, limits.
-# Uses trajectory::Sample and the P3-DX sonar angles (robot/p3dx_params.hpp).
+# Control: tracking laws, nearest point, sonar reactions, posture regulation, limits, the
+# collision monitor, and the tracker composing them per cycle (it uses the robot's state and
+# command types).
 p3dx_add_library(control
   SOURCES tracking_law.cpp posture_regulation.cpp nearest_point.cpp sonar_reaction.cpp limits.cpp
-          collision_monitor.cpp
+          collision_monitor.cpp tracker.cpp
   PUBLIC_DEPS p3dx::geometry p3dx::robot p3dx::trajectory)

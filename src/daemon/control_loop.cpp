@@ -27,7 +27,8 @@ const trajectory::Trajectory& requireParts(const LoopWiring& w) {
 // Telemetry snapshot of one cycle.
 p3dx::state_t makeState(double now, const robot::RobotState& rs, const geometry::Pose2& odom_world,
                         const geometry::Pose2& pose, const GroundTruth* truth,
-                        const localization::LocalizationSnapshot* est, const TrackOutput& out) {
+                        const localization::LocalizationSnapshot* est,
+                        const control::TrackOutput& out) {
   p3dx::state_t m{};
   m.utime = toUtime(now);
   m.odom_x = odom_world.x;
@@ -69,7 +70,7 @@ p3dx::state_t makeState(double now, const robot::RobotState& rs, const geometry:
   return m;
 }
 
-p3dx::sonar_t makeSonar(double now, const robot::RobotState& rs, const TrackOutput& out) {
+p3dx::sonar_t makeSonar(double now, const robot::RobotState& rs, const control::TrackOutput& out) {
   p3dx::sonar_t m{};
   m.utime = toUtime(now);
   for (int i = 0; i < robot::kNumFrontSonars; ++i) {
@@ -103,7 +104,7 @@ RunSummary ControlLoop::run() {
   robot::RobotInterface& robot = *w_.robot;
 
   robot::RobotState state;
-  TrackOutput out;
+  control::TrackOutput out;
   out.ref = w_.reference->front();
   const double start = clock.now();
   double deadline = start;
@@ -231,7 +232,7 @@ RunSummary ControlLoop::run() {
         cross_track = -std::sin(out.ref.theta) * (truth.x - out.ref.x) +
                       std::cos(out.ref.theta) * (truth.y - out.ref.y);
       }
-      if (converged && out.phase == TrackPhase::kTracking) {
+      if (converged && out.phase == control::TrackPhase::kTracking) {
         ct_sq += cross_track * cross_track;
         ct_max = std::max(ct_max, std::fabs(cross_track));
         ++ct_n;
@@ -243,7 +244,7 @@ RunSummary ControlLoop::run() {
         w_.telemetry->offer(makeSonar(wake, state, out));
       }
 
-      if (out.phase == TrackPhase::kDone) {
+      if (out.phase == control::TrackPhase::kDone) {
         safeStop();
         sum.outcome = RunOutcome::kGoalReached;
         mode = p3dx::status_t::MODE_DONE;
@@ -252,7 +253,7 @@ RunSummary ControlLoop::run() {
         // Progress: arc length along the reference, then (regulating) the distance to the goal
         // shrinking. A turn on the spot is short; it is not progress, nor a failure.
         const double total = w_.reference->back().s;
-        const double metric = out.phase == TrackPhase::kRegulating
+        const double metric = out.phase == control::TrackPhase::kRegulating
                                   ? total + 10.0 - out.goal_distance
                                   : out.progress * total;
         if (metric > best_progress + 0.05) {

@@ -3,6 +3,8 @@ p3dx_add_test(control_test
           posture_regulation_test.cpp
   LIBS p3dx::control
   TIMEOUT 60)
+# The tracker's composition of the control functions (corners, the ramp, the end of the run).
+p3dx_add_test(control_tracker_test SOURCES tracker_test.cpp LIBS p3dx::control TIMEOUT 60)
 # The project's maps as the map module reads them (maps/ belongs to the control engineer).
 p3dx_add_test(fifth_floor_map_test SOURCES fifth_floor_map_test.cpp LIBS p3dx::map TIMEOUT 60)
 # The default law on the planned fifth-floor mission (needs the mission library).

@@ -1,9 +1,10 @@
 p3dx_add_test(daemon_config_test SOURCES config_test.cpp LIBS p3dx::daemon)
-p3dx_add_test(daemon_tracker_test SOURCES tracker_test.cpp LIBS p3dx::daemon)
+p3dx_add_test(daemon_loop_stats_test SOURCES loop_stats_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
 p3dx_add_test(daemon_lap_test SOURCES lap_test.cpp LIBS p3dx::daemon)
-p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp LIBS p3dx::daemon)
+p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp
+              LIBS p3dx::daemon p3dx_test_support)
 # The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).
 p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
               LIBS p3dx::daemon Threads::Threads)

@@ -20,6 +20,7 @@
 #include "p3dx/telemetry/lcm_subscriber.hpp"
 #include "p3dx/telemetry/memory_publisher.hpp"
 #include "p3dx/telemetry/message_json.hpp"
+#include "support/fake_robot.hpp"
 
 namespace p3dx::daemon {
 namespace {
@@ -153,52 +154,6 @@ TEST(CommandMessage, P3spyTablesDecodeIt) {
   EXPECT_EQ(telemetry::fieldsToJson(m.fields), R"({"utime":42,"command":2,"reason":"test"})");
 }
 
-// A robot on a straight line along +x that, at its Nth read, sends CMD_STOP and waits until the
-// listener has handled it: the stop lands mid-run at a known cycle.
-class StoppingRobot final : public robot::RobotInterface {
- public:
-  StoppingRobot(robot::ManualClock& clock, lcm::LCM& lcm, const std::atomic<bool>& handled,
-                std::size_t stop_at_read)
-      : clock_(clock), lcm_(lcm), handled_(handled), stop_at_read_(stop_at_read) {}
-  robot::Status configure() override { return robot::Status::kOk; }
-  robot::Status activate() override { return robot::Status::kOk; }
-  robot::Status read(robot::RobotState& state) override {
-    const double t = clock_.now();
-    x_ += v_ * (t - last_t_);
-    last_t_ = t;
-    if (++reads == stop_at_read_) {
-      sendCommand(lcm_, p3dx::command_t::CMD_STOP, "mid-run");
-      // Bounded wait (no timing assertion: the test fails on the outcome if it never came).
-      for (int i = 0; i < 5000 && !handled_.load(); ++i) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-    }
-    state.stamp_s = t;
-    state.odom = {x_, 0.0, 0.0};
-    state.v = v_;
-    for (auto& s : state.sonar) s = {robot::kSonarMaxRange, t};
-    return robot::Status::kOk;
-  }
-  robot::Status write(const robot::VelocityCommand& c) override {
-    commands.push_back(c);
-    v_ = c.v;
-    return robot::Status::kOk;
-  }
-  robot::Status deactivate() override { return robot::Status::kOk; }
-  std::string name() const override { return "stopping"; }
-  std::string lastError() const override { return ""; }
-
-  std::vector<robot::VelocityCommand> commands;
-  std::size_t reads = 0;
-
- private:
-  robot::ManualClock& clock_;
-  lcm::LCM& lcm_;
-  const std::atomic<bool>& handled_;
-  std::size_t stop_at_read_;
-  double x_ = 0.0, v_ = 0.0, last_t_ = 0.0;
-};
-
 TEST(ControlLoopCommands, AStopMidRunStopsTheRobotOnTheNextCycle) {
   lcm::LCM lcm("memq://");
   ASSERT_TRUE(lcm.good());
@@ -208,8 +163,18 @@ TEST(ControlLoopCommands, AStopMidRunStopsTheRobotOnTheNextCycle) {
   CommandListener listener(lcm, h);
   listener.start();
 
-  robot::ManualClock clock;
-  StoppingRobot robot(clock, lcm, command_stop, 20);
+  // At its 20th read the robot sends CMD_STOP and waits until the listener has handled it: the
+  // stop lands mid-run at a known cycle.
+  test::TestClock clock;
+  test::FakeRobot robot(clock);
+  robot.on_read = [&lcm, &command_stop](std::size_t read) {
+    if (read != 20) return;
+    sendCommand(lcm, p3dx::command_t::CMD_STOP, "mid-run");
+    // Bounded wait (no timing assertion: the test fails on the outcome if it never came).
+    for (int i = 0; i < 5000 && !command_stop.load(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  };
   trajectory::Trajectory reference;  // 10 m along +x at 0.3 m/s
   for (int i = 0; i <= 333; ++i) {
     trajectory::Sample s;
@@ -233,7 +198,7 @@ TEST(ControlLoopCommands, AStopMidRunStopsTheRobotOnTheNextCycle) {
   EXPECT_EQ(s.fault, "stop requested by command");
   EXPECT_EQ(listener.stats().stop_requests, 1u);
   // 20 cycles driven (the 20th still commands motion), then the stop: v = 0, omega = 0.
-  ASSERT_EQ(robot.reads, 20u);
+  ASSERT_EQ(robot.reads.size(), 20u);
   ASSERT_EQ(robot.commands.size(), 21u);
   EXPECT_GT(robot.commands[19].v, 0.0);
   EXPECT_EQ(robot.commands.back().v, 0.0);

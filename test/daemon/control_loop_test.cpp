@@ -11,84 +11,13 @@
 #include "p3dx/telemetry/memory_publisher.hpp"
 #include "p3dx/telemetry/telemetry_worker.hpp"
 #include "support/blocking_publisher.hpp"
+#include "support/fake_robot.hpp"
 
 namespace p3dx::daemon {
 namespace {
 
-// Simulated time that also moves when the fake robot "computes".
-class TestClock final : public robot::Clock {
- public:
-  double now() const override { return now_; }
-  void sleepUntil(double t) override {
-    if (t > now_) now_ = t;
-  }
-  void advance(double dt) { now_ += dt; }
-
- private:
-  double now_ = 0.0;
-};
-
-// An exact unicycle with scriptable faults; odometry = truth (odometry frame at the start).
-class FakeRobot final : public robot::RobotInterface {
- public:
-  explicit FakeRobot(TestClock& clock) : clock_(clock) {}
-  robot::Status configure() override { return robot::Status::kOk; }
-  robot::Status activate() override { return robot::Status::kOk; }
-  robot::Status read(robot::RobotState& state) override {
-    integrate();
-    reads.push_back(clock_.now());
-    if (reads.size() == slow_cycle) clock_.advance(slow_seconds);  // an expensive cycle
-    const double t = clock_.now();
-    if (t >= fail_from && t < fail_until) return robot::Status::kError;
-    state.stamp_s = t;
-    state.odom = pose_;
-    state.v = cmd_.v;
-    state.omega = cmd_.omega;
-    state.bumped = t >= bump_at;
-    for (auto& s : state.sonar) s = {robot::kSonarMaxRange, t};
-    return robot::Status::kOk;
-  }
-  robot::Status write(const robot::VelocityCommand& c) override {
-    integrate();
-    commands.push_back(c);
-    command_times.push_back(clock_.now());
-    if (!frozen) cmd_ = c;
-    return robot::Status::kOk;
-  }
-  robot::Status deactivate() override { return robot::Status::kOk; }
-  std::string name() const override { return "fake"; }
-  std::string lastError() const override { return ""; }
-
-  const geometry::Pose2& pose() const { return pose_; }
-  std::vector<double> reads, command_times;
-  std::vector<robot::VelocityCommand> commands;
-  std::size_t slow_cycle = 0;  // 1-based read index that takes slow_seconds
-  double slow_seconds = 0.0;
-  double fail_from = 1e9, fail_until = 1e9;
-  double bump_at = 1e9;
-  bool frozen = false;  // ignores commands (a stuck robot)
-
- private:
-  void integrate() {
-    const double dt = clock_.now() - last_t_;
-    last_t_ = clock_.now();
-    if (dt <= 0.0) return;
-    const double th = pose_.theta;
-    if (std::fabs(cmd_.omega) < 1e-9) {
-      pose_.x += cmd_.v * dt * std::cos(th);
-      pose_.y += cmd_.v * dt * std::sin(th);
-    } else {
-      const double r = cmd_.v / cmd_.omega;
-      pose_.theta = geometry::wrapAngle(th + cmd_.omega * dt);
-      pose_.x += r * (std::sin(th + cmd_.omega * dt) - std::sin(th));
-      pose_.y -= r * (std::cos(th + cmd_.omega * dt) - std::cos(th));
-    }
-  }
-  TestClock& clock_;
-  geometry::Pose2 pose_;
-  robot::VelocityCommand cmd_;
-  double last_t_ = 0.0;
-};
+using test::FakeRobot;
+using test::TestClock;
 
 // A straight 3 m reference along +x from (1, 2).
 trajectory::Trajectory line() {

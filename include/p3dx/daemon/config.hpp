@@ -10,11 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "p3dx/control/limits.hpp"
-#include "p3dx/control/nearest_point.hpp"
-#include "p3dx/control/posture_regulation.hpp"
-#include "p3dx/control/sonar_reaction.hpp"
-#include "p3dx/control/tracking_law.hpp"
+#include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/config_error.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/particle_filter.hpp"
@@ -40,36 +36,19 @@ struct TcpConfig {
   int port = 8101;
 };
 
-/// `control`: the loop rate, the cruise speed, and the control module's parameter structs.
-struct ControlConfig {
-  double rate_hz = 10.0;               ///< loop rate, Hz, [1, 100]
-  double v_ref = 0.3;                  ///< cruise speed, m/s (also the planner's speed)
-  control::TrackingLawParams law;      ///< b, xi, form, K1, error caps, turn handling
-  control::NearestPointParams search;  ///< the forward search window
-  control::VelocityLimits limits;      ///< v, omega and their accelerations
-  control::PostureParams posture;      ///< the regulator into the goal
-  bool posture_regulation = true;      ///< regulate into the goal after the last sample
-  double goal_tolerance = 0.15;        ///< m: the run succeeds within this of the last waypoint
-  double stop_tolerance = 0.05;        ///< m: the regulator stops here at once
-  double settle_time = 3.0;            ///< s inside goal_tolerance before the run ends anyway
-  double end_decel = 0.25;             ///< m/s^2: speed ramp into the last sample
-  double v_min = 0.05;                 ///< m/s: the ramp never goes below this
-  double pivot_min_angle = 0.1;        ///< rad: smaller turns on the spot are driven through
-  double pivot_tolerance = 0.05;       ///< rad: a turn on the spot ends within this of its heading
-  double pivot_gain = 2.0;             ///< 1/s: omega = gain * heading error while pivoting
-  double no_progress_timeout = 30.0;   ///< s without progress = failure
-  double link_timeout = 5.0;           ///< s of lost link before the run fails
+/// `control`: the tracker's parameters (control::TrackerParams: cruise speed, law, search,
+/// limits, posture, tolerances, corners) and the loop's own keys.
+struct ControlConfig : control::TrackerParams {
+  double rate_hz = 10.0;              ///< loop rate, Hz, [1, 100]
+  double no_progress_timeout = 30.0;  ///< s without progress = failure
+  double link_timeout = 5.0;          ///< s of lost link before the run fails
   /// SCHED_FIFO priority of the control thread in real time (1..99; 0: the normal scheduler).
   /// Best effort: without the privilege the loop runs on the normal scheduler (logged).
   int realtime_priority = 0;
 };
 
 /// `sonar`: the reactions of table 1 (distances in mm as in the original).
-struct SonarConfig {
-  bool enabled = true;
-  control::SonarParams params;  ///< levels (mm), v factors, turn-away gain
-  double max_age = 0.5;         ///< s: older readings count as no echo
-};
+using SonarConfig = control::SonarReactionParams;
 
 /// `localization`: the mode and the particle filter's own parameter struct.
 struct LocalizationConfig {

@@ -12,10 +12,10 @@
 
 #include <Eigen/Core>
 
+#include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/loop_stats.hpp"
 #include "p3dx/daemon/run_summary.hpp"
-#include "p3dx/daemon/tracker.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/robot/robot_interface.hpp"
@@ -84,7 +84,7 @@ class ControlLoop {
   ControlConfig control_;
   SonarConfig sonar_;
   LoopOptions options_;
-  Tracker tracker_;
+  control::Tracker tracker_;
 };
 
 }  // namespace p3dx::daemon

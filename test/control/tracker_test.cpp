@@ -1,14 +1,12 @@
 // The tracker's composition of the control functions: signs, sonar reactions, the stop and turn
 // on a corner, the ramp into the goal, and the end of the run.
-#include "p3dx/daemon/tracker.hpp"
+#include "p3dx/control/tracker.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "p3dx/daemon/loop_stats.hpp"
-
-namespace p3dx::daemon {
+namespace p3dx::control {
 namespace {
 
 // Straight along +x from (0, 0) for `length` m, 3 cm apart, then (optionally) a turn on the spot
@@ -41,8 +39,8 @@ robot::RobotState clearSonar() {
 
 TEST(Tracker, ARobotLeftOfThePathTurnsRight) {
   const auto ref = corner(3.0, false);
-  ControlConfig c;
-  SonarConfig so;
+  TrackerParams c;
+  SonarReactionParams so;
   Tracker tracker(ref, {3.0, 0.0}, c, so, 0.1);
   tracker.setLastCommand({0.3, 0.0});
   const TrackOutput out = tracker.step({0.5, 0.2, 0.0}, clearSonar(), 0.0);  // 0.2 m left
@@ -57,10 +55,10 @@ TEST(Tracker, ARobotLeftOfThePathTurnsRight) {
 
 TEST(Tracker, SonarLevelsSlowDownAndTurnAway) {
   const auto ref = corner(3.0, false);
-  ControlConfig c;
+  TrackerParams c;
   c.limits.accel_max = 100.0;  // see the reaction itself, not the acceleration limit
   c.limits.alpha_max = 100.0;
-  SonarConfig so;
+  SonarReactionParams so;
   robot::RobotState rs = clearSonar();
   Tracker free_run(ref, {3.0, 0.0}, c, so, 0.1);
   const double v_free = free_run.step({0.5, 0.0, 0.0}, rs, 0.0).command.v;
@@ -86,8 +84,8 @@ TEST(Tracker, SonarLevelsSlowDownAndTurnAway) {
 
 TEST(Tracker, StopsOnACornerTurnsOnTheSpotThenTracksOn) {
   const auto ref = corner(1.0, true);
-  ControlConfig c;
-  SonarConfig so;
+  TrackerParams c;
+  SonarReactionParams so;
   Tracker tracker(ref, {1.0, 1.5}, c, so, 0.1);
   // Drive the ideal unicycle with the tracker's commands.
   geometry::Pose2 pose{0.0, 0.0, 0.0};
@@ -112,23 +110,11 @@ TEST(Tracker, StopsOnACornerTurnsOnTheSpotThenTracksOn) {
 }
 
 TEST(Tracker, RefusesAShortReference) {
-  ControlConfig c;
-  SonarConfig so;
+  TrackerParams c;
+  SonarReactionParams so;
   trajectory::Trajectory one(1);
   EXPECT_THROW(Tracker(one, {0.0, 0.0}, c, so, 0.1), std::invalid_argument);
 }
 
-TEST(DurationHistogram, QuantilesAtBinResolution) {
-  DurationHistogram h;
-  EXPECT_DOUBLE_EQ(h.quantile(0.5), 0.0);
-  for (int i = 1; i <= 100; ++i) h.add(i * 1e-5);  // 10 us .. 1 ms
-  EXPECT_NEAR(h.quantile(0.5), 500e-6, 1.5e-6);
-  EXPECT_NEAR(h.quantile(0.99), 990e-6, 1.5e-6);
-  EXPECT_DOUBLE_EQ(h.max(), 1e-3);
-  h.add(0.5);  // coarse bins
-  EXPECT_NEAR(h.quantile(1.0), 0.5, 1e-3);
-  EXPECT_EQ(h.count(), 101u);
-}
-
 }  // namespace
-}  // namespace p3dx::daemon
+}  // namespace p3dx::control

@@ -12,12 +12,42 @@
 
 #include <Eigen/Core>
 
-#include "p3dx/daemon/config.hpp"
+#include "p3dx/control/limits.hpp"
+#include "p3dx/control/nearest_point.hpp"
+#include "p3dx/control/posture_regulation.hpp"
+#include "p3dx/control/sonar_reaction.hpp"
+#include "p3dx/control/tracking_law.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/robot_interface.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
-namespace p3dx::daemon {
+namespace p3dx::control {
+
+/// What the tracker is told (the `control` section of the daemon's configuration, without the
+/// loop's own keys).
+struct TrackerParams {
+  double v_ref = 0.3;              ///< cruise speed, m/s (also the planner's speed)
+  TrackingLawParams law;           ///< b, xi, form, K1, error caps, turn handling
+  NearestPointParams search;       ///< the forward search window
+  VelocityLimits limits;           ///< v, omega and their accelerations
+  PostureParams posture;           ///< the regulator into the goal
+  bool posture_regulation = true;  ///< regulate into the goal after the last sample
+  double goal_tolerance = 0.15;    ///< m: the run succeeds within this of the last waypoint
+  double stop_tolerance = 0.05;    ///< m: the regulator stops here at once
+  double settle_time = 3.0;        ///< s inside goal_tolerance before the run ends anyway
+  double end_decel = 0.25;         ///< m/s^2: speed ramp into the last sample
+  double v_min = 0.05;             ///< m/s: the ramp never goes below this
+  double pivot_min_angle = 0.1;    ///< rad: smaller turns on the spot are driven through
+  double pivot_tolerance = 0.05;   ///< rad: a turn on the spot ends within this of its heading
+  double pivot_gain = 2.0;         ///< 1/s: omega = gain * heading error while pivoting
+};
+
+/// How the tracker uses the sonars (table 1 of sonar_reaction.hpp; distances in mm).
+struct SonarReactionParams {
+  bool enabled = true;
+  SonarParams params;    ///< levels (mm), v factors, turn-away gain
+  double max_age = 0.5;  ///< s: older readings count as no echo
+};
 
 /// Where the tracker is in the run.
 enum class TrackPhase {
@@ -56,7 +86,7 @@ class Tracker {
   /// @param period_s the loop period (for the acceleration limits).
   /// @throws std::invalid_argument for a reference with fewer than two samples.
   Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d& goal,
-          const ControlConfig& control, const SonarConfig& sonar, double period_s);
+          const TrackerParams& control, const SonarReactionParams& sonar, double period_s);
 
   /// One cycle: `pose` the world pose the controller trusts; `state` the robot's report (sonar,
   /// measured velocities); `now_s` the loop clock (for the sonar ages).
@@ -70,17 +100,17 @@ class Tracker {
  private:
   const trajectory::Trajectory& reference_;
   Eigen::Vector2d goal_;
-  ControlConfig control_;
-  SonarConfig sonar_;
+  TrackerParams control_;
+  SonarReactionParams sonar_;
   double period_s_;
   double total_length_ = 0.0;
   std::vector<std::size_t> next_pivot_;  // first turn-on-the-spot run at or after each sample
   std::vector<std::size_t> pivot_end_;   // last sample of the run starting at each sample
   std::size_t pivot_to_ = 0;             // while kPivoting: the run's last sample
-  control::NearestPointState search_;
+  NearestPointState search_;
   TrackPhase phase_ = TrackPhase::kTracking;
   double regulating_since_ = 0.0;
   robot::VelocityCommand last_command_;
 };
 
-}  // namespace p3dx::daemon
+}  // namespace p3dx::control

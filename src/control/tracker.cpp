@@ -1,13 +1,13 @@
-#include "p3dx/daemon/tracker.hpp"
+#include "p3dx/control/tracker.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace p3dx::daemon {
+namespace p3dx::control {
 
 Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d& goal,
-                 const ControlConfig& control, const SonarConfig& sonar, double period_s)
+                 const TrackerParams& control, const SonarReactionParams& sonar, double period_s)
     : reference_(reference), goal_(goal), control_(control), sonar_(sonar), period_s_(period_s) {
   if (reference_.size() < 2) {
     throw std::invalid_argument("Tracker: the reference needs at least two samples, got " +
@@ -50,7 +50,7 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
     }
   }
   if (phase_ != TrackPhase::kPivoting) {
-    search_ = control::nearestPoint(search_, reference_, pose, control_.search).state;
+    search_ = nearestPoint(search_, reference_, pose, control_.search).state;
     const std::size_t p = next_pivot_[search_.index];
     if (phase_ == TrackPhase::kTracking && p < reference_.size() && search_.index >= p) {
       phase_ = TrackPhase::kPivoting;  // on the corner: stop and turn
@@ -66,14 +66,14 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
                      : 1.0;
 
   // (6) Sonar reactions on fresh readings (stale ones count as no echo).
-  control::SonarRanges ranges{};
+  SonarRanges ranges{};
   for (int i = 0; i < robot::kNumFrontSonars; ++i) {
     const robot::SonarReading& r = state.sonar[i];
     const bool fresh = r.stamp_s >= 0.0 && now_s - r.stamp_s <= sonar_.max_age;
     ranges[i] = fresh ? r.range_m : robot::kSonarMaxRange;
   }
-  control::SonarReaction reaction;
-  if (sonar_.enabled) reaction = control::sonarReaction(ranges, sonar_.params);
+  SonarReaction reaction;
+  if (sonar_.enabled) reaction = sonarReaction(ranges, sonar_.params);
   out.danger_level = reaction.overall;
   out.danger = reaction.level;
   out.sonar_adjust = sonar_.enabled ? reaction.omega_correction : 0.0;
@@ -97,14 +97,13 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   }
   out.phase = phase_;
 
-  control::Twist desired;
+  Twist desired;
   if (phase_ == TrackPhase::kDone) {
     desired = {};
   } else if (phase_ == TrackPhase::kPivoting) {
     const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
     desired = {0.0, control_.pivot_gain * err};
-    const control::TrackingErrors e =
-        control::trackingErrors(control::referenceFromSample(out.ref), pose);
+    const TrackingErrors e = trackingErrors(referenceFromSample(out.ref), pose);
     out.e_x = e.e_x;
     out.e_y = e.e_y;
     out.e_theta = err;
@@ -114,11 +113,10 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   } else if (phase_ == TrackPhase::kRegulating) {
     // Into the goal position; the heading of the last sample (the lab's direction).
     const geometry::Pose2 goal_pose{goal_.x(), goal_.y(), reference_.back().theta};
-    control::PostureOutput reg = control::postureRegulation(goal_pose, pose, control_.posture);
+    PostureOutput reg = postureRegulation(goal_pose, pose, control_.posture);
     desired = reg.command;
     desired.v *= reaction.v_scale;
-    const control::TrackingErrors e =
-        control::trackingErrors(control::referenceFromSample(reference_.back()), pose);
+    const TrackingErrors e = trackingErrors(referenceFromSample(reference_.back()), pose);
     out.e_x = e.e_x;
     out.e_y = e.e_y;
     out.e_theta = e.e_theta;
@@ -132,12 +130,12 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
     const double to_stop = p < reference_.size() ? reference_[p].s - out.ref.s : remaining;
     const double ramp = std::sqrt(2.0 * control_.end_decel * std::max(0.0, to_stop));
     v_ref = std::max(std::min(v_ref, ramp), std::min(control_.v_min, control_.v_ref));
-    control::Reference ref = control::referenceFromSample(out.ref);
+    Reference ref = referenceFromSample(out.ref);
     ref.v = v_ref;
     ref.omega = out.ref.curvature * v_ref;
-    ref = control::scaleReference(ref, reaction.v_scale);
-    const control::TrackingOutput law = control::trackingLaw(
-        ref, pose, control_.law, sonar_.enabled ? reaction.inhibit : control::TurnInhibit{});
+    ref = scaleReference(ref, reaction.v_scale);
+    const TrackingOutput law =
+        trackingLaw(ref, pose, control_.law, sonar_.enabled ? reaction.inhibit : TurnInhibit{});
     desired = law.command;
     out.e_x = law.errors.e_x;
     out.e_y = law.errors.e_y;
@@ -150,9 +148,9 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   // (7) Limits on v, omega and their rates of change.
   out.command = phase_ == TrackPhase::kDone
                     ? robot::VelocityCommand{}
-                    : control::applyLimits(desired, last_command_, period_s_, control_.limits);
+                    : applyLimits(desired, last_command_, period_s_, control_.limits);
   last_command_ = out.command;
   return out;
 }
 
-}  // namespace p3dx::daemon
+}  // namespace p3dx::control
