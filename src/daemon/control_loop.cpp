@@ -1,11 +1,11 @@
 #include "p3dx/daemon/control_loop.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
 #include <stdexcept>
 
+#include "p3dx/daemon/progress_watchdog.hpp"
+#include "p3dx/daemon/robot_fault.hpp"
+#include "p3dx/daemon/run_messages.hpp"
 #include "p3dx/localization/localization_runner.hpp"
 #include "p3dx/telemetry/telemetry_worker.hpp"
 
@@ -13,9 +13,7 @@ namespace p3dx::daemon {
 
 namespace {
 
-std::int64_t toUtime(double t_s) {
-  return static_cast<std::int64_t>(std::llround(t_s * 1e6));
-}
+using SteadyTime = std::chrono::steady_clock;
 
 const trajectory::Trajectory& requireParts(const LoopWiring& w) {
   if (w.robot == nullptr || w.clock == nullptr || w.reference == nullptr) {
@@ -24,297 +22,224 @@ const trajectory::Trajectory& requireParts(const LoopWiring& w) {
   return *w.reference;
 }
 
-// Telemetry snapshot of one cycle.
-p3dx::state_t makeState(double now, const robot::RobotState& rs, const geometry::Pose2& odom_world,
-                        const geometry::Pose2& pose, const GroundTruth* truth,
-                        const localization::LocalizationSnapshot* est,
-                        const control::TrackOutput& out) {
-  p3dx::state_t m{};
-  m.utime = toUtime(now);
-  m.odom_x = odom_world.x;
-  m.odom_y = odom_world.y;
-  m.odom_theta = odom_world.theta;
-  m.pose_x = pose.x;
-  m.pose_y = pose.y;
-  m.pose_theta = pose.theta;
-  m.has_truth = truth != nullptr;
-  if (truth != nullptr) {
-    const geometry::Pose2 t = truth->truePose();
-    m.true_x = t.x;
-    m.true_y = t.y;
-    m.true_theta = t.theta;
+// Why the run is asked to stop (the signal thread, or CMD_STOP), or nullptr.
+const char* stopRequest(const LoopWiring& w) {
+  if (w.stop != nullptr && w.stop->load(std::memory_order_relaxed)) return "stop requested";
+  if (w.command_stop != nullptr && w.command_stop->load(std::memory_order_relaxed)) {
+    return "stop requested by command";
   }
-  m.has_estimate = est != nullptr;
-  if (est != nullptr) {
-    m.est_std_x = est->spread.std_x;
-    m.est_std_y = est->spread.std_y;
-    m.est_std_theta = est->spread.std_theta;
-  }
-  m.ref_x = out.ref.x;
-  m.ref_y = out.ref.y;
-  m.ref_theta = out.ref.theta;
-  m.ref_index = static_cast<std::int32_t>(out.ref_index);
-  m.ref_s = out.ref.s;
-  m.ref_t = out.ref.t;
-  m.e_x = out.e_x;
-  m.e_y = out.e_y;
-  m.e_theta = out.e_theta;
-  m.v_ref = out.v_ref;
-  m.omega_ref = out.omega_ref;
-  m.v_cmd = out.command.v;
-  m.omega_cmd = out.command.omega;
-  m.v_meas = rs.v;
-  m.omega_meas = rs.omega;
-  m.danger_level = static_cast<std::int8_t>(out.danger_level);
-  m.sonar_adjust = out.sonar_adjust;
-  return m;
+  return nullptr;
 }
 
-p3dx::sonar_t makeSonar(double now, const robot::RobotState& rs, const control::TrackOutput& out) {
-  p3dx::sonar_t m{};
-  m.utime = toUtime(now);
-  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
-    m.range[i] = rs.sonar[i].range_m;
-    m.range_utime[i] = rs.sonar[i].stamp_s < 0.0 ? -1 : toUtime(rs.sonar[i].stamp_s);
-    m.angle[i] = robot::kFrontSonarMounts[i].theta;
-    m.danger[i] = out.danger[i];
-  }
-  m.danger_level = static_cast<std::int8_t>(out.danger_level);
-  return m;
+double secondsSince(SteadyTime::time_point t0) {
+  return std::chrono::duration<double>(SteadyTime::now() - t0).count();
 }
+
+// What one run keeps between cycles, and the pieces of a cycle that ControlLoop::run strings
+// together: the mode and fault it reports, the pose, the figures, the timing, the watchdog.
+class LoopRun {
+ public:
+  LoopRun(const LoopWiring& w, const LoopOptions& o, control::Tracker& tracker, double start_s)
+      : w_(w),
+        o_(o),
+        tracker_(tracker),
+        start_s_(start_s),
+        last_ok_s_(start_s),
+        stats_(1.0 / o.rate_hz),
+        watchdog_(o.no_progress_timeout_s, start_s),
+        status_(start_s, o.status_period_s),
+        figures_(o.convergence_e_y) {
+    out_.ref = w.reference->front();
+    summary_.localization = w.localization != nullptr ? "mcl" : "odometry";
+    summary_.driver = w.robot->name();
+  }
+
+  double start() const { return start_s_; }
+  bool finished() const { return finished_; }
+  robot::RobotState& state() { return state_; }
+  LoopStats& stats() { return stats_; }
+
+  // Ends the run: the robot commanded to stop, the outcome, the mode and fault reported.
+  void end(RunOutcome outcome, std::int8_t mode, const char* fault) {
+    safeStop();
+    summary_.outcome = outcome;
+    mode_ = mode;
+    fault_ = fault;
+    finished_ = true;
+  }
+
+  // A failed read: never leave the robot moving on stale data; wait for the link to come back,
+  // up to the link timeout. True when the run ends.
+  bool linkDown(robot::Status status, double wake) {
+    safeStop();
+    mode_ = p3dx::status_t::MODE_FAULT;
+    fault_ = readFault(status);
+    if (wake - last_ok_s_ > o_.link_timeout_s) {
+      summary_.outcome = RunOutcome::kFault;
+      finished_ = true;
+    }
+    return finished_;
+  }
+
+  // A good read: back from a link fault if there was one; the odometry counts.
+  void linkUp(double wake) {
+    if (mode_ == p3dx::status_t::MODE_FAULT) {
+      mode_ = p3dx::status_t::MODE_TRACKING;
+      fault_ = "";
+      watchdog_.rearm(wake);
+    }
+    last_ok_s_ = wake;
+    figures_.addOdometry(state_.odom);
+  }
+
+  // The world pose the controller trusts: the odometry through the initial pose, or the
+  // localization's estimate. Returns the localization snapshot (null without localization).
+  const localization::LocalizationSnapshot* localize() {
+    odom_world_ = geometry::compose(w_.initial_pose, state_.odom);
+    if (w_.localization == nullptr) {
+      pose_ = odom_world_;
+      return nullptr;
+    }
+    w_.localization->push({state_.odom, state_.sonar, state_.stamp_s});
+    snapshot_ = w_.localization->latest();
+    pose_ = w_.localization->worldPose(state_.odom);
+    return &snapshot_;
+  }
+
+  const control::TrackOutput& track(double wake) {
+    out_ = tracker_.step(pose_, state_, wake);
+    return out_;
+  }
+
+  // The cycle's figures and its P3DX_STATE / P3DX_SONAR.
+  void record(double wake, const localization::LocalizationSnapshot* estimate) {
+    geometry::Pose2 truth;
+    if (w_.truth != nullptr) truth = w_.truth->truePose();
+    const geometry::Pose2* t = w_.truth != nullptr ? &truth : nullptr;
+    figures_.addCycle(out_, pose_, t);
+    if (w_.telemetry == nullptr) return;
+    w_.telemetry->offer(makeState(wake, state_, odom_world_, pose_, t, estimate, out_));
+    w_.telemetry->offer(makeSonar(wake, state_, out_));
+  }
+
+  // The goal reached, or no progress for too long.
+  void checkEnd(double wake) {
+    if (out_.phase == control::TrackPhase::kDone) {
+      end(RunOutcome::kGoalReached, p3dx::status_t::MODE_DONE, "");
+    } else if (watchdog_.stalled(progressMetric(out_, w_.reference->back().s), wake)) {
+      end(RunOutcome::kNoProgress, p3dx::status_t::MODE_FAULT, "no progress");
+    }
+  }
+
+  // P3DX_STATUS when due (or `force`d, at the end).
+  void publishStatus(double now, bool force) {
+    if (w_.telemetry == nullptr || (!force && !status_.due(now, mode_))) return;
+    const StatusFields fields{mode_, fault_, out_.progress, w_.telemetry->dropped(),
+                              w_.telemetry->errors()};
+    w_.telemetry->offer(makeStatus(now, fields, stats_.figures()));
+    status_.sent(now, mode_);
+  }
+
+  RunSummary finish(double end_s) {
+    RunSummary& s = summary_;
+    s.fault = fault_;
+    s.goal_reached = s.outcome == RunOutcome::kGoalReached;
+    s.duration_s = end_s - start_s_;
+    s.progress = out_.progress;
+    s.final_pose_error_m = (Eigen::Vector2d(pose_.x, pose_.y) - w_.goal).norm();
+    figures_.fill(s, w_.truth != nullptr);
+    if (w_.truth != nullptr) {
+      const geometry::Pose2 truth = w_.truth->truePose();
+      s.final_error_m = (Eigen::Vector2d(truth.x, truth.y) - w_.goal).norm();
+      s.odometry_drift_m = geometry::distance(truth, odom_world_);
+      s.collisions = w_.truth->collisions();
+      s.collisions_moving = w_.truth->collisionsMoving();
+      if (s.outcome == RunOutcome::kGoalReached && s.collisions_moving > 0) {
+        s.outcome = RunOutcome::kGoalReachedWithCollisions;
+      }
+      s.min_clearance_m = w_.truth->minClearance();
+    }
+    s.loop = stats_.figures();
+    if (w_.telemetry != nullptr) {
+      publishStatus(end_s, true);
+      s.telemetry_dropped = w_.telemetry->dropped();
+    }
+    return s;
+  }
+
+ private:
+  void safeStop() {
+    const robot::VelocityCommand zero{};
+    w_.robot->write(zero);
+    tracker_.setLastCommand(zero);
+  }
+
+  const LoopWiring& w_;
+  const LoopOptions& o_;
+  control::Tracker& tracker_;
+  double start_s_;
+  double last_ok_s_;  // the last good read
+  LoopStats stats_;
+  ProgressWatchdog watchdog_;
+  StatusSchedule status_;
+  RunFigures figures_;
+  RunSummary summary_;
+  robot::RobotState state_;
+  localization::LocalizationSnapshot snapshot_;
+  control::TrackOutput out_;
+  geometry::Pose2 pose_, odom_world_;
+  std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
+  const char* fault_ = "";
+  bool finished_ = false;
+};
 
 }  // namespace
 
-ControlLoop::ControlLoop(const LoopWiring& wiring, const ControlConfig& control,
-                         const SonarConfig& sonar, const LoopOptions& options)
+ControlLoop::ControlLoop(const LoopWiring& wiring, const control::TrackerParams& tracker,
+                         const control::SonarReactionParams& sonar, const LoopOptions& options)
     : w_(wiring),
-      control_(control),
-      sonar_(sonar),
       options_(options),
-      tracker_(requireParts(wiring), wiring.goal, control, sonar, 1.0 / control.rate_hz) {}
+      tracker_(requireParts(wiring), wiring.goal, tracker, sonar, 1.0 / options.rate_hz) {}
 
 RunSummary ControlLoop::run() {
-  using SteadyTime = std::chrono::steady_clock;
-  RunSummary sum;
-  sum.localization = w_.localization != nullptr ? "mcl" : "odometry";
-  sum.driver = w_.robot->name();
-  const double period = 1.0 / control_.rate_hz;
-  LoopStats stats(period);
   robot::Clock& clock = *w_.clock;
-  robot::RobotInterface& robot = *w_.robot;
-
-  robot::RobotState state;
-  control::TrackOutput out;
-  out.ref = w_.reference->front();
-  const double start = clock.now();
-  double deadline = start;
-  double last_ok = start;
-  double next_status = start;
-  double best_progress = -1e300;
-  double last_progress_time = start;
-  std::int8_t mode = p3dx::status_t::MODE_TRACKING;
-  std::int8_t published_mode = -1;
-  const char* fault = "";
-  bool finished = false;
-  bool have_odom = false;
-  geometry::Pose2 last_odom;
-
-  // Figures.
-  bool converged = false;
-  double ct_sq = 0.0, ct_max = 0.0;
-  std::uint64_t ct_n = 0;
-  double est_sq = 0.0, est_max = 0.0;
-  std::uint64_t est_n = 0;
-  geometry::Pose2 pose, odom_world;
-
-  auto sendStatus = [&](double now, bool force) {
-    if (w_.telemetry == nullptr) return;
-    if (!force && mode == published_mode && now < next_status - 1e-6) return;
-    p3dx::status_t m{};
-    m.utime = toUtime(now);
-    m.mode = mode;
-    m.fault = fault;
-    m.progress = out.progress;
-    const LoopFigures f = stats.figures();
-    m.period = period;
-    m.lateness_p50 = f.lateness_p50_s;
-    m.lateness_p99 = f.lateness_p99_s;
-    m.lateness_max = f.lateness_max_s;
-    m.compute_p99 = f.compute_p99_s;
-    m.overruns = static_cast<std::int64_t>(f.overruns);
-    m.telemetry_dropped = static_cast<std::int64_t>(w_.telemetry->dropped());
-    m.telemetry_errors = static_cast<std::int64_t>(w_.telemetry->errors());
-    m.cycles = static_cast<std::int64_t>(f.cycles);
-    w_.telemetry->offer(std::move(m));
-    published_mode = mode;
-    next_status += options_.status_period_s;  // on a fixed schedule, re-based when behind
-    if (next_status <= now) next_status = now + options_.status_period_s;
-  };
-
-  auto safeStop = [&]() {
-    const robot::VelocityCommand zero{};
-    robot.write(zero);
-    tracker_.setLastCommand(zero);
-  };
-
-  while (!finished) {
+  LoopRun r(w_, options_, tracker_, clock.now());
+  double deadline = r.start();
+  while (!r.finished()) {
     clock.sleepUntil(deadline);
     const double wake = clock.now();
     const SteadyTime::time_point c0 = SteadyTime::now();
-
-    const bool signal_stop = w_.stop != nullptr && w_.stop->load(std::memory_order_relaxed);
-    const bool command_stop =
-        w_.command_stop != nullptr && w_.command_stop->load(std::memory_order_relaxed);
-    if (signal_stop || command_stop) {
-      safeStop();
-      sum.outcome = RunOutcome::kStopped;
-      mode = p3dx::status_t::MODE_STOPPED;
-      fault = signal_stop ? "stop requested" : "stop requested by command";
+    if (const char* why = stopRequest(w_)) {
+      r.end(RunOutcome::kStopped, p3dx::status_t::MODE_STOPPED, why);
       break;
     }
-
-    const robot::Status st = robot.read(state);
-    if (st != robot::Status::kOk) {
-      // Never leave the robot moving on stale data; wait for the link to come back.
-      safeStop();
-      mode = p3dx::status_t::MODE_FAULT;
-      fault = st == robot::Status::kError ? "link" : "no data";
-      if (wake - last_ok > options_.link_timeout_s) {
-        sum.outcome = RunOutcome::kFault;
-        break;
-      }
-      sendStatus(wake, false);
-    } else if (state.stop_button || state.bumped || state.stalled || !state.motors_enabled) {
-      safeStop();
-      mode = p3dx::status_t::MODE_FAULT;
-      fault = state.stop_button ? "stop button"
-              : state.bumped    ? "bumper"
-              : state.stalled   ? "stall"
-                                : "motors disabled";
-      sum.outcome = RunOutcome::kFault;
+    // Read the odometry (with the sonar and the robot's own faults).
+    const robot::Status status = w_.robot->read(r.state());
+    if (status != robot::Status::kOk) {
+      if (r.linkDown(status, wake)) break;
+    } else if (const char* fault = robotFault(r.state())) {
+      r.end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, fault);
       break;
     } else {
-      if (mode == p3dx::status_t::MODE_FAULT) {
-        mode = p3dx::status_t::MODE_TRACKING;  // link back
-        fault = "";
-        last_progress_time = wake;
-      }
-      last_ok = wake;
-      if (have_odom) sum.distance_m += geometry::distance(last_odom, state.odom);
-      last_odom = state.odom;
-      have_odom = true;
-
-      odom_world = geometry::compose(w_.initial_pose, state.odom);
-      localization::LocalizationSnapshot snap;
-      if (w_.localization != nullptr) {
-        w_.localization->push({state.odom, state.sonar, state.stamp_s});
-        snap = w_.localization->latest();
-        pose = w_.localization->worldPose(state.odom);
-      } else {
-        pose = odom_world;
-      }
-
-      out = tracker_.step(pose, state, wake);
-      robot.write(out.command);
-      if (out.danger_level >= 1) ++sum.sonar_level1_cycles;
-      if (out.danger_level >= 2) ++sum.sonar_level2_cycles;
-
-      // Figures after the first convergence (|e_y| below the threshold).
-      if (!converged && std::fabs(out.e_y) < options_.convergence_e_y) converged = true;
-      double cross_track = out.e_y;
-      if (w_.truth != nullptr) {
-        const geometry::Pose2 truth = w_.truth->truePose();
-        const double err = geometry::distance(truth, pose);
-        est_sq += err * err;
-        est_max = std::max(est_max, err);
-        ++est_n;
-        // Lateral offset of the true pose from the reference sample's line.
-        cross_track = -std::sin(out.ref.theta) * (truth.x - out.ref.x) +
-                      std::cos(out.ref.theta) * (truth.y - out.ref.y);
-      }
-      if (converged && out.phase == control::TrackPhase::kTracking) {
-        ct_sq += cross_track * cross_track;
-        ct_max = std::max(ct_max, std::fabs(cross_track));
-        ++ct_n;
-      }
-
-      if (w_.telemetry != nullptr) {
-        w_.telemetry->offer(makeState(wake, state, odom_world, pose, w_.truth,
-                                      w_.localization != nullptr ? &snap : nullptr, out));
-        w_.telemetry->offer(makeSonar(wake, state, out));
-      }
-
-      if (out.phase == control::TrackPhase::kDone) {
-        safeStop();
-        sum.outcome = RunOutcome::kGoalReached;
-        mode = p3dx::status_t::MODE_DONE;
-        finished = true;
-      } else {
-        // Progress: arc length along the reference, then (regulating) the distance to the goal
-        // shrinking. A turn on the spot is short; it is not progress, nor a failure.
-        const double total = w_.reference->back().s;
-        const double metric = out.phase == control::TrackPhase::kRegulating
-                                  ? total + 10.0 - out.goal_distance
-                                  : out.progress * total;
-        if (metric > best_progress + 0.05) {
-          best_progress = metric;
-          last_progress_time = wake;
-        } else if (wake - last_progress_time > control_.no_progress_timeout) {
-          safeStop();
-          sum.outcome = RunOutcome::kNoProgress;
-          mode = p3dx::status_t::MODE_FAULT;
-          fault = "no progress";
-          finished = true;
-        }
-      }
-      sendStatus(wake, false);
+      r.linkUp(wake);
+      // Localize: the world pose the controller trusts.
+      const localization::LocalizationSnapshot* estimate = r.localize();
+      // Nearest point -> tracking law -> sonar reactions -> limits (the tracker's step).
+      const control::TrackOutput& out = r.track(wake);
+      // Write the command.
+      w_.robot->write(out.command);
+      r.record(wake, estimate);
+      r.checkEnd(wake);
     }
-
-    const double compute = std::chrono::duration<double>(SteadyTime::now() - c0).count();
-    stats.record(wake, deadline, compute);
-    if (wake - start > options_.max_duration_s) {
-      safeStop();
-      sum.outcome = RunOutcome::kNoProgress;
-      mode = p3dx::status_t::MODE_FAULT;
-      fault = "time limit";
+    r.publishStatus(wake, false);
+    r.stats().record(wake, deadline, secondsSince(c0));
+    if (wake - r.start() > options_.max_duration_s) {
+      r.end(RunOutcome::kNoProgress, p3dx::status_t::MODE_FAULT, "time limit");
       break;
     }
-    // Absolute deadlines; an overrun skips the missed slots (re-based, never accumulated).
-    deadline += period;
-    const double now = clock.now();
-    if (now > deadline) {
-      stats.addOverrun();
-      deadline += std::ceil((now - deadline) / period) * period;
-    }
+    deadline = r.stats().nextDeadline(deadline, clock.now());
   }
-
-  const double end = clock.now();
-  sum.fault = fault;
-  sum.goal_reached = sum.outcome == RunOutcome::kGoalReached;
-  sum.duration_s = end - start;
-  sum.progress = out.progress;
-  sum.final_pose_error_m = (Eigen::Vector2d(pose.x, pose.y) - w_.goal).norm();
-  sum.rms_cross_track_m = ct_n > 0 ? std::sqrt(ct_sq / static_cast<double>(ct_n)) : 0.0;
-  sum.max_cross_track_m = ct_max;
-  if (w_.truth != nullptr) {
-    const geometry::Pose2 truth = w_.truth->truePose();
-    sum.final_error_m = (Eigen::Vector2d(truth.x, truth.y) - w_.goal).norm();
-    sum.odometry_drift_m = geometry::distance(truth, odom_world);
-    sum.estimate_rms_m = est_n > 0 ? std::sqrt(est_sq / static_cast<double>(est_n)) : 0.0;
-    sum.estimate_max_m = est_max;
-    sum.collisions = w_.truth->collisions();
-    sum.collisions_moving = w_.truth->collisionsMoving();
-    if (sum.outcome == RunOutcome::kGoalReached && sum.collisions_moving > 0) {
-      sum.outcome = RunOutcome::kGoalReachedWithCollisions;
-    }
-    sum.min_clearance_m = w_.truth->minClearance();
-  }
-  sum.loop = stats.figures();
-  if (w_.telemetry != nullptr) {
-    sendStatus(end, true);
-    sum.telemetry_dropped = w_.telemetry->dropped();
-  }
-  return sum;
+  return r.finish(clock.now());
 }
 
 }  // namespace p3dx::daemon

@@ -46,6 +46,15 @@ void LoopStats::record(double wake_s, double deadline_s, double compute_s) {
   compute_.add(compute_s);
 }
 
+double LoopStats::nextDeadline(double deadline_s, double now_s) {
+  double next = deadline_s + period_s_;
+  if (now_s > next) {
+    addOverrun();
+    next += std::ceil((now_s - next) / period_s_) * period_s_;
+  }
+  return next;
+}
+
 LoopFigures LoopStats::figures() const {
   LoopFigures f;
   f.period_s = period_s_;

@@ -38,8 +38,8 @@ struct Fixture {
   TestClock clock;
   FakeRobot robot{clock};
   trajectory::Trajectory reference = line();
-  ControlConfig control;
-  SonarConfig sonar;
+  control::TrackerParams control;
+  control::SonarReactionParams sonar;
   LoopOptions options;
   std::atomic<bool> stop{false};
   LoopWiring wiring() {
@@ -141,7 +141,7 @@ TEST(ControlLoop, ABumperStopsTheRun) {
 TEST(ControlLoop, NoProgressIsAFailure) {
   Fixture f;
   f.robot.frozen = true;
-  f.control.no_progress_timeout = 2.0;
+  f.options.no_progress_timeout_s = 2.0;
   ControlLoop loop(f.wiring(), f.control, f.sonar, f.options);
   const RunSummary s = loop.run();
   EXPECT_EQ(s.outcome, RunOutcome::kNoProgress);

@@ -3,8 +3,10 @@
 /// The fixed-rate control loop. It owns the robot while it runs (one thread: the caller's),
 /// wakes on absolute deadlines of a robot::Clock, and each cycle reads the robot, maps its
 /// odometry into the world (through the initial pose or the localization estimate), asks the
-/// Tracker for a command, writes it, and hands telemetry snapshots to the telemetry thread
-/// without waiting. It never throws and never logs: what happened is in its RunSummary.
+/// control::Tracker for a command, writes it, and hands telemetry snapshots to the telemetry
+/// thread without waiting. It never throws and never logs: what happened is in its RunSummary.
+/// Its pieces: robot_fault.hpp (which reports end a run), progress_watchdog.hpp,
+/// run_messages.hpp (the telemetry), RunFigures (run_summary.hpp), LoopStats (timing).
 
 #include <atomic>
 #include <cstdint>
@@ -13,7 +15,6 @@
 #include <Eigen/Core>
 
 #include "p3dx/control/tracker.hpp"
-#include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/loop_stats.hpp"
 #include "p3dx/daemon/run_summary.hpp"
 #include "p3dx/geometry/pose2.hpp"
@@ -60,10 +61,12 @@ struct LoopWiring {
   const std::atomic<bool>* command_stop = nullptr;
 };
 
-/// Loop options beyond the control section.
+/// The loop's own parameters (the daemon fills them from the `control` section).
 struct LoopOptions {
-  double link_timeout_s = 5.0;     ///< a lost link for this long ends the run (fault: link)
-  double status_period_s = 1.0;    ///< P3DX_STATUS period (and on every mode change)
+  double rate_hz = 10.0;                ///< loop rate, Hz (> 0)
+  double no_progress_timeout_s = 30.0;  ///< no progress for this long ends the run
+  double link_timeout_s = 5.0;          ///< a lost link for this long ends the run (fault: link)
+  double status_period_s = 1.0;         ///< P3DX_STATUS period (and on every mode change)
   double convergence_e_y = 0.05;   ///< m: cross-track figures count after |e_y| first drops below
   double max_duration_s = 3600.0;  ///< hard cap on a run (loop clock)
 };
@@ -72,8 +75,8 @@ struct LoopOptions {
 class ControlLoop {
  public:
   /// @throws std::invalid_argument when a required part is missing or the reference is short.
-  ControlLoop(const LoopWiring& wiring, const ControlConfig& control, const SonarConfig& sonar,
-              const LoopOptions& options = {});
+  ControlLoop(const LoopWiring& wiring, const control::TrackerParams& tracker,
+              const control::SonarReactionParams& sonar, const LoopOptions& options = {});
 
   /// Runs on the calling thread until the run ends; the robot is commanded to stop (zero) at
   /// the end. Never throws. The summary's truth figures are filled when a GroundTruth is wired.
@@ -81,8 +84,6 @@ class ControlLoop {
 
  private:
   LoopWiring w_;
-  ControlConfig control_;
-  SonarConfig sonar_;
   LoopOptions options_;
   control::Tracker tracker_;
 };

@@ -11,6 +11,7 @@
 /// the `stop` flag (p3dxd does it from a sigwait thread).
 
 #include <atomic>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ class LCM;
 }
 namespace p3dx::telemetry {
 class Publisher;
+}
+namespace p3dx::map {
+class OccupancyGrid;
 }
 
 namespace p3dx::daemon {
@@ -63,6 +67,17 @@ struct Mission {
 
 /// Plans (or reads) the mission of a configuration. @throws DaemonError naming the problem.
 Mission prepareMission(const DaemonConfig& config);
+/// As above, planning on `grid` (the configuration's map, already loaded).
+Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& grid);
+
+/// Stride of filterSeed: a prime above any sim.seed a sweep uses, so that distinct
+/// (localization.seed, sim.seed) pairs give distinct filter seeds while sim.seed < the stride.
+inline constexpr std::uint64_t kFilterSeedStride = 1000003;
+
+/// The particle filter's seed of a run: localization.seed * kFilterSeedStride + sim.seed. A
+/// sweep over sim.seed (new noise, new people) thus also draws a fresh filter, and a fixed
+/// pair always the same one (the runs are reproducible).
+std::uint64_t filterSeed(unsigned localization_seed, std::uint64_t sim_seed);
 
 /// Runs the whole thing; blocks until the run ends. @throws DaemonError for start-up failures
 /// (never once the loop runs: then failures are in the summary).

@@ -49,6 +49,9 @@ class LoopStats {
   void record(double wake_s, double deadline_s, double compute_s);
   /// Counts an overrun (the cycle ended after the next deadline).
   void addOverrun() { ++overruns_; }
+  /// The absolute deadline after `deadline_s` (one period later); when `now_s` is already past
+  /// it, an overrun is counted and the missed slots are skipped (re-based, never accumulated).
+  double nextDeadline(double deadline_s, double now_s);
   LoopFigures figures() const;
 
  private:

@@ -1,12 +1,17 @@
 #pragma once
 /// @file
 /// The result of one daemon run: written as JSON (`--summary FILE`) and as a short human
-/// summary on stderr.
+/// summary on stderr; and RunFigures, which the loop accumulates the run's figures in.
 
 #include <cstdint>
 #include <string>
 
 #include "p3dx/daemon/loop_stats.hpp"
+#include "p3dx/geometry/pose2.hpp"
+
+namespace p3dx::control {
+struct TrackOutput;
+}
 
 namespace p3dx::daemon {
 
@@ -60,6 +65,38 @@ struct RunSummary {
 
 /// True for the outcomes that are a success (the goal reached cleanly, or a requested stop).
 bool isSuccess(RunOutcome outcome);
+
+/// The run's figures as the loop accumulates them, cycle by cycle (real-time safe: no
+/// allocation). Cross-track figures count from the first cycle with |e_y| below the convergence
+/// threshold, on tracking cycles only; with the simulator's truth they measure the true pose
+/// against the reference sample's line, and the estimate error is the true vs controller pose.
+class RunFigures {
+ public:
+  /// @param convergence_e_y m: the cross-track figures count after |e_y| first drops below.
+  explicit RunFigures(double convergence_e_y) : convergence_e_y_(convergence_e_y) {}
+
+  /// A new odometry pose: adds the distance driven since the previous one.
+  void addOdometry(const geometry::Pose2& odom);
+  /// One tracked cycle: the tracker's output, the controller's pose, the true pose (or null).
+  void addCycle(const control::TrackOutput& out, const geometry::Pose2& pose,
+                const geometry::Pose2* truth);
+  /// Writes distance_m, the sonar cycles, the cross-track figures and (`with_truth`) the
+  /// estimate figures into `summary`.
+  void fill(RunSummary& summary, bool with_truth) const;
+
+ private:
+  double convergence_e_y_;
+  bool converged_ = false;
+  bool have_odom_ = false;
+  geometry::Pose2 last_odom_;
+  double distance_m_ = 0.0;
+  std::uint64_t sonar_level1_cycles_ = 0;
+  std::uint64_t sonar_level2_cycles_ = 0;
+  double ct_sq_ = 0.0, ct_max_ = 0.0;
+  std::uint64_t ct_n_ = 0;
+  double est_sq_ = 0.0, est_max_ = 0.0;
+  std::uint64_t est_n_ = 0;
+};
 
 /// The summary as a JSON object (one line per key, stable key order).
 std::string toJson(const RunSummary& summary);

@@ -1,0 +1,51 @@
+// RunFigures (declared in run_summary.hpp): apart from the summary's formatting because it
+// needs the tracker's output type (the control module).
+#include <algorithm>
+#include <cmath>
+
+#include "p3dx/control/tracker.hpp"
+#include "p3dx/daemon/run_summary.hpp"
+
+namespace p3dx::daemon {
+
+void RunFigures::addOdometry(const geometry::Pose2& odom) {
+  if (have_odom_) distance_m_ += geometry::distance(last_odom_, odom);
+  last_odom_ = odom;
+  have_odom_ = true;
+}
+
+void RunFigures::addCycle(const control::TrackOutput& out, const geometry::Pose2& pose,
+                          const geometry::Pose2* truth) {
+  if (out.danger_level >= 1) ++sonar_level1_cycles_;
+  if (out.danger_level >= 2) ++sonar_level2_cycles_;
+  if (!converged_ && std::fabs(out.e_y) < convergence_e_y_) converged_ = true;
+  double cross_track = out.e_y;
+  if (truth != nullptr) {
+    const double err = geometry::distance(*truth, pose);
+    est_sq_ += err * err;
+    est_max_ = std::max(est_max_, err);
+    ++est_n_;
+    // Lateral offset of the true pose from the reference sample's line.
+    cross_track = -std::sin(out.ref.theta) * (truth->x - out.ref.x) +
+                  std::cos(out.ref.theta) * (truth->y - out.ref.y);
+  }
+  if (converged_ && out.phase == control::TrackPhase::kTracking) {
+    ct_sq_ += cross_track * cross_track;
+    ct_max_ = std::max(ct_max_, std::fabs(cross_track));
+    ++ct_n_;
+  }
+}
+
+void RunFigures::fill(RunSummary& s, bool with_truth) const {
+  s.distance_m = distance_m_;
+  s.sonar_level1_cycles = sonar_level1_cycles_;
+  s.sonar_level2_cycles = sonar_level2_cycles_;
+  s.rms_cross_track_m = ct_n_ > 0 ? std::sqrt(ct_sq_ / static_cast<double>(ct_n_)) : 0.0;
+  s.max_cross_track_m = ct_max_;
+  if (with_truth) {
+    s.estimate_rms_m = est_n_ > 0 ? std::sqrt(est_sq_ / static_cast<double>(est_n_)) : 0.0;
+    s.estimate_max_m = est_max_;
+  }
+}
+
+}  // namespace p3dx::daemon

@@ -1,0 +1,220 @@
+#include "wiring.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "p3dx/localization/particle_filter.hpp"
+#include "p3dx/sim/simulator.hpp"
+#include "p3dx/telemetry/lcm_publisher.hpp"
+#include "p3dx/telemetry/log_file.hpp"
+
+namespace p3dx::daemon::wiring {
+
+namespace {
+
+// The simulator's truth, seen through the loop's GroundTruth interface.
+class SimGroundTruth final : public GroundTruth {
+ public:
+  explicit SimGroundTruth(const sim::Simulator& sim) : sim_(sim) {}
+  geometry::Pose2 truePose() const override { return sim_.truePose(); }
+  std::uint64_t collisions() const override {
+    return static_cast<std::uint64_t>(sim_.collisions());
+  }
+  std::uint64_t collisionsMoving() const override {
+    return static_cast<std::uint64_t>(sim_.collisionsMoving());
+  }
+  double minClearance() const override { return sim_.minClearance(); }
+
+ private:
+  const sim::Simulator& sim_;
+};
+
+// Forwards to a publisher the caller owns (a test's MemoryPublisher) inside a FanoutPublisher.
+class BorrowedPublisher final : public telemetry::Publisher {
+ public:
+  explicit BorrowedPublisher(telemetry::Publisher& target) : target_(target) {}
+  bool publish(const std::string& channel, const void* data, std::size_t size) override {
+    return target_.publish(channel, data, size);
+  }
+
+ private:
+  telemetry::Publisher& target_;
+};
+
+// The simulator, its true start pose offset from the one the daemon believes.
+std::unique_ptr<sim::Simulator> makeSimulator(const DaemonConfig& config,
+                                              const map::OccupancyGrid& grid,
+                                              const geometry::Pose2& initial_pose,
+                                              robot::Clock& clock) {
+  sim::SimParams sp = config.sim.params;
+  const geometry::Pose2& o = config.sim.initial_pose_offset;
+  sp.initial_pose = {initial_pose.x + o.x, initial_pose.y + o.y,
+                     geometry::wrapAngle(initial_pose.theta + o.theta)};
+  try {
+    return std::make_unique<sim::Simulator>(grid, sp, clock);
+  } catch (const std::exception& e) {
+    throw DaemonError(std::string("sim: ") + e.what());
+  }
+}
+
+}  // namespace
+
+map::OccupancyGrid loadMap(const DaemonConfig& config) {
+  try {
+    return map::loadMap(config.map);
+  } catch (const std::exception& e) {
+    throw DaemonError(std::string("map: ") + e.what());
+  }
+}
+
+std::unique_ptr<robot::Clock> makeClock(bool simulated_time) {
+  if (simulated_time) return std::make_unique<robot::ManualClock>();
+  return std::make_unique<robot::SteadyClock>();
+}
+
+arcos::DriverParams driverParams(const DaemonConfig& config,
+                                 const std::atomic<bool>* stop_request) {
+  arcos::DriverParams dp;
+  dp.link = config.driver == DriverKind::kSerial ? arcos::LinkKind::kSerial : arcos::LinkKind::kTcp;
+  dp.serial_port = config.serial.port;
+  dp.serial_baud = config.serial.baud;
+  dp.tcp_host = config.tcp.host;
+  dp.tcp_port = config.tcp.port;
+  dp.max_v = config.control.limits.v_max;
+  dp.max_omega = config.control.limits.omega_max;
+  dp.command_timeout_s = std::max(0.2, 3.0 / config.control.rate_hz);  // the loop's heartbeat
+  dp.stop_request = stop_request;  // SIGTERM during the handshake ends it at once
+  return dp;
+}
+
+RobotParts makeRobot(const DaemonConfig& config, const map::OccupancyGrid& grid,
+                     const geometry::Pose2& initial_pose, robot::Clock& clock,
+                     const std::atomic<bool>* stop_request) {
+  RobotParts parts;
+  if (config.driver == DriverKind::kSim) {
+    std::unique_ptr<sim::Simulator> sim = makeSimulator(config, grid, initial_pose, clock);
+    parts.truth = std::make_unique<SimGroundTruth>(*sim);
+    parts.robot = std::move(sim);
+  } else {
+    try {
+      parts.robot = std::make_unique<arcos::ArcosRobot>(driverParams(config, stop_request), clock);
+    } catch (const std::exception& e) {
+      throw DaemonError(std::string("driver: ") + e.what());
+    }
+  }
+  robot::RobotInterface& robot = *parts.robot;
+  if (robot.configure() != robot::Status::kOk) {
+    throw DaemonError("robot " + robot.name() + ": configure failed: " + robot.lastError());
+  }
+  if (robot.activate() != robot::Status::kOk) {
+    throw DaemonError("robot " + robot.name() + ": activate failed: " + robot.lastError());
+  }
+  return parts;
+}
+
+std::unique_ptr<localization::LocalizationRunner> makeLocalization(
+    const DaemonConfig& config, const map::OccupancyGrid& grid, const geometry::Pose2& initial_pose,
+    bool synchronous) {
+  if (config.localization.mode != LocalizationMode::kMcl) return nullptr;
+  const std::uint64_t seed = filterSeed(config.localization.seed, config.sim.params.seed);
+  auto filter = std::make_unique<localization::ParticleFilter>(grid, config.localization.mcl,
+                                                               initial_pose, seed);
+  const auto mode = synchronous || !config.localization.threaded
+                        ? localization::RunMode::kSynchronous
+                        : localization::RunMode::kThreaded;
+  auto runner = std::make_unique<localization::LocalizationRunner>(std::move(filter), mode);
+  runner->start();
+  return runner;
+}
+
+Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options) {
+  Telemetry t;
+  t.fanout = std::make_unique<telemetry::FanoutPublisher>();
+  try {
+    if (options.publisher != nullptr) {
+      t.fanout->add(std::make_unique<BorrowedPublisher>(*options.publisher));
+    } else if (config.telemetry.enabled) {
+      t.fanout->add(std::make_unique<telemetry::LcmPublisher>(config.telemetry.lcm_url));
+    }
+    if (!options.record_path.empty()) {
+      auto log = std::make_unique<telemetry::LogPublisher>(options.record_path);
+      t.record = log.get();
+      t.fanout->add(std::move(log));
+    }
+  } catch (const std::exception& e) {
+    throw DaemonError(std::string("telemetry: ") + e.what());
+  }
+  if (t.fanout->size() > 0) {
+    telemetry::TelemetryWorkerOptions wo;
+    wo.capacity = static_cast<std::size_t>(config.telemetry.queue_size);
+    t.worker = std::make_unique<telemetry::TelemetryWorker>(*t.fanout, wo);
+  }
+  return t;
+}
+
+CommandChannel openCommandChannel(const DaemonConfig& config, const RunOptions& options) {
+  // With a caller's publisher, commands come only on the caller's LCM instance (tests:
+  // memq://), never on the configured URL.
+  CommandChannel c;
+  if (!config.telemetry.enabled) return c;
+  c.lcm = options.command_lcm;
+  if (c.lcm == nullptr && options.publisher == nullptr) {
+    c.own = std::make_unique<lcm::LCM>(config.telemetry.lcm_url);
+    if (!c.own->good()) {
+      throw DaemonError("telemetry: cannot open '" + config.telemetry.lcm_url +
+                        "' for P3DX_COMMAND");
+    }
+    c.lcm = c.own.get();
+    c.own_url = config.telemetry.lcm_url;
+  }
+  return c;
+}
+
+std::unique_ptr<CommandListener> startCommandListener(const CommandChannel& channel,
+                                                      CommandHandlers handlers) {
+  std::unique_ptr<CommandListener> listener;
+  try {
+    CommandListenerOptions options;
+    options.lcm_url = channel.own_url;
+    listener = std::make_unique<CommandListener>(*channel.lcm, std::move(handlers), options);
+  } catch (const std::exception& e) {
+    throw DaemonError(std::string("telemetry: ") + e.what());
+  }
+  // Commands already waiting (a memq:// sender, a late subscriber's backlog) are handled here,
+  // before the loop starts, so a CMD_STOP sent before the run stops it at once.
+  listener->handlePending();
+  listener->start();
+  return listener;
+}
+
+LoopOptions loopOptions(const ControlConfig& control) {
+  LoopOptions o;
+  o.rate_hz = control.rate_hz;
+  o.no_progress_timeout_s = control.no_progress_timeout;
+  o.link_timeout_s = control.link_timeout;
+  return o;
+}
+
+RunSummary runOnControlThread(ControlLoop& loop, int priority) {
+  RunSummary summary;
+  bool rt = false;
+  std::thread control_thread([&loop, &summary, priority, &rt] {
+    if (priority > 0) {
+      // Best effort: EPERM without CAP_SYS_NICE; the loop then runs on the normal scheduler.
+      sched_param sp{};
+      sp.sched_priority = priority;
+      rt = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    }
+    summary = loop.run();
+  });
+  control_thread.join();
+  summary.realtime_scheduling = rt;
+  return summary;
+}
+
+}  // namespace p3dx::daemon::wiring

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// Private to the daemon: the factories runDaemon wires a run from, one part each (the clock,
+/// the robot, the localization, the telemetry, the command channel, the control thread).
+/// Each names the part in its DaemonError.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "p3dx/arcos/arcos_robot.hpp"
+#include "p3dx/daemon/command_listener.hpp"
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/control_loop.hpp"
+#include "p3dx/daemon/daemon.hpp"
+#include "p3dx/localization/localization_runner.hpp"
+#include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/robot/clock.hpp"
+#include "p3dx/telemetry/fanout_publisher.hpp"
+#include "p3dx/telemetry/telemetry_worker.hpp"
+
+namespace lcm {
+class LCM;
+}
+
+namespace p3dx::daemon::wiring {
+
+/// The map of the configuration. @throws DaemonError "map: ...".
+map::OccupancyGrid loadMap(const DaemonConfig& config);
+
+/// Simulated time (robot::ManualClock) or CLOCK_MONOTONIC (robot::SteadyClock).
+std::unique_ptr<robot::Clock> makeClock(bool simulated_time);
+
+/// The ARCOS driver's parameters of the configuration (link, port, host, speed limits, the
+/// loop's heartbeat) and the stop flag that ends a handshake at once (may be null).
+arcos::DriverParams driverParams(const DaemonConfig& config, const std::atomic<bool>* stop_request);
+
+/// A robot configured and activated, and what only a simulator knows (null for a real robot).
+struct RobotParts {
+  std::unique_ptr<robot::RobotInterface> robot;
+  std::unique_ptr<GroundTruth> truth;
+};
+
+/// The simulator on `grid` (its true start: `initial_pose` + sim.initial_pose_offset) or the
+/// ARCOS driver. @throws DaemonError naming the robot and its lastError().
+RobotParts makeRobot(const DaemonConfig& config, const map::OccupancyGrid& grid,
+                     const geometry::Pose2& initial_pose, robot::Clock& clock,
+                     const std::atomic<bool>* stop_request);
+
+/// MCL against the map, started (inline when `synchronous`, else on its own thread unless
+/// localization.threaded is false); null for localization.mode odometry.
+std::unique_ptr<localization::LocalizationRunner> makeLocalization(
+    const DaemonConfig& config, const map::OccupancyGrid& grid, const geometry::Pose2& initial_pose,
+    bool synchronous);
+
+/// LCM (or the caller's publisher) and the --record log behind one worker thread; no worker
+/// when there is nowhere to publish. @throws DaemonError "telemetry: ...".
+struct Telemetry {
+  std::unique_ptr<telemetry::FanoutPublisher> fanout;
+  std::unique_ptr<telemetry::TelemetryWorker> worker;  ///< null: no telemetry
+  telemetry::LogPublisher* record = nullptr;            ///< the --record log, owned by fanout
+};
+Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options);
+
+/// Where P3DX_COMMAND is listened for: the caller's LCM instance, or one of our own on the
+/// telemetry URL; none when telemetry is disabled or a caller's publisher replaces LCM.
+struct CommandChannel {
+  std::unique_ptr<lcm::LCM> own;
+  lcm::LCM* lcm = nullptr;  ///< null: no command listener
+  /// Our own instance's URL (its udpm socket gets the group filter); empty for the caller's.
+  std::string own_url;
+};
+CommandChannel openCommandChannel(const DaemonConfig& config, const RunOptions& options);
+
+/// A started listener on the channel (commands already waiting are handled before it
+/// returns). @throws DaemonError "telemetry: ...".
+std::unique_ptr<CommandListener> startCommandListener(const CommandChannel& channel,
+                                                      CommandHandlers handlers);
+
+/// The loop's parameters of the `control` section.
+LoopOptions loopOptions(const ControlConfig& control);
+
+/// Runs the loop on its own thread (SCHED_FIFO at `priority` when > 0, best effort) and waits.
+RunSummary runOnControlThread(ControlLoop& loop, int priority);
+
+}  // namespace p3dx::daemon::wiring
