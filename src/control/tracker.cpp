@@ -38,10 +38,34 @@ Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d&
 TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& state,
                           double now_s) {
   TrackOutput out;
-  const std::size_t last = reference_.size() - 1;
+  // (2) The nearest reference sample; (6) the sonar reactions; then the phase of the run.
+  locate(pose, out);
+  const SonarReaction reaction = react(state, now_s, out);
+  advancePhase(now_s, out);
+  out.phase = phase_;
 
-  // (2) The nearest reference sample, searched forward from the last one (not while turning on
-  // a corner: the search would stay on the run's first sample anyway).
+  // (3)-(5) The command of the phase, plus the sonar's turn-away correction.
+  Twist desired;
+  if (phase_ == TrackPhase::kPivoting) {
+    desired = pivot(pose, out);
+  } else if (phase_ == TrackPhase::kRegulating) {
+    desired = regulate(pose, reaction, out);
+  } else if (phase_ == TrackPhase::kTracking) {
+    desired = track(pose, reaction, out);
+  }
+  if (phase_ != TrackPhase::kDone) desired.omega += out.sonar_adjust;
+
+  // (7) Limits on v, omega and their rates of change.
+  out.command = phase_ == TrackPhase::kDone
+                    ? robot::VelocityCommand{}
+                    : applyLimits(desired, last_command_, period_s_, control_.limits);
+  last_command_ = out.command;
+  return out;
+}
+
+void Tracker::locate(const geometry::Pose2& pose, TrackOutput& out) {
+  // Searched forward from the last one (not while turning on a corner: the search would stay on
+  // the run's first sample anyway).
   if (phase_ == TrackPhase::kPivoting) {
     const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
     if (std::fabs(err) < control_.pivot_tolerance) {
@@ -64,8 +88,10 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   out.progress = total_length_ > 0.0
                      ? std::clamp((out.ref.s - reference_.front().s) / total_length_, 0.0, 1.0)
                      : 1.0;
+}
 
-  // (6) Sonar reactions on fresh readings (stale ones count as no echo).
+SonarReaction Tracker::react(const robot::RobotState& state, double now_s, TrackOutput& out) const {
+  // Fresh readings only (stale ones count as no echo).
   SonarRanges ranges{};
   for (int i = 0; i < robot::kNumFrontSonars; ++i) {
     const robot::SonarReading& r = state.sonar[i];
@@ -77,10 +103,13 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   out.danger_level = reaction.overall;
   out.danger = reaction.level;
   out.sonar_adjust = sonar_.enabled ? reaction.omega_correction : 0.0;
+  return reaction;
+}
 
-  // Phase: past the last sample the regulator (or nothing) takes over.
+void Tracker::advancePhase(double now_s, const TrackOutput& out) {
+  // Past the last sample the regulator (or nothing) takes over.
   const double remaining = reference_.back().s - out.ref.s;
-  if (phase_ == TrackPhase::kTracking && search_.index >= last) {
+  if (phase_ == TrackPhase::kTracking && search_.index >= reference_.size() - 1) {
     phase_ = control_.posture_regulation ? TrackPhase::kRegulating : TrackPhase::kDone;
     regulating_since_ = now_s;
   }
@@ -95,62 +124,57 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
       phase_ = TrackPhase::kDone;
     }
   }
-  out.phase = phase_;
+}
 
-  Twist desired;
-  if (phase_ == TrackPhase::kDone) {
-    desired = {};
-  } else if (phase_ == TrackPhase::kPivoting) {
-    const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
-    desired = {0.0, control_.pivot_gain * err};
-    const TrackingErrors e = trackingErrors(referenceFromSample(out.ref), pose);
-    out.e_x = e.e_x;
-    out.e_y = e.e_y;
-    out.e_theta = err;
-    out.v_ref = 0.0;
-    out.omega_ref =
-        std::clamp(desired.omega, -control_.limits.omega_max, control_.limits.omega_max);
-  } else if (phase_ == TrackPhase::kRegulating) {
-    // Into the goal position; the heading of the last sample (the lab's direction).
-    const geometry::Pose2 goal_pose{goal_.x(), goal_.y(), reference_.back().theta};
-    PostureOutput reg = postureRegulation(goal_pose, pose, control_.posture);
-    desired = reg.command;
-    desired.v *= reaction.v_scale;
-    const TrackingErrors e = trackingErrors(referenceFromSample(reference_.back()), pose);
-    out.e_x = e.e_x;
-    out.e_y = e.e_y;
-    out.e_theta = e.e_theta;
-    out.v_ref = desired.v;
-    out.omega_ref = 0.0;
-  } else {
-    // (3)-(5) Constant cruise speed, ramped down into the last sample; omega_ref from the
-    // path's curvature at that speed (the same path whatever the speed).
-    double v_ref = control_.v_ref;
-    const std::size_t p = next_pivot_[search_.index];
-    const double to_stop = p < reference_.size() ? reference_[p].s - out.ref.s : remaining;
-    const double ramp = std::sqrt(2.0 * control_.end_decel * std::max(0.0, to_stop));
-    v_ref = std::max(std::min(v_ref, ramp), std::min(control_.v_min, control_.v_ref));
-    Reference ref = referenceFromSample(out.ref);
-    ref.v = v_ref;
-    ref.omega = out.ref.curvature * v_ref;
-    ref = scaleReference(ref, reaction.v_scale);
-    const TrackingOutput law =
-        trackingLaw(ref, pose, control_.law, sonar_.enabled ? reaction.inhibit : TurnInhibit{});
-    desired = law.command;
-    out.e_x = law.errors.e_x;
-    out.e_y = law.errors.e_y;
-    out.e_theta = law.errors.e_theta;
-    out.v_ref = ref.v * law.turn_scale;
-    out.omega_ref = law.omega_feedforward;
-  }
-  if (phase_ != TrackPhase::kDone) desired.omega += out.sonar_adjust;
+Twist Tracker::pivot(const geometry::Pose2& pose, TrackOutput& out) const {
+  const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
+  const Twist desired{0.0, control_.pivot_gain * err};
+  const TrackingErrors e = trackingErrors(referenceFromSample(out.ref), pose);
+  out.e_x = e.e_x;
+  out.e_y = e.e_y;
+  out.e_theta = err;
+  out.v_ref = 0.0;
+  out.omega_ref = std::clamp(desired.omega, -control_.limits.omega_max, control_.limits.omega_max);
+  return desired;
+}
 
-  // (7) Limits on v, omega and their rates of change.
-  out.command = phase_ == TrackPhase::kDone
-                    ? robot::VelocityCommand{}
-                    : applyLimits(desired, last_command_, period_s_, control_.limits);
-  last_command_ = out.command;
-  return out;
+Twist Tracker::regulate(const geometry::Pose2& pose, const SonarReaction& reaction,
+                        TrackOutput& out) const {
+  // Into the goal position; the heading of the last sample (the lab's direction).
+  const geometry::Pose2 goal_pose{goal_.x(), goal_.y(), reference_.back().theta};
+  Twist desired = postureRegulation(goal_pose, pose, control_.posture).command;
+  desired.v *= reaction.v_scale;
+  const TrackingErrors e = trackingErrors(referenceFromSample(reference_.back()), pose);
+  out.e_x = e.e_x;
+  out.e_y = e.e_y;
+  out.e_theta = e.e_theta;
+  out.v_ref = desired.v;
+  out.omega_ref = 0.0;
+  return desired;
+}
+
+Twist Tracker::track(const geometry::Pose2& pose, const SonarReaction& reaction,
+                     TrackOutput& out) const {
+  // Constant cruise speed, ramped down into the next stop (a corner or the last sample);
+  // omega_ref from the path's curvature at that speed (the same path whatever the speed).
+  const double remaining = reference_.back().s - out.ref.s;
+  const std::size_t p = next_pivot_[search_.index];
+  const double to_stop = p < reference_.size() ? reference_[p].s - out.ref.s : remaining;
+  const double ramp = std::sqrt(2.0 * control_.end_decel * std::max(0.0, to_stop));
+  const double v_ref =
+      std::max(std::min(control_.v_ref, ramp), std::min(control_.v_min, control_.v_ref));
+  Reference ref = referenceFromSample(out.ref);
+  ref.v = v_ref;
+  ref.omega = out.ref.curvature * v_ref;
+  ref = scaleReference(ref, reaction.v_scale);
+  const TrackingOutput law =
+      trackingLaw(ref, pose, control_.law, sonar_.enabled ? reaction.inhibit : TurnInhibit{});
+  out.e_x = law.errors.e_x;
+  out.e_y = law.errors.e_y;
+  out.e_theta = law.errors.e_theta;
+  out.v_ref = ref.v * law.turn_scale;
+  out.omega_ref = law.omega_feedforward;
+  return law.command;
 }
 
 }  // namespace p3dx::control

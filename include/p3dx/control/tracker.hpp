@@ -98,6 +98,16 @@ class Tracker {
   const trajectory::Trajectory& reference() const { return reference_; }
 
  private:
+  // The pieces of step(): the nearest sample (and entering / leaving a corner), the sonar
+  // reactions, the phase transitions, and the desired command of each moving phase.
+  void locate(const geometry::Pose2& pose, TrackOutput& out);
+  SonarReaction react(const robot::RobotState& state, double now_s, TrackOutput& out) const;
+  void advancePhase(double now_s, const TrackOutput& out);
+  Twist pivot(const geometry::Pose2& pose, TrackOutput& out) const;
+  Twist regulate(const geometry::Pose2& pose, const SonarReaction& reaction,
+                 TrackOutput& out) const;
+  Twist track(const geometry::Pose2& pose, const SonarReaction& reaction, TrackOutput& out) const;
+
   const trajectory::Trajectory& reference_;
   Eigen::Vector2d goal_;
   TrackerParams control_;
