@@ -18,6 +18,7 @@
 #include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/telemetry/fanout_publisher.hpp"
+#include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/telemetry_worker.hpp"
 
 namespace lcm {
