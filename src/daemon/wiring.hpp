@@ -60,7 +60,7 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
 struct Telemetry {
   std::unique_ptr<telemetry::FanoutPublisher> fanout;
   std::unique_ptr<telemetry::TelemetryWorker> worker;  ///< null: no telemetry
-  telemetry::LogPublisher* record = nullptr;            ///< the --record log, owned by fanout
+  telemetry::LogPublisher* record = nullptr;           ///< the --record log, owned by fanout
 };
 Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options);
 
