@@ -170,6 +170,48 @@ void readSonar(Section s, SonarConfig& c) {
   }
 }
 
+void readLayer(Section s, avoidance::LocalLayerParams& l) {
+  s.number("size", l.size, 2.0, 50.0);
+  s.number("resolution", l.resolution, 0.02, 0.5);
+  s.number("fade_time", l.fade_time, 0.1, 60.0);
+  s.number("static_time", l.static_time, 0.1, 600.0);
+  s.number("clear_range", l.clear_range, 0.0, robot::kSonarMaxRange);
+  s.number("map_tolerance", l.map_tolerance, 0.0, 1.0);
+  s.number("max_range", l.max_range, 0.3, robot::kSonarMaxRange);
+  s.finish();
+  if (l.resolution * 10.0 > l.size) {
+    throw ConfigError(s.keyPath("resolution") + ": " + detail::formatNumber(l.resolution) +
+                      " m is too coarse for size " + detail::formatNumber(l.size) +
+                      " m (at least 10 cells a side)");
+  }
+}
+
+void readAvoidance(Section s, AvoidanceConfig& a) {
+  control::CollisionMonitorParams& m = a.monitor;
+  s.flag("enabled", a.enabled);
+  s.number("stop_distance", m.stop_distance, 0.01, 2.0);
+  s.number("slow_time", m.slow_time, 0.0, 10.0);
+  s.number("v_creep", m.v_creep, 0.001, 0.3);
+  s.number("side_margin", m.side_margin, 0.0, 0.5);
+  s.number("horizon", m.horizon, 0.5, robot::kSonarMaxRange);
+  s.number("turn_margin", m.turn_margin, 0.0, 0.5);
+  s.number("turn_lookahead", m.turn_lookahead, 0.0, 5.0);
+  s.number("sonar_max_age", a.sonar_max_age, 0.01, 10.0);
+  s.number("wait_timeout", a.wait_timeout, 0.0, 600.0);
+  s.integer("max_replans", a.max_replans, 0, 100);
+  s.number("backoff_distance", a.backoff_distance, 0.0, 1.0);
+  s.number("backoff_speed", a.backoff_speed, 0.01, 0.5);
+  s.integer("max_bumps", a.max_bumps, 1, 100);
+  s.number("bump_radius", a.bump_radius, 0.01, 10.0);
+  readLayer(s.child("layer"), a.layer);
+  s.finish();
+  if (m.horizon <= m.stop_distance) {
+    throw ConfigError(s.keyPath("horizon") + ": " + detail::formatNumber(m.horizon) +
+                      " m must exceed stop_distance (" + detail::formatNumber(m.stop_distance) +
+                      " m)");
+  }
+}
+
 void readMcl(Section s, localization::McLParams& m) {
   s.integer("particles", m.num_particles, 10, 100000);
   s.number("init_std_x", m.init_std_x, 0.0, 10.0);
@@ -363,6 +405,7 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
   readControl(s.child("control"), c.control);
   readPlanner(s.child("planner"), c.planner, c.cspace);
   readSonar(s.child("sonar"), c.sonar);
+  readAvoidance(s.child("avoidance"), c.avoidance);
   readLocalization(s.child("localization"), c.localization);
   readSim(s.child("sim"), c.sim);
   readTelemetry(s.child("telemetry"), c.telemetry);

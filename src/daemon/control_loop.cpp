@@ -1,8 +1,11 @@
 #include "p3dx/daemon/control_loop.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
+#include "p3dx/daemon/avoidance_step.hpp"
 #include "p3dx/daemon/progress_watchdog.hpp"
 #include "p3dx/daemon/robot_fault.hpp"
 #include "p3dx/daemon/run_messages.hpp"
@@ -29,6 +32,13 @@ const char* stopRequest(const LoopWiring& w) {
     return "stop requested by command";
   }
   return nullptr;
+}
+
+// "(x, y)" of a world pose, cm resolution, for the fault text.
+std::string where(const geometry::Pose2& p) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%.2f, %.2f)", p.x, p.y);
+  return text;
 }
 
 double secondsSince(SteadyTime::time_point t0) {
@@ -108,7 +118,30 @@ class LoopRun {
 
   const control::TrackOutput& track(double wake) {
     out_ = tracker_.step(pose_, state_, wake);
+    command_ = out_.command;
     return out_;
+  }
+
+  // True when a bump is the avoidance step's business rather than the end of the run.
+  bool bumpsHandled() const { return w_.avoidance != nullptr; }
+
+  // The avoidance step's last word on the tracker's command: the stop zone, waiting, bumps.
+  // Time held or backing off is not a lack of progress. Returns the command to write.
+  const robot::VelocityCommand& avoid(double wake) {
+    if (w_.avoidance == nullptr) return command_;
+    const avoidance::GuardOutput& g = w_.avoidance->step(pose_, state_, wake, out_.command);
+    command_ = g.command;
+    tracker_.setLastCommand(command_);
+    if (g.mode != avoidance::GuardMode::kClear) watchdog_.rearm(wake);
+    if (g.mode == avoidance::GuardMode::kBumpFault) {
+      end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, "repeated bumps at one place");
+    } else if (g.mode == avoidance::GuardMode::kReplanDue) {
+      blocked_ = "blocked at " + where(pose_) + ": the way stayed shut for " +
+                 std::to_string(static_cast<int>(w_.avoidance->guard().params().wait_timeout)) +
+                 " s";
+      end(RunOutcome::kBlocked, p3dx::status_t::MODE_FAULT, blocked_.c_str());
+    }
+    return command_;
   }
 
   // The cycle's figures and its P3DX_STATE / P3DX_SONAR.
@@ -159,6 +192,10 @@ class LoopRun {
       }
       s.min_clearance_m = w_.truth->minClearance();
     }
+    if (w_.avoidance != nullptr) {
+      s.wait_s = w_.avoidance->waitedSeconds();
+      s.bumps = w_.avoidance->bumps();
+    }
     s.loop = stats_.figures();
     if (w_.telemetry != nullptr) {
       publishStatus(end_s, true);
@@ -187,9 +224,11 @@ class LoopRun {
   robot::RobotState state_;
   localization::LocalizationSnapshot snapshot_;
   control::TrackOutput out_;
+  robot::VelocityCommand command_;  // what this cycle writes
   geometry::Pose2 pose_, odom_world_;
   std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
   const char* fault_ = "";
+  std::string blocked_;  // the fault text of a blocked run (fault_ points into it)
   bool finished_ = false;
 };
 
@@ -217,7 +256,7 @@ RunSummary ControlLoop::run() {
     const robot::Status status = w_.robot->read(r.state());
     if (status != robot::Status::kOk) {
       if (r.linkDown(status, wake)) break;
-    } else if (const char* fault = robotFault(r.state())) {
+    } else if (const char* fault = robotFault(r.state(), r.bumpsHandled())) {
       r.end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, fault);
       break;
     } else {
@@ -225,9 +264,10 @@ RunSummary ControlLoop::run() {
       // Localize: the world pose the controller trusts.
       const localization::LocalizationSnapshot* estimate = r.localize();
       // Nearest point -> tracking law -> sonar reactions -> limits (the tracker's step).
-      const control::TrackOutput& out = r.track(wake);
-      // Write the command.
-      w_.robot->write(out.command);
+      r.track(wake);
+      // Stop zone, waiting, bumps (the avoidance step), then write the command.
+      w_.robot->write(r.avoid(wake));
+      if (r.finished()) break;
       r.record(wake, estimate);
       r.checkEnd(wake);
     }

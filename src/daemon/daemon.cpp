@@ -71,6 +71,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   const wiring::RobotParts robot =
       wiring::makeRobot(config, grid, mission.initial_pose, *clock, options.stop);
   const auto loc = wiring::makeLocalization(config, grid, mission.initial_pose, manual);
+  const std::unique_ptr<AvoidanceStep> avoidance = wiring::makeAvoidance(config, grid);
   const wiring::Telemetry telemetry = wiring::makeTelemetry(config, options);
   // The plan as published at start; its stamp is renewed in real time only (a ManualClock
   // belongs to the loop thread, so in fast mode a re-offered plan keeps the start stamp).
@@ -93,6 +94,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   w.localization = loc.get();
   w.telemetry = telemetry.worker.get();
   w.truth = robot.truth.get();
+  w.avoidance = avoidance.get();
   w.stop = options.stop;
   w.command_stop = commands.lcm != nullptr ? &command_stop : nullptr;
   ControlLoop loop(w, config.control, config.sonar, wiring::loopOptions(config.control));

@@ -14,10 +14,10 @@ const char* readFault(robot::Status status) {
   return "link";
 }
 
-const char* robotFault(const robot::RobotState& state) {
+const char* robotFault(const robot::RobotState& state, bool bumps_handled) {
   if (state.stop_button) return "stop button";
-  if (state.bumped) return "bumper";
-  if (state.stalled) return "stall";
+  if (state.bumped && !bumps_handled) return "bumper";
+  if (state.stalled && !bumps_handled) return "stall";
   if (!state.motors_enabled) return "motors disabled";
   return nullptr;
 }

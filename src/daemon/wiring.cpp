@@ -132,6 +132,12 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
   return runner;
 }
 
+std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
+                                             const map::OccupancyGrid& grid) {
+  if (!config.avoidance.enabled) return nullptr;
+  return std::make_unique<AvoidanceStep>(config.avoidance, grid, config.cspace);
+}
+
 Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options) {
   Telemetry t;
   t.fanout = std::make_unique<telemetry::FanoutPublisher>();

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "p3dx/arcos/arcos_robot.hpp"
+#include "p3dx/daemon/avoidance_step.hpp"
 #include "p3dx/daemon/command_listener.hpp"
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/control_loop.hpp"
@@ -54,6 +55,11 @@ RobotParts makeRobot(const DaemonConfig& config, const map::OccupancyGrid& grid,
 std::unique_ptr<localization::LocalizationRunner> makeLocalization(
     const DaemonConfig& config, const map::OccupancyGrid& grid, const geometry::Pose2& initial_pose,
     bool synchronous);
+
+/// The avoidance step over the map (its distance field built here); null when
+/// avoidance.enabled is false.
+std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
+                                             const map::OccupancyGrid& grid);
 
 /// LCM (or the caller's publisher) and the --record log behind one worker thread; no worker
 /// when there is nowhere to publish. @throws DaemonError "telemetry: ...".

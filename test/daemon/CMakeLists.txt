@@ -3,6 +3,7 @@ p3dx_add_test(daemon_loop_stats_test SOURCES loop_stats_test.cpp LIBS p3dx::daem
 p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
 p3dx_add_test(daemon_lap_test SOURCES lap_test.cpp LIBS p3dx::daemon)
+p3dx_add_test(daemon_stop_zone_test SOURCES stop_zone_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
 # The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).
@@ -15,8 +16,10 @@ set(P3DX_SHARED_MAPS "${PROJECT_SOURCE_DIR}/../shared/maps"
 p3dx_add_test(daemon_public_maps_test SOURCES public_maps_test.cpp
               LIBS p3dx::daemon Threads::Threads)
 target_compile_definitions(daemon_public_maps_test PRIVATE P3DX_SHARED_MAPS="${P3DX_SHARED_MAPS}")
-# Real time: the daemon over the ARCOS emulator's pty (about 6 s of wall time, little CPU).
-p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp LIBS p3dx::daemon p3dx::arcos_emulator)
+# Real time: the daemon over the ARCOS emulator's pty, a short route and the stop zone before a
+# box (about 15 s of wall time, little CPU).
+p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp
+              LIBS p3dx::daemon p3dx::arcos_emulator p3dx::arcos_sim)
 p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp LIBS p3dx_test_support)
 add_dependencies(daemon_p3cmd_test p3cmd)
 p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS p3dx_test_support Threads::Threads)

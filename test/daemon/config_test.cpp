@@ -154,6 +154,15 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
        "sim.people[0].speed: -1 is out of range"},
       {"sim: {people: [{from: [1, 2], to: [3, 4], behavior: rude}]}\n",
        "sim.people[0].behavior: 'rude' is not one of yielding|blind"},
+      {"avoidance: {enabled: sometimes}\n", "avoidance.enabled: 'sometimes' is not a boolean"},
+      {"avoidance: {stop_distance: 0}\n", "avoidance.stop_distance: 0 is out of range"},
+      {"avoidance: {stop_distance: 1.5, horizon: 1}\n",
+       "avoidance.horizon: 1 m must exceed stop_distance (1.5 m)"},
+      {"avoidance: {max_bumps: 0}\n", "avoidance.max_bumps: 0 is out of range [1, 100]"},
+      {"avoidance: {stop_zone: 1}\n", "avoidance.stop_zone: unknown key"},
+      {"avoidance: {layer: {resolution: 0.5, size: 3}}\n",
+       "avoidance.layer.resolution: 0.5 m is too coarse for size 3 m"},
+      {"avoidance: {layer: {fade: 2}}\n", "avoidance.layer.fade: unknown key"},
       {"telemetry: {lcm_url: nowhere}\n", "telemetry.lcm_url: 'nowhere' is not an LCM URL"},
       {"telemetry: {queue_size: 0}\n", "telemetry.queue_size: 0 is out of range"},
       {"trajectory: maps/fifth_floor.yaml\n", "trajectory: give either waypoints or trajectory"},
@@ -163,6 +172,55 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
     EXPECT_NE(message.find(bc.expected), std::string::npos)
         << "config: " << bc.text << "message: " << message;
   }
+}
+
+TEST(Config, AvoidanceIsOnByDefaultAndEveryKeyIsRead) {
+  const DaemonConfig d = parse("");
+  EXPECT_TRUE(d.avoidance.enabled);
+  EXPECT_DOUBLE_EQ(d.avoidance.monitor.stop_distance, 0.25);
+  const DaemonConfig c = parse(
+      "avoidance:\n"
+      "  enabled: false\n"
+      "  stop_distance: 0.3\n"
+      "  slow_time: 2\n"
+      "  v_creep: 0.05\n"
+      "  side_margin: 0.08\n"
+      "  horizon: 2.5\n"
+      "  turn_margin: 0.04\n"
+      "  turn_lookahead: 0.6\n"
+      "  sonar_max_age: 0.4\n"
+      "  wait_timeout: 5\n"
+      "  max_replans: 2\n"
+      "  backoff_distance: 0.2\n"
+      "  backoff_speed: 0.08\n"
+      "  max_bumps: 4\n"
+      "  bump_radius: 0.6\n"
+      "  layer: {size: 8, resolution: 0.05, fade_time: 3, static_time: 4, clear_range: 2,\n"
+      "          map_tolerance: 0.15, max_range: 3.5}\n");
+  const AvoidanceConfig& a = c.avoidance;
+  EXPECT_FALSE(a.enabled);
+  EXPECT_DOUBLE_EQ(a.monitor.stop_distance, 0.3);
+  EXPECT_DOUBLE_EQ(a.monitor.slow_time, 2.0);
+  EXPECT_DOUBLE_EQ(a.monitor.v_creep, 0.05);
+  EXPECT_DOUBLE_EQ(a.monitor.side_margin, 0.08);
+  EXPECT_DOUBLE_EQ(a.monitor.horizon, 2.5);
+  EXPECT_DOUBLE_EQ(a.monitor.turn_margin, 0.04);
+  EXPECT_DOUBLE_EQ(a.monitor.turn_lookahead, 0.6);
+  EXPECT_DOUBLE_EQ(a.sonar_max_age, 0.4);
+  EXPECT_DOUBLE_EQ(a.wait_timeout, 5.0);
+  EXPECT_EQ(a.max_replans, 2);
+  EXPECT_DOUBLE_EQ(a.backoff_distance, 0.2);
+  EXPECT_DOUBLE_EQ(a.backoff_speed, 0.08);
+  EXPECT_EQ(a.max_bumps, 4);
+  EXPECT_DOUBLE_EQ(a.bump_radius, 0.6);
+  EXPECT_DOUBLE_EQ(a.layer.size, 8.0);
+  EXPECT_DOUBLE_EQ(a.layer.resolution, 0.05);
+  EXPECT_DOUBLE_EQ(a.layer.fade_time, 3.0);
+  EXPECT_DOUBLE_EQ(a.layer.static_time, 4.0);
+  EXPECT_DOUBLE_EQ(a.layer.clear_range, 2.0);
+  EXPECT_DOUBLE_EQ(a.layer.map_tolerance, 0.15);
+  EXPECT_DOUBLE_EQ(a.layer.max_range, 3.5);
+  EXPECT_FALSE(parse("", {"avoidance.enabled=false"}).avoidance.enabled);
 }
 
 TEST(Config, MissingOrUnreadableFilesAreNamed) {

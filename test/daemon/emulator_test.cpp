@@ -6,25 +6,25 @@
 #include <gtest/gtest.h>
 
 #include "p3dx/arcos/emulator.hpp"
+#include "p3dx/arcos/sim_world.hpp"
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
+#include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::daemon {
 namespace {
 
 const std::string kSource = P3DX_SOURCE_DIR;
 
-TEST(DaemonOverEmulator, ShortRouteOverAPtyReachesTheGoal) {
-  const std::string waypoints = testing::TempDir() + "/daemon_emu_waypoints.txt";
+// A straight route along the corridor map to x = `goal_x`, driven over the serial port `pty`
+// in real time; `extra` is more configuration.
+DaemonConfig corridorOverPty(const std::string& pty, const std::string& name, double goal_x,
+                             const std::string& extra = "") {
+  const std::string waypoints = testing::TempDir() + "/" + name + "_waypoints.txt";
   {
     std::ofstream out(waypoints);
-    out << "1.5 2.0\n3.5 2.0\n";
+    out << "1.5 2.0\n" << goal_x << " 2.0\n";
   }
-  const geometry::Pose2 start{1.5, 2.0, 0.0};
-  arcos::Emulator emulator({}, std::make_unique<arcos::UnicycleWorld>(start));
-  const std::string pty = emulator.openPty();
-  emulator.start();
-
   const std::string text = "map: " + kSource + "/maps/corridor_test.yaml\n" +
                            "waypoints: " + waypoints + "\n" +
                            "driver: serial\n"
@@ -33,8 +33,18 @@ TEST(DaemonOverEmulator, ShortRouteOverAPtyReachesTheGoal) {
                            "', baud: 9600}\n"
                            "control: {v_ref: 0.4, no_progress_timeout: 10}\n"
                            "localization: {mode: odometry}\n"
-                           "telemetry: {enabled: false}\n";
-  const DaemonConfig config = parseConfig(text, kSource);
+                           "telemetry: {enabled: false}\n" +
+                           extra;
+  return parseConfig(text, kSource);
+}
+
+TEST(DaemonOverEmulator, ShortRouteOverAPtyReachesTheGoal) {
+  const geometry::Pose2 start{1.5, 2.0, 0.0};
+  arcos::Emulator emulator({}, std::make_unique<arcos::UnicycleWorld>(start));
+  const std::string pty = emulator.openPty();
+  emulator.start();
+
+  const DaemonConfig config = corridorOverPty(pty, "daemon_emu", 3.5);
   RunOptions options;  // real time
   const RunSummary s = runDaemon(config, options);
   const arcos::EmulatorStatus status = emulator.status();
@@ -50,6 +60,40 @@ TEST(DaemonOverEmulator, ShortRouteOverAPtyReachesTheGoal) {
   EXPECT_FALSE(status.motors_enabled);
   EXPECT_EQ(status.watchdog_trips, 0);
   EXPECT_EQ(s.loop.overruns, 0u) << toHuman(s);
+}
+
+// The stop zone over the ARCOS link: the emulator's world is the simulator's physics with a box
+// across the corridor; the daemon sees it only through the SIP's sonar and must stop short of
+// it (no contact, no bumper), wait, and end `blocked` when the way stays shut.
+TEST(DaemonOverEmulator, StopsShortOfABoxAcrossTheCorridor) {
+  sim::SimParams sp;
+  sp.initial_pose = {1.5, 2.0, 0.0};
+  sp.odometry = sim::odometryErrorPreset(sim::OdometryErrorKind::kNone);
+  sim::BoxObstacle box;
+  box.pose = {4.0, 2.0, 0.0};  // its near face at 3.8 m
+  box.length = 0.4;
+  box.width = 1.8;
+  sp.boxes.push_back(box);
+  auto world =
+      std::make_unique<arcos::SimCoreWorld>(map::loadMap(kSource + "/maps/corridor_test.yaml"), sp);
+  const arcos::SimCoreWorld* core = world.get();  // owned by the emulator, read after stop()
+  arcos::Emulator emulator({}, std::move(world));
+  const std::string pty = emulator.openPty();
+  emulator.start();
+
+  const DaemonConfig config =
+      corridorOverPty(pty, "daemon_emu_box", 6.0,
+                      "avoidance: {stop_distance: 0.25, wait_timeout: 1.5, max_replans: 0}\n");
+  const RunSummary s = runDaemon(config, RunOptions{});
+  emulator.stop();
+
+  EXPECT_EQ(s.outcome, RunOutcome::kBlocked) << toHuman(s);
+  EXPECT_EQ(s.bumps, 0u) << toHuman(s);
+  EXPECT_GT(s.wait_s, 1.0) << toHuman(s);
+  EXPECT_EQ(core->core().collisions(), 0);
+  EXPECT_GT(core->core().minClearance(), 0.1);
+  // It drove most of the way: the front (0.19 m ahead of the axle) within 0.6 m of the box.
+  EXPECT_GT(core->truePose().x, 3.8 - 0.19 - 0.6);
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ TEST(Lap, UnmappedBenchInACorridorIsNotHit) {
   EXPECT_TRUE(s.goal_reached) << toHuman(s);
   std::vector<std::string> blind = bench;
   blind.push_back("sonar.enabled=false");
+  blind.push_back("avoidance.enabled=false");
   EXPECT_GT(runLab(blind).collisions, 0u) << "the bench is not in the way";
 }
 
@@ -63,6 +64,7 @@ TEST(Lap, PersonCrossingTheWayIsNotHit) {
   EXPECT_TRUE(s.goal_reached) << toHuman(s);
   std::vector<std::string> blind = person;
   blind.push_back("sonar.enabled=false");
+  blind.push_back("avoidance.enabled=false");
   EXPECT_GT(runLab(blind).collisions, 0u) << "the person does not cross the robot's way";
 }
 

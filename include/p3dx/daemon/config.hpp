@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "p3dx/avoidance/guard.hpp"
 #include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/config_error.hpp"
 #include "p3dx/geometry/pose2.hpp"
@@ -49,6 +50,10 @@ struct ControlConfig : control::TrackerParams {
 
 /// `sonar`: the reactions of table 1 (distances in mm as in the original).
 using SonarConfig = control::SonarReactionParams;
+
+/// `avoidance`: the stop zone, the local obstacle layer, waiting, replanning and bumps
+/// (avoidance::AvoidanceParams). `enabled: false` leaves the sonar reactions of table 1 alone.
+using AvoidanceConfig = avoidance::AvoidanceParams;
 
 /// `localization`: the mode and the particle filter's own parameter struct.
 struct LocalizationConfig {
@@ -90,6 +95,7 @@ struct DaemonConfig {
   mission::MissionOptions planner;  ///< `planner` (speed comes from control.v_ref)
   map::ConfigSpaceParams cspace;    ///< `planner.margin`
   SonarConfig sonar;
+  AvoidanceConfig avoidance;
   LocalizationConfig localization;
   SimConfig sim;
   TelemetryConfig telemetry;

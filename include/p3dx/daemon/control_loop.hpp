@@ -3,7 +3,8 @@
 /// The fixed-rate control loop. It owns the robot while it runs (one thread: the caller's),
 /// wakes on absolute deadlines of a robot::Clock, and each cycle reads the robot, maps its
 /// odometry into the world (through the initial pose or the localization estimate), asks the
-/// control::Tracker for a command, writes it, and hands telemetry snapshots to the telemetry
+/// control::Tracker for a command, lets the avoidance step (avoidance_step.hpp) have the last
+/// word on it, writes it, and hands telemetry snapshots to the telemetry
 /// thread without waiting. It never throws and never logs: what happened is in its RunSummary.
 /// Its pieces: robot_fault.hpp (which reports end a run), progress_watchdog.hpp,
 /// run_messages.hpp (the telemetry), RunFigures (run_summary.hpp), LoopStats (timing).
@@ -31,6 +32,8 @@ class TelemetryWorker;
 
 namespace p3dx::daemon {
 
+class AvoidanceStep;
+
 /// What only a simulator knows. Called from the loop thread only, between read() and write().
 class GroundTruth {
  public:
@@ -55,7 +58,10 @@ struct LoopWiring {
   localization::LocalizationRunner* localization = nullptr;  ///< null: odometry only
   telemetry::TelemetryWorker* telemetry = nullptr;           ///< null: no telemetry
   const GroundTruth* truth = nullptr;                        ///< null: not simulated
-  const std::atomic<bool>* stop = nullptr;                   ///< set by the signal thread
+  /// The stop zone, the local layer, waiting and bumps after the tracker; null: the sonar
+  /// reactions of table 1 alone (and a bump ends the run).
+  AvoidanceStep* avoidance = nullptr;
+  const std::atomic<bool>* stop = nullptr;  ///< set by the signal thread
   /// Set by the command listener (CMD_STOP): the same safe stop, fault "stop requested by
   /// command". Null: no command listener.
   const std::atomic<bool>* command_stop = nullptr;

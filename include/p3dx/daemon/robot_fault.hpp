@@ -12,7 +12,9 @@ namespace p3dx::daemon {
 const char* readFault(robot::Status status);
 
 /// Why the robot's own state ends the run: "stop button", "bumper", "stall" or "motors
-/// disabled" (in that order of precedence); nullptr when the robot may drive.
-const char* robotFault(const robot::RobotState& state);
+/// disabled" (in that order of precedence); nullptr when the robot may drive. With
+/// `bumps_handled` (the avoidance step stops, backs off and goes on after a bump) the bumper
+/// and stall flags are not faults.
+const char* robotFault(const robot::RobotState& state, bool bumps_handled = false);
 
 }  // namespace p3dx::daemon

@@ -1,0 +1,71 @@
+// The stop zone wired into the loop, end to end in fast simulation on the 1.8 m corridor: the
+// robot never drives into a box across its way (avoidance on), stops short of it, and, the way
+// staying shut, ends `blocked` naming where; a box beside the way does not stop it; without the
+// avoidance step the same box is driven into.
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "p3dx/daemon/config.hpp"
+#include "p3dx/daemon/daemon.hpp"
+
+namespace p3dx::daemon {
+namespace {
+
+const std::string kSource = P3DX_SOURCE_DIR;
+
+RunSummary runCorridor(const std::string& extra) {
+  const std::string waypoints = testing::TempDir() + "/stop_zone_waypoints.txt";
+  {
+    std::ofstream out(waypoints);
+    out << "1.5 2.0\n12.0 2.0\n";
+  }
+  const std::string text = "map: " + kSource + "/maps/corridor_test.yaml\n" +
+                           "waypoints: " + waypoints + "\n" +
+                           "control: {v_ref: 0.5, no_progress_timeout: 20}\n"
+                           "localization: {mode: odometry}\n"
+                           "telemetry: {enabled: false}\n" +
+                           extra;
+  RunOptions options;
+  options.fast = true;
+  return runDaemon(parseConfig(text, kSource), options);
+}
+
+// A box across the whole corridor at x = 7 (its near face at 6.8 m).
+const std::string kWall =
+    "sim: {odometry_error: none, obstacles: [{at: [7.0, 2.0], length: 0.4, width: 1.8}]}\n";
+
+TEST(StopZone, NeverDrivesIntoABoxAcrossTheWayAndEndsBlockedNamingWhere) {
+  const RunSummary s =
+      runCorridor(kWall + "avoidance: {stop_distance: 0.25, wait_timeout: 3, max_replans: 0}\n");
+  EXPECT_EQ(s.outcome, RunOutcome::kBlocked) << toHuman(s);
+  EXPECT_NE(s.fault.find("blocked at ("), std::string::npos) << s.fault;
+  EXPECT_EQ(s.collisions, 0u) << toHuman(s);
+  EXPECT_EQ(s.bumps, 0u) << toHuman(s);
+  // Stopped with its front (0.19 m ahead of the axle) short of the box; the sonar sees it from
+  // its ring, 0.1-0.2 m behind the front, so the gap is about stop_distance.
+  EXPECT_GT(s.min_clearance_m, 0.1) << toHuman(s);
+  EXPECT_GT(s.wait_s, 2.5) << toHuman(s);
+  EXPECT_GT(s.distance_m, 4.5) << "it drove up to the box";
+}
+
+TEST(StopZone, ABoxBesideTheWayDoesNotStopTheRobot) {
+  // 0.3 m wide against the left wall: 0.45 m between its edge and the robot's side.
+  const RunSummary s = runCorridor(
+      "sim: {odometry_error: none, obstacles: [{at: [7.0, 2.65], length: 1.0, width: 0.3}]}\n"
+      "avoidance: {wait_timeout: 3}\n");
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
+  EXPECT_EQ(s.collisions, 0u) << toHuman(s);
+  EXPECT_LT(s.wait_s, 0.5) << toHuman(s);
+}
+
+TEST(StopZone, WithoutTheAvoidanceStepTheBoxIsDrivenInto) {
+  const RunSummary s = runCorridor(kWall + "avoidance: {enabled: false}\n");
+  EXPECT_EQ(s.outcome, RunOutcome::kFault) << toHuman(s);
+  EXPECT_GT(s.collisions, 0u) << toHuman(s);
+}
+
+}  // namespace
+}  // namespace p3dx::daemon
