@@ -64,8 +64,32 @@ void prependTurn(trajectory::Trajectory& reference, double heading, double omega
 }
 
 Replanner::Replanner(map::OccupancyGrid grid, const map::ConfigSpaceParams& cspace,
-                     const mission::MissionOptions& options)
-    : grid_(std::move(grid)), cspace_(cspace), options_(options) {}
+                     const mission::MissionOptions& options, double memory_s)
+    : base_(grid),
+      memory_s_(memory_s),
+      grid_(std::move(grid)),
+      cspace_(cspace),
+      options_(options) {}
+
+void Replanner::block(map::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                      double radius, const Eigen::Vector2d& start) const {
+  const double keep_clear = cspace_.robot_radius + cspace_.margin + 2.0 * grid.resolution();
+  const double res = grid.resolution();
+  const int reach = static_cast<int>(std::ceil(radius / res));
+  for (const auto& p : points) {
+    if ((p - start).norm() < keep_clear + radius) continue;
+    int c0, r0;
+    if (!grid.worldToCell(p, c0, r0)) continue;
+    for (int r = r0 - reach; r <= r0 + reach; ++r) {
+      for (int c = c0 - reach; c <= c0 + reach; ++c) {
+        if (!grid.inBounds(c, r)) continue;
+        if ((grid.cellCenter(c, r) - p).norm() <= radius + 0.5 * res) {
+          grid.set(c, r, map::CellState::kOccupied);
+        }
+      }
+    }
+  }
+}
 
 ReplanResult Replanner::plan(const ReplanRequest& req) {
   using Clock = std::chrono::steady_clock;
@@ -79,23 +103,23 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
   };
   try {
     const Eigen::Vector2d start(req.start.x, req.start.y);
-    const double keep_clear = cspace_.robot_radius + cspace_.margin + 2.0 * grid_.resolution();
-    const double res = grid_.resolution();
-    const int reach = static_cast<int>(std::ceil(req.obstacle_radius / res));
-    for (const auto& p : req.obstacles) {
-      if ((p - start).norm() < keep_clear + req.obstacle_radius) continue;
-      int c0, r0;
-      if (!grid_.worldToCell(p, c0, r0)) continue;
-      for (int r = r0 - reach; r <= r0 + reach; ++r) {
-        for (int c = c0 - reach; c <= c0 + reach; ++c) {
-          if (!grid_.inBounds(c, r)) continue;
-          if ((grid_.cellCenter(c, r) - p).norm() <= req.obstacle_radius + 0.5 * res) {
-            grid_.set(c, r, map::CellState::kOccupied);
-          }
-        }
+    // The map with what is remembered (expired obstacles forgotten), then this request's.
+    if (memory_s_ > 0.0) {
+      const auto expired = [&](const Kept& k) { return req.stamp_s - k.stamp_s > memory_s_; };
+      if (std::any_of(kept_.begin(), kept_.end(), expired)) {
+        kept_.erase(std::remove_if(kept_.begin(), kept_.end(), expired), kept_.end());
+        grid_ = base_;
+        for (const Kept& k : kept_) block(grid_, k.points, k.radius, start);
       }
     }
-    const map::ConfigSpace cspace(grid_, cspace_);
+    map::OccupancyGrid scratch;
+    if (!req.keep_obstacles) scratch = grid_;
+    map::OccupancyGrid& grid = req.keep_obstacles ? grid_ : scratch;
+    block(grid, req.obstacles, req.obstacle_radius, start);
+    if (req.keep_obstacles && memory_s_ > 0.0) {
+      kept_.push_back({req.stamp_s, req.obstacles, req.obstacle_radius});
+    }
+    const map::ConfigSpace cspace(grid, cspace_);
     if (!cspace.isFreeAt(start)) {
       out.error = "the robot at " + where(start) + " is not in free space";
       return out;

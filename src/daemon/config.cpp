@@ -197,8 +197,11 @@ void readAvoidance(Section s, AvoidanceConfig& a) {
   s.number("turn_margin", m.turn_margin, 0.0, 0.5);
   s.number("turn_lookahead", m.turn_lookahead, 0.0, 5.0);
   s.number("sonar_max_age", a.sonar_max_age, 0.01, 10.0);
+  s.number("detour_after", a.detour_after, 0.0, 600.0);
+  s.number("detour_max_extra", a.detour_max_extra, 0.0, 1000.0);
   s.number("wait_timeout", a.wait_timeout, 0.0, 600.0);
   s.integer("max_replans", a.max_replans, 0, 100);
+  s.number("replan_memory", a.replan_memory, 0.0, 1e6);
   s.number("backoff_distance", a.backoff_distance, 0.0, 1.0);
   s.number("backoff_speed", a.backoff_speed, 0.01, 0.5);
   s.integer("max_bumps", a.max_bumps, 1, 100);

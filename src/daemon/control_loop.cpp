@@ -1,9 +1,7 @@
 #include "p3dx/daemon/control_loop.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <stdexcept>
-#include <string>
 
 #include "p3dx/daemon/avoidance_step.hpp"
 #include "p3dx/daemon/progress_watchdog.hpp"
@@ -34,13 +32,6 @@ const char* stopRequest(const LoopWiring& w) {
   return nullptr;
 }
 
-// "(x, y)" of a world pose, cm resolution, for the fault text.
-std::string where(const geometry::Pose2& p) {
-  char text[64];
-  std::snprintf(text, sizeof text, "(%.2f, %.2f)", p.x, p.y);
-  return text;
-}
-
 double secondsSince(SteadyTime::time_point t0) {
   return std::chrono::duration<double>(SteadyTime::now() - t0).count();
 }
@@ -52,7 +43,8 @@ class LoopRun {
   LoopRun(const LoopWiring& w, const LoopOptions& o, control::Tracker& tracker, double start_s)
       : w_(w),
         o_(o),
-        tracker_(tracker),
+        tracker_(&tracker),
+        reference_(w.reference),
         start_s_(start_s),
         last_ok_s_(start_s),
         stats_(1.0 / o.rate_hz),
@@ -117,7 +109,7 @@ class LoopRun {
   }
 
   const control::TrackOutput& track(double wake) {
-    out_ = tracker_.step(pose_, state_, wake);
+    out_ = tracker_->step(pose_, state_, wake);
     command_ = out_.command;
     return out_;
   }
@@ -125,23 +117,35 @@ class LoopRun {
   // True when a bump is the avoidance step's business rather than the end of the run.
   bool bumpsHandled() const { return w_.avoidance != nullptr; }
 
-  // The avoidance step's last word on the tracker's command: the stop zone, waiting, bumps.
-  // Time held or backing off is not a lack of progress. Returns the command to write.
+  // The avoidance step's last word on the tracker's command: the stop zone, waiting, bumps,
+  // a detour or a new plan, or the end of a blocked run. Time held, backing off or planning is
+  // not a lack of progress. Returns the command to write.
   const robot::VelocityCommand& avoid(double wake) {
     if (w_.avoidance == nullptr) return command_;
-    const avoidance::GuardOutput& g = w_.avoidance->step(pose_, state_, wake, out_.command);
-    command_ = g.command;
-    tracker_.setLastCommand(command_);
-    if (g.mode != avoidance::GuardMode::kClear) watchdog_.rearm(wake);
-    if (g.mode == avoidance::GuardMode::kBumpFault) {
-      end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, "repeated bumps at one place");
-    } else if (g.mode == avoidance::GuardMode::kReplanDue) {
-      blocked_ = "blocked at " + where(pose_) + ": the way stayed shut for " +
-                 std::to_string(static_cast<int>(w_.avoidance->guard().params().wait_timeout)) +
-                 " s";
-      end(RunOutcome::kBlocked, p3dx::status_t::MODE_FAULT, blocked_.c_str());
+    const AvoidanceOutput& a = w_.avoidance->step(pose_, state_, wake, out_);
+    command_ = a.command;
+    out_.command = command_;  // telemetry and figures show what the robot is sent
+    if (a.mode != AvoidanceMode::kGuard || a.guard.mode != avoidance::GuardMode::kClear) {
+      watchdog_.rearm(wake);
     }
+    if (a.mode == AvoidanceMode::kBumpFault) {
+      end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, "repeated bumps at one place");
+    } else if (a.mode == AvoidanceMode::kBlocked) {
+      end(RunOutcome::kBlocked, p3dx::status_t::MODE_FAULT, w_.avoidance->blockedReason().c_str());
+    } else if (a.mode == AvoidanceMode::kNewPlan) {
+      follow(w_.avoidance->newPlan());
+    }
+    tracker_->setLastCommand(command_);
     return command_;
+  }
+
+  // A new plan from the avoidance step: its tracker from now on (its progress measured
+  // afresh), published on P3DX_PLAN.
+  void follow(const AvoidancePlan& plan) {
+    tracker_ = plan.tracker.get();
+    reference_ = &plan.reference;
+    new_plan_ = true;
+    if (w_.telemetry != nullptr) w_.telemetry->offer(plan.message);
   }
 
   // The cycle's figures and its P3DX_STATE / P3DX_SONAR.
@@ -159,7 +163,11 @@ class LoopRun {
   void checkEnd(double wake) {
     if (out_.phase == control::TrackPhase::kDone) {
       end(RunOutcome::kGoalReached, p3dx::status_t::MODE_DONE, "");
-    } else if (watchdog_.stalled(progressMetric(out_, w_.reference->back().s), wake)) {
+    } else if (new_plan_) {
+      // This cycle's output is still the old tracker's: the new plan's progress starts next.
+      watchdog_ = ProgressWatchdog(o_.no_progress_timeout_s, wake);
+      new_plan_ = false;
+    } else if (watchdog_.stalled(progressMetric(out_, reference_->back().s), wake)) {
       end(RunOutcome::kNoProgress, p3dx::status_t::MODE_FAULT, "no progress");
     }
   }
@@ -195,6 +203,8 @@ class LoopRun {
     if (w_.avoidance != nullptr) {
       s.wait_s = w_.avoidance->waitedSeconds();
       s.bumps = w_.avoidance->bumps();
+      s.replans = w_.avoidance->replans();
+      s.detours = w_.avoidance->detours();
     }
     s.loop = stats_.figures();
     if (w_.telemetry != nullptr) {
@@ -208,12 +218,13 @@ class LoopRun {
   void safeStop() {
     const robot::VelocityCommand zero{};
     w_.robot->write(zero);
-    tracker_.setLastCommand(zero);
+    tracker_->setLastCommand(zero);
   }
 
   const LoopWiring& w_;
   const LoopOptions& o_;
-  control::Tracker& tracker_;
+  control::Tracker* tracker_;                // the mission's, or the avoidance step's last plan's
+  const trajectory::Trajectory* reference_;  // the one it follows
   double start_s_;
   double last_ok_s_;  // the last good read
   LoopStats stats_;
@@ -228,8 +239,8 @@ class LoopRun {
   geometry::Pose2 pose_, odom_world_;
   std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
   const char* fault_ = "";
-  std::string blocked_;  // the fault text of a blocked run (fault_ points into it)
   bool finished_ = false;
+  bool new_plan_ = false;  // followed since the last checkEnd
 };
 
 }  // namespace

@@ -71,7 +71,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   const wiring::RobotParts robot =
       wiring::makeRobot(config, grid, mission.initial_pose, *clock, options.stop);
   const auto loc = wiring::makeLocalization(config, grid, mission.initial_pose, manual);
-  const std::unique_ptr<AvoidanceStep> avoidance = wiring::makeAvoidance(config, grid);
+  const std::unique_ptr<AvoidanceStep> avoidance =
+      wiring::makeAvoidance(config, grid, mission, manual);
   const wiring::Telemetry telemetry = wiring::makeTelemetry(config, options);
   // The plan as published at start; its stamp is renewed in real time only (a ManualClock
   // belongs to the loop thread, so in fast mode a re-offered plan keeps the start stamp).

@@ -133,9 +133,19 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
 }
 
 std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
-                                             const map::OccupancyGrid& grid) {
+                                             const map::OccupancyGrid& grid, const Mission& mission,
+                                             bool simulated_time) {
   if (!config.avoidance.enabled) return nullptr;
-  return std::make_unique<AvoidanceStep>(config.avoidance, grid, config.cspace);
+  AvoidancePlanning p;
+  p.waypoints = mission.waypoints;
+  p.goal = mission.goal;
+  p.planner = config.planner;
+  p.cspace = config.cspace;
+  p.tracker = config.control;
+  p.sonar = config.sonar;
+  p.period_s = 1.0 / config.control.rate_hz;
+  p.threaded = !simulated_time;
+  return std::make_unique<AvoidanceStep>(config.avoidance, grid, std::move(p), mission.reference);
 }
 
 Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options) {

@@ -56,10 +56,11 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
     const DaemonConfig& config, const map::OccupancyGrid& grid, const geometry::Pose2& initial_pose,
     bool synchronous);
 
-/// The avoidance step over the map (its distance field built here); null when
-/// avoidance.enabled is false.
+/// The avoidance step over the map (its distance field built here) for the mission; it plans
+/// on a worker thread unless `simulated_time`. Null when avoidance.enabled is false.
 std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
-                                             const map::OccupancyGrid& grid);
+                                             const map::OccupancyGrid& grid,
+                                             const Mission& mission, bool simulated_time);
 
 /// LCM (or the caller's publisher) and the --record log behind one worker thread; no worker
 /// when there is nowhere to publish. @throws DaemonError "telemetry: ...".

@@ -59,6 +59,34 @@ TEST(Replanner, AClosedNorthCorridorSendsTheRobotTheOtherWayRound) {
   EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kOccupied);
 }
 
+// A detour's obstacles count for that plan only; kept obstacles are forgotten after memory_s.
+TEST(Replanner, DetourObstaclesAreNotKeptAndKeptOnesExpire) {
+  map::ConfigSpaceParams cs;
+  cs.margin = 0.1;
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options(), 60.0);
+  ReplanRequest req;
+  req.start = {21.2, 19.5, geometry::kPi};
+  req.waypoints = {{5.5, 19.5}, {5.5, 12.5}};
+  req.obstacles = boxFace();
+  int c, row;
+  ASSERT_TRUE(replanner.grid().worldToCell({20.2, 19.5}, c, row));
+  req.keep_obstacles = false;
+  ASSERT_TRUE(replanner.plan(req).ok);
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kFree) << "a detour's obstacle kept";
+  req.keep_obstacles = true;
+  req.stamp_s = 100.0;
+  ASSERT_TRUE(replanner.plan(req).ok);
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kOccupied);
+  // 70 s later, nothing in the way: the north corridor is open again (the plan goes west).
+  ReplanRequest later = req;
+  later.obstacles.clear();
+  later.stamp_s = 170.0;
+  const ReplanResult r = replanner.plan(later);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kFree);
+  for (const auto& smp : r.reference) ASSERT_LT(smp.x, 21.5) << "went east at t = " << smp.t;
+}
+
 TEST(Replanner, NoWayAtAllIsAnErrorNamingThePlace) {
   Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), {}, options());
   ReplanRequest req;

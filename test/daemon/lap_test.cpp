@@ -68,6 +68,34 @@ TEST(Lap, PersonCrossingTheWayIsNotHit) {
   EXPECT_GT(runLab(blind).collisions, 0u) << "the person does not cross the robot's way";
 }
 
+// The north corridor closed by a box: the robot stops short of it, waits, replans the rest of
+// the mission from where it is (the floor's other way round), publishes the new plan on
+// P3DX_PLAN and reaches the lab without touching anything.
+TEST(Lap, AClosedNorthCorridorIsReplannedRoundAndThePlanPublished) {
+  telemetry::MemoryPublisher publisher;
+  const RunSummary s = runLab({"sim.obstacles=[{at: [20, 19.5], length: 0.4, width: 1.9, yaw: 0}]",
+                               "telemetry.queue_size=100000"},
+                              &publisher);
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
+  EXPECT_LT(s.final_error_m, 0.15) << toHuman(s);
+  EXPECT_EQ(s.collisions, 0u) << toHuman(s);
+  EXPECT_GE(s.replans, 1u) << toHuman(s);
+  EXPECT_GT(s.wait_s, 5.0) << toHuman(s);
+  EXPECT_GT(s.distance_m, 120.0) << "the way round is longer than the lap";
+  const auto plans = publisher.decoded<p3dx::plan_t>(telemetry::kPlanChannel);
+  ASSERT_EQ(plans.size(), 1u + s.replans + s.detours);
+  // The new plan starts where the robot was held, east of the box, and never passes it: nothing
+  // in the north corridor (y > 18.5) between the box and the west corridor (x = 5.5).
+  const p3dx::plan_t& replanned = plans.back();
+  EXPECT_GT(replanned.x.front(), 20.3);
+  EXPECT_NEAR(replanned.y.front(), 19.5, 0.3);
+  for (int i = 0; i < replanned.n; ++i) {
+    if (replanned.y[i] > 18.5) {
+      ASSERT_FALSE(replanned.x[i] > 7.0 && replanned.x[i] < 20.3) << "sample " << i;
+    }
+  }
+}
+
 // Issue 4 in process: the lap publishes the expected channels at the expected rates, and the
 // run is the same, cycle for cycle, whether telemetry is on or off.
 TEST(Lap, TelemetryChannelsAndRatesAndTheLoopUnchanged) {

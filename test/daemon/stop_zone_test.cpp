@@ -51,6 +51,29 @@ TEST(StopZone, NeverDrivesIntoABoxAcrossTheWayAndEndsBlockedNamingWhere) {
   EXPECT_GT(s.distance_m, 4.5) << "it drove up to the box";
 }
 
+TEST(StopZone, NoWayRoundEndsBlockedWithThePlannersReason) {
+  const RunSummary s =
+      runCorridor(kWall + "avoidance: {wait_timeout: 2, detour_after: 1, max_replans: 2}\n");
+  EXPECT_EQ(s.outcome, RunOutcome::kBlocked) << toHuman(s);
+  EXPECT_NE(s.fault.find("blocked at ("), std::string::npos) << s.fault;
+  EXPECT_NE(s.fault.find("no way from"), std::string::npos) << s.fault;
+  EXPECT_EQ(s.replans, 0u);
+  EXPECT_EQ(s.collisions, 0u) << toHuman(s);
+}
+
+// With the sonar blind (every reading dropped) the box is touched: each bump stops the robot,
+// backs it off and lets it go on, until the third bump at the same place ends the run.
+TEST(StopZone, RepeatedBumpsAtOnePlaceAreAFault) {
+  const RunSummary s = runCorridor(
+      "sim: {odometry_error: none, sonar: {dropout: 1},\n"
+      "      obstacles: [{at: [7.0, 2.0], length: 0.4, width: 1.8}]}\n"
+      "avoidance: {max_bumps: 3, bump_radius: 0.5}\n");
+  EXPECT_EQ(s.outcome, RunOutcome::kFault) << toHuman(s);
+  EXPECT_EQ(s.fault, "repeated bumps at one place");
+  EXPECT_EQ(s.bumps, 3u) << toHuman(s);
+  EXPECT_EQ(s.collisions, 3u) << toHuman(s);
+}
+
 TEST(StopZone, ABoxBesideTheWayDoesNotStopTheRobot) {
   // 0.3 m wide against the left wall: 0.45 m between its edge and the robot's side.
   const RunSummary s = runCorridor(

@@ -34,12 +34,15 @@ struct AvoidanceParams {
   control::CollisionMonitorParams monitor;  ///< stop zone and slowdown
   LocalLayerParams layer;                   ///< the rolling grid
   double sonar_max_age = 0.5;               ///< s: older returns are not in the stop zone
+  double detour_after = 2.0;                ///< s held before a local detour is tried
+  double detour_max_extra = 5.0;            ///< m a detour may add to the rest of the way
   double wait_timeout = 8.0;                ///< s held by the stop zone before replanning
   int max_replans = 4;                      ///< replans in a run before `blocked`
-  double backoff_distance = 0.15;           ///< m backed off after a front bump
-  double backoff_speed = 0.1;               ///< m/s
-  int max_bumps = 3;                        ///< bumps within bump_radius that end the run
-  double bump_radius = 0.5;                 ///< m
+  double replan_memory = 120.0;    ///< s what was replanned round stays in the map (0: for ever)
+  double backoff_distance = 0.15;  ///< m backed off after a front bump
+  double backoff_speed = 0.1;      ///< m/s
+  int max_bumps = 3;               ///< bumps within bump_radius that end the run
+  double bump_radius = 0.5;        ///< m
 };
 
 /// What the guard is doing.

@@ -30,6 +30,10 @@ struct ReplanRequest {
   std::vector<Eigen::Vector2d> waypoints;  ///< the rest of the mission in order, goal last
   std::vector<Eigen::Vector2d> obstacles;  ///< points to block (world), e.g. local layer cells
   double obstacle_radius = 0.1;            ///< m blocked around each point
+  /// true: the obstacles stay in the planner's map for every later plan (a shut corridor stays
+  /// shut); false: they count for this plan only (a detour round what may move).
+  bool keep_obstacles = true;
+  double stamp_s = 0.0;  ///< when (s, the loop clock): kept obstacles expire after `memory_s`
 };
 
 /// The new plan.
@@ -55,15 +59,30 @@ void prependTurn(trajectory::Trajectory& reference, double heading, double omega
 /// The planner with its own copy of the map.
 class Replanner {
  public:
+  /// @param memory_s how long kept obstacles stay in the map, s (0: for ever). What blocked the
+  /// way once may be gone later (a person who stood in a corridor), a box stays as long as it
+  /// is seen again.
   Replanner(map::OccupancyGrid grid, const map::ConfigSpaceParams& cspace,
-            const mission::MissionOptions& options);
+            const mission::MissionOptions& options, double memory_s = 0.0);
   /// Adds the request's obstacles to the map (points closer to the start than the robot's
-  /// inflation plus a cell are left out: the robot is there) and plans. Never throws.
+  /// inflation plus a cell are left out: the robot is there; for this plan only unless
+  /// `keep_obstacles`) and plans. Never throws.
   ReplanResult plan(const ReplanRequest& request);
-  /// The map with every obstacle added so far.
+  /// The map with every obstacle kept (and not expired) at the last plan.
   const map::OccupancyGrid& grid() const { return grid_; }
 
  private:
+  struct Kept {
+    double stamp_s;
+    std::vector<Eigen::Vector2d> points;
+    double radius;
+  };
+  void block(map::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& points, double radius,
+             const Eigen::Vector2d& start) const;
+
+  map::OccupancyGrid base_;  // the map as loaded
+  double memory_s_;
+  std::vector<Kept> kept_;
   map::OccupancyGrid grid_;
   map::ConfigSpaceParams cspace_;
   mission::MissionOptions options_;

@@ -1,43 +1,164 @@
 #pragma once
 /// @file
-/// The control loop's avoidance step, between the tracker's command and the robot: the
-/// avoidance::Guard (the stop zone on the sonar returns, the local obstacle layer, waiting,
-/// bumps) over the static map. Built once per run from the `avoidance` section (the
-/// configuration space's distance field of the map is computed here, not on the loop thread);
-/// step() is real-time safe. Not thread-safe: the loop thread owns it.
+/// The control loop's avoidance step, between the tracker's command and the robot:
+///
+/// - the avoidance::Guard (the stop zone on the sonar returns, the local obstacle layer,
+///   waiting, bumps) over the static map;
+/// - held for `detour_after`: a local detour, planned round what the layer holds (for this plan
+///   only, with the robot's radius but not the planner's margin) back to the rest of the
+///   mission, taken when it adds at most `detour_max_extra` m;
+/// - held for `wait_timeout`: a replan, the layer's obstacles kept in the planning map (the
+///   floor's other way round when a corridor is shut), at most `max_replans` times;
+/// - no way at all: `blocked`, naming where.
+///
+/// Planning (the configuration space's distance transform, the quadtree planner: tens to
+/// hundreds of ms) runs on a worker thread in real time while the robot is held stopped, or
+/// inline in simulated time (the clock does not move meanwhile). The new reference and its
+/// control::Tracker are built off the loop thread; the loop swaps its tracker for the new one.
+/// step() is real-time safe apart from asking for a plan (the request's copy of the layer's
+/// cells). Not thread-safe: the loop thread owns it.
 
+#include <condition_variable>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "p3dx/avoidance/guard.hpp"
+#include "p3dx/avoidance/replanner.hpp"
+#include "p3dx/control/tracker.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/mission/mission.hpp"
 #include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/telemetry/messages.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
 
 namespace p3dx::daemon {
 
-/// The guard over the map of the run.
+/// What a new plan is made of, for the trackers the step builds.
+struct AvoidancePlanning {
+  std::vector<Eigen::Vector2d> waypoints;  ///< the mission's, start first, goal last
+  Eigen::Vector2d goal{0.0, 0.0};          ///< the goal (the trackers' goal)
+  mission::MissionOptions planner;         ///< the mission's planner
+  map::ConfigSpaceParams cspace;           ///< robot radius and planner margin
+  control::TrackerParams tracker;
+  control::SonarReactionParams sonar;
+  double period_s = 0.1;  ///< the loop period
+  bool threaded = true;   ///< plan on a worker thread (real time); false: inline
+};
+
+/// A plan the step made: its reference, the waypoints still ahead, the tracker following it.
+struct AvoidancePlan {
+  trajectory::Trajectory reference;
+  std::vector<Eigen::Vector2d> waypoints;  ///< from the robot's position to the goal
+  std::vector<std::size_t> waypoint_samples;
+  std::unique_ptr<control::Tracker> tracker;  ///< follows `reference` (never moved)
+  p3dx::plan_t message;                       ///< the P3DX_PLAN of it
+  bool detour = false;                        ///< a local detour (else a replan)
+};
+
+/// What the step is doing beyond the guard.
+enum class AvoidanceMode : std::int8_t {
+  kGuard,      ///< the guard's command (free, slowed, waiting, backing off)
+  kPlanning,   ///< held stopped while a detour or a replan is planned
+  kNewPlan,    ///< a new plan this cycle: follow newPlan()
+  kBlocked,    ///< no way: the run ends `blocked` (why: blockedReason())
+  kBumpFault,  ///< too many bumps at one place
+};
+
+/// One cycle's decision.
+struct AvoidanceOutput {
+  robot::VelocityCommand command;
+  AvoidanceMode mode = AvoidanceMode::kGuard;
+  avoidance::GuardOutput guard;
+};
+
+/// The guard and the planning over the map of the run.
 class AvoidanceStep {
  public:
-  /// @param grid the run's map (copied into the step's configuration space).
-  /// @param cspace the planner's robot radius and margin.
+  /// @param grid the run's map (copied: the step's configuration space and the replanner's).
+  /// @param reference the mission's reference (the waypoints' samples are found on it).
   AvoidanceStep(const avoidance::AvoidanceParams& params, const map::OccupancyGrid& grid,
-                const map::ConfigSpaceParams& cspace);
+                AvoidancePlanning planning, const trajectory::Trajectory& reference);
+  ~AvoidanceStep();
+  AvoidanceStep(const AvoidanceStep&) = delete;
+  AvoidanceStep& operator=(const AvoidanceStep&) = delete;
 
-  /// One cycle: the tracker's `desired` command at the controller's world `pose`, the robot's
-  /// report `state` (odometry, sonar, bumpers) at the loop clock `now_s`. Real-time safe.
-  const avoidance::GuardOutput& step(const geometry::Pose2& pose, const robot::RobotState& state,
-                                     double now_s, const robot::VelocityCommand& desired);
+  /// One cycle: the tracker's output `track` (its command, nearest sample) on the reference it
+  /// follows, at the controller's world `pose`, the robot's report `state` (odometry, sonar,
+  /// bumpers) at the loop clock `now_s`.
+  const AvoidanceOutput& step(const geometry::Pose2& pose, const robot::RobotState& state,
+                              double now_s, const control::TrackOutput& track);
 
-  /// Time held by the stop zone so far, s; bumps handled so far.
+  /// The plan of a kNewPlan cycle (owned by the step for the rest of the run).
+  const AvoidancePlan& newPlan() const { return *plans_.back(); }
+  /// Why the run is blocked (kBlocked).
+  const std::string& blockedReason() const { return blocked_; }
+
   double waitedSeconds() const { return guard_.waitedSeconds(); }
   std::uint64_t bumps() const { return guard_.bumps(); }
+  std::uint64_t replans() const { return replans_; }
+  std::uint64_t detours() const { return detours_; }
+  /// Wall time of the longest plan so far, s.
+  double maxPlanSeconds() const { return max_plan_s_; }
   const avoidance::Guard& guard() const { return guard_; }
 
  private:
+  struct Job {
+    avoidance::ReplanRequest request;
+    bool detour = false;
+    double max_length = 0.0;  // m: a longer detour is refused
+    std::int64_t utime = 0;
+  };
+  struct Result {
+    avoidance::ReplanResult result;
+    std::unique_ptr<AvoidancePlan> plan;  // null when refused or failed
+    bool detour = false;
+  };
+  void submit(Job job);
+  Result work(const Job& job);
+  bool poll(Result& out);
+  void workerLoop();
+  void adopt(std::unique_ptr<AvoidancePlan> plan);
+  Job makeJob(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s,
+              bool detour);
+
+  avoidance::AvoidanceParams params_;
+  AvoidancePlanning planning_;
   map::ConfigSpace map_;
   avoidance::Guard guard_;
-  avoidance::GuardOutput out_;
+  // The worker's (or the loop's, inline) only. Detours keep the robot's radius from what the
+  // layer holds but not the planner's margin (the stop zone still has the last word).
+  avoidance::Replanner replanner_;
+  avoidance::Replanner detour_planner_;
+  AvoidanceOutput out_;
+  // The plan followed now: the mission's, or the last of plans_.
+  const trajectory::Trajectory* reference_;
+  std::vector<Eigen::Vector2d> waypoints_;
+  std::vector<std::size_t> waypoint_samples_;
+  std::vector<std::unique_ptr<AvoidancePlan>> plans_;
+  std::vector<Eigen::Vector2d> cells_;  // scratch: the layer's marked cells
+  double held_since_ = -1.0;
+  bool detour_tried_ = false;  // in this hold
+  bool planning_now_ = false;
+  std::uint64_t replans_ = 0;
+  std::uint64_t detours_ = 0;
+  double max_plan_s_ = 0.0;
+  std::string blocked_;
+  // The worker (real time): one job and one result slot.
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::unique_ptr<Job> job_;
+  std::unique_ptr<Result> result_;
+  bool stop_ = false;
+  std::thread worker_;
 };
 
 }  // namespace p3dx::daemon
