@@ -32,12 +32,13 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 include(cmake/P3dxHelpers.cmake)
 
 # Modules in dependency order (docs/architecture.md).
 foreach(module io geometry map trajectory planning mission robot control avoidance localization sim
-               arcos telemetry report daemon)
+               arcos telemetry auth report daemon)
   add_subdirectory(src/${module})
 endforeach()
 add_subdirectory(apps)

@@ -1,4 +1,4 @@
 foreach(module io geometry map trajectory planning mission robot control avoidance localization sim
-               arcos telemetry report daemon)
+               arcos telemetry auth report daemon)
   add_subdirectory(${module})
 endforeach()

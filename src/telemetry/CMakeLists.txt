@@ -1,6 +1,6 @@
 # The LCM message types (lcmtypes/*.lcm) are generated here rather than in lcmtypes/, because the
 # top-level build adds lcmtypes/ after the src/ modules and this library needs the headers.
-set(P3DX_LCM_TYPES state_t sonar_t plan_t status_t command_t)
+set(P3DX_LCM_TYPES state_t sonar_t plan_t status_t command_t reply_t)
 set(P3DX_LCM_DIR ${PROJECT_SOURCE_DIR}/lcmtypes)
 set(P3DX_LCM_GEN_DIR ${PROJECT_BINARY_DIR}/generated/lcmtypes)
 
@@ -73,4 +73,5 @@ p3dx_add_library(telemetry
     lcm_subscriber.cpp
     udpm_filter.cpp
     channel_table.cpp
+    robot_channels.cpp
   PUBLIC_DEPS p3dx::io p3dx::lcmtypes PkgConfig::LCM Threads::Threads)

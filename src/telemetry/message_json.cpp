@@ -108,6 +108,7 @@ void fieldsOf(const p3dx::status_t& m, Fields& f) {
   f.integer("mode", m.mode);
   f.str("mode_name", modeName(m.mode));  // derived, for readers
   f.str("fault", m.fault);
+  f.str("last_rejection", m.last_rejection);
   f.num("progress", m.progress);
   f.num("period", m.period);
   f.num("lateness_p50", m.lateness_p50);
@@ -118,11 +119,34 @@ void fieldsOf(const p3dx::status_t& m, Fields& f) {
   f.integer("telemetry_dropped", m.telemetry_dropped);
   f.integer("telemetry_errors", m.telemetry_errors);
   f.integer("cycles", m.cycles);
+  f.integer("mission_id", m.mission_id);
+  f.integer("commands_accepted", m.commands_accepted);
+  f.integer("commands_rejected", m.commands_rejected);
 }
 
 void fieldsOf(const p3dx::command_t& m, Fields& f) {
   f.integer("utime", m.utime);
+  f.str("robot", m.robot);
   f.integer("command", m.command);
+  f.str("reason", m.reason);
+  f.integer("seq", m.seq);
+  f.integer("n", m.n);
+  f.vec("x", m.x);
+  f.vec("y", m.y);
+  f.vec("theta", m.theta);
+  f.num("std_xy", m.std_xy);
+  f.num("std_theta", m.std_theta);
+  f.intArray("key_id", m.key_id, 8);
+  f.integer("sig_len", m.sig_len);
+}
+
+void fieldsOf(const p3dx::reply_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.str("robot", m.robot);
+  f.intArray("key_id", m.key_id, 8);
+  f.integer("seq", m.seq);
+  f.integer("command", m.command);
+  f.integer("result", m.result);
   f.str("reason", m.reason);
 }
 
@@ -148,6 +172,7 @@ const char* p3dxTypeName(const void* data, std::size_t size) noexcept {
   if (fp == p3dx::plan_t::getHash()) return "p3dx.plan_t";
   if (fp == p3dx::status_t::getHash()) return "p3dx.status_t";
   if (fp == p3dx::command_t::getHash()) return "p3dx.command_t";
+  if (fp == p3dx::reply_t::getHash()) return "p3dx.reply_t";
   return nullptr;
 }
 
@@ -159,6 +184,7 @@ bool decodeFields(const void* data, std::size_t size, DecodedMessage& out) {
   if (fp == p3dx::plan_t::getHash()) return decodeAs<p3dx::plan_t>(data, size, out);
   if (fp == p3dx::status_t::getHash()) return decodeAs<p3dx::status_t>(data, size, out);
   if (fp == p3dx::command_t::getHash()) return decodeAs<p3dx::command_t>(data, size, out);
+  if (fp == p3dx::reply_t::getHash()) return decodeAs<p3dx::reply_t>(data, size, out);
   return false;
 }
 

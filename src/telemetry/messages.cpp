@@ -17,7 +17,8 @@ const char* defaultChannel(const Message& message) noexcept {
   return std::visit(Overloaded{[](const p3dx::state_t&) { return kStateChannel; },
                                [](const p3dx::sonar_t&) { return kSonarChannel; },
                                [](const p3dx::plan_t&) { return kPlanChannel; },
-                               [](const p3dx::status_t&) { return kStatusChannel; }},
+                               [](const p3dx::status_t&) { return kStatusChannel; },
+                               [](const p3dx::reply_t&) { return kReplyChannel; }},
                     message);
 }
 
@@ -61,35 +62,101 @@ bool plausibleLengths(const p3dx::plan_t& /*tag*/, const void* data, std::size_t
 
 namespace {
 
-// A string whose length field (including the terminating NUL, as LCM encodes it) is at
-// @p at, followed by @p fixed_after bytes of fixed-size fields.
-bool plausibleString(const void* data, std::size_t size, std::size_t at,
-                     std::size_t fixed_after) noexcept {
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  std::int64_t len = 0;
-  if (!readInt32(p, size, at, len) || len < 1) return false;
-  const std::size_t begin = at + 4;
-  const std::size_t end = begin + static_cast<std::size_t>(len);  // one past the NUL
-  if (end + fixed_after > size) return false;
-  // LCM strings are NUL-terminated text: a NUL inside, or none at the end, is not one (and
-  // would not encode back to the same bytes).
-  for (std::size_t i = begin; i + 1 < end; ++i) {
-    if (p[i] == 0) return false;
+// Walks an encoded LCM message field by field, checking every string and array length against
+// the bytes left before lcm-gen's decoder (which allocates first) sees them.
+class Cursor {
+ public:
+  Cursor(const void* data, std::size_t size)
+      : p_(static_cast<const std::uint8_t*>(data)), size_(size) {}
+
+  // Skips @p n bytes of fixed-size fields.
+  Cursor& skip(std::size_t n) {
+    if (ok_ && at_ + n <= size_) {
+      at_ += n;
+    } else {
+      ok_ = false;
+    }
+    return *this;
   }
-  return p[end - 1] == 0;
-}
+  // A string: its length (including the terminating NUL, as LCM encodes it), then the text.
+  Cursor& string() {
+    std::int64_t len = 0;
+    if (!ok_ || !readInt32(p_, size_, at_, len) || len < 1 ||
+        at_ + 4 + static_cast<std::size_t>(len) > size_) {
+      ok_ = false;
+      return *this;
+    }
+    const std::size_t begin = at_ + 4;
+    const std::size_t end = begin + static_cast<std::size_t>(len);  // one past the NUL
+    // LCM strings are NUL-terminated text: a NUL inside, or none at the end, is not one (and
+    // would not encode back to the same bytes).
+    for (std::size_t i = begin; i + 1 < end; ++i) {
+      if (p_[i] == 0) ok_ = false;
+    }
+    if (p_[end - 1] != 0) ok_ = false;
+    at_ = end;
+    return *this;
+  }
+  // A length field of @p width bytes (4 or 2, big-endian, signed), kept for the arrays after it.
+  Cursor& count(int width, std::int64_t& n) {
+    n = -1;
+    if (!ok_ || at_ + static_cast<std::size_t>(width) > size_) {
+      ok_ = false;
+      return *this;
+    }
+    if (width == 4) {
+      readInt32(p_, size_, at_, n);
+    } else {
+      n = static_cast<std::int16_t>((std::uint16_t{p_[at_]} << 8) | p_[at_ + 1]);
+    }
+    if (n < 0) ok_ = false;
+    at_ += static_cast<std::size_t>(width);
+    return *this;
+  }
+  // @p arrays arrays of @p n elements of @p element bytes each.
+  Cursor& arrays(std::int64_t n, std::size_t element, std::size_t arrays = 1) {
+    if (!ok_ || n < 0) {
+      ok_ = false;
+      return *this;
+    }
+    const std::size_t left = size_ - at_;
+    const std::size_t per = element * arrays;
+    if (per != 0 && static_cast<std::size_t>(n) > left / per) {
+      ok_ = false;
+      return *this;
+    }
+    return skip(static_cast<std::size_t>(n) * per);
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t size_;
+  std::size_t at_ = 8;  // after the fingerprint
+  bool ok_ = true;
+};
 
 }  // namespace
 
 bool plausibleLengths(const p3dx::command_t& /*tag*/, const void* data, std::size_t size) noexcept {
-  // lcmtypes/command_t.lcm: fingerprint 8, utime 8, command 1, reason (string), nothing after.
-  return plausibleString(data, size, 17, 0);
+  // lcmtypes/command_t.lcm, field by field.
+  std::int64_t n = 0, sig_len = 0;
+  Cursor c(data, size);
+  c.skip(8).string().skip(1).string().skip(8);          // utime, robot, command, reason, seq
+  c.count(4, n).arrays(n, sizeof(double), 3);           // n, x[n], y[n], theta[n]
+  c.skip(16 + 8).count(2, sig_len).arrays(sig_len, 1);  // std_xy, std_theta, key_id, signature
+  return c.ok();
 }
 
 bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size_t size) noexcept {
-  // lcmtypes/status_t.lcm: fingerprint 8, utime 8, mode 1, fault (string), then fixed-size
-  // fields, which the decoder itself checks against the bytes left.
-  return plausibleString(data, size, 17, 0);
+  // lcmtypes/status_t.lcm: utime, mode, fault, last_rejection, then fixed-size fields, which
+  // the decoder itself checks against the bytes left.
+  return Cursor(data, size).skip(8 + 1).string().string().ok();
+}
+
+bool plausibleLengths(const p3dx::reply_t& /*tag*/, const void* data, std::size_t size) noexcept {
+  // lcmtypes/reply_t.lcm: utime, robot, key_id, seq, command, result, reason.
+  return Cursor(data, size).skip(8).string().skip(8 + 8 + 1 + 1).string().ok();
 }
 
 const char* modeName(std::int8_t mode) noexcept {
@@ -104,6 +171,12 @@ const char* modeName(std::int8_t mode) noexcept {
       return "done";
     case p3dx::status_t::MODE_FAULT:
       return "fault";
+    case p3dx::status_t::MODE_PLANNING:
+      return "planning";
+    case p3dx::status_t::MODE_PAUSED:
+      return "paused";
+    case p3dx::status_t::MODE_WAITING:
+      return "waiting";
     default:
       return "unknown";
   }

@@ -66,8 +66,10 @@ const std::string& TelemetryWorker::channelOf(const Message& message) const noex
       return channels_.sonar;
     case 2:
       return channels_.plan;
-    default:
+    case 3:
       return channels_.status;
+    default:
+      return channels_.reply;
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "p3dx/command_t.hpp"  // generated from lcmtypes/command_t.lcm (received, not published)
 #include "p3dx/plan_t.hpp"     // generated at build time from lcmtypes/plan_t.lcm
+#include "p3dx/reply_t.hpp"    // generated from lcmtypes/reply_t.lcm
 #include "p3dx/sonar_t.hpp"    // generated from lcmtypes/sonar_t.lcm
 #include "p3dx/state_t.hpp"    // generated from lcmtypes/state_t.lcm
 #include "p3dx/status_t.hpp"   // generated from lcmtypes/status_t.lcm
@@ -28,12 +29,17 @@ inline constexpr const char* kPlanChannel = "P3DX_PLAN";
 inline constexpr const char* kStatusChannel = "P3DX_STATUS";
 /// Channel of p3dx::command_t: requests to the daemon (it subscribes; it never publishes there).
 inline constexpr const char* kCommandChannel = "P3DX_COMMAND";
+/// Channel of p3dx::reply_t: the daemon's answers to commands.
+inline constexpr const char* kReplyChannel = "P3DX_REPLY";
+// These are the channels of the robot named "p3dx" (the default); robot_channels.hpp names
+// those of any robot.
 
 /// Default LCM URL: UDP multicast with ttl=0, so nothing leaves the host.
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 /// Any telemetry message: the snapshot the control loop hands to the TelemetryWorker.
-using Message = std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t>;
+using Message =
+    std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t, p3dx::reply_t>;
 
 /// The default channel of the message held by @p message (kStateChannel for a state_t, ...).
 const char* defaultChannel(const Message& message) noexcept;
@@ -69,8 +75,10 @@ bool plausibleLengths(const p3dx::plan_t& /*tag*/, const void* data, std::size_t
 /// The same for the string of a command_t; lcm-gen's decoder computes `length - 1` in int,
 /// which for INT32_MIN wraps to a 2 GB read past the buffer.
 bool plausibleLengths(const p3dx::command_t& /*tag*/, const void* data, std::size_t size) noexcept;
-/// The same for the fault string of a status_t.
+/// The same for the strings of a status_t.
 bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size_t size) noexcept;
+/// The same for the strings of a reply_t.
+bool plausibleLengths(const p3dx::reply_t& /*tag*/, const void* data, std::size_t size) noexcept;
 template <class Msg>
 bool plausibleLengths(const Msg& /*tag*/, const void* /*data*/, std::size_t /*size*/) noexcept {
   return true;
@@ -102,7 +110,8 @@ bool decode(const std::vector<std::uint8_t>& bytes, Msg& msg) {
 /// @p size < 8.
 std::int64_t fingerprintOf(const void* data, std::size_t size) noexcept;
 
-/// Human name of a status_t mode ("idle", "tracking", "stopped", "done", "fault", "unknown").
+/// Human name of a status_t mode ("idle", "tracking", "stopped", "done", "fault", "planning",
+/// "paused", "waiting", "unknown").
 const char* modeName(std::int8_t mode) noexcept;
 
 }  // namespace p3dx::telemetry

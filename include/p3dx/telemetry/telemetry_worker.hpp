@@ -23,6 +23,7 @@ struct Channels {
   std::string sonar = kSonarChannel;    ///< for p3dx::sonar_t
   std::string plan = kPlanChannel;      ///< for p3dx::plan_t
   std::string status = kStatusChannel;  ///< for p3dx::status_t
+  std::string reply = kReplyChannel;    ///< for p3dx::reply_t
 };
 
 /// Options of a TelemetryWorker.
