@@ -20,6 +20,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli.hpp"
+
 #include "p3dx/arcos/emulator.hpp"
 #include "p3dx/arcos/sim_world.hpp"
 #include "p3dx/daemon/config.hpp"
@@ -104,7 +106,8 @@ int main(int argc, char** argv) {
   app.add_option("--stop-button-at", stop_at, "latch the STOP button at this time (s)");
   app.add_option("--duration", duration, "exit after this many seconds (0 = until a signal)");
   app.add_option("--status-period", status_period, "status line period on stderr (0 = none)");
-  CLI11_PARSE(app, argc, argv);
+  p3dx::apps::addVersion(app, "p3dx-emu");
+  if (const int rc = p3dx::apps::parseCommandLine(app, "p3dx-emu", argc, argv); rc >= 0) return rc;
 
   p3dx::geometry::Pose2 pose;
   p3dx::sim::SimParams sim_params;

@@ -2,6 +2,7 @@
 // configuration, sets up signal handling, runs the daemon, writes the summary.
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
@@ -18,9 +19,12 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "common/cli.hpp"
+
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
 #include "p3dx/daemon/run_summary.hpp"
+#include "p3dx/daemon/service.hpp"
 #include "p3dx/io/files.hpp"
 
 namespace {
@@ -101,7 +105,7 @@ int main(int argc, char** argv) {
   std::string config_path;
   std::vector<std::string> overrides;
   std::string map_path, waypoints_path, summary_path, record_path, log_level = "info";
-  bool fast = false;
+  bool fast = false, serve = false, once = false, check = false;
   long long seed = -1;
   app.add_option("--config", config_path, "configuration file (YAML)")->required();
   app.add_option("--set", overrides, "override a config key: key.path=value (repeatable)")
@@ -113,10 +117,24 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--summary", summary_path, "write the JSON run summary to FILE");
   app.add_option("--record", record_path, "record the telemetry into an LCM log FILE");
+  app.add_flag("--serve", serve,
+               "after the configured mission (if any), wait for goals until SIGTERM "
+               "(the default without waypoints/trajectory)");
+  app.add_flag("--once", once, "run the configured mission and exit (the default with one)");
+  app.add_flag("--check", check,
+               "validate the config, load the map, plan the mission if any; exit 0, or 2 with "
+               "the reason; never touches a robot");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  CLI11_PARSE(app, argc, argv);
+  p3dx::apps::addVersion(app, "p3dxd");
+  if (const int rc = p3dx::apps::parseCommandLine(app, "p3dxd", argc, argv); rc >= 0) return rc;
   spdlog::set_level(spdlog::level::from_str(log_level));
+  // journald and files keep their own time: a timestamp only on a terminal.
+  if (isatty(STDERR_FILENO) == 0) spdlog::set_pattern("p3dxd: %l: %v");
+  if (serve && once) {
+    std::cerr << "p3dxd: --serve and --once exclude each other\n";
+    return kExitConfig;
+  }
 
   if (!map_path.empty()) overrides.push_back("map=" + absolute(map_path));
   if (!waypoints_path.empty()) {
@@ -136,13 +154,36 @@ int main(int argc, char** argv) {
     return kExitConfig;
   }
 
+  if (once && !config.hasMission()) {
+    std::cerr << "p3dxd: --once: the config has no mission (waypoints or trajectory)\n";
+    return kExitConfig;
+  }
+  if (check) {
+    try {
+      std::cout << p3dx::daemon::checkConfig(config);
+    } catch (const std::exception& e) {
+      std::cerr << "p3dxd: --check: " << e.what() << "\n";
+      return kExitConfig;
+    }
+    return 0;
+  }
+
+  // Progress and mission lines on stdout, written by a thread of their own.
+  p3dx::daemon::LineSink lines(
+      [](const std::string& line) { p3dx::io::writeAll(STDOUT_FILENO, line.data(), line.size()); });
   p3dx::daemon::RunOptions options;
   options.fast = fast;
+  options.serve = serve || !config.hasMission();
+  options.lines = &lines;
   options.record_path = record_path;
   options.stop = &stop;
-  spdlog::info("p3dxd: map {}, {} {}, {}", config.map,
-               config.waypoints.empty() ? "trajectory" : "waypoints",
-               config.waypoints.empty() ? config.trajectory : config.waypoints,
+  spdlog::info("p3dxd: robot {}, map {}, {} {}, {}", config.robot.name, config.map,
+               !config.hasMission()       ? "mission"
+               : config.waypoints.empty() ? "trajectory"
+                                          : "waypoints",
+               !config.hasMission()       ? "from commands"
+               : config.waypoints.empty() ? config.trajectory
+                                          : config.waypoints,
                (fast || (config.driver == p3dx::daemon::DriverKind::kSim && !config.sim.realtime))
                    ? "fast (simulated time)"
                    : "real time");
@@ -154,6 +195,13 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
 
+  lines.close();
+  if (options.serve) {
+    // A service ends on SIGTERM/SIGINT: that is its normal end.
+    std::cerr << "p3dxd: " << summary.missions << " missions, " << summary.missions_succeeded
+              << " reached their goal; " << summary.commands_accepted << " commands accepted, "
+              << summary.commands_rejected << " rejected\n";
+  }
   bool written = true;
   if (!summary_path.empty()) {
     const std::filesystem::path parent = std::filesystem::path(summary_path).parent_path();
@@ -171,5 +219,6 @@ int main(int argc, char** argv) {
     std::cerr << "p3dxd: --record: " << summary.record_error << "\n";
     written = false;
   }
+  if (options.serve) return written ? 0 : kExitFailure;
   return p3dx::daemon::isSuccess(summary.outcome) && written ? 0 : kExitFailure;
 }

@@ -18,6 +18,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli.hpp"
+
 #include "p3dx/geometry/polyline.hpp"
 #include "p3dx/io/files.hpp"
 #include "p3dx/map/config_space.hpp"
@@ -145,12 +147,8 @@ int main(int argc, char** argv) {
   app.add_option("--render", render_path, "write a PNG of the plan");
   app.add_flag("--quiet,-q", quiet, "no diagnostics on stderr");
   app.add_option("-o,--output", output_path, "write the CSV to FILE instead of stdout");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    return fail(e.what(), 2);
-  }
+  p3dx::apps::addVersion(app, "p3plan");
+  if (const int rc = p3dx::apps::parseCommandLine(app, "p3plan", argc, argv); rc >= 0) return rc;
   const auto t_start = Clock::now();
   std::ostringstream diag;
   char buf[512];

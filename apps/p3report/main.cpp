@@ -14,6 +14,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli.hpp"
+
 #include "p3dx/report/run_figures.hpp"
 #include "p3dx/report/run_record.hpp"
 
@@ -25,7 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("LOG", log_path, "LCM log (lcm-logger, p3dxd --record)")->required();
   app.add_option("--out", out_dir, "directory for the PNG figures (created)")->required();
   app.add_option("--map", map_path, "map YAML (ROS map_server format) drawn under the paths");
-  CLI11_PARSE(app, argc, argv);
+  p3dx::apps::addVersion(app, "p3report");
+  if (const int rc = p3dx::apps::parseCommandLine(app, "p3report", argc, argv); rc >= 0) return rc;
 
   try {
     p3dx::report::MapImage map;

@@ -25,7 +25,9 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
 #include <lcm/lcm-cpp.hpp>
+#include "common/cli.hpp"
 
 #include "p3dx/telemetry/channel_table.hpp"
 #include "p3dx/telemetry/lcm_subscriber.hpp"
@@ -250,7 +252,8 @@ int main(int argc, char** argv) {
   app.add_option("--channel", channel, "channel whose latest fields are shown");
   app.add_option("--duration", duration_s, "live mode: stop after this many seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  p3dx::apps::addVersion(app, "p3spy");
+  if (const int rc = p3dx::apps::parseCommandLine(app, "p3spy", argc, argv); rc >= 0) return rc;
 
   std::unique_ptr<p3dx::telemetry::ChannelFilter> filter;
   if (!follow_regex.empty()) {

@@ -6,8 +6,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include "p3dx/arcos/commands.hpp"
+#include "p3dx/auth/command_auth.hpp"
 #include "p3dx/io/files.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
+#include "p3dx/telemetry/robot_channels.hpp"
 #include "yaml_section.hpp"
 
 namespace p3dx::daemon {
@@ -370,6 +372,47 @@ void readTelemetry(Section s, TelemetryConfig& c) {
   }
 }
 
+void readRobot(Section s, RobotConfig& c) {
+  s.text("name", c.name);
+  s.finish();
+  const std::string why = telemetry::robotNameError(c.name);
+  if (!why.empty()) s.fail("name", "'" + c.name + "': " + why);
+}
+
+void readCommands(Section s, const std::string& base_dir, CommandsConfig& c) {
+  const YAML::Node keys = s.take("keys");
+  if (keys && !keys.IsNull()) {
+    if (!keys.IsSequence()) s.fail("keys", render(keys) + " is not a list of public key files");
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::string key = s.keyPath("keys") + "[" + std::to_string(i) + "]";
+      if (!keys[i].IsScalar()) throw ConfigError(key + ": " + render(keys[i]) + " is not a path");
+      std::filesystem::path fp(keys[i].Scalar());
+      if (fp.is_relative()) fp = std::filesystem::path(base_dir) / fp;
+      fp = fp.lexically_normal();
+      try {
+        c.keys.push_back(auth::readPublicKey(fp.string()));
+      } catch (const auth::AuthError& e) {
+        throw ConfigError(key + ": " + e.what());
+      }
+      c.key_files.push_back(fp.string());
+    }
+  }
+  s.flag("unsigned_stop", c.unsigned_stop);
+  s.number("max_clock_skew", c.max_clock_skew_s, 0.1, 3600.0);
+  s.finish();
+}
+
+void readService(Section s, const std::string& base_dir, ServiceConfig& c) {
+  s.text("summary_log", c.summary_log);
+  if (!c.summary_log.empty()) {
+    std::filesystem::path fp(c.summary_log);
+    if (fp.is_relative()) fp = std::filesystem::path(base_dir) / fp;
+    c.summary_log = fp.lexically_normal().string();
+  }
+  s.number("progress_period", c.progress_period_s, 0.0, 3600.0);
+  s.finish();
+}
+
 DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
   DaemonConfig c = defaultConfig();
   Section s(root, "");
@@ -412,13 +455,20 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
   readLocalization(s.child("localization"), c.localization);
   readSim(s.child("sim"), c.sim);
   readTelemetry(s.child("telemetry"), c.telemetry);
+  readRobot(s.child("robot"), c.robot);
+  readCommands(s.child("commands"), base_dir, c.commands);
+  readService(s.child("service"), base_dir, c.service);
   s.finish();
 
   if (c.map.empty()) throw ConfigError("map: missing (the occupancy map, a ROS map YAML)");
-  if (c.waypoints.empty() == c.trajectory.empty()) {
-    throw ConfigError(c.waypoints.empty()
-                          ? "waypoints: missing (give waypoints or trajectory)"
-                          : "trajectory: give either waypoints or trajectory, not both");
+  if (!c.waypoints.empty() && !c.trajectory.empty()) {
+    throw ConfigError("trajectory: give either waypoints or trajectory, not both");
+  }
+  // Without a mission the daemon serves goals (docs/service.md) and must know where it starts.
+  if (!c.hasMission() && !c.initial_pose) {
+    throw ConfigError(
+        "initial_pose: missing (a daemon without waypoints or trajectory waits for goals and "
+        "needs the robot's start pose)");
   }
   c.planner.speed = c.control.v_ref;
   return c;

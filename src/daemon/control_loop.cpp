@@ -50,7 +50,8 @@ class LoopRun {
         stats_(1.0 / o.rate_hz),
         watchdog_(o.no_progress_timeout_s, start_s),
         status_(start_s, o.status_period_s),
-        figures_(o.convergence_e_y) {
+        figures_(o.convergence_e_y),
+        odom_origin_(w.initial_pose) {
     out_.ref = w.reference->front();
     summary_.localization = w.localization != nullptr ? "mcl" : "odometry";
     summary_.driver = w.robot->name();
@@ -97,7 +98,7 @@ class LoopRun {
   // The world pose the controller trusts: the odometry through the initial pose, or the
   // localization's estimate. Returns the localization snapshot (null without localization).
   const localization::LocalizationSnapshot* localize() {
-    odom_world_ = geometry::compose(w_.initial_pose, state_.odom);
+    odom_world_ = geometry::compose(odom_origin_, state_.odom);
     if (w_.localization == nullptr) {
       pose_ = odom_world_;
       return nullptr;
@@ -106,6 +107,32 @@ class LoopRun {
     snapshot_ = w_.localization->latest();
     pose_ = w_.localization->worldPose(state_.odom);
     return &snapshot_;
+  }
+
+  // A paused run: the robot held still, the watchdog rearmed; true while paused.
+  bool holding(double wake) {
+    if (w_.requests == nullptr || !w_.requests->paused()) {
+      if (mode_ == p3dx::status_t::MODE_PAUSED) mode_ = p3dx::status_t::MODE_TRACKING;
+      return false;
+    }
+    safeStop();
+    mode_ = p3dx::status_t::MODE_PAUSED;
+    watchdog_.rearm(wake);
+    return true;
+  }
+
+  // A set_pose waiting: MCL re-initialised around it (or spread over the map), or, with
+  // odometry alone, the odometry frame moved so that the robot is where it was said to be.
+  void applyPoseReset() {
+    if (w_.requests == nullptr) return;
+    const std::optional<PoseReset> reset = w_.requests->takePoseReset();
+    if (!reset) return;
+    if (w_.localization != nullptr) {
+      requestPoseReset(*w_.localization, *reset);
+    } else if (!reset->global) {
+      odom_origin_ = geometry::compose(reset->pose, geometry::inverse(state_.odom));
+      w_.requests->originMoved(odom_origin_);
+    }
   }
 
   const control::TrackOutput& track(double wake) {
@@ -177,7 +204,9 @@ class LoopRun {
     if (w_.telemetry == nullptr || (!force && !status_.due(now, mode_))) return;
     const StatusFields fields{mode_, fault_, out_.progress, w_.telemetry->dropped(),
                               w_.telemetry->errors()};
-    w_.telemetry->offer(makeStatus(now, fields, stats_.figures()));
+    p3dx::status_t status = makeStatus(now, fields, stats_.figures());
+    if (w_.requests != nullptr) w_.requests->annotate(status);
+    w_.telemetry->offer(std::move(status));
     status_.sent(now, mode_);
   }
 
@@ -236,6 +265,7 @@ class LoopRun {
   localization::LocalizationSnapshot snapshot_;
   control::TrackOutput out_;
   robot::VelocityCommand command_;  // what this cycle writes
+  geometry::Pose2 odom_origin_;  // world pose of the odometry frame (set_pose moves it)
   geometry::Pose2 pose_, odom_world_;
   std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
   const char* fault_ = "";
@@ -244,6 +274,11 @@ class LoopRun {
 };
 
 }  // namespace
+
+void requestPoseReset(localization::LocalizationRunner& localization, const PoseReset& reset) {
+  (void)localization;
+  (void)reset;  // STUB until the runner's reset lands
+}
 
 ControlLoop::ControlLoop(const LoopWiring& wiring, const control::TrackerParams& tracker,
                          const control::SonarReactionParams& sonar, const LoopOptions& options)
@@ -263,6 +298,10 @@ RunSummary ControlLoop::run() {
       r.end(RunOutcome::kStopped, p3dx::status_t::MODE_STOPPED, why);
       break;
     }
+    if (const char* why = w_.requests != nullptr ? w_.requests->cancelled() : nullptr) {
+      r.end(RunOutcome::kStopped, p3dx::status_t::MODE_STOPPED, why);
+      break;
+    }
     // Read the odometry (with the sonar and the robot's own faults).
     const robot::Status status = w_.robot->read(r.state());
     if (status != robot::Status::kOk) {
@@ -272,8 +311,15 @@ RunSummary ControlLoop::run() {
       break;
     } else {
       r.linkUp(wake);
+      r.applyPoseReset();
       // Localize: the world pose the controller trusts.
       const localization::LocalizationSnapshot* estimate = r.localize();
+      if (r.holding(wake)) {
+        r.publishStatus(wake, false);
+        r.stats().record(wake, deadline, secondsSince(c0));
+        deadline = r.stats().nextDeadline(deadline, clock.now());
+        continue;
+      }
       // Nearest point -> tracking law -> sonar reactions -> limits (the tracker's step).
       r.track(wake);
       // Stop zone, waiting, bumps (the avoidance step), then write the command.

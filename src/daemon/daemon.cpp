@@ -1,8 +1,15 @@
 #include "p3dx/daemon/daemon.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <sstream>
 
 #include "p3dx/daemon/run_messages.hpp"
+#include "p3dx/daemon/service.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/mission/mission.hpp"
 #include "p3dx/mission/waypoints.hpp"
@@ -61,53 +68,170 @@ Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& gri
   return prepare(config, &grid);
 }
 
+std::string checkConfig(const DaemonConfig& config) {
+  const map::OccupancyGrid grid = wiring::loadMap(config);
+  std::ostringstream o;
+  o << "map: " << config.map << " (" << grid.width() << " x " << grid.height() << " cells, "
+    << grid.resolution() << " m/cell)\n";
+  o << "robot: " << config.robot.name << ", driver "
+    << (config.driver == DriverKind::kSim      ? "sim"
+        : config.driver == DriverKind::kSerial ? "serial"
+                                               : "tcp")
+    << ", " << config.commands.keys.size() << " command keys\n";
+  if (config.hasMission()) {
+    const Mission m = prepareMission(config, grid);
+    o << "mission: " << m.reference.size() << " samples, " << m.reference.back().s << " m, "
+      << m.reference.back().t << " s\n";
+  } else {
+    o << "mission: none (serves goals from " << config.initial_pose->x << ", "
+      << config.initial_pose->y << ")\n";
+  }
+  o << "ok\n";
+  return o.str();
+}
+
+namespace {
+
+// The summary log: one JSON line per mission, appended (and flushed) on the sink's thread.
+std::unique_ptr<LineSink> openSummaryLog(const std::string& path) {
+  if (path.empty()) return nullptr;
+  std::FILE* f = std::fopen(path.c_str(), "a");
+  if (f == nullptr) {
+    throw DaemonError("service.summary_log: " + path + ": " + std::strerror(errno));
+  }
+  std::shared_ptr<std::FILE> file(f, [](std::FILE* p) { std::fclose(p); });
+  return std::make_unique<LineSink>([file](const std::string& line) {
+    std::fwrite(line.data(), 1, line.size(), file.get());
+    std::fflush(file.get());
+  });
+}
+
+}  // namespace
+
 RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   const bool simulated = config.driver == DriverKind::kSim;
   if (options.fast && !simulated) throw DaemonError("--fast: simulated time needs driver: sim");
+  const bool serve = options.serve || !config.hasMission();
   const bool manual = simulated && (options.fast || !config.sim.realtime);  // simulated time
   const map::OccupancyGrid grid = wiring::loadMap(config);
-  const Mission mission = prepareMission(config, grid);
+  std::optional<Mission> mission;
+  if (config.hasMission()) mission = prepareMission(config, grid);
+  const geometry::Pose2 start = mission ? mission->initial_pose : *config.initial_pose;
   const std::unique_ptr<robot::Clock> clock = wiring::makeClock(manual);
-  const wiring::RobotParts robot =
-      wiring::makeRobot(config, grid, mission.initial_pose, *clock, options.stop);
-  const auto loc = wiring::makeLocalization(config, grid, mission.initial_pose, manual);
+  const wiring::RobotParts robot = wiring::makeRobot(config, grid, start, *clock, options.stop);
+  const auto loc = wiring::makeLocalization(config, grid, start, manual);
+  // Per mission: its plan is what detours rejoin and replans continue.
   const std::unique_ptr<AvoidanceStep> avoidance =
-      wiring::makeAvoidance(config, grid, mission, manual);
+      mission ? wiring::makeAvoidance(config, grid, *mission, manual) : nullptr;
   const wiring::Telemetry telemetry = wiring::makeTelemetry(config, options);
   // The plan as published at start; its stamp is renewed in real time only (a ManualClock
   // belongs to the loop thread, so in fast mode a re-offered plan keeps the start stamp).
   const std::int64_t start_utime = toUtime(clock->now());
   auto offerPlan = [&telemetry, &mission, &clock, manual, start_utime] {
-    if (!telemetry.worker) return;
+    if (!telemetry.worker || !mission) return;
     const std::int64_t utime = manual ? start_utime : toUtime(clock->now());
-    telemetry.worker->offer(makePlan(mission.reference, mission.waypoints, utime));
+    telemetry.worker->offer(makePlan(mission->reference, mission->waypoints, utime));
   };
-  offerPlan();
+  auto answer = [&telemetry, &config](const p3dx::command_t& cmd, const std::string& why) {
+    if (!telemetry.worker) return;
+    telemetry.worker->offer(
+        makeReply(config.robot.name, cmd,
+                  why.empty() ? p3dx::reply_t::ACCEPTED : p3dx::reply_t::REJECTED, why));
+  };
+  if (!serve) offerPlan();
 
   std::atomic<bool> command_stop{false};
   const wiring::CommandChannel commands = wiring::openCommandChannel(config, options);
-  LoopWiring w;
-  w.robot = robot.robot.get();
-  w.clock = clock.get();
-  w.reference = &mission.reference;
-  w.goal = mission.goal;
-  w.initial_pose = mission.initial_pose;
-  w.localization = loc.get();
-  w.telemetry = telemetry.worker.get();
-  w.truth = robot.truth.get();
-  w.avoidance = avoidance.get();
-  w.stop = options.stop;
-  w.command_stop = commands.lcm != nullptr ? &command_stop : nullptr;
-  ControlLoop loop(w, config.control, config.sonar, wiring::loopOptions(config.control));
+  std::unique_ptr<map::ConfigSpace> cspace;
+  std::unique_ptr<Service> service;
+  std::unique_ptr<LineSink> summary_log;
+  std::unique_ptr<ControlLoop> loop;
+  if (serve) {
+    cspace = std::make_unique<map::ConfigSpace>(grid, config.cspace);
+    summary_log = openSummaryLog(config.service.summary_log);
+    ServiceWiring sw;
+    sw.robot = robot.robot.get();
+    sw.clock = clock.get();
+    sw.localization = loc.get();
+    sw.telemetry = telemetry.worker.get();
+    sw.truth = robot.truth.get();
+    sw.stop = options.stop;
+    sw.cspace = cspace.get();
+    sw.make_avoidance = [&config, &grid, manual](const Mission& m) {
+      return wiring::makeAvoidance(config, grid, m, manual);
+    };
+    sw.odom_origin = start;
+    sw.lines = options.lines;
+    if (summary_log) {
+      LineSink* sink = summary_log.get();
+      sw.on_summary = [sink](const RunSummary& s) {
+        std::string json = toJson(s);
+        while (!json.empty() && (json.back() == '\n' || json.back() == ' ')) json.pop_back();
+        // One line: the pretty-printed summary's newlines folded.
+        for (char& c : json) {
+          if (c == '\n') c = ' ';
+        }
+        sink->push(std::move(json));
+      };
+    }
+    service = std::make_unique<Service>(config, sw, wiring::loopOptions(config.control));
+  } else {
+    LoopWiring w;
+    w.robot = robot.robot.get();
+    w.clock = clock.get();
+    w.reference = &mission->reference;
+    w.goal = mission->goal;
+    w.initial_pose = mission->initial_pose;
+    w.localization = loc.get();
+    w.telemetry = telemetry.worker.get();
+    w.truth = robot.truth.get();
+    w.avoidance = avoidance.get();
+    w.stop = options.stop;
+    w.command_stop = commands.lcm != nullptr ? &command_stop : nullptr;
+    loop = std::make_unique<ControlLoop>(w, config.control, config.sonar,
+                                         wiring::loopOptions(config.control));
+  }
   std::unique_ptr<CommandListener> listener;
   if (commands.lcm != nullptr) {
-    listener = wiring::startCommandListener(
-        commands, {offerPlan, [&command_stop](const std::string&) { command_stop.store(true); }});
+    CommandHandlers h;
+    h.publish_plan = offerPlan;
+    h.answered = answer;
+    if (service) {
+      Service* sv = service.get();
+      h.stop = [sv](const std::string& reason) { sv->onStop(reason); };
+      h.command = [sv](const p3dx::command_t& cmd) { sv->onCommand(cmd); };
+      h.answered = [sv](const p3dx::command_t& cmd, const std::string& why) {
+        sv->onAnswered(cmd, why);
+      };
+    } else {
+      h.stop = [&command_stop](const std::string&) { command_stop.store(true); };
+    }
+    listener = wiring::startCommandListener(config, commands, std::move(h));
   }
 
-  // The control loop on its own thread: it owns the robot until it returns.
-  RunSummary summary =
-      wiring::runOnControlThread(loop, manual ? 0 : config.control.realtime_priority);
+  // The control loop (or the service) on its own thread: it owns the robot until it returns.
+  RunSummary summary;
+  ServiceResult served;
+  const int priority = manual ? 0 : config.control.realtime_priority;
+  const bool rt = wiring::runOnControlThread(
+      [&] {
+        if (service) {
+          served = service->run(mission ? &*mission : nullptr);
+        } else {
+          summary = loop->run();
+        }
+      },
+      priority);
+  if (service) {
+    summary = served.last;
+    summary.missions = served.missions;
+    summary.missions_succeeded = served.succeeded;
+    if (summary.missions == 0) {
+      summary.outcome = RunOutcome::kStopped;
+      summary.fault = "stop requested";
+    }
+  }
+  summary.realtime_scheduling = rt;
   robot.robot->deactivate();
   if (loc) loc->stop();
   if (listener) {
@@ -120,7 +244,11 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
       const std::string reason = listener->lastStopReason();
       if (!reason.empty()) summary.fault += ": " + reason;
     }
+    const CommandStats cs = listener->stats();
+    summary.commands_accepted = service ? service->accepted() : cs.accepted;
+    summary.commands_rejected = service ? service->rejected() : cs.rejected;
   }
+  if (summary_log) summary_log->close();
   if (telemetry.worker) {
     telemetry.worker->flush(2.0);
     telemetry.worker->stop();

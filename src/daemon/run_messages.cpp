@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "p3dx/localization/localization_runner.hpp"
+#include "p3dx/telemetry/log_file.hpp"
 
 namespace p3dx::daemon {
 
@@ -52,6 +53,19 @@ p3dx::state_t makeState(double now_s, const robot::RobotState& state,
   m.omega_meas = state.omega;
   m.danger_level = static_cast<std::int8_t>(out.danger_level);
   m.sonar_adjust = out.sonar_adjust;
+  return m;
+}
+
+p3dx::reply_t makeReply(const std::string& robot, const p3dx::command_t& cmd, std::int8_t result,
+                        const std::string& reason) {
+  p3dx::reply_t m{};
+  m.utime = telemetry::wallClockUs();
+  m.robot = robot;
+  for (int i = 0; i < 8; ++i) m.key_id[i] = cmd.key_id[i];
+  m.seq = cmd.seq;
+  m.command = cmd.command;
+  m.result = result;
+  m.reason = reason;
   return m;
 }
 

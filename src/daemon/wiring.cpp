@@ -12,6 +12,7 @@
 #include "p3dx/sim/simulator.hpp"
 #include "p3dx/telemetry/lcm_publisher.hpp"
 #include "p3dx/telemetry/log_file.hpp"
+#include "p3dx/telemetry/robot_channels.hpp"
 
 namespace p3dx::daemon::wiring {
 
@@ -168,6 +169,7 @@ Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options) {
   if (t.fanout->size() > 0) {
     telemetry::TelemetryWorkerOptions wo;
     wo.capacity = static_cast<std::size_t>(config.telemetry.queue_size);
+    wo.channels = telemetry::robotChannels(config.robot.name);
     t.worker = std::make_unique<telemetry::TelemetryWorker>(*t.fanout, wo);
   }
   return t;
@@ -182,8 +184,8 @@ CommandChannel openCommandChannel(const DaemonConfig& config, const RunOptions& 
   if (c.lcm == nullptr && options.publisher == nullptr) {
     c.own = std::make_unique<lcm::LCM>(config.telemetry.lcm_url);
     if (!c.own->good()) {
-      throw DaemonError("telemetry: cannot open '" + config.telemetry.lcm_url +
-                        "' for P3DX_COMMAND");
+      throw DaemonError("telemetry: cannot open '" + config.telemetry.lcm_url + "' for " +
+                        telemetry::commandChannel(config.robot.name));
     }
     c.lcm = c.own.get();
     c.own_url = config.telemetry.lcm_url;
@@ -191,12 +193,18 @@ CommandChannel openCommandChannel(const DaemonConfig& config, const RunOptions& 
   return c;
 }
 
-std::unique_ptr<CommandListener> startCommandListener(const CommandChannel& channel,
+std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config,
+                                                      const CommandChannel& channel,
                                                       CommandHandlers handlers) {
   std::unique_ptr<CommandListener> listener;
   try {
     CommandListenerOptions options;
     options.lcm_url = channel.own_url;
+    options.channel = telemetry::commandChannel(config.robot.name);
+    options.robot = config.robot.name;
+    options.keys = config.commands.keys;
+    options.unsigned_stop = config.commands.unsigned_stop;
+    options.verifier.max_clock_skew_s = config.commands.max_clock_skew_s;
     listener = std::make_unique<CommandListener>(*channel.lcm, std::move(handlers), options);
   } catch (const std::exception& e) {
     throw DaemonError(std::string("telemetry: ") + e.what());
@@ -216,21 +224,19 @@ LoopOptions loopOptions(const ControlConfig& control) {
   return o;
 }
 
-RunSummary runOnControlThread(ControlLoop& loop, int priority) {
-  RunSummary summary;
+bool runOnControlThread(const std::function<void()>& body, int priority) {
   bool rt = false;
-  std::thread control_thread([&loop, &summary, priority, &rt] {
+  std::thread control_thread([&body, priority, &rt] {
     if (priority > 0) {
       // Best effort: EPERM without CAP_SYS_NICE; the loop then runs on the normal scheduler.
       sched_param sp{};
       sp.sched_priority = priority;
       rt = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
     }
-    summary = loop.run();
+    body();
   });
   control_thread.join();
-  summary.realtime_scheduling = rt;
-  return summary;
+  return rt;
 }
 
 }  // namespace p3dx::daemon::wiring

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -83,13 +84,15 @@ CommandChannel openCommandChannel(const DaemonConfig& config, const RunOptions& 
 
 /// A started listener on the channel (commands already waiting are handled before it
 /// returns). @throws DaemonError "telemetry: ...".
-std::unique_ptr<CommandListener> startCommandListener(const CommandChannel& channel,
+std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config,
+                                                      const CommandChannel& channel,
                                                       CommandHandlers handlers);
 
 /// The loop's parameters of the `control` section.
 LoopOptions loopOptions(const ControlConfig& control);
 
-/// Runs the loop on its own thread (SCHED_FIFO at `priority` when > 0, best effort) and waits.
-RunSummary runOnControlThread(ControlLoop& loop, int priority);
+/// Runs @p body on its own thread (SCHED_FIFO at `priority` when > 0, best effort) and waits;
+/// true when it ran under SCHED_FIFO.
+bool runOnControlThread(const std::function<void()>& body, int priority);
 
 }  // namespace p3dx::daemon::wiring

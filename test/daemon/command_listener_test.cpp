@@ -30,6 +30,7 @@ const std::string kSource = P3DX_SOURCE_DIR;
 void sendCommand(lcm::LCM& lcm, std::int8_t code, const std::string& reason) {
   p3dx::command_t cmd{};
   cmd.utime = 1;
+  cmd.robot = "p3dx";
   cmd.command = code;
   cmd.reason = reason;
   const std::vector<std::uint8_t> bytes = telemetry::encode(cmd);
@@ -151,7 +152,9 @@ TEST(CommandMessage, P3spyTablesDecodeIt) {
   ASSERT_STREQ(telemetry::p3dxTypeName(bytes.data(), bytes.size()), "p3dx.command_t");
   telemetry::DecodedMessage m;
   ASSERT_TRUE(telemetry::decodeFields(bytes.data(), bytes.size(), m));
-  EXPECT_EQ(telemetry::fieldsToJson(m.fields), R"({"utime":42,"command":2,"reason":"test"})");
+  EXPECT_EQ(telemetry::fieldsToJson(m.fields),
+            R"({"utime":42,"robot":"","command":2,"reason":"test","seq":0,"n":0,"x":[],"y":[],)"
+            R"("theta":[],"std_xy":0,"std_theta":0,"key_id":[0,0,0,0,0,0,0,0],"sig_len":0})");
 }
 
 TEST(ControlLoopCommands, AStopMidRunStopsTheRobotOnTheNextCycle) {

@@ -226,7 +226,8 @@ TEST(Config, AvoidanceIsOnByDefaultAndEveryKeyIsRead) {
 TEST(Config, MissingOrUnreadableFilesAreNamed) {
   EXPECT_NE(errorOf("waypoints: maps/fifth_floor_mission.txt\n").find("map: missing"),
             std::string::npos);
-  EXPECT_NE(errorOf("map: maps/fifth_floor.yaml\n").find("waypoints: missing"), std::string::npos);
+  EXPECT_NE(errorOf("map: maps/fifth_floor.yaml\n").find("initial_pose: missing"),
+            std::string::npos);
   EXPECT_NE(errorOf("map: maps/nowhere.yaml\nwaypoints: maps/fifth_floor_mission.txt\n")
                 .find("map: 'maps/nowhere.yaml' is not a readable file"),
             std::string::npos);

@@ -1,5 +1,6 @@
-// p3cmd as a subprocess on memq:// (it publishes to nobody, which LCM accepts): the message it
-// prints is the command asked for; usage errors and bad URLs exit 1.
+// p3cmd as a subprocess on memq:// (it publishes to nobody, which LCM accepts): with --no-wait
+// the message it prints is the command asked for; waiting, no answer is a failure; usage errors
+// exit 2 and bad URLs 1. (Its conversations with a daemon: service_test.cpp.)
 #include <string>
 
 #include <gtest/gtest.h>
@@ -18,21 +19,26 @@ Result runTool(const std::string& args) {
 }
 
 TEST(P3cmd, SendsAStopWithItsReason) {
-  const Result r = runTool("stop --reason operator --url memq://");
+  const Result r = runTool("stop --no-wait --reason operator --url memq://");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find(R"("type":"p3dx.command_t")"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(R"("command":2,"reason":"operator")"), std::string::npos) << r.out;
 }
 
 TEST(P3cmd, SendsAPlanRequest) {
-  const Result r = runTool("plan --url memq://");
+  const Result r = runTool("plan --no-wait --url memq://");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find(R"("command":1,)"), std::string::npos) << r.out;
 }
 
 TEST(P3cmd, RefusesAnUnknownCommandAndABadUrl) {
-  EXPECT_EQ(runTool("go --url memq://").status, 1);
-  EXPECT_EQ(runTool("").status, 1);
+  EXPECT_EQ(runTool("go --url memq://").status, 2);
+  EXPECT_EQ(runTool("").status, 2);
+  EXPECT_EQ(runTool("goto 1 --url memq://").status, 2);
+  EXPECT_EQ(runTool("--robot Bad plan --url memq://").status, 2);
+  const Result none = runTool("--timeout 0.2 stop --url memq://");
+  EXPECT_EQ(none.status, 1);
+  EXPECT_NE(none.out.find("no answer from robot 'p3dx'"), std::string::npos) << none.out;
   const Result r = runTool("plan --url bogus://x");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("cannot open LCM URL 'bogus://x'"), std::string::npos) << r.out;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "p3dx/auth/command_auth.hpp"
 #include "p3dx/avoidance/guard.hpp"
 #include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/config_error.hpp"
@@ -82,11 +83,32 @@ struct TelemetryConfig {
   int queue_size = 256;
 };
 
+/// `robot`: which robot this daemon is on the network (telemetry/robot_channels.hpp).
+struct RobotConfig {
+  std::string name = "p3dx";  ///< [a-z][a-z0-9_]{0,31}; channels are NAME_STATE, ...
+};
+
+/// `commands`: who may command the daemon (docs/service.md, "Only those allowed").
+struct CommandsConfig {
+  std::vector<std::string> key_files;  ///< `keys`: public key files (p3cmd keygen), absolute
+  std::vector<auth::PublicKey> keys;   ///< their keys, read at parse time
+  /// Accept `stop` unsigned (it cannot move the robot). Motion and pose commands are always
+  /// signed; with no keys they are all refused.
+  bool unsigned_stop = true;
+  double max_clock_skew_s = 30.0;  ///< `max_clock_skew`, s: older or newer commands are stale
+};
+
+/// `service`: the daemon between missions.
+struct ServiceConfig {
+  std::string summary_log;         ///< one JSON line per mission appended here; empty: none
+  double progress_period_s = 5.0;  ///< `progress_period`: a progress line this often, s (0: off)
+};
+
 /// Everything the daemon is told. Paths are absolute (resolved against the config folder).
 struct DaemonConfig {
   std::string map;         ///< map YAML or image
   std::string waypoints;   ///< waypoints file (planned), or empty
-  std::string trajectory;  ///< p3plan CSV, or empty (exactly one of the two is set)
+  std::string trajectory;  ///< p3plan CSV, or empty (at most one of the two is set)
   std::optional<geometry::Pose2> initial_pose;  ///< world frame; absent: from the waypoints
   DriverKind driver = DriverKind::kSim;
   SerialConfig serial;
@@ -99,6 +121,13 @@ struct DaemonConfig {
   LocalizationConfig localization;
   SimConfig sim;
   TelemetryConfig telemetry;
+  RobotConfig robot;
+  CommandsConfig commands;
+  ServiceConfig service;
+
+  /// A mission in the configuration (waypoints or trajectory): run it and exit. Without one
+  /// the daemon starts idle and serves goals.
+  bool hasMission() const { return !waypoints.empty() || !trajectory.empty(); }
 };
 
 /// Largest configuration accepted, bytes (a real one is a few KB).

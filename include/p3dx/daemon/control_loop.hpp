@@ -21,6 +21,7 @@
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/telemetry/messages.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
 namespace p3dx::localization {
@@ -48,6 +49,34 @@ class GroundTruth {
   virtual double minClearance() const = 0;
 };
 
+/// A new belief "the robot is here now" (the service's set_pose), applied between cycles.
+struct PoseReset {
+  bool global = false;     ///< no pose: global localization (MCL only)
+  geometry::Pose2 pose;    ///< world pose of the robot now
+  double std_xy = 0.0;     ///< m, spread of the new belief (MCL only)
+  double std_theta = 0.0;  ///< rad
+};
+
+/// Hands @p reset to the localization (applied on its own thread before its next update).
+void requestPoseReset(localization::LocalizationRunner& localization, const PoseReset& reset);
+
+/// Requests from outside the run (the service's commands), polled once a cycle on the loop
+/// thread. Implementations only read atomics or take a mailbox; they never block.
+class LoopRequests {
+ public:
+  virtual ~LoopRequests() = default;
+  /// Hold the robot still, keep the run (resume goes on from where it is).
+  virtual bool paused() const = 0;
+  /// End the run now (cancel, or a new goal that replaces this one); the reason, or nullptr.
+  virtual const char* cancelled() const = 0;
+  /// A pose reset waiting to be applied; taking it empties the mailbox.
+  virtual std::optional<PoseReset> takePoseReset() = 0;
+  /// Odometry only: a pose reset moved the odometry frame to @p odom_origin (world).
+  virtual void originMoved(const geometry::Pose2& /*odom_origin*/) {}
+  /// Adds the requester's own fields (commands, mission id) to a status about to be offered.
+  virtual void annotate(p3dx::status_t& /*status*/) const {}
+};
+
 /// What the loop is wired to. References must outlive run(); optional parts may be null.
 struct LoopWiring {
   robot::RobotInterface* robot = nullptr;                    ///< required; activated already
@@ -65,6 +94,8 @@ struct LoopWiring {
   /// Set by the command listener (CMD_STOP): the same safe stop, fault "stop requested by
   /// command". Null: no command listener.
   const std::atomic<bool>* command_stop = nullptr;
+  /// Pause, cancel and set_pose (the service); null: none.
+  LoopRequests* requests = nullptr;
 };
 
 /// The loop's own parameters (the daemon fills them from the `control` section).

@@ -34,6 +34,8 @@ class OccupancyGrid;
 
 namespace p3dx::daemon {
 
+class LineSink;
+
 /// A start-up failure (map, plan, robot); what() names the part and the problem.
 class DaemonError : public std::runtime_error {
  public:
@@ -55,6 +57,11 @@ struct RunOptions {
   /// instance on telemetry.lcm_url; with a `publisher` given, no command listener. Never a
   /// listener when telemetry.enabled is false.
   lcm::LCM* command_lcm = nullptr;
+  /// Serve goals (docs/service.md) after the configured mission, if any, until `stop`. A
+  /// configuration without a mission always serves.
+  bool serve = false;
+  /// Progress and mission lines for a person (serve mode); not owned; null: none.
+  LineSink* lines = nullptr;
 };
 
 /// The mission's reference and its goal.
@@ -70,6 +77,11 @@ Mission prepareMission(const DaemonConfig& config);
 /// As above, planning on `grid` (the configuration's map, already loaded).
 Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& grid);
 
+/// What `p3dxd --check` does: loads the map, plans the mission if the configuration has one,
+/// and says what it found (a few lines for a person). Never touches a robot.
+/// @throws DaemonError naming the problem.
+std::string checkConfig(const DaemonConfig& config);
+
 /// Stride of filterSeed: a prime above any sim.seed a sweep uses, so that distinct
 /// (localization.seed, sim.seed) pairs give distinct filter seeds while sim.seed < the stride.
 inline constexpr std::uint64_t kFilterSeedStride = 1000003;
@@ -79,7 +91,8 @@ inline constexpr std::uint64_t kFilterSeedStride = 1000003;
 /// pair always the same one (the runs are reproducible).
 std::uint64_t filterSeed(unsigned localization_seed, std::uint64_t sim_seed);
 
-/// Runs the whole thing; blocks until the run ends. @throws DaemonError for start-up failures
+/// Runs the whole thing; blocks until the run ends (serving: until `stop`; the summary is then
+/// the last mission's, with the counts of missions). @throws DaemonError for start-up failures
 /// (never once the loop runs: then failures are in the summary).
 RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options);
 

@@ -49,6 +49,10 @@ struct StatusFields {
 /// The loop's status: its mode and fault, progress, timing figures, telemetry counters.
 p3dx::status_t makeStatus(double now_s, const StatusFields& fields, const LoopFigures& loop);
 
+/// The answer to @p cmd from the daemon named @p robot: a reply_t (utime: the wall clock).
+p3dx::reply_t makeReply(const std::string& robot, const p3dx::command_t& cmd, std::int8_t result,
+                        const std::string& reason);
+
 /// The reference and the waypoints (empty for a trajectory file) as P3DX_PLAN.
 p3dx::plan_t makePlan(const trajectory::Trajectory& reference,
                       const std::vector<Eigen::Vector2d>& waypoints, std::int64_t utime);

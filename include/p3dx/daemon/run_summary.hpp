@@ -50,9 +50,13 @@ struct RunSummary {
   double wait_s = 0.0;                  ///< time stopped waiting for the way to clear, s
   std::uint64_t bumps = 0;              ///< bumper events handled
   double min_clearance_m = -1.0;
-  double duration_s = 0.0;  ///< loop clock (simulated time when fast)
-  double distance_m = 0.0;  ///< driven (odometry)
-  double progress = 0.0;    ///< fraction of the reference's arc length covered
+  double duration_s = 0.0;               ///< loop clock (simulated time when fast)
+  std::uint64_t missions = 0;            ///< serving: missions started (0: a single run)
+  std::uint64_t missions_succeeded = 0;  ///< serving: of which reached their goal
+  std::uint64_t commands_accepted = 0;   ///< commands acted on
+  std::uint64_t commands_rejected = 0;   ///< commands refused (docs/service.md)
+  double distance_m = 0.0;               ///< driven (odometry)
+  double progress = 0.0;                 ///< fraction of the reference's arc length covered
   std::string localization = "odometry";
   std::string driver = "sim";
   std::uint64_t telemetry_dropped = 0;
