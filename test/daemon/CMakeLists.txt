@@ -37,3 +37,8 @@ add_dependencies(daemon_p3dxd_input_test p3dxd)
 # The real udpm transport between processes, inside a private network namespace.
 p3dx_add_test(daemon_udpm_netns_test SOURCES udpm_netns_test.cpp LIBS p3dx_test_support TIMEOUT 120)
 add_dependencies(daemon_udpm_netns_test p3dxd p3spy p3report)
+# Real time: p3dxd as a service and p3cmd over udpm in a private network namespace (about
+# 90 s of wall time, little CPU).
+p3dx_add_test(daemon_service_test SOURCES service_test.cpp
+              LIBS p3dx::telemetry p3dx_test_support Threads::Threads TIMEOUT 300)
+add_dependencies(daemon_service_test p3dxd p3cmd)
