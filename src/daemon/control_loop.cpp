@@ -265,7 +265,7 @@ class LoopRun {
   localization::LocalizationSnapshot snapshot_;
   control::TrackOutput out_;
   robot::VelocityCommand command_;  // what this cycle writes
-  geometry::Pose2 odom_origin_;  // world pose of the odometry frame (set_pose moves it)
+  geometry::Pose2 odom_origin_;     // world pose of the odometry frame (set_pose moves it)
   geometry::Pose2 pose_, odom_world_;
   std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
   const char* fault_ = "";

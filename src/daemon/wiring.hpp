@@ -60,8 +60,8 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
 /// The avoidance step over the map (its distance field built here) for the mission; it plans
 /// on a worker thread unless `simulated_time`. Null when avoidance.enabled is false.
 std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
-                                             const map::OccupancyGrid& grid,
-                                             const Mission& mission, bool simulated_time);
+                                             const map::OccupancyGrid& grid, const Mission& mission,
+                                             bool simulated_time);
 
 /// LCM (or the caller's publisher) and the --record log behind one worker thread; no worker
 /// when there is nowhere to publish. @throws DaemonError "telemetry: ...".

@@ -23,8 +23,8 @@
 #include <thread>
 #include <vector>
 
-#include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/avoidance_step.hpp"
+#include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/control_loop.hpp"
 #include "p3dx/daemon/daemon.hpp"
 #include "p3dx/map/config_space.hpp"
