@@ -13,6 +13,7 @@ option(P3DX_WERROR "Treat warnings as errors" OFF)
 option(P3DX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(P3DX_BUILD_TESTS "Build the tests" ON)
 option(P3DX_BUILD_BENCH "Build the benchmarks" ON)
+option(P3DX_FUZZ "Build the libFuzzer targets of fuzz/ (clang; everything instrumented, ASan + UBSan)" OFF)
 
 # Warnings are set once, here, and every target links this.
 add_library(p3dx_warnings INTERFACE)
@@ -20,6 +21,15 @@ target_compile_options(p3dx_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${P3DX_WERROR}>:-Werror>)
 if(P3DX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(P3DX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "P3DX_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (scripts/fuzz)")
+  endif()
+  # Coverage instrumentation in every library the targets link, so the fuzzer sees their branches.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +52,9 @@ foreach(module io geometry map trajectory planning mission robot control avoidan
   add_subdirectory(src/${module})
 endforeach()
 add_subdirectory(apps)
+if(P3DX_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # test/support: what tests and benches share (the benches use its lap driver and publishers).
 if(P3DX_BUILD_TESTS OR P3DX_BUILD_BENCH)

@@ -8,6 +8,7 @@
 #include "p3dx/arcos/commands.hpp"
 #include "p3dx/auth/command_auth.hpp"
 #include "p3dx/io/files.hpp"
+#include "p3dx/io/yaml_document.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
 #include "p3dx/telemetry/robot_channels.hpp"
 #include "yaml_section.hpp"
@@ -490,16 +491,9 @@ DaemonConfig parseConfig(const std::string& yaml_text, const std::string& base_d
   }
   YAML::Node root;
   try {
-    // All documents: yaml-cpp's Load reads the first and silently ignores the rest.
-    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
-    if (docs.size() > 1) {
-      throw ConfigError("config: a second YAML document at line " +
-                        std::to_string(docs[1].Mark().line + 1) + " (a config is one document)");
-    }
-    if (!docs.empty()) root = docs.front();
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("config: YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                      ": " + e.msg);
+    root = io::loadOneYamlDocument(yaml_text);
+  } catch (const io::YamlDocumentError& e) {
+    throw ConfigError(std::string("config: ") + e.what());
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError("config: the top level is not a map of keys");

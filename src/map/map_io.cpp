@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "p3dx/io/files.hpp"
+#include "p3dx/io/yaml_document.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::map {
@@ -231,14 +232,9 @@ MapMeta readYaml(const std::string& file) {
   const std::string text = readBytes(file, io::kMaxTextFileBytes, "map YAML");
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      fail(file, "a second YAML document at line " + std::to_string(docs[1].Mark().line + 1) +
-                     " (a map YAML is one document)");
-    }
-    if (!docs.empty()) root = docs.front();
-  } catch (const YAML::Exception& e) {
-    fail(file, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    root = io::loadOneYamlDocument(text);
+  } catch (const io::YamlDocumentError& e) {
+    fail(file, e.what());
   }
   if (!root.IsMap()) fail(file, "the map YAML is not a mapping of keys");
   {

@@ -3,6 +3,7 @@
 #include "p3dx/telemetry/messages.hpp"
 
 #include <stdio.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cstring>
@@ -161,13 +162,30 @@ LogStatus LogReader::next(LogEvent& event) {
   }
   event.event_number = getI64(h + 4);
   event.timestamp_us = getI64(h + 12);
+  // Each length is checked against what the file holds before it is allocated: a 40-byte file
+  // declaring a 256 MiB message must not cost 256 MiB.
+  struct stat st {};
+  if (::fstat(::fileno(file_), &st) != 0) {
+    return fail(LogStatus::kTruncated, std::string("log unreadable: ") + std::strerror(errno) + at);
+  }
+  const std::int64_t left =
+      static_cast<std::int64_t>(st.st_size) - offset_ - static_cast<std::int64_t>(kLogHeaderSize);
+  const auto truncated = [&](const std::string& where, std::int64_t declared, std::int64_t held) {
+    return fail(LogStatus::kTruncated,
+                "log truncated inside event " + std::to_string(event.event_number) + where + " (" +
+                    std::to_string(declared) + " bytes declared, " +
+                    std::to_string(held < 0 ? 0 : held) + " in the file)" + at);
+  };
+  if (channel_len > left) return truncated("", channel_len, left);
   event.channel.resize(channel_len);
+  if (std::fread(event.channel.data(), 1, channel_len, file_) != channel_len) {
+    return truncated("", channel_len, 0);
+  }
+  const std::string on = " on channel '" + std::string(event.channel.c_str()) + "'";
+  if (data_len > left - channel_len) return truncated(on, data_len, left - channel_len);
   event.data.resize(data_len);
-  if (std::fread(event.channel.data(), 1, channel_len, file_) != channel_len ||
-      (data_len > 0 && std::fread(event.data.data(), 1, data_len, file_) != data_len)) {
-    return fail(LogStatus::kTruncated, "log truncated inside event " +
-                                           std::to_string(event.event_number) + " on channel '" +
-                                           event.channel.c_str() + "'" + at);
+  if (data_len > 0 && std::fread(event.data.data(), 1, data_len, file_) != data_len) {
+    return truncated(on, data_len, 0);
   }
   offset_ += static_cast<std::int64_t>(kLogHeaderSize + channel_len + data_len);
   return LogStatus::kOk;

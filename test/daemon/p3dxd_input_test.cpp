@@ -103,7 +103,14 @@ TEST_F(P3dxdInput, AnOversizedConfigIsRefused) {
 TEST_F(P3dxdInput, ASecondYamlDocumentIsRefused) {
   const Result r = run("--config " + config("---\ncontrol: {rate_hz: 500}\n"));
   EXPECT_EQ(r.status, 2);
-  expectOneLine(r, "a second YAML document at line 5");
+  expectOneLine(r, "a second YAML document at line 4");
+}
+
+// A config of one ',' made yaml-cpp's LoadAll spin, growing without bound (found by fuzzing).
+TEST_F(P3dxdInput, AStrayCommaIsASyntaxErrorNotAHang) {
+  const Result r = run("--config " + write("comma.yaml", ",\n"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  expectOneLine(r, "YAML syntax error at line 1: unexpected ','");
 }
 
 // `--summary /dev/full` and `--record /dev/full` exited 0.

@@ -131,7 +131,7 @@ TEST_F(MapIoTest, YamlErrorsNameTheKey) {
                              "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: fancy\n");
   EXPECT_NE(messageOf(bad_mode).find("mode 'fancy'"), std::string::npos);
   const auto bad_yaml = write("e.yaml", "image: [unclosed\n");
-  EXPECT_NE(messageOf(bad_yaml).find("invalid YAML"), std::string::npos);
+  EXPECT_NE(messageOf(bad_yaml).find("YAML syntax error"), std::string::npos);
   const auto no_img =
       yaml("f.yaml", "nothere.pgm", "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   EXPECT_NE(messageOf(no_img).find("nothere.pgm"), std::string::npos);

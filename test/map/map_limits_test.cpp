@@ -99,7 +99,7 @@ TEST_F(MapLimits, DuplicateKeysAndSecondDocumentsAreRefused) {
   const auto two = write("two.yaml",
                          "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                          "occupied_thresh: 0.65\nfree_thresh: 0.196\n---\nresolution: 0.05\n");
-  EXPECT_NE(messageOf(two).find("two.yaml: a second YAML document at line 8"), std::string::npos)
+  EXPECT_NE(messageOf(two).find("two.yaml: a second YAML document at line 7"), std::string::npos)
       << messageOf(two);
 }
 

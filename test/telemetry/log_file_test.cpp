@@ -173,6 +173,23 @@ TEST(LogFile, ImpossibleLengthIsCorrupt) {
   std::remove(path.c_str());
 }
 
+// A header declaring a 200 MiB message (under kLogMaxDataLength) in a file of a few bytes:
+// the reader allocated the declared length before noticing the file was shorter.
+TEST(LogFile, ALengthBeyondTheFileIsTruncatedWithoutAllocatingIt) {
+  const std::string path = writeThreeEvents("beyond");
+  auto bytes = readAll(path);
+  bytes[24] = 0x0C;  // data length of the first event: 0x0C0000xx, about 200 MiB
+  bytes[25] = 0x80;
+  writeAll(path, bytes, bytes.size());
+  LogReader reader(path);
+  LogEvent e;
+  EXPECT_EQ(reader.next(e), LogStatus::kTruncated);
+  EXPECT_NE(reader.error().find("truncated inside event 0"), std::string::npos) << reader.error();
+  EXPECT_NE(reader.error().find("at byte 0"), std::string::npos) << reader.error();
+  EXPECT_LT(e.data.capacity() + e.channel.capacity(), std::size_t{1} << 20);
+  std::remove(path.c_str());
+}
+
 TEST(LogFile, MissingFilesThrowWithThePath) {
   try {
     LogReader reader("/nonexistent/p3dx.log");
