@@ -19,6 +19,9 @@ option(P3DX_FUZZ "Build the libFuzzer targets of fuzz/ (clang; everything instru
 add_library(p3dx_warnings INTERFACE)
 target_compile_options(p3dx_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${P3DX_WERROR}>:-Werror>)
+# In the export set only because the build tree's export keeps the libraries' (link-only)
+# reference to it; it gives a consumer nothing.
+install(TARGETS p3dx_warnings EXPORT p3dxTargets)
 if(P3DX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -52,6 +55,7 @@ foreach(module io geometry map trajectory planning mission robot control avoidan
   add_subdirectory(src/${module})
 endforeach()
 add_subdirectory(apps)
+include(cmake/P3dxInstall.cmake)
 if(P3DX_FUZZ)
   add_subdirectory(fuzz)
 endif()

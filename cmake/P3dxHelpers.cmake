@@ -1,11 +1,20 @@
+include(GNUInstallDirs)
+
 # p3dx_add_library(<module> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# Defines the target p3dx_<module> (alias p3dx::<module>) with the public include dir.
+# Defines the target p3dx_<module> (alias p3dx::<module>) with the public include dir, installed
+# and exported as p3dx::<module> (cmake/p3dxConfig.cmake.in).
 function(p3dx_add_library module)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(p3dx_${module} STATIC ${ARG_SOURCES})
   add_library(p3dx::${module} ALIAS p3dx_${module})
-  target_include_directories(p3dx_${module} PUBLIC ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(p3dx_${module} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE p3dx_warnings ${ARG_PRIVATE_DEPS})
+  set_target_properties(p3dx_${module} PROPERTIES EXPORT_NAME ${module})
+  target_include_directories(p3dx_${module} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # The warnings are this build's business, not a consumer's.
+  target_link_libraries(p3dx_${module} PUBLIC ${ARG_PUBLIC_DEPS}
+                        PRIVATE $<BUILD_INTERFACE:p3dx_warnings> ${ARG_PRIVATE_DEPS})
+  install(TARGETS p3dx_${module} EXPORT p3dxTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 # p3dx_add_test(<name> SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
@@ -31,4 +40,27 @@ function(p3dx_add_app name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} p3dx_app_common p3dx_warnings)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  p3dx_add_man_page(${name})
+endfunction()
+
+# p3dx_add_man_page(<program>): <program>.1 from its --help and --version (help2man), installed
+# in man1; nothing when help2man is missing (scripts/setup installs it).
+find_program(P3DX_HELP2MAN help2man)
+function(p3dx_add_man_page name)
+  if(NOT P3DX_HELP2MAN)
+    return()
+  endif()
+  set(page ${PROJECT_BINARY_DIR}/man/${name}.1)
+  add_custom_command(
+    OUTPUT ${page}.gz
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+    COMMAND ${P3DX_HELP2MAN} --no-info --no-discard-stderr --section=1 --source=p3dx
+            --version-option=--version --help-option=--help --output=${page} $<TARGET_FILE:${name}>
+    COMMAND gzip -n -9 -f ${page}
+    DEPENDS ${name}
+    COMMENT "help2man: ${name}.1"
+    VERBATIM)
+  add_custom_target(${name}_man ALL DEPENDS ${page}.gz)
+  install(FILES ${page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endfunction()

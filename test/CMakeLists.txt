@@ -2,3 +2,4 @@ foreach(module io geometry map trajectory planning mission robot control avoidan
                arcos telemetry auth report daemon)
   add_subdirectory(${module})
 endforeach()
+add_subdirectory(install)

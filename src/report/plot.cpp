@@ -212,8 +212,18 @@ void Panel::background(cv::Mat image, double resolution, double origin_x, double
 }
 
 void Panel::draw(cv::Mat& canvas, const cv::Rect& area) const {
+  // The legend goes right of the plot, outside it, so that it never hides a path or the map.
+  std::vector<const Series*> entries;
+  int legend_w = 0;
+  for (const auto& s : series_) {
+    if (s.label.empty()) continue;
+    entries.push_back(&s);
+    legend_w = std::max(legend_w, textSize(s.label, kTickScale).width);
+  }
+  const int box_w = entries.empty() ? 0 : legend_w + 50;
+  const int right = kMarginRight + (entries.empty() ? 0 : box_w + 8);
   const cv::Rect plot(area.x + kMarginLeft, area.y + kMarginTop,
-                      std::max(10, area.width - kMarginLeft - kMarginRight),
+                      std::max(10, area.width - kMarginLeft - right),
                       std::max(10, area.height - kMarginTop - kMarginBottom));
   double x_lo = x_lo_, x_hi = x_hi_, y_lo = y_lo_, y_hi = y_hi_;
   if (equal_aspect_) {
@@ -311,21 +321,11 @@ void Panel::draw(cv::Mat& canvas, const cv::Rect& area) const {
     }
   }
 
-  // Legend, top right inside the plot.
-  std::vector<const Series*> entries;
-  int legend_w = 0;
-  for (const auto& s : series_) {
-    if (s.label.empty()) continue;
-    entries.push_back(&s);
-    legend_w = std::max(legend_w, textSize(s.label, kTickScale).width);
-  }
+  // Legend, right of the plot at its top.
   if (!entries.empty()) {
     const int row_h = 18;
-    const int box_w = legend_w + 50, box_h = static_cast<int>(entries.size()) * row_h + 8;
-    const cv::Rect box(plot.x + plot.width - box_w - 8, plot.y + 8, box_w, box_h);
-    cv::Mat sub = canvas(box & cv::Rect(0, 0, canvas.cols, canvas.rows));
-    cv::Mat white(sub.size(), sub.type(), cv::Scalar(255, 255, 255));
-    cv::addWeighted(sub, 0.15, white, 0.85, 0.0, sub);
+    const int box_h = static_cast<int>(entries.size()) * row_h + 8;
+    const cv::Rect box(plot.x + plot.width + 8, plot.y, box_w, box_h);
     cv::rectangle(canvas, box, cv::Scalar(160, 160, 160), 1);
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const Series& s = *entries[i];

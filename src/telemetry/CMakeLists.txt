@@ -1,6 +1,7 @@
 # The LCM message types (lcmtypes/*.lcm) are generated here rather than in lcmtypes/, because the
 # top-level build adds lcmtypes/ after the src/ modules and this library needs the headers.
 set(P3DX_LCM_TYPES state_t sonar_t plan_t status_t command_t reply_t)
+set(P3DX_LCM_TYPES ${P3DX_LCM_TYPES} PARENT_SCOPE)  # the jar test checks each
 set(P3DX_LCM_DIR ${PROJECT_SOURCE_DIR}/lcmtypes)
 set(P3DX_LCM_GEN_DIR ${PROJECT_BINARY_DIR}/generated/lcmtypes)
 
@@ -28,9 +29,14 @@ add_custom_target(p3dx_lcmtypes_cpp DEPENDS ${_lcm_hpps})
 # The generated headers, as a target (SYSTEM: generated code is not held to our warnings).
 add_library(p3dx_lcmtypes INTERFACE)
 add_library(p3dx::lcmtypes ALIAS p3dx_lcmtypes)
-target_include_directories(p3dx_lcmtypes SYSTEM INTERFACE ${P3DX_LCM_GEN_DIR})
+set_target_properties(p3dx_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
+target_include_directories(p3dx_lcmtypes SYSTEM INTERFACE $<BUILD_INTERFACE:${P3DX_LCM_GEN_DIR}>
+                                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(p3dx_lcmtypes INTERFACE PkgConfig::LCM)
 add_dependencies(p3dx_lcmtypes p3dx_lcmtypes_cpp)
+install(TARGETS p3dx_lcmtypes EXPORT p3dxTargets)
+install(FILES ${_lcm_hpps} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/p3dx)
+install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/p3dx/lcmtypes)
 
 # The Java jar for lcm-spy (scripts/lcm-spy), when a JDK and Debian's lcm.jar are present.
 option(P3DX_LCM_JAVA "Build the Java jar of the LCM types for lcm-spy when a JDK is present" ON)
@@ -57,6 +63,7 @@ if(P3DX_LCM_JAVA AND P3DX_JAVAC AND P3DX_JAR AND P3DX_LCM_JAVA_JAR)
     COMMENT "lcm-gen + javac: ${P3DX_LCM_TYPES_JAR} (for lcm-spy)"
     VERBATIM)
   add_custom_target(p3dx_lcmtypes_java ALL DEPENDS ${P3DX_LCM_TYPES_JAR})
+  install(FILES ${P3DX_LCM_TYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 else()
   message(STATUS "p3dx telemetry: no JDK or lcm.jar, the lcm-spy jar is not built")
 endif()
