@@ -51,7 +51,7 @@ include(cmake/P3dxHelpers.cmake)
 
 # Modules in dependency order (docs/architecture.md).
 foreach(module io geometry map trajectory planning mission robot control avoidance localization sim
-               arcos telemetry auth report daemon)
+               arcos telemetry auth report daemon view)
   add_subdirectory(src/${module})
 endforeach()
 add_subdirectory(apps)

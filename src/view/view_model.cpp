@@ -1,0 +1,271 @@
+#include "p3dx/view/view_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "p3dx/telemetry/robot_channels.hpp"
+
+namespace p3dx::view {
+namespace {
+
+using nlohmann::json;
+
+// Millimetres and milliradians are all the page can show; rounding keeps frames short
+// (nlohmann prints the shortest decimal that round-trips).
+double r3(double v) {
+  return std::isfinite(v) ? std::round(v * 1000.0) / 1000.0 : 0.0;
+}
+
+json pose(double x, double y, double theta) {
+  return json::array({r3(x), r3(y), r3(theta)});
+}
+
+std::int64_t intervalUs(double hz, const char* what) {
+  if (!(hz > 0.0) || !std::isfinite(hz)) {
+    throw std::invalid_argument(std::string("view: ") + what + " must be positive");
+  }
+  return static_cast<std::int64_t>(1e6 / hz);
+}
+
+json planJson(const p3dx::plan_t& p) {
+  json x = json::array(), y = json::array(), wx = json::array(), wy = json::array();
+  for (int i = 0; i < p.n; ++i) {
+    x.push_back(r3(p.x[i]));
+    y.push_back(r3(p.y[i]));
+  }
+  for (int i = 0; i < p.n_waypoints; ++i) {
+    wx.push_back(r3(p.waypoint_x[i]));
+    wy.push_back(r3(p.waypoint_y[i]));
+  }
+  return {{"type", "plan"}, {"x", x}, {"y", y}, {"wx", wx}, {"wy", wy}};
+}
+
+json statusJson(const p3dx::status_t& s) {
+  return {{"type", "status"},
+          {"mode", telemetry::modeName(s.mode)},
+          {"fault", s.fault},
+          {"last_rejection", s.last_rejection},
+          {"progress", r3(s.progress)},
+          {"period", s.period},
+          {"lateness_p99", s.lateness_p99},
+          {"lateness_max", s.lateness_max},
+          {"compute_p99", s.compute_p99},
+          {"overruns", s.overruns},
+          {"telemetry_dropped", s.telemetry_dropped},
+          {"telemetry_errors", s.telemetry_errors},
+          {"cycles", s.cycles},
+          {"mission_id", s.mission_id},
+          {"commands_accepted", s.commands_accepted},
+          {"commands_rejected", s.commands_rejected}};
+}
+
+const char* resultName(int result) {
+  switch (result) {
+    case p3dx::reply_t::ACCEPTED:
+      return "accepted";
+    case p3dx::reply_t::REJECTED:
+      return "rejected";
+    case p3dx::reply_t::DONE:
+      return "done";
+    case p3dx::reply_t::FAILED:
+      return "failed";
+    default:
+      return "unknown";
+  }
+}
+
+json replyJson(const p3dx::reply_t& r) {
+  return {{"type", "reply"},
+          {"command", r.command},
+          {"seq", r.seq},
+          {"result", resultName(r.result)},
+          {"reason", r.reason}};
+}
+
+template <class Msg>
+bool decodeInto(const void* data, std::size_t size, std::optional<Msg>& slot) {
+  Msg m{};
+  if (!telemetry::decode(data, size, m)) return false;
+  slot = std::move(m);
+  return true;
+}
+
+}  // namespace
+
+ViewModel::ViewModel(const std::string& robot, ViewModelOptions options)
+    : options_(options),
+      state_throttle_(intervalUs(options.max_state_hz, "max_state_hz")),
+      status_throttle_(intervalUs(options.max_status_hz, "max_status_hz")),
+      plan_throttle_(intervalUs(options.max_plan_hz, "max_plan_hz")),
+      reply_throttle_(intervalUs(options.max_status_hz, "max_status_hz")) {
+  if (const std::string why = telemetry::robotNameError(robot); !why.empty()) {
+    throw std::invalid_argument("view: robot '" + robot + "': " + why);
+  }
+  prefix_ = telemetry::robotChannel(robot, "");
+  reset();
+}
+
+std::string ViewModel::channelRegex() const {
+  return prefix_ + "(STATE|SONAR|PLAN|STATUS|REPLY)";
+}
+
+void ViewModel::reset() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  state_.reset();
+  sonar_.reset();
+  plan_.reset();
+  status_.reset();
+  reply_.reset();
+  state_new_ = plan_new_ = status_new_ = reply_new_ = false;
+  for (Trace* t : {&odom_, &pose_, &truth_}) {
+    t->xy.clear();
+    t->spacing = options_.trace_spacing;
+  }
+}
+
+void ViewModel::addPoint(Trace& trace, double x, double y) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return;
+  const std::size_t n = trace.xy.size();
+  if (n >= 2) {
+    const double dx = x - trace.xy[n - 2], dy = y - trace.xy[n - 1];
+    if (dx * dx + dy * dy < trace.spacing * trace.spacing) return;
+  }
+  if (n / 2 >= options_.max_trace_points) {
+    // Halve the trace: it keeps its whole extent at half the detail, in bounded memory.
+    std::size_t w = 0;
+    for (std::size_t i = 0; i + 1 < n; i += 4) {
+      trace.xy[w++] = trace.xy[i];
+      trace.xy[w++] = trace.xy[i + 1];
+    }
+    trace.xy.resize(w);
+    trace.spacing *= 2.0;
+  }
+  trace.xy.push_back(static_cast<float>(x));
+  trace.xy.push_back(static_cast<float>(y));
+}
+
+bool ViewModel::ingest(const std::string& channel, const void* data, std::size_t size) {
+  if (channel.compare(0, prefix_.size(), prefix_) != 0) return false;
+  const std::string kind = channel.substr(prefix_.size());
+  std::lock_guard<std::mutex> lock(mutex_);
+  bool ok = false;
+  if (kind == "STATE") {
+    ok = decodeInto(data, size, state_);
+    if (ok) {
+      state_new_ = true;
+      addPoint(odom_, state_->odom_x, state_->odom_y);
+      addPoint(pose_, state_->pose_x, state_->pose_y);
+      if (state_->has_truth) addPoint(truth_, state_->true_x, state_->true_y);
+    }
+  } else if (kind == "SONAR") {
+    ok = decodeInto(data, size, sonar_);
+    state_new_ = state_new_ || ok;
+  } else if (kind == "PLAN") {
+    ok = decodeInto(data, size, plan_);
+    plan_new_ = plan_new_ || ok;
+  } else if (kind == "STATUS") {
+    ok = decodeInto(data, size, status_);
+    status_new_ = status_new_ || ok;
+  } else if (kind == "REPLY") {
+    ok = decodeInto(data, size, reply_);
+    reply_new_ = reply_new_ || ok;
+  } else {
+    return false;
+  }
+  if (!ok) ++bad_messages_;
+  return true;
+}
+
+std::string ViewModel::stateJson() const {
+  json j = {{"type", "state"}};
+  if (state_) {
+    const p3dx::state_t& s = *state_;
+    j["t"] = static_cast<double>(s.utime) * 1e-6;
+    j["pose"] = pose(s.pose_x, s.pose_y, s.pose_theta);
+    j["odom"] = pose(s.odom_x, s.odom_y, s.odom_theta);
+    j["ref"] = pose(s.ref_x, s.ref_y, s.ref_theta);
+    j["truth"] = s.has_truth ? pose(s.true_x, s.true_y, s.true_theta) : json(nullptr);
+    j["std"] = s.has_estimate ? pose(s.est_std_x, s.est_std_y, s.est_std_theta) : json(nullptr);
+    j["v"] = r3(s.v_meas);
+    j["omega"] = r3(s.omega_meas);
+    j["v_cmd"] = r3(s.v_cmd);
+    j["omega_cmd"] = r3(s.omega_cmd);
+    j["e_y"] = r3(s.e_y);
+    j["danger"] = s.danger_level;
+  }
+  if (sonar_) {
+    json range = json::array(), angle = json::array(), danger = json::array();
+    for (int i = 0; i < 8; ++i) {
+      range.push_back(r3(sonar_->range[i]));
+      angle.push_back(r3(sonar_->angle[i]));
+      danger.push_back(sonar_->danger[i]);
+    }
+    j["sonar"] = {{"range", range}, {"angle", angle}, {"danger", danger}};
+  }
+  return j.dump();
+}
+
+std::string ViewModel::traceJson() const {
+  auto pts = [](const Trace& t) {
+    json a = json::array();
+    for (float v : t.xy) a.push_back(r3(v));
+    return a;
+  };
+  return json{{"type", "trace"}, {"odom", pts(odom_)}, {"pose", pts(pose_)}, {"truth", pts(truth_)}}
+      .dump();
+}
+
+std::vector<std::string> ViewModel::due(std::int64_t now_us) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  if (plan_new_ && plan_ && plan_throttle_.allow(now_us)) {
+    out.push_back(planJson(*plan_).dump());
+    plan_new_ = false;
+  }
+  if (status_new_ && status_ && status_throttle_.allow(now_us)) {
+    out.push_back(statusJson(*status_).dump());
+    status_new_ = false;
+  }
+  if (reply_new_ && reply_ && reply_throttle_.allow(now_us)) {
+    out.push_back(replyJson(*reply_).dump());
+    reply_new_ = false;
+  }
+  if (state_new_ && state_throttle_.allow(now_us)) {
+    out.push_back(stateJson());
+    state_new_ = false;
+  }
+  return out;
+}
+
+std::vector<std::string> ViewModel::snapshot(const ViewHello& hello) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  json h = {{"type", "hello"},
+            {"robot", hello.robot},
+            {"commands", hello.commands},
+            {"replay", hello.replay}};
+  if (hello.map) {
+    const MapInfo& m = *hello.map;
+    h["map"] = {{"url", "map.png"},
+                {"width", m.width},
+                {"height", m.height},
+                {"resolution", m.resolution},
+                {"origin", {m.origin_x, m.origin_y}}};
+  } else {
+    h["map"] = nullptr;
+  }
+  std::vector<std::string> out{h.dump()};
+  if (plan_) out.push_back(planJson(*plan_).dump());
+  if (status_) out.push_back(statusJson(*status_).dump());
+  out.push_back(traceJson());
+  if (state_ || sonar_) out.push_back(stateJson());
+  return out;
+}
+
+std::int64_t ViewModel::badMessages() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bad_messages_;
+}
+
+}  // namespace p3dx::view

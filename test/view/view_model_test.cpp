@@ -1,0 +1,196 @@
+// The model: frames rate-limited whatever the input rate, other robots ignored, bounded traces,
+// snapshots for new pages; and the log replay built on it.
+
+#include "p3dx/view/view_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "p3dx/view/log_replay.hpp"
+
+namespace p3dx::view {
+namespace {
+
+using nlohmann::json;
+
+p3dx::state_t state(std::int64_t utime, double x) {
+  p3dx::state_t s{};
+  s.utime = utime;
+  s.pose_x = s.odom_x = x;
+  s.has_truth = true;
+  s.true_x = x;
+  return s;
+}
+
+template <class Msg>
+bool feed(ViewModel& m, const std::string& channel, const Msg& msg) {
+  const std::vector<std::uint8_t> b = telemetry::encode(msg);
+  return m.ingest(channel, b.data(), b.size());
+}
+
+std::vector<json> typed(const std::vector<std::string>& frames, const std::string& type) {
+  std::vector<json> out;
+  for (const std::string& f : frames) {
+    json j = json::parse(f);
+    if (j["type"] == type) out.push_back(j);
+  }
+  return out;
+}
+
+TEST(Throttle, AllowsOncePerInterval) {
+  Throttle t(50000);
+  EXPECT_TRUE(t.allow(0));
+  EXPECT_FALSE(t.allow(49999));
+  EXPECT_TRUE(t.allow(50000));
+  EXPECT_FALSE(t.allow(60000));
+  EXPECT_TRUE(t.allow(200000));
+}
+
+// 2 s of a daemon publishing state and sonar at 1 kHz: the page gets at most 20 Hz.
+TEST(ViewModel, StateFramesAtMost20HzWhateverTheInputRate) {
+  ViewModel m("p3dx");
+  int frames = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const std::int64_t t_us = i * 1000;
+    ASSERT_TRUE(feed(m, "P3DX_STATE", state(t_us, i * 0.001)));
+    p3dx::sonar_t s{};
+    s.utime = t_us;
+    ASSERT_TRUE(feed(m, "P3DX_SONAR", s));
+    frames += static_cast<int>(typed(m.due(t_us), "state").size());
+  }
+  EXPECT_LE(frames, 40);
+  EXPECT_GE(frames, 39);  // and no slower: every 50 ms one goes
+  // The last state is not lost: it goes at the next due time.
+  const std::vector<json> last = typed(m.due(2000000), "state");
+  ASSERT_EQ(last.size(), 1u);
+  EXPECT_DOUBLE_EQ(last[0]["pose"][0].get<double>(), 1.999);
+  EXPECT_TRUE(m.due(3000000).empty());  // nothing new, nothing sent
+}
+
+TEST(ViewModel, PlanAtMost2HzAndStatusPassesWhenNew) {
+  ViewModel m("p3dx");
+  p3dx::plan_t p{};
+  p.n = 2;
+  p.t = p.x = p.y = p.theta = p.v = p.omega = p.s = {0.0, 1.0};
+  p.n_waypoints = 0;
+  p3dx::status_t st{};
+  st.mode = p3dx::status_t::MODE_TRACKING;
+  int plans = 0, statuses = 0;
+  for (int i = 0; i < 100; ++i) {  // 1 s at 100 Hz
+    feed(m, "P3DX_PLAN", p);
+    if (i % 50 == 0) feed(m, "P3DX_STATUS", st);
+    const std::vector<std::string> f = m.due(i * 10000);
+    plans += static_cast<int>(typed(f, "plan").size());
+    for (const json& j : typed(f, "status")) {
+      EXPECT_EQ(j["mode"], "tracking");
+      ++statuses;
+    }
+  }
+  EXPECT_EQ(plans, 2);
+  EXPECT_EQ(statuses, 2);
+}
+
+TEST(ViewModel, OtherRobotsAndBadBytesIgnored) {
+  ViewModel m("alpha");
+  EXPECT_EQ(m.channelRegex(), "ALPHA_(STATE|SONAR|PLAN|STATUS|REPLY)");
+  EXPECT_FALSE(feed(m, "P3DX_STATE", state(1, 5.0)));
+  EXPECT_FALSE(feed(m, "ALPHA_COMMAND", state(1, 5.0)));
+  const char junk[3] = {1, 2, 3};
+  EXPECT_TRUE(m.ingest("ALPHA_STATE", junk, sizeof(junk)));
+  EXPECT_EQ(m.badMessages(), 1);
+  EXPECT_TRUE(m.due(0).empty());
+  EXPECT_THROW(ViewModel("Not A Name"), std::invalid_argument);
+  ViewModelOptions o;
+  o.max_state_hz = 0.0;
+  EXPECT_THROW(ViewModel("p3dx", o), std::invalid_argument);
+}
+
+TEST(ViewModel, SnapshotHasHelloMapPlanTraceAndState) {
+  ViewModelOptions o;
+  o.max_trace_points = 100;
+  ViewModel m("p3dx", o);
+  for (int i = 0; i < 1000; ++i) feed(m, "P3DX_STATE", state(i, i * 0.05));  // 50 m of trace
+  ViewHello h;
+  h.robot = "p3dx";
+  h.commands = true;
+  h.map = MapInfo{10, 20, 0.05, -1.0, -2.0};
+  const std::vector<std::string> snap = m.snapshot(h);
+  ASSERT_EQ(snap.size(), 3u);  // hello, trace, state (no plan or status yet)
+  const json hello = json::parse(snap[0]);
+  EXPECT_EQ(hello["type"], "hello");
+  EXPECT_EQ(hello["commands"], true);
+  EXPECT_EQ(hello["map"]["url"], "map.png");
+  EXPECT_DOUBLE_EQ(hello["map"]["origin"][1].get<double>(), -2.0);
+  const json trace = json::parse(snap[1]);
+  ASSERT_EQ(trace["type"], "trace");
+  const std::size_t n = trace["pose"].size() / 2;
+  EXPECT_LE(n, 101u);  // bounded ...
+  EXPECT_GE(n, 50u);
+  EXPECT_DOUBLE_EQ(trace["pose"][0].get<double>(), 0.0);  // ... and still from the start
+  EXPECT_GT(trace["truth"][trace["truth"].size() - 2].get<double>(), 40.0);  // to the end
+  EXPECT_EQ(json::parse(snap[2])["truth"][0], 49.95);
+  m.reset();
+  EXPECT_EQ(m.snapshot(h).size(), 2u);  // hello and an empty trace
+}
+
+std::string writeLog(const std::string& name) {
+  const std::string path = testing::TempDir() + name;
+  telemetry::LogWriter w(path);
+  p3dx::plan_t p{};
+  p.n = 0;
+  p.n_waypoints = 0;
+  const std::vector<std::uint8_t> pb = telemetry::encode(p);
+  w.write(1000000, "P3DX_PLAN", pb.data(), pb.size());
+  for (int i = 0; i <= 100; ++i) {  // 10 s at 10 Hz, x = t
+    const std::vector<std::uint8_t> b = telemetry::encode(state(i * 100000, i * 0.1));
+    w.write(1000000 + i * 100000, "P3DX_STATE", b.data(), b.size());
+    w.write(1000000 + i * 100000, "OTHER_STATE", b.data(), b.size());
+  }
+  EXPECT_TRUE(w.close());
+  return path;
+}
+
+double lastX(ViewModel& m, std::int64_t now_us) {
+  for (const json& j : typed(m.due(now_us), "state")) return j["pose"][0].get<double>();
+  return -1.0;
+}
+
+TEST(LogReplay, PlaysPausesSeeksAndStopsAtTheEnd) {
+  ViewModel m("p3dx");
+  LogReplay r(writeLog("/view_replay.lcmlog"), m);
+  EXPECT_DOUBLE_EQ(r.duration(), 10.0);
+  EXPECT_TRUE(r.playing());
+  EXPECT_FALSE(r.advance(1.0));
+  EXPECT_DOUBLE_EQ(lastX(m, 0), 1.0);
+  r.control({false, std::nullopt, std::nullopt});
+  r.advance(5.0);
+  EXPECT_DOUBLE_EQ(r.position(), 1.0);  // paused
+  r.control({std::nullopt, std::nullopt, 7.5});
+  EXPECT_TRUE(r.advance(0.0));  // rebuilt: the server resends snapshots
+  EXPECT_DOUBLE_EQ(lastX(m, 1000000), 7.5);
+  r.control({true, 10.0, std::nullopt});
+  r.advance(1.0);  // 10 s of log at 10x: past the end
+  EXPECT_FALSE(r.playing());
+  EXPECT_DOUBLE_EQ(r.position(), 10.0);
+  EXPECT_DOUBLE_EQ(lastX(m, 2000000), 10.0);
+  const json pos = json::parse(r.positionFrame());
+  EXPECT_EQ(pos["playing"], false);
+  EXPECT_EQ(pos["speed"], 10.0);
+  r.control({true, std::nullopt, std::nullopt});  // play at the end: from the start again
+  EXPECT_TRUE(r.advance(0.0));
+  EXPECT_DOUBLE_EQ(r.position(), 0.0);
+}
+
+TEST(LogReplay, MissingOrForeignLogIsAClearError) {
+  ViewModel m("alpha");
+  EXPECT_THROW(LogReplay(testing::TempDir() + "/no_such.lcmlog", m), std::runtime_error);
+  EXPECT_THROW(LogReplay(writeLog("/view_foreign.lcmlog"), m), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace p3dx::view
