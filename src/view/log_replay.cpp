@@ -1,6 +1,8 @@
 #include "p3dx/view/log_replay.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 
@@ -11,16 +13,31 @@ namespace p3dx::view {
 LogReplay::LogReplay(const std::string& path, ViewModel& model) : model_(model) {
   telemetry::LogReader reader(path);
   const std::regex channels(model.channelRegex());
+  const std::regex clocked(".*_(STATE|SONAR)");
   telemetry::LogEvent e;
   telemetry::LogStatus status;
+  constexpr std::int64_t kUnset = std::numeric_limits<std::int64_t>::min();
+  std::optional<std::int64_t> loop_us;  // the loop's clock, from the last state or sonar
   while ((status = reader.next(e)) == telemetry::LogStatus::kOk) {
-    if (std::regex_match(e.channel, channels)) events_.push_back(std::move(e));
+    if (!std::regex_match(e.channel, channels)) continue;
+    // The timeline is the control loop's own clock (state_t / sonar_t utime): simulated time
+    // for a fast run, whatever stamps the recorder put on the events (lcm-logger: the receive
+    // time; p3dxd --record: its LogStamp). Other messages take the time of the state before
+    // them (replies carry the wall clock, not the loop's).
+    if (std::regex_match(e.channel, clocked)) {
+      loop_us = telemetry::messageUtime(e.data.data(), e.data.size(), loop_us.value_or(0));
+    }
+    e.timestamp_us = loop_us.value_or(kUnset);
+    events_.push_back(std::move(e));
   }
   if (status != telemetry::LogStatus::kEnd) warning_ = reader.error();
-  if (events_.empty()) {
-    throw std::runtime_error(path + ": no message on " + model.channelRegex());
+  if (events_.empty() || !loop_us) {
+    throw std::runtime_error(path + ": no state or sonar message on " + model.channelRegex());
   }
-  // lcm-logger stamps on receipt: keep the order of the file but never let time run back.
+  // Events before the first state take its time; time never runs back.
+  const auto first = std::find_if(events_.begin(), events_.end(),
+                                  [](const auto& ev) { return ev.timestamp_us != kUnset; });
+  for (auto it = events_.begin(); it != first; ++it) it->timestamp_us = first->timestamp_us;
   for (std::size_t i = 1; i < events_.size(); ++i) {
     events_[i].timestamp_us = std::max(events_[i].timestamp_us, events_[i - 1].timestamp_us);
   }

@@ -4,7 +4,10 @@ p3dx_add_test(view_page_message_test SOURCES page_message_test.cpp LIBS p3dx::vi
 # The server over loopback TCP, in-process (HTTP errors, the WebSocket stream, a stalled client).
 p3dx_add_test(view_server_test SOURCES view_server_test.cpp LIBS p3dx::view TIMEOUT 120)
 # The page in headless Chromium (skipped, exit 77, when chromium is not installed).
-add_test(NAME view_browser_test
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:p3view>
-                 $<TARGET_FILE:p3dx_fake_run> ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(view_browser_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# replay: p3view --log of a synthetic run; live: the run on udpm inside unshare -n.
+foreach(mode replay live)
+  add_test(NAME view_browser_${mode}_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:p3view>
+                   $<TARGET_FILE:p3dx_fake_run> ${CMAKE_CURRENT_BINARY_DIR} ${mode})
+  set_tests_properties(view_browser_${mode}_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

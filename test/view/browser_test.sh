@@ -2,10 +2,21 @@
 # The page in a real browser: headless Chromium against p3view replaying a synthetic run
 # (p3dx_fake_run). Passes when the page loads without a script error, received frames, shows
 # the daemon's mode and the robot's pose, and the server answered no request with an error.
-# Keeps a screenshot (p3view.png) and the DOM beside the test binaries. Exit 77 (skipped)
-# without chromium. Usage: browser_test.sh P3VIEW FAKE_RUN OUTDIR
+# MODE live: the same run published on real udpm inside a private network namespace
+# (unshare -n) and p3view listening live. Keeps a screenshot (p3view_MODE.png) and the DOM beside
+# the test binaries. Exit 77 (skipped) without chromium or namespaces.
+# Usage: browser_test.sh P3VIEW FAKE_RUN OUTDIR replay|live
 set -euo pipefail
-p3view=$1 fake_run=$2 out=$3
+p3view=$1 fake_run=$2 out=$3 mode=${4:-replay}
+if [ "$mode" = live ] && [ -z "${P3VIEW_IN_NETNS:-}" ]; then
+  unshare -n true 2>/dev/null || { echo "SKIP: unshare -n is not permitted here"; exit 77; }
+  exec unshare -n env P3VIEW_IN_NETNS=1 bash "$0" "$@"
+fi
+if [ -n "${P3VIEW_IN_NETNS:-}" ]; then  # the namespace's loopback carries the multicast group
+  ip link set lo up
+  ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo
+fi
 chromium=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$chromium" ]; then
   echo "SKIP: chromium is not installed (scripts/setup installs it)"
@@ -13,9 +24,17 @@ if [ -z "$chromium" ]; then
 fi
 mkdir -p "$out"
 work=$(mktemp -d)
-trap 'kill "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
-"$fake_run" --record "$work/run.lcmlog" --cycles 3000 --rate 50
-"$p3view" --log "$work/run.lcmlog" --listen 127.0.0.1:0 --duration 120 \
+server='' publisher=''
+trap 'kill $server $publisher 2>/dev/null || true; rm -rf "$work"' EXIT
+if [ "$mode" = live ]; then
+  "$fake_run" --url 'udpm://239.255.76.67:7667?ttl=0' --realtime --cycles 6000 --rate 50 &
+  publisher=$!
+  source_args=()
+else
+  "$fake_run" --record "$work/run.lcmlog" --cycles 3000 --rate 50
+  source_args=(--log "$work/run.lcmlog")
+fi
+"$p3view" "${source_args[@]}" --listen 127.0.0.1:0 --duration 120 \
   >"$work/p3view.out" 2>"$work/p3view.err" &
 server=$!
 for _ in $(seq 100); do
@@ -29,10 +48,10 @@ browse() {  # browse FLAG...: chromium on the page with a 3 s budget of virtual 
   timeout 90 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run \
     --user-data-dir="$work/profile" --window-size=900,700 --virtual-time-budget=3000 "$@" "$url"
 }
-browse --dump-dom >"$out/p3view_dom.html" 2>"$work/chromium.err"
-browse --screenshot="$out/p3view.png" >/dev/null 2>>"$work/chromium.err"
+browse --dump-dom >"$out/p3view_${mode}_dom.html" 2>"$work/chromium.err"
+browse --screenshot="$out/p3view_$mode.png" >/dev/null 2>>"$work/chromium.err"
 
-dom="$out/p3view_dom.html"
+dom="$out/p3view_${mode}_dom.html"
 fail=0
 check() {  # check DESCRIPTION REGEX
   if grep -Eq "$2" "$dom"; then echo "ok: $1"; else echo "FAIL: $1 (no /$2/)"; fail=1; fi
@@ -41,8 +60,12 @@ check "no script error" '<body[^>]* data-errors="0"'
 check "frames received" 'data-frames="[1-9][0-9]*"'
 check "the daemon's mode" 'id="mode" class="mode-tracking">tracking<'
 check "the robot's pose" 'id="pose">-?[0-9]+\.[0-9]+, -?[0-9]+\.[0-9]+ m'
-check "replay controls" 'id="replay"( |>)'
-[ -s "$out/p3view.png" ] && echo "ok: screenshot $out/p3view.png" || { echo "FAIL: no screenshot"; fail=1; }
+if [ "$mode" = live ]; then
+  check "view-only said" 'id="access">view-only<'
+else
+  check "replay controls" 'id="replay"( |>)'
+fi
+[ -s "$out/p3view_$mode.png" ] && echo "ok: screenshot $out/p3view_$mode.png" || { echo "FAIL: no screenshot"; fail=1; }
 kill -TERM "$server"
 wait "$server" || true
 grep -q " 0 bad requests" "$work/p3view.err" && echo "ok: no bad request" ||
