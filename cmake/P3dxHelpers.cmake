@@ -45,10 +45,12 @@ function(p3dx_add_app name)
 endfunction()
 
 # p3dx_add_man_page(<program>): <program>.1 from its --help and --version (help2man), installed
-# in man1; nothing when help2man is missing (scripts/setup installs it).
+# in man1; nothing when help2man is missing (scripts/setup installs it), nor in the sanitizer and
+# fuzz builds (their programs run under ASan, whose exit-time leak check is not help2man's
+# business, and nobody packages them).
 find_program(P3DX_HELP2MAN help2man)
 function(p3dx_add_man_page name)
-  if(NOT P3DX_HELP2MAN)
+  if(NOT P3DX_HELP2MAN OR P3DX_SANITIZE OR P3DX_FUZZ)
     return()
   endif()
   set(page ${PROJECT_BINARY_DIR}/man/${name}.1)
