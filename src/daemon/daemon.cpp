@@ -8,11 +8,13 @@
 #include <optional>
 #include <sstream>
 
+#include "p3dx/daemon/progress_lines.hpp"
 #include "p3dx/daemon/run_messages.hpp"
 #include "p3dx/daemon/service.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/mission/mission.hpp"
 #include "p3dx/mission/waypoints.hpp"
+#include "p3dx/telemetry/robot_channels.hpp"
 #include "wiring.hpp"
 
 namespace p3dx::daemon {
@@ -123,7 +125,13 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   // Per mission: its plan is what detours rejoin and replans continue.
   const std::unique_ptr<AvoidanceStep> avoidance =
       mission ? wiring::makeAvoidance(config, grid, *mission, manual) : nullptr;
-  const wiring::Telemetry telemetry = wiring::makeTelemetry(config, options);
+  // Serving, a person (or journald) sees progress lines while a mission is tracked.
+  std::unique_ptr<telemetry::Publisher> progress;
+  if (serve && options.lines != nullptr && config.service.progress_period_s > 0.0) {
+    progress = std::make_unique<ProgressLines>(telemetry::robotChannels(config.robot.name),
+                                               config.service.progress_period_s, *options.lines);
+  }
+  const wiring::Telemetry telemetry = wiring::makeTelemetry(config, options, std::move(progress));
   // The plan as published at start; its stamp is renewed in real time only (a ManualClock
   // belongs to the loop thread, so in fast mode a re-offered plan keeps the start stamp).
   const std::int64_t start_utime = toUtime(clock->now());

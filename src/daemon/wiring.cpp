@@ -149,10 +149,12 @@ std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
   return std::make_unique<AvoidanceStep>(config.avoidance, grid, std::move(p), mission.reference);
 }
 
-Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options) {
+Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
+                        std::unique_ptr<telemetry::Publisher> extra) {
   Telemetry t;
   t.fanout = std::make_unique<telemetry::FanoutPublisher>();
   try {
+    if (extra) t.fanout->add(std::move(extra));
     if (options.publisher != nullptr) {
       t.fanout->add(std::make_unique<BorrowedPublisher>(*options.publisher));
     } else if (config.telemetry.enabled) {

@@ -70,7 +70,9 @@ struct Telemetry {
   std::unique_ptr<telemetry::TelemetryWorker> worker;  ///< null: no telemetry
   telemetry::LogPublisher* record = nullptr;           ///< the --record log, owned by fanout
 };
-Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options);
+/// @p extra (may be null) is fed every message too (ProgressLines).
+Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
+                        std::unique_ptr<telemetry::Publisher> extra = nullptr);
 
 /// Where P3DX_COMMAND is listened for: the caller's LCM instance, or one of our own on the
 /// telemetry URL; none when telemetry is disabled or a caller's publisher replaces LCM.

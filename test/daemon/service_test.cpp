@@ -310,6 +310,7 @@ TEST(ServiceInNetns, StopPauseResumeCancelMissionAndSetPose) {
   EXPECT_EQ(d.stop(), 0) << d.log();
   const std::string log = d.log();
   EXPECT_NE(log.find("mission 1: goto"), std::string::npos) << log;
+  EXPECT_NE(log.find("progress "), std::string::npos) << log;  // every 5 s while tracking
 }
 
 TEST(ServiceInNetns, ThreeNamedRobotsEachObeyOnlyTheirOwnCommands) {
