@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("LOG", log_path, "LCM log (lcm-logger, p3dxd --record)")->required();
   app.add_option("--out", out_dir, "directory for the PNG figures (created)")->required();
   app.add_option("--map", map_path, "map YAML (ROS map_server format) drawn under the paths");
+  std::string robot;
+  app.add_option("--robot", robot, "only this robot's channels (robot.name) of a shared log");
   p3dx::apps::addVersion(app, "p3report");
   if (const int rc = p3dx::apps::parseCommandLine(app, "p3report", argc, argv); rc >= 0) return rc;
 
@@ -35,7 +37,7 @@ int main(int argc, char** argv) {
     if (!map_path.empty()) map = p3dx::report::loadMapImage(map_path);
     p3dx::report::RunRecord run;
     std::string damage;
-    const int rc = p3dx::report::readRunLog(log_path, run, damage) ? 0 : 2;
+    const int rc = p3dx::report::readRunLog(log_path, run, damage, robot) ? 0 : 2;
     if (rc != 0) std::cerr << "p3report: " << log_path << ": " << damage << '\n';
     for (const std::string& bad : run.malformed) {
       std::cerr << "p3report: " << log_path << ": " << bad << "; skipped\n";

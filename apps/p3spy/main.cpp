@@ -34,6 +34,7 @@
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
+#include "p3dx/telemetry/robot_channels.hpp"
 #include "p3dx/telemetry/udpm_filter.hpp"
 
 namespace {
@@ -104,12 +105,13 @@ std::string moveSelection(const std::vector<std::string>& names, const std::stri
   return names[static_cast<std::size_t>(((index % n) + n) % n)];
 }
 
+// The robot whose channels are shown (--robot; default p3dx): its NAME_STATE is selected first.
+std::string g_state_channel = p3dx::telemetry::kStateChannel;  // set once in main
+
 std::string defaultSelection(const p3dx::telemetry::ChannelTable& table,
                              const std::string& wanted) {
   if (!wanted.empty()) return wanted;
-  if (table.find(p3dx::telemetry::kStateChannel) != nullptr) {
-    return p3dx::telemetry::kStateChannel;
-  }
+  if (table.find(g_state_channel) != nullptr) return g_state_channel;
   const auto names = table.names();
   return names.empty() ? std::string() : names.front();
 }
@@ -132,12 +134,13 @@ bool stdoutWritten() {
 /// Reads a whole log. Returns 0, or 2 after a message on stderr when the log is damaged, or 1
 /// when stdout cannot be written.
 int readLog(const std::string& path, const p3dx::telemetry::ChannelFilter* follow,
-            p3dx::telemetry::ChannelTable& table) {
+            const std::string& prefix, p3dx::telemetry::ChannelTable& table) {
   using namespace p3dx::telemetry;
   LogReader reader(path);  // throws when it cannot be opened
   LogEvent event;
   LogStatus status;
   while ((status = reader.next(event)) == LogStatus::kOk) {
+    if (event.channel.compare(0, prefix.size(), prefix) != 0) continue;  // another robot's
     table.add(event.channel, event.timestamp_us, event.data.data(), event.data.size());
     if (follow && follow->matches(event.channel)) {
       std::cout << p3dx::telemetry::messageJsonLine(event.channel, event.timestamp_us,
@@ -170,7 +173,7 @@ struct Live {
 };
 
 int runLive(const std::string& url, const p3dx::telemetry::ChannelFilter* follow, double duration_s,
-            const std::string& wanted_channel) {
+            const std::string& prefix, const std::string& wanted_channel) {
   lcm::LCM lcm(url);
   if (!lcm.good()) {
     std::cerr << "p3spy: cannot open LCM at '" << url << "'\n";
@@ -179,7 +182,7 @@ int runLive(const std::string& url, const p3dx::telemetry::ChannelFilter* follow
   Live live;
   live.follow = follow;
   p3dx::telemetry::LcmSubscription subscription(
-      lcm, ".*",
+      lcm, prefix + ".*",
       [&live](const std::string& channel, const void* data, std::size_t size, std::int64_t t) {
         live.onMessage(channel, data, size, t);
       });
@@ -245,6 +248,8 @@ int main(int argc, char** argv) {
   std::string follow_regex;
   std::string channel;
   double duration_s = 0.0;
+  std::string robot;
+  app.add_option("--robot", robot, "only this robot's channels (robot.name: NAME_STATE, ...)");
   app.add_option("--url", url, "LCM URL to listen on (live mode)")->capture_default_str();
   app.add_option("--log", log_path, "read an LCM log (lcm-logger, p3dxd --record) instead");
   app.add_option("--follow", follow_regex,
@@ -255,6 +260,15 @@ int main(int argc, char** argv) {
   p3dx::apps::addVersion(app, "p3spy");
   if (const int rc = p3dx::apps::parseCommandLine(app, "p3spy", argc, argv); rc >= 0) return rc;
 
+  std::string prefix;  // empty: every channel
+  if (!robot.empty()) {
+    if (const std::string why = p3dx::telemetry::robotNameError(robot); !why.empty()) {
+      std::cerr << "p3spy: --robot '" << robot << "': " << why << "\n";
+      return p3dx::apps::kExitUsage;
+    }
+    prefix = p3dx::telemetry::robotChannel(robot, "");
+    g_state_channel = p3dx::telemetry::robotChannel(robot, "STATE");
+  }
   std::unique_ptr<p3dx::telemetry::ChannelFilter> filter;
   if (!follow_regex.empty()) {
     try {
@@ -267,9 +281,9 @@ int main(int argc, char** argv) {
   const p3dx::telemetry::ChannelFilter* follow = filter.get();
   installSignalHandlers();
   try {
-    if (log_path.empty()) return runLive(url, follow, duration_s, channel);
+    if (log_path.empty()) return runLive(url, follow, duration_s, prefix, channel);
     p3dx::telemetry::ChannelTable table;
-    const int rc = readLog(log_path, follow, table);
+    const int rc = readLog(log_path, follow, prefix, table);
     if (!follow) {
       const std::string sel = defaultSelection(table, channel);
       std::cout << "p3spy  " << p3dx::telemetry::printable(log_path) << "\n\n"

@@ -6,6 +6,7 @@
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/message_json.hpp"
 #include "p3dx/telemetry/messages.hpp"
+#include "p3dx/telemetry/robot_channels.hpp"
 
 namespace p3dx::report {
 namespace {
@@ -33,12 +34,18 @@ bool decodeInto(const telemetry::LogEvent& e, std::vector<Msg>& out, RunRecord& 
 
 }  // namespace
 
-bool readRunLog(const std::string& path, RunRecord& run, std::string& error) {
+bool readRunLog(const std::string& path, RunRecord& run, std::string& error,
+                const std::string& robot) {
   using namespace p3dx::telemetry;
+  const std::string prefix = robot.empty() ? std::string() : robotChannel(robot, "");
   LogReader reader(path);
   LogEvent e;
   LogStatus status;
   while ((status = reader.next(e)) == LogStatus::kOk) {
+    if (e.channel.compare(0, prefix.size(), prefix) != 0) {
+      ++run.foreign;  // another robot's
+      continue;
+    }
     const std::int64_t fp = fingerprintOf(e.data.data(), e.data.size());
     if (fp == p3dx::state_t::getHash()) {
       decodeInto(e, run.states, run);

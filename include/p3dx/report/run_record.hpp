@@ -32,8 +32,10 @@ struct RunRecord {
 /// Reads the log at @p path into @p run; t0_us is the first state or sonar stamp (when there
 /// are states). Returns true
 /// when the whole log was read; false with the reader's message in @p error when it is damaged
-/// (truncated or corrupt), with what was read before the damage kept in @p run.
-bool readRunLog(const std::string& path, RunRecord& run, std::string& error);
+/// (truncated or corrupt), with what was read before the damage kept in @p run. With @p robot
+/// set, only that robot's channels (NAME_STATE, ...) are read; the others count as foreign.
+bool readRunLog(const std::string& path, RunRecord& run, std::string& error,
+                const std::string& robot = "");
 
 /// Seconds of @p utime (us) after @p t0_us.
 inline double secondsSince(std::int64_t utime, std::int64_t t0_us) {
