@@ -55,6 +55,19 @@ class ToolsTest : public testing::Test {
 };
 std::string ToolsTest::good_;
 
+TEST_F(ToolsTest, RobotSelectsOneRobotsChannels) {
+  ToolResult r = runTool(kP3spy + " --robot p3dx --log " + good_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("P3DX_STATE"), std::string::npos) << r.out;
+  r = runTool(kP3spy + " --robot alpha --log " + good_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("P3DX_STATE"), std::string::npos) << r.out;  // another robot's
+  EXPECT_EQ(runTool(kP3spy + " --robot Alpha --log " + good_).status, 2);
+  const std::string out = tempPath("robot_figures");
+  r = runTool(kP3report + " --robot alpha " + good_ + " --out " + out);
+  EXPECT_EQ(r.status, 1) << r.out << r.err;  // nothing of alpha's to plot
+}
+
 TEST_F(ToolsTest, SpyListsEveryChannelWithTypeCountAndRate) {
   const ToolResult r = runTool(kP3spy + " --log " + good_);
   ASSERT_EQ(r.status, 0) << r.err;
