@@ -187,6 +187,12 @@ int main(int argc, char** argv) {
                (fast || (config.driver == p3dx::daemon::DriverKind::kSim && !config.sim.realtime))
                    ? "fast (simulated time)"
                    : "real time");
+  if (options.serve && config.commands.keys.empty()) {
+    spdlog::warn(
+        "p3dxd: no commands.keys: goals, missions, pause/resume/cancel and set_pose are refused "
+        "(view only; stop is {})",
+        config.commands.unsigned_stop ? "accepted unsigned" : "refused too");
+  }
   p3dx::daemon::RunSummary summary;
   try {
     summary = p3dx::daemon::runDaemon(config, options);

@@ -115,6 +115,13 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   if (options.fast && !simulated) throw DaemonError("--fast: simulated time needs driver: sim");
   const bool serve = options.serve || !config.hasMission();
   const bool manual = simulated && (options.fast || !config.sim.realtime);  // simulated time
+  if (serve && manual) {
+    // Simulated time runs as fast as the CPU goes: an idle service would spin, and commands
+    // come in real time.
+    throw DaemonError(
+        "a service waits for goals in real time: no --fast, and sim.realtime: true "
+        "(run a configured mission with --once for simulated time)");
+  }
   const map::OccupancyGrid grid = wiring::loadMap(config);
   std::optional<Mission> mission;
   if (config.hasMission()) mission = prepareMission(config, grid);

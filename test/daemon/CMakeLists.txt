@@ -23,7 +23,7 @@ p3dx_add_test(daemon_emulator_test SOURCES emulator_test.cpp
 p3dx_add_test(daemon_p3cmd_test SOURCES p3cmd_test.cpp LIBS p3dx_test_support)
 add_dependencies(daemon_p3cmd_test p3cmd)
 p3dx_add_test(daemon_p3dxd_cli_test SOURCES p3dxd_cli_test.cpp LIBS p3dx_test_support Threads::Threads)
-add_dependencies(daemon_p3dxd_cli_test p3dxd)
+add_dependencies(daemon_p3dxd_cli_test p3dxd p3plan p3spy p3report p3dx-emu p3cmd)
 # Real time: p3dxd over the emulator's pty, killed three ways (about 10 s of wall time).
 p3dx_add_test(daemon_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 120)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <thread>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -73,6 +74,59 @@ TEST(P3dxdCli, InvalidConfigurationsAreNamedAndFail) {
     EXPECT_NE(r.out.find(c.expected), std::string::npos)
         << c.name << ": expected '" << c.expected << "' in: " << r.out;
   }
+}
+
+TEST(P3dxdCli, VersionHelpAndUsageErrors) {
+  Result r = run("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out.rfind("p3dxd ", 0), 0u) << r.out;
+  EXPECT_EQ(run("--help").status, 0);
+  r = run("--bogus");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out.rfind("p3dxd: ", 0), 0u) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
+  EXPECT_EQ(run("--config " + writeConfig("serve_once", "") + " --serve --once").status, 2);
+}
+
+TEST(ProgramConventions, EveryProgramHasVersionAndAOneLineUsageError) {
+  for (const std::string program : {"p3plan", "p3dxd", "p3spy", "p3report", "p3dx-emu", "p3cmd"}) {
+    const std::string bin = std::string(P3DX_BINARY_DIR) + "/apps/" + program + "/" + program;
+    Result r = p3dx::test_support::runMerged(bin + " --version");
+    EXPECT_EQ(r.status, 0) << program << ": " << r.out;
+    EXPECT_EQ(r.out.rfind(program + " ", 0), 0u) << program << ": " << r.out;
+    EXPECT_EQ(p3dx::test_support::runMerged(bin + " --help").status, 0) << program;
+    r = p3dx::test_support::runMerged(bin + " --no-such-option");
+    EXPECT_EQ(r.status, 2) << program << ": " << r.out;
+    EXPECT_EQ(r.out.rfind(program + ": ", 0), 0u) << program << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << program << ": " << r.out;
+  }
+}
+
+TEST(P3dxdCli, CheckValidatesWithoutARobot) {
+  // A serial port that does not exist: --check must not touch it.
+  Result r = run("--check --config " +
+                 writeConfig("check", "driver: serial\nserial: {port: /dev/p3dx-none}\n"));
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("mission: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ok"), std::string::npos) << r.out;
+  const std::string walled = testing::TempDir() + "/p3dxd_cli_walled.txt";
+  std::ofstream(walled) << "1.5 2\n0.05 0.05\n";  // the second inside the border wall
+  r = run("--check --config " + writeConfig("check_bad", "") + " --waypoints " + walled);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("p3dxd: --check: planner: "), std::string::npos) << r.out;
+  // Without a mission: a service, which needs a start pose and refuses simulated time.
+  const std::string service = testing::TempDir() + "/p3dxd_cli_service.yaml";
+  std::ofstream(service) << "map: " << kSource << "/maps/corridor_test.yaml\n"
+                         << "telemetry: {enabled: false}\n";
+  r = run("--config " + service);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("initial_pose: missing"), std::string::npos) << r.out;
+  r = run("--config " + service + " --set initial_pose=[1.5,2,0] --fast");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("a service waits for goals in real time"), std::string::npos) << r.out;
+  r = run("--config " + service + " --set initial_pose=[1.5,2,0] --once");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--once: the config has no mission"), std::string::npos) << r.out;
 }
 
 TEST(P3dxdCli, AMissingConfigFileIsNamed) {
