@@ -37,8 +37,12 @@ const std::string kSource = P3DX_SOURCE_DIR;
 const std::string kBin = P3DX_BINARY_DIR;
 const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
+// Unique to the outer test process (the namespace's half inherits it), so that two runs of
+// this test at once never share keys or logs.
 std::string tmp(const std::string& name) {
-  return testing::TempDir() + "/p3dx_service_" + name;
+  const char* tag = std::getenv("P3DX_SERVICE_TEST_TAG");
+  const std::string id = tag != nullptr ? tag : std::to_string(getpid());
+  return testing::TempDir() + "/p3dx_service_" + id + "_" + name;
 }
 
 // A p3dxd of the service config, in real time, stopped (SIGTERM) at the end of the test.
@@ -341,8 +345,9 @@ TEST(Service, InAPrivateNetworkNamespace) {
   const std::string out_path = tmp("netns.out");
   const std::string cmd =
       "unshare -n sh -c 'set -e; ip link set lo up; ip link set lo multicast on; "
-      "ip route add 224.0.0.0/4 dev lo; P3DX_IN_NETNS=1 \"" +
-      std::string(self) + "\" --gtest_filter=ServiceInNetns.*' > " + out_path + " 2>&1";
+      "ip route add 224.0.0.0/4 dev lo; P3DX_IN_NETNS=1 P3DX_SERVICE_TEST_TAG=" +
+      std::to_string(getpid()) + " \"" + std::string(self) +
+      "\" --gtest_filter=ServiceInNetns.*' > " + out_path + " 2>&1";
   const int status = std::system(cmd.c_str());
   const std::string out = p3dx::test_support::readText(out_path);
   EXPECT_EQ(status, 0) << out;
