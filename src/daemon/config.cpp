@@ -248,6 +248,32 @@ void readMcl(Section s, localization::McLParams& m) {
   s.number("beam_skip_threshold", m.beam_skip_threshold, 0.0, 1.0);
   s.number("beam_skip_error_threshold", m.beam_skip_error_threshold, 0.0, 1.0);
   s.number("resample_threshold", m.resample_threshold, 0.0, 1.0);
+  s.number("recovery_alpha_slow", m.recovery_alpha_slow, 0.0, 1.0);
+  s.number("recovery_alpha_fast", m.recovery_alpha_fast, 0.0, 1.0);
+  s.number("recovery_ratio", m.recovery_ratio, 0.001, 1.0);
+  s.number("recovery_weight", m.recovery_weight, 0.001, 1.0);
+  s.number("lost_injection", m.lost_injection, 0.0, 1.0);
+  s.integer("recovery_candidates", m.recovery_candidates, 1, 100);
+  s.number("recovery_local_fraction", m.recovery_local_fraction, 0.0, 1.0);
+  s.number("recovery_local_std", m.recovery_local_std, 0.01, 1000.0);
+  s.number("recovery_local_std_theta", m.recovery_local_std_theta, 0.001, 10.0);
+  s.number("recovery_clearance", m.recovery_clearance, 0.0, 0.99 * m.field.max_dist);
+  s.integer("global_particles", m.global_particles, 10, 100000);
+  s.number("cluster_radius", m.cluster_radius, 0.05, 100.0);
+  s.number("cluster_switch", m.cluster_switch, 1.0, 1000.0);
+  localization::ConfidenceParams& c = m.confidence;
+  s.number("uncertain_radius", c.uncertain_radius, 0.01, 100.0);
+  s.number("uncertain_weight", c.uncertain_weight, 0.0, 1.0);
+  s.number("lost_weight", c.lost_weight, 0.0, c.uncertain_weight);
+  s.number("uncertain_ratio", c.uncertain_ratio, 0.0, 1.0);
+  s.number("lost_ratio", c.lost_ratio, 0.0, c.uncertain_ratio);
+  const bool no_recovery = m.recovery_alpha_slow == 0.0 && m.recovery_alpha_fast == 0.0;
+  if (!no_recovery &&
+      !(m.recovery_alpha_slow > 0.0 && m.recovery_alpha_fast > m.recovery_alpha_slow)) {
+    s.fail("recovery_alpha_fast",
+           detail::formatNumber(m.recovery_alpha_fast) + " must exceed recovery_alpha_slow (" +
+               detail::formatNumber(m.recovery_alpha_slow) + ") > 0, or both 0 (no recovery)");
+  }
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);
   s.integer("max_particles", m.max_particles, 10, 100000);
@@ -266,6 +292,9 @@ void readLocalization(Section s, LocalizationConfig& c) {
   s.integer("seed", seed, 0, 2000000000);
   c.seed = static_cast<unsigned>(seed);
   s.flag("threaded", c.threaded);
+  s.flag("global_start", c.global_start);
+  s.number("uncertain_speed_scale", c.speed_scales.uncertain, 0.0, 1.0);
+  s.number("lost_speed_scale", c.speed_scales.lost, 0.0, c.speed_scales.uncertain);
   readMcl(s.child("mcl"), c.mcl);
   s.finish();
 }
@@ -341,6 +370,19 @@ void readSim(Section s, SimConfig& c) {
     s.take("initial_pose_offset");
   }
   readSimSonar(s.child("sonar"), p.sonar);
+  if (s.has("kidnap")) {
+    Section k = s.child("kidnap");
+    if (!k.has("at_s") || !k.has("to")) {
+      throw ConfigError(k.path() + ": needs at_s (s after start) and to ([x, y, theta])");
+    }
+    k.number("at_s", p.kidnap.at_s, 0.0, 1e6);
+    std::vector<double> to;
+    k.numbers("to", to, 3);
+    p.kidnap.to = {to[0], to[1], to[2]};
+    k.finish();
+  } else {
+    s.take("kidnap");
+  }
   const YAML::Node obstacles = s.take("obstacles");
   if (obstacles) {
     if (!obstacles.IsSequence()) s.fail("obstacles", render(obstacles) + " is not a list");
@@ -471,6 +513,11 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
         "initial_pose: missing (a daemon without waypoints or trajectory waits for goals and "
         "needs the robot's start pose)");
   }
+  if (c.localization.global_start && c.initial_pose) {
+    throw ConfigError(
+        "localization.global_start: true, but initial_pose is set (global localization is for "
+        "an unknown start; remove one)");
+  }
   c.planner.speed = c.control.v_ref;
   return c;
 }
@@ -479,6 +526,11 @@ DaemonConfig parseTree(const YAML::Node& root, const std::string& base_dir) {
 
 DaemonConfig defaultConfig() {
   DaemonConfig c;
+  if (c.localization.global_start && c.initial_pose) {
+    throw ConfigError(
+        "localization.global_start: true, but initial_pose is set (global localization is for "
+        "an unknown start; remove one)");
+  }
   c.planner.speed = c.control.v_ref;
   return c;
 }

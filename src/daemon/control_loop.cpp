@@ -1,5 +1,6 @@
 #include "p3dx/daemon/control_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -106,6 +107,11 @@ class LoopRun {
     w_.localization->push({state_.odom, state_.sonar, state_.stamp_s});
     snapshot_ = w_.localization->latest();
     pose_ = w_.localization->worldPose(state_.odom);
+    // Towards the confidence's scale at a bounded rate: a smooth change of the command.
+    const double target = localization::speedScale(snapshot_.health.confidence, o_.speed_scales);
+    const double step = o_.speed_scale_rate / o_.rate_hz;
+    speed_scale_ = std::clamp(target, speed_scale_ - step, speed_scale_ + step);
+    figures_.addHealth(snapshot_.health, 1.0 / o_.rate_hz);
     return &snapshot_;
   }
 
@@ -175,6 +181,14 @@ class LoopRun {
     if (w_.telemetry != nullptr) w_.telemetry->offer(plan.message);
   }
 
+  // The command slowed while the estimate is not trustworthy (v and omega: the same path,
+  // slower). Applied last: the tracker's limits and the avoidance step work on the unscaled
+  // command (for the stop zone a faster command is the conservative one), and the tracker's
+  // rate limits never see the factor, which changes at a bounded rate itself.
+  robot::VelocityCommand slowed(const robot::VelocityCommand& c) const {
+    return {c.v * speed_scale_, c.omega * speed_scale_};
+  }
+
   // The cycle's figures and its P3DX_STATE / P3DX_SONAR.
   void record(double wake, const localization::LocalizationSnapshot* estimate) {
     geometry::Pose2 truth;
@@ -182,7 +196,8 @@ class LoopRun {
     const geometry::Pose2* t = w_.truth != nullptr ? &truth : nullptr;
     figures_.addCycle(out_, pose_, t);
     if (w_.telemetry == nullptr) return;
-    w_.telemetry->offer(makeState(wake, state_, odom_world_, pose_, t, estimate, out_));
+    w_.telemetry->offer(
+        makeState(wake, state_, odom_world_, pose_, t, estimate, out_, speed_scale_));
     w_.telemetry->offer(makeSonar(wake, state_, out_));
   }
 
@@ -267,6 +282,7 @@ class LoopRun {
   robot::VelocityCommand command_;  // what this cycle writes
   geometry::Pose2 odom_origin_;     // world pose of the odometry frame (set_pose moves it)
   geometry::Pose2 pose_, odom_world_;
+  double speed_scale_ = 1.0;
   std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
   const char* fault_ = "";
   bool finished_ = false;
@@ -322,8 +338,9 @@ RunSummary ControlLoop::run() {
       }
       // Nearest point -> tracking law -> sonar reactions -> limits (the tracker's step).
       r.track(wake);
-      // Stop zone, waiting, bumps (the avoidance step), then write the command.
-      w_.robot->write(r.avoid(wake));
+      // Stop zone, waiting, bumps (the avoidance step), slower while the estimate is not
+      // trustworthy, then write the command.
+      w_.robot->write(r.slowed(r.avoid(wake)));
       if (r.finished()) break;
       r.record(wake, estimate);
       r.checkEnd(wake);

@@ -189,7 +189,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
         sink->push(std::move(json));
       };
     }
-    service = std::make_unique<Service>(config, sw, wiring::loopOptions(config.control));
+    service = std::make_unique<Service>(config, sw,
+                                        wiring::loopOptions(config.control, config.localization));
   } else {
     LoopWiring w;
     w.robot = robot.robot.get();
@@ -204,7 +205,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     w.stop = options.stop;
     w.command_stop = commands.lcm != nullptr ? &command_stop : nullptr;
     loop = std::make_unique<ControlLoop>(w, config.control, config.sonar,
-                                         wiring::loopOptions(config.control));
+                                         wiring::loopOptions(config.control, config.localization));
   }
   std::unique_ptr<CommandListener> listener;
   if (commands.lcm != nullptr) {

@@ -5,11 +5,13 @@
 
 #include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/run_summary.hpp"
+#include "p3dx/localization/health.hpp"
 
 namespace p3dx::daemon {
 
 void RunFigures::addOdometry(const geometry::Pose2& odom) {
-  if (have_odom_) distance_m_ += geometry::distance(last_odom_, odom);
+  last_step_m_ = have_odom_ ? geometry::distance(last_odom_, odom) : 0.0;
+  distance_m_ += last_step_m_;
   last_odom_ = odom;
   have_odom_ = true;
 }
@@ -36,7 +38,27 @@ void RunFigures::addCycle(const control::TrackOutput& out, const geometry::Pose2
   }
 }
 
+void RunFigures::addHealth(const localization::Health& h, double dt) {
+  have_health_ = true;
+  confidence_ = static_cast<int>(h.confidence);
+  if (h.confidence == localization::Confidence::kUncertain) uncertain_s_ += dt;
+  if (h.confidence == localization::Confidence::kLost) lost_s_ += dt;
+  if (h.confidence != localization::Confidence::kLocalized) not_localized_m_ += last_step_m_;
+  min_ratio_ = std::min(min_ratio_, h.ratio);
+  recovery_particles_ = h.injected;
+  resets_ = h.resets;
+}
+
 void RunFigures::fill(RunSummary& s, bool with_truth) const {
+  if (have_health_) {
+    s.confidence = localization::confidenceName(static_cast<localization::Confidence>(confidence_));
+    s.uncertain_s = uncertain_s_;
+    s.lost_s = lost_s_;
+    s.not_localized_m = not_localized_m_;
+    s.min_likelihood_ratio = min_ratio_;
+    s.recovery_particles = recovery_particles_;
+    s.localization_resets = resets_;
+  }
   s.distance_m = distance_m_;
   s.sonar_level1_cycles = sonar_level1_cycles_;
   s.sonar_level2_cycles = sonar_level2_cycles_;

@@ -15,7 +15,7 @@ p3dx::state_t makeState(double now_s, const robot::RobotState& state,
                         const geometry::Pose2& odom_world, const geometry::Pose2& pose,
                         const geometry::Pose2* truth,
                         const localization::LocalizationSnapshot* estimate,
-                        const control::TrackOutput& out) {
+                        const control::TrackOutput& out, double speed_scale) {
   p3dx::state_t m{};
   m.utime = toUtime(now_s);
   m.odom_x = odom_world.x;
@@ -35,7 +35,17 @@ p3dx::state_t makeState(double now_s, const robot::RobotState& state,
     m.est_std_x = estimate->spread.std_x;
     m.est_std_y = estimate->spread.std_y;
     m.est_std_theta = estimate->spread.std_theta;
+    const localization::Health& h = estimate->health;
+    m.est_confidence = static_cast<std::int8_t>(h.confidence);
+    m.est_radius = estimate->spread.position_radius;
+    m.est_cluster_weight = h.cluster_weight;
+    m.est_likelihood = h.likelihood;
+    m.est_w_slow = h.w_slow;
+    m.est_w_fast = h.w_fast;
+    m.est_n_eff = h.n_eff_fraction;
+    m.est_particles = estimate->spread.particles;
   }
+  m.speed_scale = speed_scale;
   m.ref_x = out.ref.x;
   m.ref_y = out.ref.y;
   m.ref_theta = out.ref.theta;

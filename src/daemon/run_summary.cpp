@@ -79,6 +79,13 @@ std::string toJson(const RunSummary& s) {
     << "  \"progress\": " << num(s.progress) << ",\n"
     << "  \"cycles\": " << s.loop.cycles << ",\n"
     << "  \"localization\": " << quoted(s.localization) << ",\n"
+    << "  \"confidence\": " << quoted(s.confidence) << ",\n"
+    << "  \"uncertain_s\": " << num(s.uncertain_s) << ",\n"
+    << "  \"lost_s\": " << num(s.lost_s) << ",\n"
+    << "  \"not_localized_m\": " << num(s.not_localized_m) << ",\n"
+    << "  \"min_likelihood_ratio\": " << num(s.min_likelihood_ratio) << ",\n"
+    << "  \"recovery_particles\": " << s.recovery_particles << ",\n"
+    << "  \"localization_resets\": " << s.localization_resets << ",\n"
     << "  \"driver\": " << quoted(s.driver) << ",\n"
     << "  \"telemetry_dropped\": " << s.telemetry_dropped << ",\n"
     << "  \"missions\": " << s.missions << ",\n"
@@ -105,25 +112,28 @@ std::string toJson(const RunSummary& s) {
 
 std::string toHuman(const RunSummary& s) {
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "p3dxd: %s%s%s (%s, %s)\n"
-                "  final error %.3f m, odometry drift %.3f m, estimate rms %.3f / max %.3f m\n"
-                "  cross-track rms %.3f / max %.3f m, collisions %llu (moving %llu), min clearance "
-                "%.3f m\n"
-                "  replans %llu, detours %llu, waited %.1f s, bumps %llu\n"
-                "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
-                "compute p99 %.1f us, overruns %llu\n",
-                outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(),
-                s.driver.c_str(), s.localization.c_str(), s.final_error_m, s.odometry_drift_m,
-                s.estimate_rms_m, s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
-                static_cast<unsigned long long>(s.collisions),
-                static_cast<unsigned long long>(s.collisions_moving), s.min_clearance_m,
-                static_cast<unsigned long long>(s.replans),
-                static_cast<unsigned long long>(s.detours), s.wait_s,
-                static_cast<unsigned long long>(s.bumps), s.duration_s, s.distance_m,
-                static_cast<unsigned long long>(s.loop.cycles), s.loop.lateness_p50_s * 1e6,
-                s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6,
-                s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns));
+  std::snprintf(
+      buf, sizeof buf,
+      "p3dxd: %s%s%s (%s, %s)\n"
+      "  final error %.3f m, odometry drift %.3f m, estimate rms %.3f / max %.3f m\n"
+      "  cross-track rms %.3f / max %.3f m, collisions %llu (moving %llu), min clearance "
+      "%.3f m\n"
+      "  replans %llu, detours %llu, waited %.1f s, bumps %llu\n"
+      "  localization %s at the end, uncertain %.1f s, lost %.1f s (%.1f m driven), "
+      "recovery particles %llu\n"
+      "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
+      "compute p99 %.1f us, overruns %llu\n",
+      outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(), s.driver.c_str(),
+      s.localization.c_str(), s.final_error_m, s.odometry_drift_m, s.estimate_rms_m,
+      s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
+      static_cast<unsigned long long>(s.collisions),
+      static_cast<unsigned long long>(s.collisions_moving), s.min_clearance_m,
+      static_cast<unsigned long long>(s.replans), static_cast<unsigned long long>(s.detours),
+      s.wait_s, static_cast<unsigned long long>(s.bumps), s.confidence.c_str(), s.uncertain_s,
+      s.lost_s, s.not_localized_m, static_cast<unsigned long long>(s.recovery_particles),
+      s.duration_s, s.distance_m, static_cast<unsigned long long>(s.loop.cycles),
+      s.loop.lateness_p50_s * 1e6, s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6,
+      s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns));
   return buf;
 }
 

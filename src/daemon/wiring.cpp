@@ -125,6 +125,9 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
   const std::uint64_t seed = filterSeed(config.localization.seed, config.sim.params.seed);
   auto filter = std::make_unique<localization::ParticleFilter>(grid, config.localization.mcl,
                                                                initial_pose, seed);
+  if (config.localization.global_start && !config.initial_pose && !filter->resetGlobal()) {
+    throw DaemonError("localization.global_start: the map has no free space to spread over");
+  }
   const auto mode = synchronous || !config.localization.threaded
                         ? localization::RunMode::kSynchronous
                         : localization::RunMode::kThreaded;
@@ -218,8 +221,9 @@ std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config
   return listener;
 }
 
-LoopOptions loopOptions(const ControlConfig& control) {
+LoopOptions loopOptions(const ControlConfig& control, const LocalizationConfig& localization) {
   LoopOptions o;
+  o.speed_scales = localization.speed_scales;
   o.rate_hz = control.rate_hz;
   o.no_progress_timeout_s = control.no_progress_timeout;
   o.link_timeout_s = control.link_timeout;

@@ -90,8 +90,8 @@ std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config
                                                       const CommandChannel& channel,
                                                       CommandHandlers handlers);
 
-/// The loop's parameters of the `control` section.
-LoopOptions loopOptions(const ControlConfig& control);
+/// The loop's parameters of the `control` section, and the speed scales of `localization`.
+LoopOptions loopOptions(const ControlConfig& control, const LocalizationConfig& localization);
 
 /// Runs @p body on its own thread (SCHED_FIFO at `priority` when > 0, best effort) and waits;
 /// true when it ran under SCHED_FIFO.

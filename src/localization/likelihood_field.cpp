@@ -225,6 +225,16 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
   }
 }
 
+std::vector<std::int32_t> LikelihoodField::freeCells(double clearance) const {
+  std::vector<std::int32_t> cells;
+  for (std::size_t i = 0; i < state_.size(); ++i) {
+    if (state_[i] == kFreeCell && dist_m_[i] >= clearance) {
+      cells.push_back(static_cast<std::int32_t>(i));
+    }
+  }
+  return cells;
+}
+
 double LikelihoodField::distance(int col, int row) const {
   if (col < 0 || row < 0 || col >= width_ || row >= height_) return params_.max_dist;
   return dist_m_[static_cast<std::size_t>(row) * width_ + col];

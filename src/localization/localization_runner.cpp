@@ -11,6 +11,7 @@ LocalizationRunner::LocalizationRunner(std::unique_ptr<Localizer> localizer, Run
   snapshot_.correction = localizer_->correction();
   snapshot_.estimate = localizer_->estimate();
   snapshot_.spread = localizer_->spread();
+  snapshot_.health = localizer_->health();
 }
 
 LocalizationRunner::~LocalizationRunner() {
@@ -39,6 +40,7 @@ void LocalizationRunner::stop() {
 
 void LocalizationRunner::push(const LocalizationInput& input) {
   if (mode_ == RunMode::kSynchronous) {
+    applyReset();
     localizer_->update(input.odom, input.sonar, input.stamp_s);
     publish(input, 0);
     return;
@@ -50,6 +52,36 @@ void LocalizationRunner::push(const LocalizationInput& input) {
     mailbox_full_ = true;
   }
   mailbox_cv_.notify_one();
+}
+
+bool LocalizationRunner::requestResetTo(const geometry::Pose2& robot_world, double std_x,
+                                        double std_y, double std_theta) {
+  if (!validReset(robot_world, std_x, std_y, std_theta)) return false;
+  {
+    std::lock_guard<std::mutex> lock(mailbox_mutex_);
+    reset_ = {ResetRequest::Kind::kPose, robot_world, std_x, std_y, std_theta};
+  }
+  return true;
+}
+
+void LocalizationRunner::requestResetGlobal() {
+  std::lock_guard<std::mutex> lock(mailbox_mutex_);
+  reset_ = {};
+  reset_.kind = ResetRequest::Kind::kGlobal;
+}
+
+void LocalizationRunner::applyReset() {
+  ResetRequest r;
+  {
+    std::lock_guard<std::mutex> lock(mailbox_mutex_);
+    r = reset_;
+    reset_ = {};
+  }
+  if (r.kind == ResetRequest::Kind::kPose) {
+    localizer_->resetTo(r.pose, r.std_x, r.std_y, r.std_theta);
+  } else if (r.kind == ResetRequest::Kind::kGlobal) {
+    localizer_->resetGlobal();
+  }
 }
 
 LocalizationSnapshot LocalizationRunner::latest() const {
@@ -66,6 +98,7 @@ void LocalizationRunner::publish(const LocalizationInput& input, std::uint64_t d
   s.correction = localizer_->correction();
   s.estimate = localizer_->estimate();
   s.spread = localizer_->spread();
+  s.health = localizer_->health();
   s.stamp_s = input.stamp_s;
   s.filter_updates = localizer_->filterUpdates();
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
@@ -86,6 +119,7 @@ void LocalizationRunner::run() {
       mailbox_full_ = false;
       dropped = dropped_;
     }
+    applyReset();
     localizer_->update(input.odom, input.sonar, input.stamp_s);
     publish(input, dropped);
   }

@@ -70,6 +70,38 @@ void validate(const McLParams& p) {
           p.field.unknown_weight, "must be in (0, 1]");
   require(p.resample_threshold >= 0.0 && p.resample_threshold <= 1.0, "resample_threshold",
           p.resample_threshold, "must be in [0, 1]");
+  require(p.recovery_alpha_slow >= 0.0 && p.recovery_alpha_slow <= 1.0, "recovery_alpha_slow",
+          p.recovery_alpha_slow, "must be in [0, 1]");
+  require(p.recovery_alpha_fast >= 0.0 && p.recovery_alpha_fast <= 1.0, "recovery_alpha_fast",
+          p.recovery_alpha_fast, "must be in [0, 1]");
+  require((p.recovery_alpha_slow == 0.0 && p.recovery_alpha_fast == 0.0) ||
+              (p.recovery_alpha_slow > 0.0 && p.recovery_alpha_fast > p.recovery_alpha_slow),
+          "recovery_alpha_fast", p.recovery_alpha_fast,
+          "must exceed recovery_alpha_slow > 0 (or both 0: no recovery)");
+  require(p.recovery_ratio > 0.0 && p.recovery_ratio <= 1.0, "recovery_ratio", p.recovery_ratio,
+          "must be in (0, 1]");
+  require(p.lost_injection >= 0.0 && p.lost_injection <= 1.0, "lost_injection", p.lost_injection,
+          "must be in [0, 1]");
+  require(p.recovery_candidates >= 1 && p.recovery_candidates <= 100, "recovery_candidates",
+          p.recovery_candidates, "must be in [1, 100]");
+  require(p.recovery_local_fraction >= 0.0 && p.recovery_local_fraction <= 1.0,
+          "recovery_local_fraction", p.recovery_local_fraction, "must be in [0, 1]");
+  require(p.recovery_local_std > 0.0, "recovery_local_std", p.recovery_local_std, "must be > 0");
+  require(p.recovery_local_std_theta > 0.0, "recovery_local_std_theta", p.recovery_local_std_theta,
+          "must be > 0");
+  require(p.recovery_clearance >= 0.0 && p.recovery_clearance < p.field.max_dist,
+          "recovery_clearance", p.recovery_clearance, "must be in [0, field.max_dist)");
+  require(p.global_particles >= 1 && p.global_particles <= 100000, "global_particles",
+          p.global_particles, "must be in [1, 100000]");
+  require(p.cluster_radius > 0.0, "cluster_radius", p.cluster_radius, "must be > 0");
+  require(p.cluster_switch >= 1.0, "cluster_switch", p.cluster_switch, "must be >= 1");
+  require(p.recovery_weight > 0.0 && p.recovery_weight <= 1.0, "recovery_weight", p.recovery_weight,
+          "must be in (0, 1]");
+  try {
+    validate(p.confidence);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("McLParams.confidence: ") + e.what());
+  }
   if (p.kld) {
     require(p.min_particles >= 1, "min_particles", p.min_particles, "must be >= 1");
     require(p.max_particles >= p.min_particles, "max_particles", p.max_particles,
@@ -95,8 +127,11 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
     cone_cos_.push_back(std::cos(a));
     cone_sin_.push_back(std::sin(a));
   }
-  const std::size_t capacity = static_cast<std::size_t>(
-      params_.kld ? std::max(params_.max_particles, params_.num_particles) : params_.num_particles);
+  capacity_ = static_cast<std::size_t>(std::max(
+      params_.global_particles, params_.kld ? std::max(params_.max_particles, params_.num_particles)
+                                            : params_.num_particles));
+  const std::size_t capacity = capacity_;
+  free_cells_ = field_.freeCells(params_.recovery_clearance);
   particles_.reserve(capacity);
   scratch_.reserve(capacity);
   weights_scratch_.reserve(capacity);
@@ -127,8 +162,86 @@ void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y,
     p.weight = w;
   }
   odom_at_update_ = odom_;
+  health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
+  health_.ratio = 1.0;
+  health_.injected_fraction = 0.0;
   computeEstimate();
   correction_ = geometry::compose(robot_world, geometry::inverse(odom_));
+}
+
+bool ParticleFilter::resetTo(const Pose2& robot_world, double std_x, double std_y,
+                             double std_theta) {
+  if (!validReset(robot_world, std_x, std_y, std_theta)) return false;
+  reset(robot_world, std_x, std_y, std_theta);
+  ++health_.resets;
+  return true;
+}
+
+bool ParticleFilter::resetGlobal() {
+  if (free_cells_.empty()) return false;
+  const std::size_t n =
+      std::min(capacity_,
+               static_cast<std::size_t>(std::max(params_.global_particles, params_.num_particles)));
+  particles_.resize(n);
+  const double w = 1.0 / static_cast<double>(n);
+  for (auto& p : particles_) {
+    p.pose = randomFreePose();
+    p.weight = w;
+  }
+  odom_at_update_ = odom_;
+  health_.w_slow = health_.w_fast = 0.0;
+  health_.ratio = 1.0;
+  health_.injected_fraction = 1.0;
+  ++health_.resets;
+  computeEstimate();
+  correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_));
+  return true;
+}
+
+Pose2 ParticleFilter::randomFreePose() {
+  std::uniform_int_distribution<std::size_t> pick(0, free_cells_.size() - 1);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  std::uniform_real_distribution<double> heading(-geometry::kPi, geometry::kPi);
+  double x = 0.0, y = 0.0;
+  field_.cellCenter(free_cells_[pick(rng_)], x, y);
+  const double r = field_.resolution();
+  return {x + r * jitter(rng_), y + r * jitter(rng_), heading(rng_)};
+}
+
+Pose2 ParticleFilter::candidatePose() {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (u(rng_) < params_.recovery_local_fraction) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Pose2& e = estimate_at_update_;
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const Pose2 q{e.x + params_.recovery_local_std * n(rng_),
+                    e.y + params_.recovery_local_std * n(rng_),
+                    wrapAngle(e.theta + params_.recovery_local_std_theta * n(rng_))};
+      const int idx = field_.cellIndex(q.x, q.y);
+      if (idx >= 0 && field_.isFreeAt(q.x, q.y) &&
+          field_.distanceOfCell(idx) >= params_.recovery_clearance) {
+        return q;
+      }
+    }
+  }
+  return randomFreePose();
+}
+
+Pose2 ParticleFilter::recoveryPose() {
+  // Sensor resetting (Lenser and Veloso 2000): the most likely of a few random free poses
+  // against this update's readings, so that a recovery particle starts where the sonars agree.
+  Pose2 best = candidatePose();
+  if (params_.recovery_candidates <= 1 || ray_points_.empty()) return best;
+  double best_ll = pointsLogLikelihood(best, ray_points_);
+  for (int k = 1; k < params_.recovery_candidates; ++k) {
+    const Pose2 q = candidatePose();
+    const double ll = pointsLogLikelihood(q, ray_points_);
+    if (ll > best_ll) {
+      best = q;
+      best_ll = ll;
+    }
+  }
+  return best;
 }
 
 void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, double now_s) {
@@ -145,13 +258,21 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
 
   for (auto& p : particles_) p.pose = sampleMotionOdometry(p.pose, delta, params_.motion, rng_);
   collectBeams(sonar, now_s);
+  health_.injected_fraction = 0.0;
   if (!ray_points_.empty()) {
     weigh();
-    if (spread_.n_eff < params_.resample_threshold * static_cast<double>(particles_.size())) {
-      resample();
+    updateTrend();
+    // The estimate of the weighed set, before resampling (the recovery particles it brings
+    // carry no evidence yet).
+    computeEstimate();
+    const double recovery = recoveryFraction();
+    if (spread_.n_eff < params_.resample_threshold * static_cast<double>(particles_.size()) ||
+        recovery > 0.0) {
+      resample(recovery);
     }
+  } else {
+    computeEstimate();
   }
-  computeEstimate();
   odom_at_update_ = odom_pose;
   correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_pose));
   ++filter_updates_;
@@ -349,6 +470,18 @@ void ParticleFilter::weigh() {
   for (std::size_t i = 0; i < n; ++i) {
     beamProbabilities(particles_[i].pose, ray_points_, &beam_p_[i * beams], &beam_ok_[i * beams]);
   }
+  // Health: the prior-weighted mean beam likelihood, every beam.
+  {
+    double like = 0.0, total_w = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (std::size_t b = 0; b < beams; ++b) sum += beam_p_[i * beams + b];
+      like += particles_[i].weight * sum;
+      total_w += particles_[i].weight;
+    }
+    health_.likelihood =
+        total_w > 0.0 && beams > 0 ? like / (total_w * static_cast<double>(beams)) : 0.0;
+  }
   // Beam skipping: the weight fraction of the particles that explain each beam.
   skip_.fill(0);
   if (params_.beam_skip && beams > 0) {
@@ -391,14 +524,40 @@ void ParticleFilter::weigh() {
     sum_sq += p.weight * p.weight;
   }
   spread_.n_eff = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+  health_.n_eff_fraction = spread_.n_eff / static_cast<double>(n);
 }
 
-void ParticleFilter::resample() {
+void ParticleFilter::updateTrend() {
+  const double a_slow = params_.recovery_alpha_slow;
+  const double a_fast = params_.recovery_alpha_fast;
+  const double l = health_.likelihood;
+  if (health_.w_slow <= 0.0) {
+    health_.w_slow = health_.w_fast = l;  // first update since a reset
+  } else {
+    health_.w_slow += (a_slow > 0.0 ? a_slow : 0.001) * (l - health_.w_slow);
+    health_.w_fast += (a_fast > 0.0 ? a_fast : 0.1) * (l - health_.w_fast);
+  }
+  health_.ratio = health_.w_slow > 0.0 ? health_.w_fast / health_.w_slow : 1.0;
+}
+
+double ParticleFilter::recoveryFraction() const {
+  if (params_.recovery_alpha_slow <= 0.0 || free_cells_.empty()) return 0.0;
+  double f = std::max(0.0, 1.0 - health_.ratio / params_.recovery_ratio);
+  if (health_.confidence == Confidence::kLost) f = std::max(f, params_.lost_injection);
+  return std::min(f, 1.0);
+}
+
+void ParticleFilter::resample(double recovery_fraction) {
   const std::size_t n = particles_.size();
   weights_scratch_.resize(n);
   for (std::size_t i = 0; i < n; ++i) weights_scratch_[i] = particles_[i].weight;
   std::size_t count = n;
-  if (params_.kld) count = static_cast<std::size_t>(params_.max_particles);
+  if (params_.kld) {
+    count = static_cast<std::size_t>(params_.max_particles);
+  } else if (n > static_cast<std::size_t>(params_.num_particles) &&
+             health_.confidence == Confidence::kLocalized) {
+    count = static_cast<std::size_t>(params_.num_particles);  // back from a global reset
+  }
   lowVarianceResample(weights_scratch_, count, rng_, indices_);
   if (params_.kld) {
     // KLD-sampling (Fox 2003) over a systematic sample visited in random order: keep drawing
@@ -424,18 +583,79 @@ void ParticleFilter::resample() {
   }
   scratch_.resize(indices_.size());
   const double w = 1.0 / static_cast<double>(indices_.size());
+  std::bernoulli_distribution replace(recovery_fraction);
+  std::size_t injected = 0;
+  double total = 0.0;
   for (std::size_t i = 0; i < indices_.size(); ++i) {
-    scratch_[i].pose = particles_[indices_[i]].pose;
-    scratch_[i].weight = w;
+    if (recovery_fraction > 0.0 && replace(rng_)) {
+      scratch_[i].pose = recoveryPose();
+      scratch_[i].weight = w * params_.recovery_weight;
+      ++injected;
+    } else {
+      scratch_[i].pose = particles_[indices_[i]].pose;
+      scratch_[i].weight = w;
+    }
+    total += scratch_[i].weight;
+  }
+  double sum_sq = 0.0;
+  for (auto& p : scratch_) {
+    p.weight /= total;
+    sum_sq += p.weight * p.weight;
   }
   particles_.swap(scratch_);
-  spread_.n_eff = static_cast<double>(particles_.size());
+  health_.injected += injected;
+  health_.injected_fraction = static_cast<double>(injected) /
+                              static_cast<double>(std::max<std::size_t>(1, indices_.size()));
+  spread_.n_eff = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+  spread_.particles = static_cast<int>(particles_.size());
   ++resamplings_;
 }
 
+double ParticleFilter::clusterAround(double& cx, double& cy) const {
+  const double r2 = params_.cluster_radius * params_.cluster_radius;
+  double sw = 0.0;
+  for (int iteration = 0; iteration < 3; ++iteration) {  // mean shift, flat kernel
+    double sx = 0.0, sy = 0.0;
+    sw = 0.0;
+    for (const auto& p : particles_) {
+      const double dx = p.pose.x - cx, dy = p.pose.y - cy;
+      if (dx * dx + dy * dy > r2) continue;
+      sx += p.weight * p.pose.x;
+      sy += p.weight * p.pose.y;
+      sw += p.weight;
+    }
+    if (!(sw > 0.0)) return 0.0;
+    cx = sx / sw;
+    cy = sy / sw;
+  }
+  return sw;
+}
+
 void ParticleFilter::computeEstimate() {
+  double total = 0.0, sum_sq = 0.0;
+  const Particle* heaviest = nullptr;
+  for (const auto& p : particles_) {
+    total += p.weight;
+    sum_sq += p.weight * p.weight;
+    if (heaviest == nullptr || p.weight > heaviest->weight) heaviest = &p;
+  }
+  if (!(total > 0.0) || heaviest == nullptr) return;
+  // The heavier of the clusters around the heaviest particle and around the last estimate (a
+  // tie keeps the last estimate).
+  double ax = heaviest->pose.x, ay = heaviest->pose.y;
+  const double wa = clusterAround(ax, ay);
+  double bx = estimate_at_update_.x, by = estimate_at_update_.y;
+  const double wb = clusterAround(bx, by);
+  const bool first = wa > params_.cluster_switch * wb;
+  const double cx = first ? ax : bx, cy = first ? ay : by;
+  const double r2 = params_.cluster_radius * params_.cluster_radius;
+  const auto inside = [&](const Particle& p) {
+    const double dx = p.pose.x - cx, dy = p.pose.y - cy;
+    return dx * dx + dy * dy <= r2;
+  };
   double sx = 0.0, sy = 0.0, sc = 0.0, ss = 0.0, sw = 0.0;
   for (const auto& p : particles_) {
+    if (!inside(p)) continue;
     sx += p.weight * p.pose.x;
     sy += p.weight * p.pose.y;
     sc += p.weight * std::cos(p.pose.theta);
@@ -445,12 +665,11 @@ void ParticleFilter::computeEstimate() {
   if (!(sw > 0.0)) return;
   const Pose2 mean{sx / sw, sy / sw, std::atan2(ss, sc)};
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  double sum_sq = 0.0;
   for (const auto& p : particles_) {
+    if (!inside(p)) continue;
     const Eigen::Vector3d d(p.pose.x - mean.x, p.pose.y - mean.y,
                             wrapAngle(p.pose.theta - mean.theta));
     cov += (p.weight / sw) * d * d.transpose();
-    sum_sq += (p.weight / sw) * (p.weight / sw);
   }
   estimate_at_update_ = mean;
   spread_.covariance = cov;
@@ -461,7 +680,10 @@ void ParticleFilter::computeEstimate() {
   const double l_max = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
   spread_.position_radius = std::sqrt(std::max(l_max, 0.0));
   spread_.particles = static_cast<int>(particles_.size());
-  spread_.n_eff = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+  spread_.n_eff = sum_sq > 0.0 ? total * total / sum_sq : 0.0;
+  health_.cluster_weight = sw / total;
+  health_.confidence = assessConfidence(spread_.position_radius, health_.cluster_weight,
+                                        health_.ratio, params_.confidence);
 }
 
 }  // namespace p3dx::localization

@@ -70,6 +70,9 @@ void validate(const SimParams& p) {
   require(p.odometry.turn_slip >= 0.0, "odometry.turn_slip", ">= 0", p.odometry.turn_slip);
   wholeMultiple(p.odometry_period, p.step, "odometry_period");
   wholeMultiple(p.sonar.period, p.step, "sonar.period");
+  const geometry::Pose2& k = p.kidnap.to;
+  require(std::isfinite(k.x) && std::isfinite(k.y) && std::isfinite(k.theta), "kidnap.to",
+          "a finite pose", std::isfinite(k.x) && std::isfinite(k.y) ? k.theta : k.x);
 }
 
 SimRobot::SimRobot(World world, const SimParams& params, double start_time)
@@ -89,6 +92,13 @@ SimRobot::SimRobot(World world, const SimParams& params, double start_time)
   clearance_ = c;
   in_contact_ = c <= kContactDistance;
   collisions_ = in_contact_ ? 1 : 0;
+  if (params_.kidnap.at_s >= 0.0 &&
+      !(world_.footprintClearance(params_.kidnap.to, params_.footprint, params_.clearance_cap) >
+        kContactDistance)) {
+    throw std::invalid_argument("kidnap.to (" + std::to_string(params_.kidnap.to.x) + ", " +
+                                std::to_string(params_.kidnap.to.y) +
+                                "): the robot's footprint there is not clear");
+  }
 }
 
 double SimRobot::clearance(const geometry::Pose2& pose, double cap) const {
@@ -118,6 +128,11 @@ void SimRobot::step() {
   const double dt = params_.step;
   ++steps_;
   const double sim_t = steps_ * dt;  // world time: s since power-up
+  if (!kidnapped_ && params_.kidnap.at_s >= 0.0 && sim_t >= params_.kidnap.at_s) {
+    kidnapped_ = true;  // carried away: put down at rest, the encoders saw nothing
+    true_pose_ = params_.kidnap.to;
+    velocity_ = {};
+  }
   world_.advancePeople(sim_t, dt, true_pose_, params_.footprint, kContactSkin);
 
   // Clearances are exact below the cap; a cap just above the smallest clearance so far (and the

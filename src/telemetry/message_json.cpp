@@ -60,6 +60,15 @@ void fieldsOf(const p3dx::state_t& m, Fields& f) {
   f.num("est_std_x", m.est_std_x);
   f.num("est_std_y", m.est_std_y);
   f.num("est_std_theta", m.est_std_theta);
+  f.integer("est_confidence", m.est_confidence);
+  f.num("est_radius", m.est_radius);
+  f.num("est_cluster_weight", m.est_cluster_weight);
+  f.num("est_likelihood", m.est_likelihood);
+  f.num("est_w_slow", m.est_w_slow);
+  f.num("est_w_fast", m.est_w_fast);
+  f.num("est_n_eff", m.est_n_eff);
+  f.integer("est_particles", m.est_particles);
+  f.num("speed_scale", m.speed_scale);
   f.num("ref_x", m.ref_x);
   f.num("ref_y", m.ref_y);
   f.num("ref_theta", m.ref_theta);

@@ -104,6 +104,23 @@ TEST(Config, OverridesApplyBeforeValidation) {
   ASSERT_TRUE(c.initial_pose.has_value());
   EXPECT_DOUBLE_EQ(c.initial_pose->y, 2.0);
   EXPECT_EQ(c.telemetry.lcm_url, "udpm://239.255.76.67:7667?ttl=0");
+  // The health and recovery keys.
+  const DaemonConfig h = parse(
+      "localization: {global_start: true, uncertain_speed_scale: 0.7, lost_speed_scale: 0.3,\n"
+      "  mcl: {recovery_alpha_slow: 0.002, recovery_alpha_fast: 0.2, recovery_ratio: 0.7,\n"
+      "        recovery_candidates: 4, global_particles: 1500, lost_ratio: 0.2}}\n"
+      "sim: {kidnap: {at_s: 30, to: [18, 5.5, 0.5]}}\n");
+  EXPECT_TRUE(h.localization.global_start);
+  EXPECT_DOUBLE_EQ(h.localization.speed_scales.uncertain, 0.7);
+  EXPECT_DOUBLE_EQ(h.localization.speed_scales.lost, 0.3);
+  EXPECT_DOUBLE_EQ(h.localization.mcl.recovery_alpha_fast, 0.2);
+  EXPECT_DOUBLE_EQ(h.localization.mcl.recovery_ratio, 0.7);
+  EXPECT_EQ(h.localization.mcl.recovery_candidates, 4);
+  EXPECT_EQ(h.localization.mcl.global_particles, 1500);
+  EXPECT_DOUBLE_EQ(h.localization.mcl.confidence.lost_ratio, 0.2);
+  EXPECT_DOUBLE_EQ(h.sim.params.kidnap.at_s, 30.0);
+  EXPECT_DOUBLE_EQ(h.sim.params.kidnap.to.theta, 0.5);
+  EXPECT_LT(parse("").sim.params.kidnap.at_s, 0.0);  // no kidnapping by default
   // An override creates missing sections.
   EXPECT_EQ(parse("", {"localization.mcl.particles=200"}).localization.mcl.num_particles, 200);
 }
@@ -163,6 +180,22 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
       {"avoidance: {layer: {resolution: 0.5, size: 3}}\n",
        "avoidance.layer.resolution: 0.5 m is too coarse for size 3 m"},
       {"avoidance: {layer: {fade: 2}}\n", "avoidance.layer.fade: unknown key"},
+      {"localization: {mcl: {recovery_alpha_slow: 0.2, recovery_alpha_fast: 0.1}}\n",
+       "localization.mcl.recovery_alpha_fast: 0.1 must exceed recovery_alpha_slow (0.2)"},
+      {"localization: {mcl: {recovery_alpha_fast: 2}}\n",
+       "localization.mcl.recovery_alpha_fast: 2 is out of range [0, 1]"},
+      {"localization: {mcl: {lost_ratio: 0.9}}\n",
+       "localization.mcl.lost_ratio: 0.9 is out of range"},
+      {"localization: {lost_speed_scale: 0.9}\n",
+       "localization.lost_speed_scale: 0.9 is out of range [0, 0.5]"},
+      {"localization: {global_start: sometimes}\n",
+       "localization.global_start: 'sometimes' is not a boolean"},
+      {"initial_pose: [1, 2, 0]\nlocalization: {global_start: true}\n",
+       "localization.global_start: true, but initial_pose is set"},
+      {"sim: {kidnap: {at_s: 10}}\n", "sim.kidnap: needs at_s"},
+      {"sim: {kidnap: {at_s: -1, to: [1, 2, 0]}}\n", "sim.kidnap.at_s: -1 is out of range"},
+      {"sim: {kidnap: {at_s: 1, to: [1, 2]}}\n", "sim.kidnap.to: [1, 2] is not a list of 3"},
+      {"sim: {kidnap: {at_s: 1, to: [1, 2, 0], when: now}}\n", "sim.kidnap.when: unknown key"},
       {"telemetry: {lcm_url: nowhere}\n", "telemetry.lcm_url: 'nowhere' is not an LCM URL"},
       {"telemetry: {queue_size: 0}\n", "telemetry.queue_size: 0 is out of range"},
       {"trajectory: maps/fifth_floor.yaml\n", "trajectory: give either waypoints or trajectory"},

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "p3dx/localization/localization_runner.hpp"
+#include "p3dx/localization/odometry_only.hpp"
 #include "p3dx/telemetry/memory_publisher.hpp"
 #include "p3dx/telemetry/telemetry_worker.hpp"
 #include "support/blocking_publisher.hpp"
@@ -70,6 +72,60 @@ TEST(ControlLoop, FollowsALineIntoTheGoalOnAbsoluteDeadlines) {
   EXPECT_DOUBLE_EQ(f.robot.commands.back().v, 0.0);  // stopped at the end
   EXPECT_DOUBLE_EQ(f.robot.commands.back().omega, 0.0);
   EXPECT_EQ(s.loop.cycles, f.robot.reads.size());
+}
+
+// Dead reckoning that reports a fixed confidence (what a filter would say).
+class FixedConfidence final : public localization::Localizer {
+ public:
+  FixedConfidence(const geometry::Pose2& initial, localization::Confidence c) : odo_(initial) {
+    health_.confidence = c;
+  }
+  void update(const geometry::Pose2& o, const localization::SonarArray& s, double t) override {
+    odo_.update(o, s, t);
+  }
+  geometry::Pose2 estimate() const override { return odo_.estimate(); }
+  geometry::Pose2 correction() const override { return odo_.correction(); }
+  localization::Spread spread() const override { return {}; }
+  localization::Health health() const override { return health_; }
+  bool resetTo(const geometry::Pose2&, double, double, double) override { return false; }
+  bool resetGlobal() override { return false; }
+  std::uint64_t filterUpdates() const override { return 0; }
+  std::string name() const override { return "fixed"; }
+
+ private:
+  localization::OdometryOnly odo_;
+  localization::Health health_;
+};
+
+TEST(ControlLoop, SlowsDownWhileTheEstimateIsNotTrustworthy) {
+  double top_speed[3] = {0.0, 0.0, 0.0};
+  RunSummary summaries[3];
+  for (int c = 0; c < 3; ++c) {
+    Fixture f;
+    f.options.speed_scales = {0.5, 0.2};
+    localization::LocalizationRunner runner(
+        std::make_unique<FixedConfidence>(geometry::Pose2{1.0, 2.0, 0.0},
+                                          static_cast<localization::Confidence>(c)),
+        localization::RunMode::kSynchronous);
+    LoopWiring w = f.wiring();
+    w.localization = &runner;
+    ControlLoop loop(w, f.control, f.sonar, f.options);
+    summaries[c] = loop.run();
+    // After the scale has settled (it changes at speed_scale_rate, 1/s).
+    for (std::size_t i = 20; i < f.robot.commands.size(); ++i) {
+      top_speed[c] = std::max(top_speed[c], f.robot.commands[i].v);
+    }
+  }
+  EXPECT_EQ(summaries[0].outcome, RunOutcome::kGoalReached) << toHuman(summaries[0]);
+  EXPECT_NEAR(top_speed[1], 0.5 * top_speed[0], 0.02);
+  EXPECT_NEAR(top_speed[2], 0.2 * top_speed[0], 0.02);
+  EXPECT_EQ(summaries[0].confidence, "localized");
+  EXPECT_DOUBLE_EQ(summaries[0].uncertain_s, 0.0);
+  EXPECT_EQ(summaries[1].confidence, "uncertain");
+  EXPECT_GT(summaries[1].uncertain_s, 1.0);
+  EXPECT_GT(summaries[1].not_localized_m, 1.0);
+  EXPECT_EQ(summaries[2].confidence, "lost");
+  EXPECT_GT(summaries[2].lost_s, 1.0);
 }
 
 TEST(ControlLoop, AnOverrunIsCountedAndTheScheduleRebased) {

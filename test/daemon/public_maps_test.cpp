@@ -89,10 +89,12 @@ TEST(PublicMaps, FieldDriftRoundTripsComeHomeWithTheEstimateWithinHalfAMetre) {
   int good = 0;
   for (const Trip& r : runs) {
     const RunSummary& s = r.summary;
-    std::printf("%-20s %s home %d final %.3f est rms %.3f max %.3f drift %.2f contacts %llu\n",
-                r.map.c_str(), r.overrides.back().c_str(), home(s), s.final_error_m,
-                s.estimate_rms_m, s.estimate_max_m, s.odometry_drift_m,
-                static_cast<unsigned long long>(s.collisions));
+    std::printf(
+        "%-20s %s home %d final %.3f est rms %.3f max %.3f drift %.2f contacts %llu, uncertain "
+        "%.1f s, lost %.1f s, min ratio %.2f\n",
+        r.map.c_str(), r.overrides.back().c_str(), home(s), s.final_error_m, s.estimate_rms_m,
+        s.estimate_max_m, s.odometry_drift_m, static_cast<unsigned long long>(s.collisions),
+        s.uncertain_s, s.lost_s, s.min_likelihood_ratio);
     EXPECT_EQ(s.collisions, 0u) << r.map << " " << r.overrides.back() << "\n" << toHuman(s);
     EXPECT_TRUE(s.goal_reached) << r.map << " " << r.overrides.back() << "\n" << toHuman(s);
     EXPECT_GT(s.odometry_drift_m, 0.5) << r.map << ": the drift was there to correct";

@@ -40,6 +40,36 @@ TEST(LocalizationRunner, SynchronousEqualsTheLocalizerItself) {
   EXPECT_DOUBLE_EQ(runner.worldPose(later).x, geometry::compose(snap.correction, later).x);
 }
 
+TEST(LocalizationRunner, ResetsAreAppliedBeforeTheNextUpdateInEitherMode) {
+  for (const RunMode mode : {RunMode::kSynchronous, RunMode::kThreaded}) {
+    LocalizationRunner runner(std::make_unique<OdometryOnly>(Pose2{1.0, 2.0, 0.0}), mode);
+    runner.start();
+    EXPECT_FALSE(runner.requestResetTo(Pose2{0.0, 0.0, 0.0}, -1.0, 0.0, 0.0));
+    EXPECT_TRUE(runner.requestResetTo(Pose2{5.0, 6.0, 0.5}, 0.1, 0.1, 0.05));
+    EXPECT_EQ(runner.latest().health.resets, 0u);  // not before the next input
+    // Waits (no timing assertion) until the runner has processed `n` inputs.
+    const auto after = [&runner](std::uint64_t n) {
+      LocalizationSnapshot snap;
+      for (int spin = 0; spin < 200000 && snap.inputs < n; ++spin) {
+        snap = runner.latest();
+        std::this_thread::yield();
+      }
+      return snap;
+    };
+    runner.push(LocalizationInput{Pose2{}, SonarArray{}, 0.1});
+    LocalizationSnapshot snap = after(1);
+    EXPECT_EQ(snap.health.resets, 1u);
+    EXPECT_NEAR(snap.estimate.x, 5.0, 1e-9);
+    EXPECT_NEAR(snap.estimate.theta, 0.5, 1e-9);
+    runner.requestResetGlobal();  // odometry only cannot: nothing changes
+    runner.push(LocalizationInput{Pose2{}, SonarArray{}, 0.2});
+    snap = after(2);
+    EXPECT_EQ(snap.health.resets, 1u);
+    EXPECT_NEAR(snap.estimate.x, 5.0, 1e-9);
+    runner.stop();
+  }
+}
+
 TEST(LocalizationRunner, ThreadedProcessesTheLatestInput) {
   const Pose2 initial{1.0, 2.0, 0.5};
   LocalizationRunner runner(std::make_unique<OdometryOnly>(initial), RunMode::kThreaded);

@@ -292,6 +292,83 @@ TEST(ParticleFilter, OdometryOnlyIsTheIdentity) {
   EXPECT_EQ(odo.name(), "odometry");
 }
 
+// A filter that believes the robot `offset` m further along the door corridor than it is.
+struct Displaced {
+  double min_ratio = 1.0;
+  bool was_unsure = false;  // uncertain or lost at some update
+  double final_error = 0.0;
+  Health health;
+};
+Displaced driveDisplaced(double offset, const McLParams& p, std::uint64_t seed) {
+  const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
+  const Pose2 truth_start{2.0, 1.9, 0.0};
+  Drive drive(grid, truth_start, fieldError(), seed);
+  ParticleFilter pf(grid, p, Pose2{2.0 + offset, 1.9, 0.0}, seed);
+  Displaced d;
+  drive.driveTo(
+      19.0, 1.9,
+      [&](const Pose2& odom, const SonarArray& s, double t) {
+        pf.update(odom, s, t);
+        d.min_ratio = std::min(d.min_ratio, pf.health().ratio);
+        d.was_unsure = d.was_unsure || pf.health().confidence != Confidence::kLocalized;
+      },
+      [](const Pose2&) {});
+  d.final_error = geometry::distance(pf.estimate(), drive.truth());
+  d.health = pf.health();
+  return d;
+}
+
+TEST(ParticleFilter, HealthIsLocalizedOnTrackAndFallsWhenTheReadingsStopFitting) {
+  const Displaced good = driveDisplaced(0.0, McLParams{}, 3);
+  EXPECT_FALSE(good.was_unsure);
+  EXPECT_GT(good.min_ratio, 0.6);
+  EXPECT_EQ(good.health.confidence, Confidence::kLocalized);
+  EXPECT_GT(good.health.likelihood, 0.3);
+  EXPECT_LT(good.final_error, 0.15);
+  // Believed 2.5 m ahead, no recovery: the door recesses do not fit, the filter says so.
+  const Displaced bad = driveDisplaced(2.5, McLParams{}, 3);
+  std::printf("on track: min ratio %.2f; 2.5 m off: min ratio %.2f, final error %.2f\n",
+              good.min_ratio, bad.min_ratio, bad.final_error);
+  EXPECT_TRUE(bad.was_unsure);
+  EXPECT_LT(bad.min_ratio, 0.5);
+  EXPECT_GT(bad.final_error, 1.0);
+  EXPECT_EQ(bad.health.injected, 0u);  // recovery is off by default
+}
+
+TEST(ParticleFilter, ResetGlobalAndResetTo) {
+  const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
+  McLParams p;
+  p.global_particles = 3000;
+  ParticleFilter pf(grid, p, Pose2{2.0, 1.9, 0.0}, 5);
+  ASSERT_TRUE(pf.resetGlobal());
+  EXPECT_EQ(pf.particles().size(), 3000u);
+  double min_x = 1e9, max_x = -1e9;
+  for (const Particle& q : pf.particles()) {
+    EXPECT_TRUE(pf.field().isFreeAt(q.pose.x, q.pose.y));
+    min_x = std::min(min_x, q.pose.x);
+    max_x = std::max(max_x, q.pose.x);
+  }
+  EXPECT_GT(max_x - min_x, 15.0);  // over the whole corridor
+  EXPECT_EQ(pf.health().confidence, Confidence::kLost);
+  EXPECT_EQ(pf.health().resets, 1u);
+  // A pose: back to the configured set around it.
+  EXPECT_FALSE(pf.resetTo(Pose2{std::nan(""), 1.0, 0.0}, 0.1, 0.1, 0.1));
+  EXPECT_FALSE(pf.resetTo(Pose2{5.0, 1.9, 0.0}, -0.1, 0.1, 0.1));
+  EXPECT_EQ(pf.health().resets, 1u);
+  ASSERT_TRUE(pf.resetTo(Pose2{5.0, 1.9, 0.3}, 0.05, 0.05, 0.02));
+  EXPECT_EQ(pf.particles().size(), static_cast<std::size_t>(p.num_particles));
+  EXPECT_NEAR(pf.estimate().x, 5.0, 0.05);
+  EXPECT_NEAR(pf.estimate().theta, 0.3, 0.02);
+  EXPECT_EQ(pf.health().confidence, Confidence::kLocalized);
+  EXPECT_EQ(pf.health().resets, 2u);
+  // Odometry only: a reset moves the correction, a global one it cannot do.
+  OdometryOnly odo(Pose2{});
+  odo.update(Pose2{1.0, 0.0, 0.0}, SonarArray{}, 0.0);
+  EXPECT_TRUE(odo.resetTo(Pose2{4.0, 2.0, 0.0}, 0.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(odo.estimate().x, 4.0);
+  EXPECT_FALSE(odo.resetGlobal());
+}
+
 TEST(ParticleFilter, ValidateNamesTheBadField) {
   McLParams p;
   p.num_particles = 0;
@@ -304,6 +381,19 @@ TEST(ParticleFilter, ValidateNamesTheBadField) {
   p = McLParams{};
   p.cone_rays = 12;
   EXPECT_THROW(validate(p), std::invalid_argument);
+  p = McLParams{};
+  p.recovery_alpha_slow = 0.1;
+  p.recovery_alpha_fast = 0.05;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = McLParams{};
+  p.confidence.lost_weight = 0.9;
+  try {
+    validate(p);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("confidence"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("lost_weight"), std::string::npos);
+  }
   p = McLParams{};
   p.z_rand = 0.0;
   EXPECT_THROW(ParticleFilter(testing::corridor(4.0, 1.8), p, Pose2{}, 1), std::invalid_argument);

@@ -63,6 +63,12 @@ struct LocalizationConfig {
   unsigned seed = 1;            ///< filter seed (the lap adds sim.seed)
   /// Real time: run the filter on its own thread (fast mode always runs it inline).
   bool threaded = true;
+  /// `global_start`: without an initial_pose, start with global localization (the belief
+  /// spread over the map's free space) instead of a belief at the first waypoint. Opt-in.
+  bool global_start = false;
+  /// `uncertain_speed_scale`, `lost_speed_scale`: the command's factor while the estimate is
+  /// uncertain or lost.
+  localization::SpeedScales speed_scales;
 };
 
 /// `sim`: the simulator's own parameter struct and how it runs.

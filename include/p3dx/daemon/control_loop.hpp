@@ -19,6 +19,7 @@
 #include "p3dx/daemon/loop_stats.hpp"
 #include "p3dx/daemon/run_summary.hpp"
 #include "p3dx/geometry/pose2.hpp"
+#include "p3dx/localization/health.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/robot/robot_interface.hpp"
 #include "p3dx/telemetry/messages.hpp"
@@ -106,6 +107,10 @@ struct LoopOptions {
   double status_period_s = 1.0;         ///< P3DX_STATUS period (and on every mode change)
   double convergence_e_y = 0.05;   ///< m: cross-track figures count after |e_y| first drops below
   double max_duration_s = 3600.0;  ///< hard cap on a run (loop clock)
+  /// Factors on the command while the localization is uncertain or lost (it slows down rather
+  /// than drive on a belief it cannot trust).
+  localization::SpeedScales speed_scales;
+  double speed_scale_rate = 1.0;  ///< 1/s: the fastest change of that factor
 };
 
 /// Runs the loop until the goal, a failure, or a stop request. Not copyable.

@@ -26,12 +26,13 @@ namespace p3dx::daemon {
 std::int64_t toUtime(double t_s);
 
 /// One cycle's state. `truth` (the simulator's true pose) and `estimate` (the localization's
-/// latest snapshot) may be null: the message then says it has none.
+/// latest snapshot) may be null: the message then says it has none. `speed_scale`: the factor
+/// the loop applied to the command for the estimate's confidence.
 p3dx::state_t makeState(double now_s, const robot::RobotState& state,
                         const geometry::Pose2& odom_world, const geometry::Pose2& pose,
                         const geometry::Pose2* truth,
                         const localization::LocalizationSnapshot* estimate,
-                        const control::TrackOutput& out);
+                        const control::TrackOutput& out, double speed_scale);
 
 /// One cycle's sonar readings (stamps -1 for never) and the reaction levels.
 p3dx::sonar_t makeSonar(double now_s, const robot::RobotState& state,

@@ -12,6 +12,9 @@
 namespace p3dx::control {
 struct TrackOutput;
 }
+namespace p3dx::localization {
+struct Health;
+}
 
 namespace p3dx::daemon {
 
@@ -58,6 +61,16 @@ struct RunSummary {
   double distance_m = 0.0;               ///< driven (odometry)
   double progress = 0.0;                 ///< fraction of the reference's arc length covered
   std::string localization = "odometry";
+  /// The estimate's health (localization mcl; docs/localization.md, "Health and recovery"):
+  /// its confidence at the end, the loop time spent uncertain and lost, the distance driven
+  /// meanwhile, the lowest w_fast / w_slow, recovery particles injected, resets.
+  std::string confidence = "localized";
+  double uncertain_s = 0.0;
+  double lost_s = 0.0;
+  double not_localized_m = 0.0;
+  double min_likelihood_ratio = 1.0;
+  std::uint64_t recovery_particles = 0;
+  std::uint64_t localization_resets = 0;
   std::string driver = "sim";
   std::uint64_t telemetry_dropped = 0;
   std::string record_error;  ///< why the --record log could not be written (empty: written)
@@ -84,8 +97,12 @@ class RunFigures {
   /// One tracked cycle: the tracker's output, the controller's pose, the true pose (or null).
   void addCycle(const control::TrackOutput& out, const geometry::Pose2& pose,
                 const geometry::Pose2* truth);
+  /// One cycle's localization health, `dt` s long (the loop period): the time and the distance
+  /// driven (the last addOdometry step) while uncertain or lost, the lowest ratio, the last
+  /// counters.
+  void addHealth(const localization::Health& health, double dt);
   /// Writes distance_m, the sonar cycles, the cross-track figures and (`with_truth`) the
-  /// estimate figures into `summary`.
+  /// estimate figures into `summary`; with health added, the localization health figures.
   void fill(RunSummary& summary, bool with_truth) const;
 
  private:
@@ -94,6 +111,11 @@ class RunFigures {
   bool have_odom_ = false;
   geometry::Pose2 last_odom_;
   double distance_m_ = 0.0;
+  double last_step_m_ = 0.0;
+  bool have_health_ = false;
+  int confidence_ = 0;  // localization::Confidence of the last cycle
+  double uncertain_s_ = 0.0, lost_s_ = 0.0, not_localized_m_ = 0.0, min_ratio_ = 1.0;
+  std::uint64_t recovery_particles_ = 0, resets_ = 0;
   std::uint64_t sonar_level1_cycles_ = 0;
   std::uint64_t sonar_level2_cycles_ = 0;
   double ct_sq_ = 0.0, ct_max_ = 0.0;

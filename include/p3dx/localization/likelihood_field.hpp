@@ -98,6 +98,17 @@ class LikelihoodField {
   /// about as near as its nearest reflector (precondition: idx valid).
   bool nearestIsUnknown(int idx) const { return nearest_unknown_[static_cast<std::size_t>(idx)]; }
 
+  /// Row-major indices of the free cells whose distance() to every reflector is at least
+  /// `clearance` m: where a robot's centre can be (global localization, recovery particles).
+  std::vector<std::int32_t> freeCells(double clearance) const;
+  /// World position (x, y) of the centre of cell `idx` (precondition: idx valid).
+  void cellCenter(int idx, double& x, double& y) const {
+    const double u = (idx % width_ + 0.5) * resolution_;
+    const double v = (height_ - idx / width_ - 0.5) * resolution_;
+    x = origin_x_ + cos_ * u - sin_ * v;
+    y = origin_y_ + sin_ * u + cos_ * v;
+  }
+
   /// Row-major index of the cell holding (x, y) (row 0 at the top, as OccupancyGrid), or -1
   /// outside the map.
   int cellIndex(double x, double y) const {

@@ -37,6 +37,7 @@ struct LocalizationSnapshot {
   geometry::Pose2 correction;  ///< world <- odom
   geometry::Pose2 estimate;    ///< world pose at stamp_s
   Spread spread;
+  Health health;
   double stamp_s = -1.0;     ///< stamp of the input it was computed from; < 0: none yet
   std::uint64_t inputs = 0;  ///< inputs processed
   std::uint64_t filter_updates = 0;
@@ -61,6 +62,15 @@ class LocalizationRunner {
   /// Hands the latest robot input over. Synchronous: updates the localizer now. Threaded:
   /// overwrites the mailbox and wakes the worker; never blocks on the filter.
   void push(const LocalizationInput& input);
+  /// Asks for Localizer::resetTo(robot_world, std) (`set_pose` with a pose). Thread-safe: the
+  /// reset is applied on the localizer's thread before its next update (synchronous mode: at
+  /// the next push()), so it never races an update; a later request replaces one not yet
+  /// applied. Returns false (and asks nothing) for an invalid pose or std (validReset()).
+  bool requestResetTo(const geometry::Pose2& robot_world, double std_x, double std_y,
+                      double std_theta);
+  /// Asks for Localizer::resetGlobal() (`set_pose` without a pose: global localization), as
+  /// requestResetTo(). Whether the localizer could is seen in latest().health.resets.
+  void requestResetGlobal();
   /// The latest snapshot (copy); never blocks on the filter.
   LocalizationSnapshot latest() const;
   /// compose(latest().correction, odom): the world pose for a newer odometry pose.
@@ -71,8 +81,16 @@ class LocalizationRunner {
   const Localizer& localizer() const { return *localizer_; }
 
  private:
+  // A reset asked for and not yet applied.
+  struct ResetRequest {
+    enum class Kind { kNone, kPose, kGlobal } kind = Kind::kNone;
+    geometry::Pose2 pose;
+    double std_x = 0.0, std_y = 0.0, std_theta = 0.0;
+  };
   void run();
   void publish(const LocalizationInput& input, std::uint64_t dropped);
+  // Applies a pending reset (on the thread that updates the localizer).
+  void applyReset();
 
   std::unique_ptr<Localizer> localizer_;
   RunMode mode_;
@@ -85,6 +103,7 @@ class LocalizationRunner {
   LocalizationInput mailbox_;
   bool mailbox_full_ = false;
   bool stop_requested_ = false;
+  ResetRequest reset_;  // guarded by mailbox_mutex_
   std::uint64_t dropped_ = 0;
 
   std::thread worker_;

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "p3dx/geometry/pose2.hpp"
+#include "p3dx/localization/health.hpp"
 #include "p3dx/robot/robot_interface.hpp"
 
 namespace p3dx::localization {
@@ -45,6 +46,16 @@ class Localizer {
   virtual geometry::Pose2 correction() const = 0;
   /// Spread of the estimate.
   virtual Spread spread() const = 0;
+  /// The estimate's health (OdometryOnly: always localized, it cannot know better).
+  virtual Health health() const = 0;
+  /// Re-initialises the belief around a world pose of the robot now (at the last odometry
+  /// pose), with standard deviations std_x, std_y (m) and std_theta (rad), all >= 0. Returns
+  /// false (and changes nothing) for a non-finite pose or a negative or non-finite std.
+  virtual bool resetTo(const geometry::Pose2& robot_world, double std_x, double std_y,
+                       double std_theta) = 0;
+  /// Global localization: forgets the belief and spreads it over the map's free space; false
+  /// when the localizer cannot (OdometryOnly).
+  virtual bool resetGlobal() = 0;
   /// Number of measurement updates done (0 for OdometryOnly).
   virtual std::uint64_t filterUpdates() const = 0;
   /// "odometry" or "mcl".

@@ -17,12 +17,18 @@ class OdometryOnly final : public Localizer {
   geometry::Pose2 estimate() const override { return geometry::compose(initial_, odom_); }
   geometry::Pose2 correction() const override { return initial_; }
   Spread spread() const override { return {}; }
+  Health health() const override { return health_; }
+  /// The correction becomes the one that puts the robot at `robot_world` now (stds ignored).
+  bool resetTo(const geometry::Pose2& robot_world, double std_x, double std_y,
+               double std_theta) override;
+  bool resetGlobal() override { return false; }
   std::uint64_t filterUpdates() const override { return 0; }
   std::string name() const override { return "odometry"; }
 
  private:
   geometry::Pose2 initial_;
   geometry::Pose2 odom_;
+  Health health_;
 };
 
 }  // namespace p3dx::localization

@@ -80,6 +80,49 @@ struct McLParams {
   /// Resample when n_eff < resample_threshold * particle count.
   double resample_threshold = 0.5;
 
+  // Health and recovery (docs/localization.md, "Health and recovery").
+  /// Augmented MCL (Thrun, Burgard, Fox 2005, table 8.3; ROS AMCL recovery_alpha_slow /
+  /// recovery_alpha_fast): slow and fast exponential averages of the beam likelihood; when
+  /// w_fast falls below recovery_ratio * w_slow the set is resampled and a fraction
+  /// max(0, 1 - w_fast / (recovery_ratio * w_slow)) of it replaced by recovery particles.
+  /// 0 < alpha_slow < alpha_fast <= 1; both 0: no recovery (the default, as in AMCL; health()
+  /// still follows the averages, with 0.001 and 0.1).
+  double recovery_alpha_slow = 0.0;
+  double recovery_alpha_fast = 0.0;
+  /// (0, 1]; 1 is AMCL's rule. On the scan-built maps w_fast / w_slow dips to 0.64 in runs that
+  /// go well: AMCL's rule would then replace a third of a good set.
+  double recovery_ratio = 0.5;
+  /// While lost (the confidence of the previous update) at least this fraction of the set is
+  /// replaced at every update (global localization converges through it).
+  double lost_injection = 0.1;
+  /// Each recovery particle is the most likely of this many random free poses against the
+  /// update's readings (sensor resetting, Lenser and Veloso 2000); 1: uniform (AMCL).
+  int recovery_candidates = 8;
+  /// Weight of a recovery particle relative to a resampled one: it must explain the readings
+  /// that much better, over the next updates, than the belief it joins before it counts
+  /// (a cheap stand-in for the prior density of mixture MCL, Thrun, Fox, Burgard, Dellaert 2001).
+  double recovery_weight = 0.1;
+  /// Recovery particles are drawn near the estimate (position N(estimate, recovery_local_std),
+  /// heading N(estimate, recovery_local_std_theta)) with this probability, else anywhere in the
+  /// free space: a robot pushed or carried a few metres is found sooner nearby, one carried
+  /// anywhere only by the global draws.
+  double recovery_local_fraction = 0.5;
+  double recovery_local_std = 3.0;                                 ///< m
+  double recovery_local_std_theta = 45.0 * geometry::kPi / 180.0;  ///< rad
+  /// m: recovery and global particles lie in free cells at least this far from a reflector.
+  double recovery_clearance = 0.2;
+  /// Particles of resetGlobal(), spread over the free space (>= num_particles; the set shrinks
+  /// back to num_particles at the first resampling that finds the filter localized).
+  int global_particles = 2000;
+  /// m: the estimate is the weighted mean of the particles within this of the set's heaviest
+  /// place (mean shift from the heaviest particle and from the last estimate, the heavier
+  /// cluster wins), so that scattered recovery particles do not pull it across the map.
+  double cluster_radius = 1.0;
+  /// The estimate moves to another cluster only when it holds this many times the weight of
+  /// the cluster around the last estimate (>= 1; hysteresis against flicker between places).
+  double cluster_switch = 2.0;
+  ConfidenceParams confidence;  ///< where uncertain and lost start
+
   // KLD-sampling (Fox 2003) of the particle count at each resampling (AMCL pf_err, pf_z).
   bool kld = false;
   int min_particles = 200;
@@ -115,6 +158,14 @@ class ParticleFilter final : public Localizer {
   geometry::Pose2 estimate() const override { return geometry::compose(correction_, odom_); }
   geometry::Pose2 correction() const override { return correction_; }
   Spread spread() const override { return spread_; }
+  Health health() const override { return health_; }
+  /// reset() for a valid request (validReset()).
+  bool resetTo(const geometry::Pose2& robot_world, double std_x, double std_y,
+               double std_theta) override;
+  /// Spreads global_particles uniformly over the free space (recovery_clearance from any
+  /// reflector, any heading); the confidence becomes lost until the set converges. False when
+  /// the map has no such free cell.
+  bool resetGlobal() override;
   std::uint64_t filterUpdates() const override { return filter_updates_; }
   std::string name() const override { return "mcl"; }
 
@@ -162,8 +213,15 @@ class ParticleFilter final : public Localizer {
   double pointsLogLikelihood(const geometry::Pose2& pose,
                              const std::vector<RayPoint>& points) const;
   void weigh();
-  void resample();
+  void updateTrend();
+  double recoveryFraction() const;
+  void resample(double recovery_fraction);
+  geometry::Pose2 randomFreePose();
+  geometry::Pose2 candidatePose();
+  geometry::Pose2 recoveryPose();
   void computeEstimate();
+  // Weighted mean (x, y) and weight of the particles within cluster_radius of (cx, cy).
+  double clusterAround(double& cx, double& cy) const;
 
   McLParams params_;
   LikelihoodField field_;
@@ -198,6 +256,9 @@ class ParticleFilter final : public Localizer {
   geometry::Pose2 correction_;
   geometry::Pose2 estimate_at_update_;
   Spread spread_;
+  Health health_;
+  std::vector<std::int32_t> free_cells_;  // candidate cells of recovery and global particles
+  std::size_t capacity_ = 0;              // the most particles the set can hold
   std::uint64_t filter_updates_ = 0;
   std::uint64_t resamplings_ = 0;
   std::size_t beam_cursor_ = 0;  // rotates the subsampled beams

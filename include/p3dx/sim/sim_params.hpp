@@ -13,6 +13,14 @@
 
 namespace p3dx::sim {
 
+/// The kidnapped robot (a test of global relocalization): at `at_s` after power-up the robot is
+/// lifted and put down at `to` (world), at rest. The wheels do not turn: the odometry does not
+/// see it, only the sonars do. `at_s` < 0: never.
+struct Kidnap {
+  double at_s = -1.0;  ///< s after power-up
+  geometry::Pose2 to;  ///< world pose it is put down at; its footprint must be clear
+};
+
 /// Everything the simulated robot and its world are made of. SI units.
 struct SimParams {
   std::uint64_t seed = 1;  ///< seeds every random source (odometry noise, sonar noise)
@@ -28,6 +36,7 @@ struct SimParams {
   std::vector<DiscObstacle> discs;               ///< static discs not in the map
   std::vector<Person> people;                    ///< people walking along segments
   bool unknown_is_obstacle = true;               ///< unknown map cells stop rays and collide
+  Kidnap kidnap;                                 ///< none by default
   double step = 0.01;                            ///< s, internal physics step (<= 0.01)
   double odometry_period = robot::kCyclePeriod;  ///< s between odometry samples (robot cycle)
   double clearance_cap = 2.0;  ///< m; clearances beyond this are reported as the cap

@@ -121,6 +121,7 @@ class SimRobot {
   int collisions_ = 0;
   int collisions_moving_ = 0;
   bool in_contact_ = false;
+  bool kidnapped_ = false;     // the kidnapping has happened
   bool event_moving_ = false;  // the current contact event counted as moving already
   double clearance_ = 0.0;     // at true_pose_ (capped at max(min_clearance_, kContactDistance))
   ContactFlags flags_now_;     // latched since the last odometry sample
