@@ -292,8 +292,11 @@ class LoopRun {
 }  // namespace
 
 void requestPoseReset(localization::LocalizationRunner& localization, const PoseReset& reset) {
-  (void)localization;
-  (void)reset;  // STUB until the runner's reset lands
+  if (reset.global) {
+    localization.requestResetGlobal();
+  } else {
+    localization.requestResetTo(reset.pose, reset.std_xy, reset.std_xy, reset.std_theta);
+  }
 }
 
 ControlLoop::ControlLoop(const LoopWiring& wiring, const control::TrackerParams& tracker,

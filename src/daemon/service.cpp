@@ -421,7 +421,7 @@ ServiceResult Service::run(const Mission* first) {
         if (w_.truth != nullptr) truth = w_.truth->truePose();
         w_.telemetry->offer(makeState(wake, state, odom_world, pose,
                                       w_.truth != nullptr ? &truth : nullptr,
-                                      w_.localization != nullptr ? &snapshot : nullptr, out));
+                                      w_.localization != nullptr ? &snapshot : nullptr, out, 1.0));
         w_.telemetry->offer(makeSonar(wake, state, out));
       }
       // A plan finished: go, or say why not.

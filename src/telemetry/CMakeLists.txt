@@ -37,6 +37,11 @@ add_dependencies(p3dx_lcmtypes p3dx_lcmtypes_cpp)
 install(TARGETS p3dx_lcmtypes EXPORT p3dxTargets)
 install(FILES ${_lcm_hpps} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/p3dx)
 install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/p3dx/lcmtypes)
+# LCM's lcm_coretypes.h (1.3.1, Debian 12) decodes a double by storing through an int64_t* into
+# it; under -O2's strict aliasing GCC 12 may drop those stores where the decoder is inlined
+# (seen: every double of a decoded state_t read 0 in a test, its flags and utime right). Every
+# user of the generated types gets the one flag that makes that code well-defined for GCC.
+target_compile_options(p3dx_lcmtypes INTERFACE -fno-strict-aliasing)
 
 # The Java jar for lcm-spy (scripts/lcm-spy), when a JDK and Debian's lcm.jar are present.
 option(P3DX_LCM_JAVA "Build the Java jar of the LCM types for lcm-spy when a JDK is present" ON)
