@@ -37,11 +37,12 @@ std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference
   return out;
 }
 
-void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt) {
+void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt,
+                 double min_turn) {
   if (reference.empty() || !(omega > 0.0) || !(dt > 0.0)) return;
   const trajectory::Sample first = reference.front();
   const double turn = geometry::wrapAngle(first.theta - heading);
-  if (std::abs(turn) < 0.05) return;
+  if (std::abs(turn) < min_turn) return;
   const int n = std::max(2, static_cast<int>(std::ceil(std::abs(turn) / (omega * dt))));
   trajectory::Trajectory out;
   out.reserve(reference.size() + n);
@@ -146,7 +147,7 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
       return out;
     }
     out.reference = std::move(plan.trajectory);
-    prependTurn(out.reference, req.start.theta, options_.max_omega, options_.dt);
+    prependTurn(out.reference, req.start.theta, options_.max_omega, options_.dt, req.min_turn);
     out.ok = out.reference.size() >= 2;
     if (!out.ok) out.error = "the new reference is too short";
   } catch (const std::exception& e) {

@@ -53,7 +53,11 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
   } else if (phase_ == TrackPhase::kTracking) {
     desired = track(pose, reaction, out);
   }
-  if (phase_ != TrackPhase::kDone) desired.omega += out.sonar_adjust;
+  // Not while turning on the spot: the turn ends within pivot_tolerance of its heading, and a
+  // turn-away near an obstacle kept it swinging round that heading for ever.
+  if (phase_ == TrackPhase::kTracking || phase_ == TrackPhase::kRegulating) {
+    desired.omega += out.sonar_adjust;
+  }
 
   // (7) Limits on v, omega and their rates of change.
   out.command = phase_ == TrackPhase::kDone

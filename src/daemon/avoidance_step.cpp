@@ -1,6 +1,7 @@
 #include "p3dx/daemon/avoidance_step.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -22,7 +23,61 @@ double cellRadius(const avoidance::LocalLayerParams& layer) {
   return 0.75 * layer.resolution;
 }
 
+// Something ahead comes closer faster than this beyond the robot's own speed, within this
+// travel, over the last window of cycles (AvoidanceStep::closing_): someone coming head-on.
+constexpr double kClosingSpeed = 0.25;  // m/s
+constexpr double kClosingRange = 3.0;   // m of travel
+// Early detours are tried at most this often.
+constexpr double kEarlyDetourPause = 3.0;  // s
+// A detour that got the robot nowhere (held again within this distance, m) is not tried again
+// there: the wait goes on to a replan.
+constexpr double kDetourAgain = 0.5;
+// Stepping aside for someone coming head-on: to this far ahead on the reference, this far to
+// its side (m).
+constexpr double kAsideAhead = 1.0;
+constexpr double kAsideOffset = 0.45;
+
 }  // namespace
+
+bool AvoidanceStep::closingIn(const geometry::Pose2& pose, double now_s, double v) {
+  // Over the last kClosingWindow s: how much the travel left to the nearest return shrank
+  // beyond what the robot drove. The returns move only when a sonar fires again, so a
+  // cycle-to-cycle rate would be zero most cycles.
+  const double dt = last_closing_s_ < 0.0 ? 0.0 : now_s - last_closing_s_;
+  last_closing_s_ = now_s;
+  driven_ += std::max(0.0, v) * dt;
+  const double travel = out_.guard.travel_to_contact;
+  if (travel > kClosingRange) {
+    closing_count_ = 0;
+    return false;
+  }
+  closing_[closing_next_] = {now_s, travel, driven_};
+  closing_next_ = (closing_next_ + 1) % closing_.size();
+  closing_count_ = std::min(closing_count_ + 1, closing_.size());
+  if (closing_count_ < closing_.size()) return false;
+  const ClosingSample& old = closing_[closing_next_];  // the oldest of the window
+  const double span = now_s - old.t;
+  if (span <= 0.0) return false;
+  const double closing = ((old.travel - travel) - (driven_ - old.driven)) / span;
+  return closing > kClosingSpeed && layerAhead(pose, now_s, travel + 0.5);
+}
+
+bool AvoidanceStep::layerAhead(const geometry::Pose2& pose, double now_s, double range) const {
+  // A wall coming into the arc as the robot turns also shortens the travel: only what the map
+  // does not explain (the layer's cells) in the strip ahead counts.
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  const double step = params_.layer.resolution;
+  const double half = 0.5 * params_.monitor.footprint.width + 0.2;
+  for (double d = params_.monitor.footprint.front; d <= range; d += step) {
+    for (double y = -half; y <= half + 1e-9; y += step) {
+      if (guard_.layer().occupied({pose.x + c * d - s * y, pose.y + s * d + c * y}, now_s)) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
 
 AvoidanceStep::AvoidanceStep(const avoidance::AvoidanceParams& params,
                              const map::OccupancyGrid& grid, AvoidancePlanning planning,
@@ -61,6 +116,8 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
   job.request.start = pose;
   job.request.keep_obstacles = !detour;
   job.request.stamp_s = now_s;
+  // A turn the tracker would drive through is not a turn on the spot (it would stop on it).
+  job.request.min_turn = 1.5 * planning_.tracker.pivot_min_angle + 0.01;
   job.request.obstacle_radius = cellRadius(params_.layer);
   guard_.layer().occupiedCells(now_s, cells_);
   job.request.obstacles = cells_;
@@ -76,6 +133,32 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
   return job;
 }
 
+AvoidanceStep::Job AvoidanceStep::makeStepAside(const geometry::Pose2& pose,
+                                                const control::TrackOutput& track, double now_s) {
+  // Someone coming head-on walks on: plan past a point kAsideAhead ahead and kAsideOffset to
+  // the side the layer holds less on (the map alone, their cells left out: they will have
+  // moved), and let the stop zone hold the robot there until they have passed.
+  Job job = makeJob(pose, track, now_s, true);
+  job.request.obstacles.clear();
+  job.aside = true;
+  const double c = std::cos(track.ref.theta);
+  const double s = std::sin(track.ref.theta);
+  const auto ahead = [&](double d, double y) {
+    return Eigen::Vector2d(track.ref.x + c * d - s * y, track.ref.y + s * d + c * y);
+  };
+  int left = 0, right = 0;
+  for (double d = 0.5; d <= kClosingRange; d += params_.layer.resolution) {
+    for (double y = 0.05; y <= 0.6; y += params_.layer.resolution) {
+      left += guard_.layer().occupied(ahead(d, y), now_s) ? 1 : 0;
+      right += guard_.layer().occupied(ahead(d, -y), now_s) ? 1 : 0;
+    }
+  }
+  const double side = left > right ? -1.0 : 1.0;
+  job.request.waypoints.insert(job.request.waypoints.begin(),
+                               ahead(kAsideAhead, side * kAsideOffset));
+  return job;
+}
+
 AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   Result r;
   r.detour = job.detour;
@@ -83,6 +166,11 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   if (!r.result.ok) return r;
   const trajectory::Trajectory& ref = r.result.reference;
   const double length = ref.back().s - ref.front().s;
+  if (job.aside && r.result.dropped > 0) {  // the point aside is not free: no room there
+    r.result.ok = false;
+    r.result.error = "no room to step aside";
+    return r;
+  }
   if (job.detour && length > job.max_length) {
     r.result.ok = false;
     r.result.error = "no local detour (the way round is " + std::to_string(length) + " m)";
@@ -149,6 +237,7 @@ void AvoidanceStep::adopt(std::unique_ptr<AvoidancePlan> plan) {
   waypoints_ = p.waypoints;
   waypoint_samples_ = p.waypoint_samples;
   (p.detour ? detours_ : replans_) += 1;
+  if (p.detour) last_detour_at_ = {p.reference.front().x, p.reference.front().y};
   guard_.resetWait();
   held_since_ = -1.0;
   detour_tried_ = false;
@@ -167,10 +256,14 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     return out_;
   }
   const bool held = g == avoidance::GuardMode::kWaiting || g == avoidance::GuardMode::kReplanDue;
+  const bool approaching = closingIn(pose, now_s, state.v);
   if (!held && !planning_now_) {
     held_since_ = -1.0;
     detour_tried_ = false;
-    return out_;
+    // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.
+    if (!approaching || now_s < next_early_detour_) return out_;
+    next_early_detour_ = now_s + kEarlyDetourPause;
+    submit(makeStepAside(pose, track, now_s));
   }
   if (held && held_since_ < 0.0) held_since_ = now_s;
   if (!planning_now_) {
@@ -183,7 +276,9 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
         return out_;
       }
       submit(makeJob(pose, track, now_s, false));
-    } else if (!detour_tried_ && now_s - held_since_ >= params_.detour_after) {
+    } else if (!detour_tried_ && now_s - held_since_ >= params_.detour_after &&
+               std::hypot(pose.x - last_detour_at_.x(), pose.y - last_detour_at_.y()) >
+                   kDetourAgain) {
       detour_tried_ = true;
       submit(makeJob(pose, track, now_s, true));
     }

@@ -33,7 +33,8 @@ struct ReplanRequest {
   /// true: the obstacles stay in the planner's map for every later plan (a shut corridor stays
   /// shut); false: they count for this plan only (a detour round what may move).
   bool keep_obstacles = true;
-  double stamp_s = 0.0;  ///< when (s, the loop clock): kept obstacles expire after `memory_s`
+  double stamp_s = 0.0;    ///< when (s, the loop clock): kept obstacles expire after `memory_s`
+  double min_turn = 0.05;  ///< rad: a smaller turn from start.theta is not prepended
 };
 
 /// The new plan.
@@ -53,8 +54,10 @@ std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference
 
 /// Prepends to `reference` a turn on the spot at its first sample from `heading` (rad) to the
 /// first sample's heading, sampled every `dt` s at `omega` rad/s; later samples are shifted in
-/// time. Nothing happens for a turn below 0.05 rad.
-void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt);
+/// time. Nothing happens for a turn below `min_turn` rad (the tracker drives through a turn
+/// smaller than its pivot_min_angle, but would stop on a short run of turn samples).
+void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt,
+                 double min_turn = 0.05);
 
 /// The planner with its own copy of the map.
 class Replanner {

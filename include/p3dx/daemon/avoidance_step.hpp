@@ -4,6 +4,9 @@
 ///
 /// - the avoidance::Guard (the stop zone on the sonar returns, the local obstacle layer,
 ///   waiting, bumps) over the static map;
+/// - something ahead closing in faster than the robot drives (someone coming head-on): a
+///   detour through a point 0.45 m to the freer side, where the stop zone holds the robot
+///   while they pass;
 /// - held for `detour_after`: a local detour, planned round what the layer holds (for this plan
 ///   only, with the robot's radius but not the planner's margin) back to the rest of the
 ///   mission, taken when it adds at most `detour_max_extra` m;
@@ -18,6 +21,7 @@
 /// step() is real-time safe apart from asking for a plan (the request's copy of the layer's
 /// cells). Not thread-safe: the loop thread owns it.
 
+#include <array>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -114,6 +118,7 @@ class AvoidanceStep {
   struct Job {
     avoidance::ReplanRequest request;
     bool detour = false;
+    bool aside = false;       // stepping aside for someone coming head-on
     double max_length = 0.0;  // m: a longer detour is refused
     std::int64_t utime = 0;
   };
@@ -127,6 +132,9 @@ class AvoidanceStep {
   bool poll(Result& out);
   void workerLoop();
   void adopt(std::unique_ptr<AvoidancePlan> plan);
+  Job makeStepAside(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
+  bool closingIn(const geometry::Pose2& pose, double now_s, double v);
+  bool layerAhead(const geometry::Pose2& pose, double now_s, double range) const;
   Job makeJob(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s,
               bool detour);
 
@@ -146,7 +154,18 @@ class AvoidanceStep {
   std::vector<std::unique_ptr<AvoidancePlan>> plans_;
   std::vector<Eigen::Vector2d> cells_;  // scratch: the layer's marked cells
   double held_since_ = -1.0;
-  bool detour_tried_ = false;  // in this hold
+  // The stop zone's travel to contact and the distance driven, over the last cycles.
+  struct ClosingSample {
+    double t = 0.0, travel = 0.0, driven = 0.0;
+  };
+  std::array<ClosingSample, 6> closing_{};
+  std::size_t closing_next_ = 0;
+  std::size_t closing_count_ = 0;
+  double last_closing_s_ = -1.0;
+  double driven_ = 0.0;
+  double next_early_detour_ = -1.0;
+  Eigen::Vector2d last_detour_at_{1e9, 1e9};  // where the last detour started
+  bool detour_tried_ = false;                 // in this hold
   bool planning_now_ = false;
   std::uint64_t replans_ = 0;
   std::uint64_t detours_ = 0;
