@@ -36,6 +36,15 @@ bool Guard::rearClear(const geometry::Pose2& pose, double now_s) const {
   return true;
 }
 
+void Guard::recentReturns(const geometry::Pose2& pose, std::vector<Eigen::Vector2d>& out) const {
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  for (std::size_t i = 0; i < n_points_; ++i) {
+    const Eigen::Vector2d& p = robot_points_[i];
+    out.emplace_back(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
+  }
+}
+
 GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& state, double now_s,
                         const robot::VelocityCommand& desired) {
   GuardOutput out;
@@ -76,6 +85,8 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
       robot_points_[n++] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
     }
   }
+
+  n_points_ = n;
 
   // 4. Bumps: stop, back off if the rear is clear, mark, go on.
   const bool bumped = state.bumped || state.stalled;

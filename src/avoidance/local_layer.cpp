@@ -137,6 +137,13 @@ bool LocalLayer::occupied(const Eigen::Vector2d& p, double now_s) const {
   return marked(cells_[static_cast<std::size_t>(r) * n_ + c], now_s);
 }
 
+bool LocalLayer::fresh(const Eigen::Vector2d& p, double now_s) const {
+  int c, r;
+  if (!cellOf(p, c, r)) return false;
+  const Cell& cell = cells_[static_cast<std::size_t>(r) * n_ + c];
+  return marked(cell, now_s) && cell.last_hit - cell.first_hit < params_.static_time;
+}
+
 void LocalLayer::occupiedCells(double now_s, std::vector<Eigen::Vector2d>& out) const {
   out.clear();
   const double res = params_.resolution;

@@ -25,8 +25,8 @@ double cellRadius(const avoidance::LocalLayerParams& layer) {
 
 // Something ahead comes closer faster than this beyond the robot's own speed, within this
 // travel, over the last window of cycles (AvoidanceStep::closing_): someone coming head-on.
-constexpr double kClosingSpeed = 0.25;  // m/s
-constexpr double kClosingRange = 3.0;   // m of travel
+constexpr double kClosingSpeed = 0.4;  // m/s
+constexpr double kClosingRange = 3.0;  // m of travel
 // Early detours are tried at most this often.
 constexpr double kEarlyDetourPause = 3.0;  // s
 // A detour that got the robot nowhere (held again within this distance, m) is not tried again
@@ -63,20 +63,24 @@ bool AvoidanceStep::closingIn(const geometry::Pose2& pose, double now_s, double 
 }
 
 bool AvoidanceStep::layerAhead(const geometry::Pose2& pose, double now_s, double range) const {
-  // A wall coming into the arc as the robot turns also shortens the travel: only what the map
-  // does not explain (the layer's cells) in the strip ahead counts.
+  // A wall coming into the arc as the robot turns also shortens the travel, and so does a box
+  // a sonar sees better as the robot comes closer: only cells the map does not explain and that
+  // were seen briefly (fresh: someone walking) count, and none may have stayed (static: a
+  // bench, a box) in the strip ahead.
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
   const double step = params_.layer.resolution;
   const double half = 0.5 * params_.monitor.footprint.width + 0.2;
+  bool fresh = false;
   for (double d = params_.monitor.footprint.front; d <= range; d += step) {
     for (double y = -half; y <= half + 1e-9; y += step) {
-      if (guard_.layer().occupied({pose.x + c * d - s * y, pose.y + s * d + c * y}, now_s)) {
-        return true;
-      }
+      const Eigen::Vector2d p(pose.x + c * d - s * y, pose.y + s * d + c * y);
+      if (!guard_.layer().occupied(p, now_s)) continue;
+      if (!guard_.layer().fresh(p, now_s)) return false;
+      fresh = true;
     }
   }
-  return false;
+  return fresh;
 }
 
 AvoidanceStep::AvoidanceStep(const avoidance::AvoidanceParams& params,
@@ -120,6 +124,7 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
   job.request.min_turn = 1.5 * planning_.tracker.pivot_min_angle + 0.01;
   job.request.obstacle_radius = cellRadius(params_.layer);
   guard_.layer().occupiedCells(now_s, cells_);
+  guard_.recentReturns(pose, cells_);  // also what the map seems to explain
   job.request.obstacles = cells_;
   // The waypoints still ahead of the nearest sample (the goal always).
   for (std::size_t i = 0; i < waypoints_.size(); ++i) {
@@ -136,11 +141,16 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
 AvoidanceStep::Job AvoidanceStep::makeStepAside(const geometry::Pose2& pose,
                                                 const control::TrackOutput& track, double now_s) {
   // Someone coming head-on walks on: plan past a point kAsideAhead ahead and kAsideOffset to
-  // the side the layer holds less on (the map alone, their cells left out: they will have
-  // moved), and let the stop zone hold the robot there until they have passed.
+  // the side the layer holds less on (their cells left out: they will have moved), and let the
+  // stop zone hold the robot there until they have passed.
   Job job = makeJob(pose, track, now_s, true);
-  job.request.obstacles.clear();
   job.aside = true;
+  // What stays (a box, a bench: static cells) still counts; who walks will have moved on.
+  job.request.obstacles.clear();
+  guard_.layer().occupiedCells(now_s, cells_);
+  for (const Eigen::Vector2d& p : cells_) {
+    if (!guard_.layer().fresh(p, now_s)) job.request.obstacles.push_back(p);
+  }
   const double c = std::cos(track.ref.theta);
   const double s = std::sin(track.ref.theta);
   const auto ahead = [&](double d, double y) {
@@ -179,6 +189,8 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   auto plan = std::make_unique<AvoidancePlan>();
   plan->reference = std::move(r.result.reference);
   plan->waypoints = r.result.waypoints;
+  // The point aside is not part of the mission: later plans go to the mission's waypoints.
+  if (job.aside && plan->waypoints.size() > 2) plan->waypoints.erase(plan->waypoints.begin() + 1);
   plan->waypoint_samples = avoidance::waypointSamples(plan->reference, plan->waypoints);
   plan->detour = job.detour;
   try {

@@ -71,7 +71,11 @@ TEST(Replanner, DetourObstaclesAreNotKeptAndKeptOnesExpire) {
   int c, row;
   ASSERT_TRUE(replanner.grid().worldToCell({20.2, 19.5}, c, row));
   req.keep_obstacles = false;
-  ASSERT_TRUE(replanner.plan(req).ok);
+  const ReplanResult detour = replanner.plan(req);
+  ASSERT_TRUE(detour.ok) << detour.error;
+  for (const auto& smp : detour.reference) {
+    ASSERT_FALSE(smp.y > 18.5 && smp.x > 19.7 && smp.x < 20.3) << "through the box at " << smp.t;
+  }
   EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kFree) << "a detour's obstacle kept";
   req.keep_obstacles = true;
   req.stamp_s = 100.0;

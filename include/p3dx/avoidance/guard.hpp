@@ -78,6 +78,11 @@ class Guard {
   /// The loop has replanned (or decided not to): the wait starts again.
   void resetWait() { held_since_ = -1.0; }
 
+  /// The sonar returns the last step() handed to the stop zone, in the world frame at `pose`
+  /// (appended to `out`). Unlike the layer they include echoes the map explains: a box against
+  /// a wall is there up to the wall.
+  void recentReturns(const geometry::Pose2& pose, std::vector<Eigen::Vector2d>& out) const;
+
   const LocalLayer& layer() const { return layer_; }
   LocalLayer& layer() { return layer_; }
   const AvoidanceParams& params() const { return params_; }
@@ -98,6 +103,7 @@ class Guard {
   std::array<bool, robot::kNumFrontSonars> has_return_{};
   std::array<double, robot::kNumFrontSonars> return_stamp_{};
   std::array<Eigen::Vector2d, robot::kNumFrontSonars * kPointsPerSonar> robot_points_{};
+  std::size_t n_points_ = 0;  // of robot_points_, the last step
   double held_since_ = -1.0;
   double last_now_ = -1.0;
   double waited_s_ = 0.0;

@@ -55,6 +55,9 @@ class LocalLayer {
   void markStatic(const Eigen::Vector2d& p, double stamp_s);
   /// True when the cell holding `p` is marked at time now_s.
   bool occupied(const Eigen::Vector2d& p, double now_s) const;
+  /// True when the cell holding `p` is marked at now_s and its hits do not yet span
+  /// static_time: something seen only briefly there (what moves, or what was just seen).
+  bool fresh(const Eigen::Vector2d& p, double now_s) const;
   /// Centres of the cells marked at now_s, appended to `out` (cleared first).
   void occupiedCells(double now_s, std::vector<Eigen::Vector2d>& out) const;
   /// Forgets everything.

@@ -158,7 +158,7 @@ class AvoidanceStep {
   struct ClosingSample {
     double t = 0.0, travel = 0.0, driven = 0.0;
   };
-  std::array<ClosingSample, 6> closing_{};
+  std::array<ClosingSample, 8> closing_{};
   std::size_t closing_next_ = 0;
   std::size_t closing_count_ = 0;
   double last_closing_s_ = -1.0;
