@@ -44,21 +44,6 @@ int fail(const std::string& what) {
   return kExitFailure;
 }
 
-const char* resultName(std::int8_t result) {
-  switch (result) {
-    case p3dx::reply_t::ACCEPTED:
-      return "accepted";
-    case p3dx::reply_t::REJECTED:
-      return "rejected";
-    case p3dx::reply_t::DONE:
-      return "done";
-    case p3dx::reply_t::FAILED:
-      return "failed";
-    default:
-      return "unknown";
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -220,7 +205,7 @@ int main(int argc, char** argv) {
       cmd.command == p3dx::command_t::CMD_GOTO || cmd.command == p3dx::command_t::CMD_MISSION;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   auto print = [](const p3dx::reply_t& r) {
-    std::cout << resultName(r.result);
+    std::cout << p3dx::telemetry::replyResultName(r.result);
     if (!r.reason.empty()) std::cout << ": " << r.reason;
     std::cout << "\n";
   };

@@ -129,14 +129,11 @@ class LoopRun {
 
   // A set_pose waiting: MCL re-initialised around it (or spread over the map), or, with
   // odometry alone, the odometry frame moved so that the robot is where it was said to be.
-  void applyPoseReset() {
+  void resetPoseIfAsked() {
     if (w_.requests == nullptr) return;
     const std::optional<PoseReset> reset = w_.requests->takePoseReset();
     if (!reset) return;
-    if (w_.localization != nullptr) {
-      requestPoseReset(*w_.localization, *reset);
-    } else if (!reset->global) {
-      odom_origin_ = geometry::compose(reset->pose, geometry::inverse(state_.odom));
+    if (applyPoseReset(*reset, w_.localization, state_.odom, odom_origin_)) {
       w_.requests->originMoved(odom_origin_);
     }
   }
@@ -291,12 +288,19 @@ class LoopRun {
 
 }  // namespace
 
-void requestPoseReset(localization::LocalizationRunner& localization, const PoseReset& reset) {
-  if (reset.global) {
-    localization.requestResetGlobal();
-  } else {
-    localization.requestResetTo(reset.pose, reset.std_xy, reset.std_xy, reset.std_theta);
+bool applyPoseReset(const PoseReset& reset, localization::LocalizationRunner* localization,
+                    const geometry::Pose2& odom, geometry::Pose2& odom_origin) {
+  if (localization != nullptr) {
+    if (reset.global) {
+      localization->requestResetGlobal();
+    } else {
+      localization->requestResetTo(reset.pose, reset.std_xy, reset.std_xy, reset.std_theta);
+    }
+    return false;
   }
+  if (reset.global) return false;  // nothing to spread without a filter
+  odom_origin = geometry::compose(reset.pose, geometry::inverse(odom));
+  return true;
 }
 
 ControlLoop::ControlLoop(const LoopWiring& wiring, const control::TrackerParams& tracker,
@@ -330,7 +334,7 @@ RunSummary ControlLoop::run() {
       break;
     } else {
       r.linkUp(wake);
-      r.applyPoseReset();
+      r.resetPoseIfAsked();
       // Localize: the world pose the controller trusts.
       const localization::LocalizationSnapshot* estimate = r.localize();
       if (r.holding(wake)) {

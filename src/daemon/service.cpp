@@ -73,29 +73,6 @@ namespace {
 
 using SteadyTime = std::chrono::steady_clock;
 
-const char* commandName(std::int8_t command) {
-  switch (command) {
-    case p3dx::command_t::CMD_PUBLISH_PLAN:
-      return "plan";
-    case p3dx::command_t::CMD_STOP:
-      return "stop";
-    case p3dx::command_t::CMD_GOTO:
-      return "goto";
-    case p3dx::command_t::CMD_MISSION:
-      return "mission";
-    case p3dx::command_t::CMD_CANCEL:
-      return "cancel";
-    case p3dx::command_t::CMD_PAUSE:
-      return "pause";
-    case p3dx::command_t::CMD_RESUME:
-      return "resume";
-    case p3dx::command_t::CMD_SET_POSE:
-      return "set_pose";
-    default:
-      return "unknown";
-  }
-}
-
 std::string fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -121,7 +98,7 @@ void Service::reply(const p3dx::command_t& cmd, std::int8_t result, const std::s
   if (result == p3dx::reply_t::REJECTED) {
     rejected_.fetch_add(1);
     const std::lock_guard<std::mutex> lock(mailbox_mutex_);
-    last_rejection_ = std::string(commandName(cmd.command)) + ": " + reason;
+    last_rejection_ = std::string(telemetry::commandName(cmd.command)) + ": " + reason;
   } else if (result == p3dx::reply_t::ACCEPTED) {
     accepted_.fetch_add(1);
   }
@@ -303,7 +280,7 @@ RunSummary Service::runMission(const Mission& mission, const p3dx::command_t* cm
     w_.telemetry->offer(makePlan(mission.reference, mission.waypoints, toUtime(w_.clock->now())));
   }
   line("mission " + std::to_string(id) + ": " +
-       (cmd != nullptr ? commandName(cmd->command) : "config") + " to (" +
+       (cmd != nullptr ? telemetry::commandName(cmd->command) : "config") + " to (" +
        fixed(mission.goal.x(), 2) + ", " + fixed(mission.goal.y(), 2) + "), " +
        fixed(mission.reference.back().s, 1) + " m planned");
   LoopWiring lw;
@@ -396,11 +373,7 @@ ServiceResult Service::run(const Mission* first) {
       fault = "";
       // set_pose between missions.
       if (std::optional<PoseReset> r = takePoseReset()) {
-        if (w_.localization != nullptr) {
-          requestPoseReset(*w_.localization, *r);
-        } else if (!r->global) {
-          w_.odom_origin = geometry::compose(r->pose, geometry::inverse(state.odom));
-        }
+        applyPoseReset(*r, w_.localization, state.odom, w_.odom_origin);
       }
       const geometry::Pose2 odom_world = geometry::compose(w_.odom_origin, state.odom);
       localization::LocalizationSnapshot snapshot;
@@ -434,7 +407,8 @@ ServiceResult Service::run(const Mission* first) {
           next_cmd = std::move(planning_cmd);
         } else {
           reply(*planning_cmd, p3dx::reply_t::REJECTED, p.error);
-          line(std::string(commandName(planning_cmd->command)) + " rejected: " + p.error);
+          line(std::string(telemetry::commandName(planning_cmd->command)) +
+               " rejected: " + p.error);
         }
         planning_cmd.reset();
       }

@@ -182,4 +182,42 @@ const char* modeName(std::int8_t mode) noexcept {
   }
 }
 
+const char* commandName(std::int8_t command) noexcept {
+  switch (command) {
+    case p3dx::command_t::CMD_PUBLISH_PLAN:
+      return "plan";
+    case p3dx::command_t::CMD_STOP:
+      return "stop";
+    case p3dx::command_t::CMD_GOTO:
+      return "goto";
+    case p3dx::command_t::CMD_MISSION:
+      return "mission";
+    case p3dx::command_t::CMD_CANCEL:
+      return "cancel";
+    case p3dx::command_t::CMD_PAUSE:
+      return "pause";
+    case p3dx::command_t::CMD_RESUME:
+      return "resume";
+    case p3dx::command_t::CMD_SET_POSE:
+      return "set_pose";
+    default:
+      return "unknown";
+  }
+}
+
+const char* replyResultName(std::int8_t result) noexcept {
+  switch (result) {
+    case p3dx::reply_t::ACCEPTED:
+      return "accepted";
+    case p3dx::reply_t::REJECTED:
+      return "rejected";
+    case p3dx::reply_t::DONE:
+      return "done";
+    case p3dx::reply_t::FAILED:
+      return "failed";
+    default:
+      return "unknown";
+  }
+}
+
 }  // namespace p3dx::telemetry

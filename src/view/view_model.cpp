@@ -61,26 +61,11 @@ json statusJson(const p3dx::status_t& s) {
           {"commands_rejected", s.commands_rejected}};
 }
 
-const char* resultName(int result) {
-  switch (result) {
-    case p3dx::reply_t::ACCEPTED:
-      return "accepted";
-    case p3dx::reply_t::REJECTED:
-      return "rejected";
-    case p3dx::reply_t::DONE:
-      return "done";
-    case p3dx::reply_t::FAILED:
-      return "failed";
-    default:
-      return "unknown";
-  }
-}
-
 json replyJson(const p3dx::reply_t& r) {
   return {{"type", "reply"},
           {"command", r.command},
           {"seq", r.seq},
-          {"result", resultName(r.result)},
+          {"result", p3dx::telemetry::replyResultName(r.result)},
           {"reason", r.reason}};
 }
 

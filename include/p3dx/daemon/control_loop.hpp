@@ -58,8 +58,11 @@ struct PoseReset {
   double std_theta = 0.0;  ///< rad
 };
 
-/// Hands @p reset to the localization (applied on its own thread before its next update).
-void requestPoseReset(localization::LocalizationRunner& localization, const PoseReset& reset);
+/// Applies @p reset: handed to the localization when there is one (applied on its own thread
+/// before its next update); with odometry alone, @p odom_origin (world pose of the odometry
+/// frame) is moved so that @p odom is at the reset's pose. True when @p odom_origin moved.
+bool applyPoseReset(const PoseReset& reset, localization::LocalizationRunner* localization,
+                    const geometry::Pose2& odom, geometry::Pose2& odom_origin);
 
 /// Requests from outside the run (the service's commands), polled once a cycle on the loop
 /// thread. Implementations only read atomics or take a mailbox; they never block.

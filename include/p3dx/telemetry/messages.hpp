@@ -114,4 +114,10 @@ std::int64_t fingerprintOf(const void* data, std::size_t size) noexcept;
 /// "paused", "waiting", "unknown").
 const char* modeName(std::int8_t mode) noexcept;
 
+/// Name of a command_t code as p3cmd spells it ("goto", "set_pose", ...; "unknown").
+const char* commandName(std::int8_t command) noexcept;
+
+/// Name of a reply_t result ("accepted", "rejected", "done", "failed", "unknown").
+const char* replyResultName(std::int8_t result) noexcept;
+
 }  // namespace p3dx::telemetry
