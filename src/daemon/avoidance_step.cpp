@@ -37,7 +37,64 @@ constexpr double kDetourAgain = 0.5;
 constexpr double kAsideAhead = 1.0;
 constexpr double kAsideOffset = 0.45;
 
+// A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
+// at most this long (m).
+constexpr double kDetourSpacing = 0.1;
+constexpr double kDetourOn = 0.05;
+constexpr double kDetourMaxLength = 30.0;
+
 }  // namespace
+
+std::vector<Eigen::Vector2d> detourPart(const trajectory::Trajectory& path,
+                                        const trajectory::Trajectory& old, std::size_t from,
+                                        double spacing, double on, double max_length,
+                                        double& rejoin_s) {
+  std::vector<Eigen::Vector2d> out;
+  rejoin_s = path.empty() ? 0.0 : path.front().s;
+  if (path.empty() || old.empty()) return out;
+  // Distance of each sample of `path` to `old`, near the old sample matched last (both run
+  // forward): a window keeps it linear in the length.
+  std::size_t k = std::min(from, old.size() - 1);
+  const auto offOld = [&](const trajectory::Sample& p) {
+    const std::size_t lo = k > 40 ? k - 40 : 0;
+    const std::size_t hi = std::min(old.size(), k + 400);
+    double best = 1e18;
+    for (std::size_t j = lo; j < hi; ++j) {
+      const double d = std::hypot(old[j].x - p.x, old[j].y - p.y);
+      if (d < best) {
+        best = d;
+        k = j;
+      }
+    }
+    return best;
+  };
+  const std::size_t none = path.size();
+  std::size_t leave = none, end = none, last_on = 0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i].s - path.front().s > max_length) break;
+    const double d = offOld(path[i]);
+    end = i;
+    if (leave == none) {
+      if (d <= on) {
+        last_on = i;
+      } else if (d > 2.0 * on) {
+        leave = last_on;  // it left after the last sample on the old plan
+      }
+    } else if (d <= on) {
+      break;  // back on it
+    }
+  }
+  if (leave == none) return out;  // never left
+  double next = path[leave].s;
+  for (std::size_t j = leave; j <= end; ++j) {
+    if (path[j].s >= next || j == end) {
+      out.emplace_back(path[j].x, path[j].y);
+      next = path[j].s + spacing;
+    }
+  }
+  rejoin_s = path[end].s;
+  return out;
+}
 
 bool AvoidanceStep::closingIn(const geometry::Pose2& pose, double now_s, double v) {
   // Over the last kClosingWindow s: how much the travel left to the nearest return shrank
@@ -135,6 +192,8 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
     }
   }
   job.max_length = reference_->back().s - track.ref.s + params_.detour_max_extra;
+  job.old = reference_;
+  job.old_index = track.ref_index;
   return job;
 }
 
@@ -193,6 +252,11 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   if (job.aside && plan->waypoints.size() > 2) plan->waypoints.erase(plan->waypoints.begin() + 1);
   plan->waypoint_samples = avoidance::waypointSamples(plan->reference, plan->waypoints);
   plan->detour = job.detour;
+  plan->aside = job.aside;
+  if (job.detour && job.old != nullptr) {
+    plan->detour_path = detourPart(plan->reference, *job.old, job.old_index, kDetourSpacing,
+                                   kDetourOn, kDetourMaxLength, plan->rejoin_s);
+  }
   try {
     plan->tracker = std::make_unique<control::Tracker>(
         plan->reference, planning_.goal, planning_.tracker, planning_.sonar, planning_.period_s);
@@ -250,6 +314,7 @@ void AvoidanceStep::adopt(std::unique_ptr<AvoidancePlan> plan) {
   waypoint_samples_ = p.waypoint_samples;
   (p.detour ? detours_ : replans_) += 1;
   if (p.detour) last_detour_at_ = {p.reference.front().x, p.reference.front().y};
+  active_detour_ = p.detour && !p.detour_path.empty() ? &p : nullptr;
   guard_.resetWait();
   held_since_ = -1.0;
   detour_tried_ = false;
@@ -259,6 +324,13 @@ void AvoidanceStep::adopt(std::unique_ptr<AvoidancePlan> plan) {
 const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
                                            const robot::RobotState& state, double now_s,
                                            const control::TrackOutput& track) {
+  pose_ = pose;
+  input_ = track.command;
+  last_now_ = now_s;
+  // A detour is over once the robot is past where it rejoins the plan it replaced.
+  if (active_detour_ != nullptr && track.ref.s >= active_detour_->rejoin_s) {
+    active_detour_ = nullptr;
+  }
   out_.guard = guard_.step(pose, state, now_s, track.command);
   out_.command = out_.guard.command;
   out_.mode = AvoidanceMode::kGuard;

@@ -51,6 +51,7 @@ class LoopRun {
         stats_(1.0 / o.rate_hz),
         watchdog_(o.no_progress_timeout_s, start_s),
         status_(start_s, o.status_period_s),
+        avoidance_schedule_(start_s, o.avoidance_period_s),
         figures_(o.convergence_e_y),
         odom_origin_(w.initial_pose) {
     out_.ref = w.reference->front();
@@ -153,6 +154,7 @@ class LoopRun {
   const robot::VelocityCommand& avoid(double wake) {
     if (w_.avoidance == nullptr) return command_;
     const AvoidanceOutput& a = w_.avoidance->step(pose_, state_, wake, out_);
+    publishAvoidance(wake);
     command_ = a.command;
     out_.command = command_;  // telemetry and figures show what the robot is sent
     if (a.mode != AvoidanceMode::kGuard || a.guard.mode != avoidance::GuardMode::kClear) {
@@ -167,6 +169,16 @@ class LoopRun {
     }
     tracker_->setLastCommand(command_);
     return command_;
+  }
+
+  // P3DX_AVOIDANCE when due: at a low rate (its arrays are built here), and at once when the
+  // step's mode or detour changes (a blocked run's last one goes out before the end).
+  void publishAvoidance(double now) {
+    if (w_.telemetry == nullptr) return;
+    const std::int8_t key = avoidanceKey(*w_.avoidance);
+    if (!avoidance_schedule_.due(now, key)) return;
+    w_.telemetry->offer(makeAvoidance(now, *w_.avoidance));
+    avoidance_schedule_.sent(now, key);
   }
 
   // A new plan from the avoidance step: its tracker from now on (its progress measured
@@ -271,6 +283,7 @@ class LoopRun {
   LoopStats stats_;
   ProgressWatchdog watchdog_;
   StatusSchedule status_;
+  StatusSchedule avoidance_schedule_;
   RunFigures figures_;
   RunSummary summary_;
   robot::RobotState state_;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "p3dx/daemon/avoidance_step.hpp"
 #include "p3dx/localization/localization_runner.hpp"
 #include "p3dx/telemetry/log_file.hpp"
 
@@ -131,6 +132,115 @@ p3dx::plan_t makePlan(const trajectory::Trajectory& reference,
     plan.waypoint_y.push_back(w.y());
   }
   return plan;
+}
+
+namespace {
+
+std::int8_t avoidanceMode(const AvoidanceOutput& out) {
+  switch (out.mode) {
+    case AvoidanceMode::kPlanning:
+      return p3dx::avoidance_t::MODE_PLANNING;
+    case AvoidanceMode::kBlocked:
+      return p3dx::avoidance_t::MODE_BLOCKED;
+    case AvoidanceMode::kBumpFault:
+      return p3dx::avoidance_t::MODE_BUMP_FAULT;
+    case AvoidanceMode::kGuard:
+    case AvoidanceMode::kNewPlan:
+      break;
+  }
+  switch (out.guard.mode) {
+    case avoidance::GuardMode::kWaiting:
+      return p3dx::avoidance_t::MODE_WAITING;
+    case avoidance::GuardMode::kReplanDue:
+      return p3dx::avoidance_t::MODE_REPLAN_DUE;
+    case avoidance::GuardMode::kBackingOff:
+      return p3dx::avoidance_t::MODE_BACKING_OFF;
+    case avoidance::GuardMode::kBumpFault:
+      return p3dx::avoidance_t::MODE_BUMP_FAULT;
+    case avoidance::GuardMode::kClear:
+      break;
+  }
+  return p3dx::avoidance_t::MODE_CLEAR;
+}
+
+std::int8_t zoneOf(control::MonitorState state) {
+  switch (state) {
+    case control::MonitorState::kSlow:
+      return p3dx::avoidance_t::ZONE_SLOW;
+    case control::MonitorState::kStop:
+      return p3dx::avoidance_t::ZONE_STOP;
+    case control::MonitorState::kFree:
+      break;
+  }
+  return p3dx::avoidance_t::ZONE_FREE;
+}
+
+std::int8_t detourKind(const AvoidanceStep& step) {
+  const AvoidancePlan* d = step.activeDetour();
+  if (d == nullptr) return p3dx::avoidance_t::DETOUR_NONE;
+  return d->aside ? p3dx::avoidance_t::DETOUR_ASIDE : p3dx::avoidance_t::DETOUR_ROUND;
+}
+
+}  // namespace
+
+p3dx::avoidance_t makeAvoidance(double now_s, const AvoidanceStep& step) {
+  p3dx::avoidance_t m{};
+  const AvoidanceOutput& out = step.output();
+  const avoidance::AvoidanceParams& params = step.guard().params();
+  const geometry::Pose2& pose = step.lastPose();
+  m.utime = toUtime(now_s);
+  m.mode = avoidanceMode(out);
+  m.held_s = step.heldSeconds();
+  m.pose_x = pose.x;
+  m.pose_y = pose.y;
+  m.pose_theta = pose.theta;
+  m.footprint_front = params.monitor.footprint.front;
+  m.footprint_rear = params.monitor.footprint.rear;
+  m.footprint_width = params.monitor.footprint.width;
+  m.side_margin = params.monitor.side_margin;
+  m.stop_distance = params.monitor.stop_distance;
+  m.v_in = step.lastInput().v;
+  m.omega_in = step.lastInput().omega;
+  m.zone = zoneOf(out.guard.monitor);
+  // The monitor reports its horizon (or more) when nothing is in reach.
+  m.travel_to_contact =
+      out.guard.travel_to_contact < params.monitor.horizon ? out.guard.travel_to_contact : -1.0;
+  m.wait_s = step.waitedSeconds();
+  m.replans = static_cast<std::int32_t>(step.replans());
+  m.detours = static_cast<std::int32_t>(step.detours());
+  m.bumps = static_cast<std::int32_t>(step.bumps());
+
+  std::vector<Eigen::Vector2d> points;
+  step.guard().recentReturns(pose, points);
+  m.n_returns = static_cast<std::int32_t>(points.size());
+  for (const Eigen::Vector2d& p : points) {
+    m.return_x.push_back(p.x());
+    m.return_y.push_back(p.y());
+  }
+
+  const avoidance::LocalLayer& layer = step.guard().layer();
+  m.cell_size = layer.params().resolution;
+  layer.occupiedCells(now_s, points);
+  m.n_cells = static_cast<std::int32_t>(points.size());
+  for (const Eigen::Vector2d& p : points) {
+    m.cell_x.push_back(p.x());
+    m.cell_y.push_back(p.y());
+    m.cell_static.push_back(layer.fresh(p, now_s) ? 0 : 1);
+  }
+
+  m.detour = detourKind(step);
+  if (const AvoidancePlan* d = step.activeDetour()) {
+    m.n_detour = static_cast<std::int32_t>(d->detour_path.size());
+    for (const Eigen::Vector2d& p : d->detour_path) {
+      m.detour_x.push_back(p.x());
+      m.detour_y.push_back(p.y());
+    }
+  }
+  return m;
+}
+
+std::int8_t avoidanceKey(const AvoidanceStep& step) {
+  return static_cast<std::int8_t>(avoidanceMode(step.output()) * 3 + detourKind(step));
 }
 
 }  // namespace p3dx::daemon

@@ -159,6 +159,40 @@ void fieldsOf(const p3dx::reply_t& m, Fields& f) {
   f.str("reason", m.reason);
 }
 
+void fieldsOf(const p3dx::avoidance_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.integer("mode", m.mode);
+  f.num("held_s", m.held_s);
+  f.num("pose_x", m.pose_x);
+  f.num("pose_y", m.pose_y);
+  f.num("pose_theta", m.pose_theta);
+  f.num("footprint_front", m.footprint_front);
+  f.num("footprint_rear", m.footprint_rear);
+  f.num("footprint_width", m.footprint_width);
+  f.num("side_margin", m.side_margin);
+  f.num("stop_distance", m.stop_distance);
+  f.num("v_in", m.v_in);
+  f.num("omega_in", m.omega_in);
+  f.integer("zone", m.zone);
+  f.num("travel_to_contact", m.travel_to_contact);
+  f.num("wait_s", m.wait_s);
+  f.integer("replans", m.replans);
+  f.integer("detours", m.detours);
+  f.integer("bumps", m.bumps);
+  f.integer("n_returns", m.n_returns);
+  f.vec("return_x", m.return_x);
+  f.vec("return_y", m.return_y);
+  f.num("cell_size", m.cell_size);
+  f.integer("n_cells", m.n_cells);
+  f.vec("cell_x", m.cell_x);
+  f.vec("cell_y", m.cell_y);
+  f.intArray("cell_static", m.cell_static.data(), m.cell_static.size());
+  f.integer("detour", m.detour);
+  f.integer("n_detour", m.n_detour);
+  f.vec("detour_x", m.detour_x);
+  f.vec("detour_y", m.detour_y);
+}
+
 template <class Msg>
 bool decodeAs(const void* data, std::size_t size, DecodedMessage& out) {
   Msg msg{};
@@ -182,6 +216,7 @@ const char* p3dxTypeName(const void* data, std::size_t size) noexcept {
   if (fp == p3dx::status_t::getHash()) return "p3dx.status_t";
   if (fp == p3dx::command_t::getHash()) return "p3dx.command_t";
   if (fp == p3dx::reply_t::getHash()) return "p3dx.reply_t";
+  if (fp == p3dx::avoidance_t::getHash()) return "p3dx.avoidance_t";
   return nullptr;
 }
 
@@ -194,6 +229,7 @@ bool decodeFields(const void* data, std::size_t size, DecodedMessage& out) {
   if (fp == p3dx::status_t::getHash()) return decodeAs<p3dx::status_t>(data, size, out);
   if (fp == p3dx::command_t::getHash()) return decodeAs<p3dx::command_t>(data, size, out);
   if (fp == p3dx::reply_t::getHash()) return decodeAs<p3dx::reply_t>(data, size, out);
+  if (fp == p3dx::avoidance_t::getHash()) return decodeAs<p3dx::avoidance_t>(data, size, out);
   return false;
 }
 

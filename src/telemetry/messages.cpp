@@ -18,7 +18,8 @@ const char* defaultChannel(const Message& message) noexcept {
                                [](const p3dx::sonar_t&) { return kSonarChannel; },
                                [](const p3dx::plan_t&) { return kPlanChannel; },
                                [](const p3dx::status_t&) { return kStatusChannel; },
-                               [](const p3dx::reply_t&) { return kReplyChannel; }},
+                               [](const p3dx::reply_t&) { return kReplyChannel; },
+                               [](const p3dx::avoidance_t&) { return kAvoidanceChannel; }},
                     message);
 }
 
@@ -157,6 +158,20 @@ bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size
 bool plausibleLengths(const p3dx::reply_t& /*tag*/, const void* data, std::size_t size) noexcept {
   // lcmtypes/reply_t.lcm: utime, robot, key_id, seq, command, result, reason.
   return Cursor(data, size).skip(8).string().skip(8 + 8 + 1 + 1).string().ok();
+}
+
+bool plausibleLengths(const p3dx::avoidance_t& /*tag*/, const void* data,
+                      std::size_t size) noexcept {
+  // lcmtypes/avoidance_t.lcm: utime, mode, held_s, pose (3), footprint (3), side_margin,
+  // stop_distance, v_in, omega_in, zone, travel_to_contact, wait_s, replans, detours, bumps;
+  // the returns, the cells (two double arrays and an int8 one), the detour.
+  std::int64_t n_returns = 0, n_cells = 0, n_detour = 0;
+  Cursor c(data, size);
+  c.skip(8 + 1 + 8 + 3 * 8 + 3 * 8 + 8 + 8 + 8 + 8 + 1 + 8 + 8 + 4 + 4 + 4);
+  c.count(4, n_returns).arrays(n_returns, sizeof(double), 2);
+  c.skip(8).count(4, n_cells).arrays(n_cells, 2 * sizeof(double) + 1);
+  c.skip(1).count(4, n_detour).arrays(n_detour, sizeof(double), 2);
+  return c.ok();
 }
 
 const char* modeName(std::int8_t mode) noexcept {

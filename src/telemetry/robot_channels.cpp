@@ -32,6 +32,7 @@ Channels robotChannels(const std::string& name) {
   c.plan = robotChannel(name, "PLAN");
   c.status = robotChannel(name, "STATUS");
   c.reply = robotChannel(name, "REPLY");
+  c.avoidance = robotChannel(name, "AVOIDANCE");
   return c;
 }
 

@@ -68,8 +68,10 @@ const std::string& TelemetryWorker::channelOf(const Message& message) const noex
       return channels_.plan;
     case 3:
       return channels_.status;
-    default:
+    case 4:
       return channels_.reply;
+    default:
+      return channels_.avoidance;
   }
 }
 

@@ -4,6 +4,7 @@ p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
 p3dx_add_test(daemon_lap_test SOURCES lap_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_stop_zone_test SOURCES stop_zone_test.cpp LIBS p3dx::daemon)
+p3dx_add_test(daemon_avoidance_step_test SOURCES avoidance_step_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
 # The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).

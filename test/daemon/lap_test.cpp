@@ -1,4 +1,6 @@
 // End to end in fast simulation: the daemon wired from config/lab.yaml, run in simulated time.
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -94,6 +96,33 @@ TEST(Lap, AClosedNorthCorridorIsReplannedRoundAndThePlanPublished) {
       ASSERT_FALSE(replanned.x[i] > 7.0 && replanned.x[i] < 20.3) << "sample " << i;
     }
   }
+  // P3DX_AVOIDANCE: about 2 Hz; while held the stop zone stops the robot and the layer holds
+  // the box's face (x = 20.2), seen from the east; the replan and its wait are counted.
+  const auto avoid = publisher.decoded<p3dx::avoidance_t>(telemetry::kAvoidanceChannel);
+  EXPECT_GE(avoid.size(), static_cast<std::size_t>(2.0 * s.duration_s) - 1);
+  EXPECT_LE(avoid.size(), static_cast<std::size_t>(2.0 * s.duration_s) + 40);
+  std::size_t waiting = 0;
+  double held_s = 0.0;
+  for (const p3dx::avoidance_t& a : avoid) {
+    if (a.mode != p3dx::avoidance_t::MODE_WAITING) continue;
+    ++waiting;
+    held_s = std::max(held_s, a.held_s);
+    EXPECT_EQ(a.zone, p3dx::avoidance_t::ZONE_STOP);
+    EXPECT_GT(a.pose_x, 20.3);
+    EXPECT_GE(a.travel_to_contact, 0.0);
+    EXPECT_LE(a.travel_to_contact, a.stop_distance);
+    ASSERT_EQ(a.cell_x.size(), static_cast<std::size_t>(a.n_cells));
+    int on_box = 0;
+    for (int i = 0; i < a.n_cells; ++i) {
+      on_box += std::abs(a.cell_x[i] - 20.25) < 0.3 && std::abs(a.cell_y[i] - 19.5) < 0.9;
+    }
+    EXPECT_GT(on_box, 0);
+    EXPECT_GT(a.n_returns, 0);
+  }
+  EXPECT_GT(waiting, 5u);
+  EXPECT_GT(held_s, 5.0);
+  EXPECT_EQ(avoid.back().replans, static_cast<std::int32_t>(s.replans));
+  EXPECT_NEAR(avoid.back().wait_s, s.wait_s, 0.5);
 }
 
 // Issue 4 in process: the lap publishes the expected channels at the expected rates, and the
@@ -125,6 +154,13 @@ TEST(Lap, TelemetryChannelsAndRatesAndTheLoopUnchanged) {
   EXPECT_GE(status.size(), static_cast<std::size_t>(on.duration_s));      // >= 1 Hz
   EXPECT_LE(status.size(), static_cast<std::size_t>(on.duration_s) + 5);  // ~1 Hz + changes
   EXPECT_EQ(status.back().mode, p3dx::status_t::MODE_DONE);
+  // P3DX_AVOIDANCE at 2 Hz on the empty floor: nothing marked, no detour, never held.
+  const auto avoid = publisher.decoded<p3dx::avoidance_t>(telemetry::kAvoidanceChannel);
+  EXPECT_NEAR(static_cast<double>(avoid.size()), 2.0 * on.duration_s, 3.0);
+  for (const p3dx::avoidance_t& a : avoid) {
+    EXPECT_EQ(a.detour, p3dx::avoidance_t::DETOUR_NONE);
+    EXPECT_EQ(a.replans, 0);
+  }
 }
 
 }  // namespace

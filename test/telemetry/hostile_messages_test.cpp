@@ -100,6 +100,7 @@ TEST(HostileMessages, RandomBytesAfterAValidFingerprintNeverThrow) {
   fuzzAfterFingerprint<p3dx::plan_t>(rng);
   fuzzAfterFingerprint<p3dx::state_t>(rng);
   fuzzAfterFingerprint<p3dx::sonar_t>(rng);
+  fuzzAfterFingerprint<p3dx::avoidance_t>(rng);
 }
 
 TEST(HostileMessages, AThrowingHandlerLosesOneMessageNotTheProcess) {

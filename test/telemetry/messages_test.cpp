@@ -1,4 +1,5 @@
 #include "p3dx/telemetry/messages.hpp"
+#include "p3dx/telemetry/message_json.hpp"
 
 #include <gtest/gtest.h>
 
@@ -185,6 +186,82 @@ TEST(Messages, StatusRoundTripsWithItsFaultString) {
   EXPECT_STREQ(modeName(out.mode), "fault");
 }
 
+p3dx::avoidance_t makeAvoidance() {
+  p3dx::avoidance_t in{};
+  in.utime = 123;
+  in.mode = p3dx::avoidance_t::MODE_WAITING;
+  in.held_s = 1.5;
+  in.pose_x = 20.0;
+  in.pose_y = 19.5;
+  in.pose_theta = 3.1;
+  in.footprint_front = 0.2;
+  in.footprint_rear = 0.3;
+  in.footprint_width = 0.4;
+  in.side_margin = 0.05;
+  in.stop_distance = 0.25;
+  in.v_in = 0.4;
+  in.omega_in = -0.1;
+  in.zone = p3dx::avoidance_t::ZONE_STOP;
+  in.travel_to_contact = 0.2;
+  in.wait_s = 7.0;
+  in.replans = 1;
+  in.detours = 2;
+  in.bumps = 3;
+  in.n_returns = 2;
+  in.return_x = {1.0, 2.0};
+  in.return_y = {3.0, 4.0};
+  in.cell_size = 0.1;
+  in.n_cells = 3;
+  in.cell_x = {0.05, 0.15, 0.25};
+  in.cell_y = {1.05, 1.15, 1.25};
+  in.cell_static = {1, 0, 1};
+  in.detour = p3dx::avoidance_t::DETOUR_ROUND;
+  in.n_detour = 2;
+  in.detour_x = {5.0, 6.0};
+  in.detour_y = {7.0, 8.0};
+  return in;
+}
+
+TEST(Messages, AvoidanceRoundTripsWithItsArrays) {
+  const p3dx::avoidance_t in = makeAvoidance();
+  p3dx::avoidance_t out{};
+  ASSERT_TRUE(decode(encode(in), out));
+  EXPECT_EQ(out.utime, 123);
+  EXPECT_EQ(out.mode, p3dx::avoidance_t::MODE_WAITING);
+  EXPECT_EQ(out.held_s, 1.5);
+  EXPECT_EQ(out.pose_theta, 3.1);
+  EXPECT_EQ(out.footprint_width, 0.4);
+  EXPECT_EQ(out.omega_in, -0.1);
+  EXPECT_EQ(out.zone, p3dx::avoidance_t::ZONE_STOP);
+  EXPECT_EQ(out.travel_to_contact, 0.2);
+  EXPECT_EQ(out.bumps, 3);
+  EXPECT_EQ(out.return_x, in.return_x);
+  EXPECT_EQ(out.return_y, in.return_y);
+  EXPECT_EQ(out.cell_x, in.cell_x);
+  EXPECT_EQ(out.cell_y, in.cell_y);
+  EXPECT_EQ(out.cell_static, in.cell_static);
+  EXPECT_EQ(out.detour, p3dx::avoidance_t::DETOUR_ROUND);
+  EXPECT_EQ(out.detour_x, in.detour_x);
+  EXPECT_EQ(out.detour_y, in.detour_y);
+  // Every count claiming more than the bytes hold is refused before the decoder allocates.
+  const std::vector<std::uint8_t> good = encode(in);
+  const std::size_t n_returns_at = 8 + 8 + 1 + 8 + 10 * 8 + 1 + 8 + 8 + 3 * 4;
+  const std::size_t n_cells_at = n_returns_at + 4 + 2 * 2 * 8 + 8;
+  const std::size_t n_detour_at = n_cells_at + 4 + 3 * (2 * 8 + 1) + 1;
+  for (const std::size_t at : {n_returns_at, n_cells_at, n_detour_at}) {
+    for (const std::int32_t n : {-1, 1000, INT32_MAX}) {
+      std::vector<std::uint8_t> bad = good;
+      const auto u = static_cast<std::uint32_t>(n);
+      for (int k = 0; k < 4; ++k) bad[at + k] = static_cast<std::uint8_t>(u >> (24 - 8 * k));
+      p3dx::avoidance_t ignored{};
+      EXPECT_FALSE(decode(bad, ignored)) << "count at " << at << " = " << n;
+    }
+  }
+  DecodedMessage fields;
+  ASSERT_TRUE(decodeFields(good.data(), good.size(), fields));
+  EXPECT_EQ(fields.type, "p3dx.avoidance_t");
+}
+
 TEST(Messages, DecodeRejectsAnotherTypeAndTruncatedBytes) {
   const std::vector<std::uint8_t> bytes = encode(makeState());
   p3dx::sonar_t sonar{};
@@ -213,6 +290,7 @@ TEST(Messages, DefaultChannels) {
   EXPECT_STREQ(defaultChannel(Message{p3dx::sonar_t{}}), "P3DX_SONAR");
   EXPECT_STREQ(defaultChannel(Message{p3dx::plan_t{}}), "P3DX_PLAN");
   EXPECT_STREQ(defaultChannel(Message{p3dx::status_t{}}), "P3DX_STATUS");
+  EXPECT_STREQ(defaultChannel(Message{p3dx::avoidance_t{}}), "P3DX_AVOIDANCE");
 }
 
 }  // namespace

@@ -66,7 +66,21 @@ struct AvoidancePlan {
   std::unique_ptr<control::Tracker> tracker;  ///< follows `reference` (never moved)
   p3dx::plan_t message;                       ///< the P3DX_PLAN of it
   bool detour = false;                        ///< a local detour (else a replan)
+  bool aside = false;                         ///< stepping aside for someone coming head-on
+  /// A detour's path from where it leaves the plan it replaced to where it rejoins it (about
+  /// every 0.1 m), and the arc length on `reference` where it rejoins; empty for a replan.
+  std::vector<Eigen::Vector2d> detour_path;
+  double rejoin_s = 0.0;
 };
+
+/// The part of `path` that leaves `old` (from its sample `from` on) and comes back to it:
+/// its points about every `spacing` m from the last sample on `old` before it leaves to the
+/// first one back on it (within `on` m of `old`), at most `max_length` m of it; `rejoin_s` is
+/// the arc length on `path` of that last point. Empty when `path` never leaves `old`.
+std::vector<Eigen::Vector2d> detourPart(const trajectory::Trajectory& path,
+                                        const trajectory::Trajectory& old, std::size_t from,
+                                        double spacing, double on, double max_length,
+                                        double& rejoin_s);
 
 /// What the step is doing beyond the guard.
 enum class AvoidanceMode : std::int8_t {
@@ -114,6 +128,17 @@ class AvoidanceStep {
   double maxPlanSeconds() const { return max_plan_s_; }
   const avoidance::Guard& guard() const { return guard_; }
 
+  // What the last step() saw and did, for its telemetry (run_messages.hpp, makeAvoidance).
+  /// The last step's output.
+  const AvoidanceOutput& output() const { return out_; }
+  /// The pose and the tracker's command of the last step.
+  const geometry::Pose2& lastPose() const { return pose_; }
+  const robot::VelocityCommand& lastInput() const { return input_; }
+  /// Time held by the stop zone in the current hold at the last step, s (0: not held).
+  double heldSeconds() const { return held_since_ < 0.0 ? 0.0 : last_now_ - held_since_; }
+  /// The detour followed at the last step (null: none, or rejoined already).
+  const AvoidancePlan* activeDetour() const { return active_detour_; }
+
  private:
   struct Job {
     avoidance::ReplanRequest request;
@@ -121,6 +146,8 @@ class AvoidanceStep {
     bool aside = false;       // stepping aside for someone coming head-on
     double max_length = 0.0;  // m: a longer detour is refused
     std::int64_t utime = 0;
+    const trajectory::Trajectory* old = nullptr;  // the plan followed when it was asked
+    std::size_t old_index = 0;                    // the nearest sample on it then
   };
   struct Result {
     avoidance::ReplanResult result;
@@ -171,6 +198,10 @@ class AvoidanceStep {
   std::uint64_t detours_ = 0;
   double max_plan_s_ = 0.0;
   std::string blocked_;
+  geometry::Pose2 pose_;  // the last step's
+  robot::VelocityCommand input_;
+  double last_now_ = 0.0;
+  const AvoidancePlan* active_detour_ = nullptr;
   // The worker (real time): one job and one result slot.
   std::mutex mutex_;
   std::condition_variable wake_;

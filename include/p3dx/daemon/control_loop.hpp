@@ -108,6 +108,8 @@ struct LoopOptions {
   double no_progress_timeout_s = 30.0;  ///< no progress for this long ends the run
   double link_timeout_s = 5.0;          ///< a lost link for this long ends the run (fault: link)
   double status_period_s = 1.0;         ///< P3DX_STATUS period (and on every mode change)
+  /// P3DX_AVOIDANCE period (and when the avoidance step's mode or detour changes)
+  double avoidance_period_s = 0.5;
   double convergence_e_y = 0.05;   ///< m: cross-track figures count after |e_y| first drops below
   double max_duration_s = 3600.0;  ///< hard cap on a run (loop clock)
   /// Factors on the command while the localization is uncertain or lost (it slows down rather

@@ -22,6 +22,8 @@ struct LocalizationSnapshot;
 
 namespace p3dx::daemon {
 
+class AvoidanceStep;
+
 /// Loop-clock seconds as the messages' utime (microseconds).
 std::int64_t toUtime(double t_s);
 
@@ -57,6 +59,16 @@ p3dx::reply_t makeReply(const std::string& robot, const p3dx::command_t& cmd, st
 /// The reference and the waypoints (empty for a trajectory file) as P3DX_PLAN.
 p3dx::plan_t makePlan(const trajectory::Trajectory& reference,
                       const std::vector<Eigen::Vector2d>& waypoints, std::int64_t utime);
+
+/// The avoidance step's state after its last step() at `now_s`: its mode, the stop zone (the
+/// pose, the footprint, the command it checked, its returns), the local layer's marked cells,
+/// the detour followed. Allocates (the arrays): built at a low rate.
+p3dx::avoidance_t makeAvoidance(double now_s, const AvoidanceStep& step);
+
+/// The schedule key of the step's state (StatusSchedule's mode): a new P3DX_AVOIDANCE is due
+/// at once when it changes (the mode or the detour), not for the stop zone's state alone (it may
+/// change every cycle). Cheap: no message is built.
+std::int8_t avoidanceKey(const AvoidanceStep& step);
 
 /// When P3DX_STATUS is due: every `period_s` on a fixed schedule (re-based when the loop fell
 /// behind, never bunched) and at once on a mode change.

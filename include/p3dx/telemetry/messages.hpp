@@ -10,12 +10,13 @@
 #include <variant>
 #include <vector>
 
-#include "p3dx/command_t.hpp"  // generated from lcmtypes/command_t.lcm (received, not published)
-#include "p3dx/plan_t.hpp"     // generated at build time from lcmtypes/plan_t.lcm
-#include "p3dx/reply_t.hpp"    // generated from lcmtypes/reply_t.lcm
-#include "p3dx/sonar_t.hpp"    // generated from lcmtypes/sonar_t.lcm
-#include "p3dx/state_t.hpp"    // generated from lcmtypes/state_t.lcm
-#include "p3dx/status_t.hpp"   // generated from lcmtypes/status_t.lcm
+#include "p3dx/avoidance_t.hpp"  // generated from lcmtypes/avoidance_t.lcm
+#include "p3dx/command_t.hpp"    // generated from lcmtypes/command_t.lcm (received, not published)
+#include "p3dx/plan_t.hpp"       // generated at build time from lcmtypes/plan_t.lcm
+#include "p3dx/reply_t.hpp"      // generated from lcmtypes/reply_t.lcm
+#include "p3dx/sonar_t.hpp"      // generated from lcmtypes/sonar_t.lcm
+#include "p3dx/state_t.hpp"      // generated from lcmtypes/state_t.lcm
+#include "p3dx/status_t.hpp"     // generated from lcmtypes/status_t.lcm
 
 namespace p3dx::telemetry {
 
@@ -31,6 +32,8 @@ inline constexpr const char* kStatusChannel = "P3DX_STATUS";
 inline constexpr const char* kCommandChannel = "P3DX_COMMAND";
 /// Channel of p3dx::reply_t: the daemon's answers to commands.
 inline constexpr const char* kReplyChannel = "P3DX_REPLY";
+/// Channel of p3dx::avoidance_t: the stop zone, the local layer and the detour (low rate).
+inline constexpr const char* kAvoidanceChannel = "P3DX_AVOIDANCE";
 // These are the channels of the robot named "p3dx" (the default); robot_channels.hpp names
 // those of any robot.
 
@@ -38,8 +41,8 @@ inline constexpr const char* kReplyChannel = "P3DX_REPLY";
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 /// Any telemetry message: the snapshot the control loop hands to the TelemetryWorker.
-using Message =
-    std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t, p3dx::reply_t>;
+using Message = std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t,
+                             p3dx::reply_t, p3dx::avoidance_t>;
 
 /// The default channel of the message held by @p message (kStateChannel for a state_t, ...).
 const char* defaultChannel(const Message& message) noexcept;
@@ -79,6 +82,9 @@ bool plausibleLengths(const p3dx::command_t& /*tag*/, const void* data, std::siz
 bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size_t size) noexcept;
 /// The same for the strings of a reply_t.
 bool plausibleLengths(const p3dx::reply_t& /*tag*/, const void* data, std::size_t size) noexcept;
+/// The same for the arrays of an avoidance_t.
+bool plausibleLengths(const p3dx::avoidance_t& /*tag*/, const void* data,
+                      std::size_t size) noexcept;
 template <class Msg>
 bool plausibleLengths(const Msg& /*tag*/, const void* /*data*/, std::size_t /*size*/) noexcept {
   return true;

@@ -2,9 +2,9 @@
 /// @file
 /// The channel names of a named robot, so that several daemons share one LCM network
 /// (docs/telemetry.md, "Several robots"). A robot named `alpha` publishes ALPHA_STATE,
-/// ALPHA_SONAR, ALPHA_PLAN, ALPHA_STATUS and ALPHA_REPLY, and listens on ALPHA_COMMAND: the
-/// name in upper case, an underscore, the kind. The default name `p3dx` gives the historical
-/// P3DX_* names. Names are lower case so that two names never map to one prefix.
+/// ALPHA_SONAR, ALPHA_PLAN, ALPHA_STATUS, ALPHA_REPLY and ALPHA_AVOIDANCE, and listens on
+/// ALPHA_COMMAND: the name in upper case, an underscore, the kind. The default name `p3dx` gives
+/// the historical P3DX_* names. Names are lower case so that two names never map to one prefix.
 
 #include <string>
 

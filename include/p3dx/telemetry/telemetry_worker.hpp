@@ -19,11 +19,12 @@ namespace p3dx::telemetry {
 
 /// Channel names used by a TelemetryWorker (defaults: P3DX_STATE, P3DX_SONAR, ...).
 struct Channels {
-  std::string state = kStateChannel;    ///< for p3dx::state_t
-  std::string sonar = kSonarChannel;    ///< for p3dx::sonar_t
-  std::string plan = kPlanChannel;      ///< for p3dx::plan_t
-  std::string status = kStatusChannel;  ///< for p3dx::status_t
-  std::string reply = kReplyChannel;    ///< for p3dx::reply_t
+  std::string state = kStateChannel;          ///< for p3dx::state_t
+  std::string sonar = kSonarChannel;          ///< for p3dx::sonar_t
+  std::string plan = kPlanChannel;            ///< for p3dx::plan_t
+  std::string status = kStatusChannel;        ///< for p3dx::status_t
+  std::string reply = kReplyChannel;          ///< for p3dx::reply_t
+  std::string avoidance = kAvoidanceChannel;  ///< for p3dx::avoidance_t
 };
 
 /// Options of a TelemetryWorker.
