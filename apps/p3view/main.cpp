@@ -207,8 +207,9 @@ int main(int argc, char** argv) {
           lcm->publish(command_channel, bytes.data(), static_cast<unsigned>(bytes.size())) != 0) {
         return {p3dx::view::errorFrame("cannot publish on " + command_channel)};
       }
-      return {"{\"type\":\"sent\",\"command\":" + std::to_string(cmd.command) +
-              ",\"seq\":" + std::to_string(cmd.seq) + "}"};
+      return {"{\"type\":\"sent\",\"command\":" + std::to_string(cmd.command) + ",\"name\":\"" +
+              p3dx::telemetry::commandName(cmd.command) + "\",\"seq\":" + std::to_string(cmd.seq) +
+              "}"};
     } catch (const p3dx::view::PageMessageError& e) {
       return {p3dx::view::errorFrame(e.what())};
     } catch (const p3dx::auth::AuthError& e) {

@@ -64,6 +64,7 @@ json statusJson(const p3dx::status_t& s) {
 json replyJson(const p3dx::reply_t& r) {
   return {{"type", "reply"},
           {"command", r.command},
+          {"name", p3dx::telemetry::commandName(r.command)},
           {"seq", r.seq},
           {"result", p3dx::telemetry::replyResultName(r.result)},
           {"reason", r.reason}};
@@ -104,6 +105,7 @@ void ViewModel::reset() {
   status_.reset();
   reply_.reset();
   state_new_ = plan_new_ = status_new_ = reply_new_ = false;
+  has_first_utime_ = false;
   for (Trace* t : {&odom_, &pose_, &truth_}) {
     t->xy.clear();
     t->spacing = options_.trace_spacing;
@@ -140,6 +142,10 @@ bool ViewModel::ingest(const std::string& channel, const void* data, std::size_t
     ok = decodeInto(data, size, state_);
     if (ok) {
       state_new_ = true;
+      // A daemon's loop clock starts anywhere (steady time in real time); a clock that runs
+      // back is a restarted daemon.
+      if (!has_first_utime_ || state_->utime < first_utime_) first_utime_ = state_->utime;
+      has_first_utime_ = true;
       addPoint(odom_, state_->odom_x, state_->odom_y);
       addPoint(pose_, state_->pose_x, state_->pose_y);
       if (state_->has_truth) addPoint(truth_, state_->true_x, state_->true_y);
@@ -168,6 +174,7 @@ std::string ViewModel::stateJson() const {
   if (state_) {
     const p3dx::state_t& s = *state_;
     j["t"] = static_cast<double>(s.utime) * 1e-6;
+    j["elapsed"] = r3(static_cast<double>(s.utime - first_utime_) * 1e-6);
     j["pose"] = pose(s.pose_x, s.pose_y, s.pose_theta);
     j["odom"] = pose(s.odom_x, s.odom_y, s.odom_theta);
     j["ref"] = pose(s.ref_x, s.ref_y, s.ref_theta);

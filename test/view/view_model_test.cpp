@@ -72,6 +72,18 @@ TEST(ViewModel, StateFramesAtMost20HzWhateverTheInputRate) {
   EXPECT_TRUE(m.due(3000000).empty());  // nothing new, nothing sent
 }
 
+// A real-time daemon's loop clock is steady time (hours since boot): the page shows the time
+// since the first state, and a clock that runs back (a restarted daemon) starts it again.
+TEST(ViewModel, ElapsedCountsFromTheFirstState) {
+  ViewModel m("p3dx");
+  feed(m, "P3DX_STATE", state(24000000000, 0.0));
+  EXPECT_EQ(typed(m.due(0), "state").at(0)["elapsed"], 0.0);
+  feed(m, "P3DX_STATE", state(24002500000, 0.0));
+  EXPECT_EQ(typed(m.due(1000000), "state").at(0)["elapsed"], 2.5);
+  feed(m, "P3DX_STATE", state(1000000, 0.0));
+  EXPECT_EQ(typed(m.due(2000000), "state").at(0)["elapsed"], 0.0);
+}
+
 TEST(ViewModel, PlanAtMost2HzAndStatusPassesWhenNew) {
   ViewModel m("p3dx");
   p3dx::plan_t p{};

@@ -107,6 +107,8 @@ class ViewModel {
   bool state_new_ = false, plan_new_ = false, status_new_ = false, reply_new_ = false;
   Throttle state_throttle_, status_throttle_, plan_throttle_, reply_throttle_;
   Trace odom_, pose_, truth_;
+  bool has_first_utime_ = false;  // the first state's utime since reset(): "elapsed"
+  std::int64_t first_utime_ = 0;
   std::int64_t bad_messages_ = 0;
 };
 

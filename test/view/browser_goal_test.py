@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""A goal clicked on p3view's page reaches a real daemon, and its answers come back to the page.
+
+Inside a private network namespace (unshare -n, multicast routed on its loopback): p3dxd
+serving the simulated fifth floor in real time (config/service.yaml, with a fresh operator key
+listed), p3view live with that key, and headless Chromium on the page (cdp.py). The test
+presses the page's `goal` button and drags on the map from the point 1.5 m ahead of the robot
+towards the east (a goal with a heading), as a user's mouse would, then checks the whole path:
+the page says the command was sent, the daemon starts a mission to that point (its log), the
+page shows the daemon's `accepted`, the mode `tracking`, then `done goal_reached` with the
+robot at the goal, and no script error. Keeps p3view_goal.png in OUTDIR.
+Exit 77 (skipped) without chromium or namespaces.
+Usage: browser_goal_test.py P3VIEW P3DXD P3CMD SOURCE_DIR OUTDIR
+"""
+
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cdp  # noqa: E402
+
+SKIP = 77
+GOAL = (10.5, 7.5)  # 1.5 m ahead of config/service.yaml's initial pose, out of the lab's door
+
+
+def enter_namespace():
+    if os.environ.get("P3VIEW_IN_NETNS"):
+        for cmd in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
+                    ["ip", "route", "add", "224.0.0.0/4", "dev", "lo"]):
+            subprocess.run(cmd, check=True)
+        return
+    if subprocess.run(["unshare", "-n", "true"], stderr=subprocess.DEVNULL).returncode != 0:
+        print("SKIP: unshare -n is not permitted here")
+        sys.exit(SKIP)
+    os.environ["P3VIEW_IN_NETNS"] = "1"
+    os.execvp("unshare", ["unshare", "-n", sys.executable] + sys.argv)
+
+
+def main():
+    p3view, p3dxd, p3cmd, source, out = sys.argv[1:6]
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if not chromium:
+        print("SKIP: chromium is not installed (scripts/setup installs it)")
+        return SKIP
+    enter_namespace()
+    os.makedirs(out, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="p3view_goal_")
+    procs = []
+    try:
+        key = os.path.join(work, "operator")
+        subprocess.run([p3cmd, "keygen", key], check=True, stdout=subprocess.DEVNULL)
+        daemon_log = open(os.path.join(work, "daemon.log"), "w+")
+        daemon = subprocess.Popen(
+            [p3dxd, "--config", os.path.join(source, "config/service.yaml"),
+             "--set", "commands.keys=[%s.pub]" % key, "--set", "control.v_ref=0.5"],
+            stdout=daemon_log, stderr=subprocess.STDOUT)
+        procs.append(daemon)
+        view_out = open(os.path.join(work, "p3view.out"), "w+")
+        view_err = open(os.path.join(work, "p3view.err"), "w+")
+        view = subprocess.Popen(
+            [p3view, "--key", key, "--map", os.path.join(source, "maps/fifth_floor.yaml"),
+             "--listen", "127.0.0.1:0", "--duration", "240"], stdout=view_out, stderr=view_err)
+        procs.append(view)
+        url = None
+        for _ in range(100):
+            view_out.seek(0)
+            m = re.search(r"http://127\.0\.0\.1:\d+/", view_out.read())
+            if m:
+                url = m.group(0)
+                break
+            if view.poll() is not None:
+                break
+            time.sleep(0.1)
+        if not url:
+            view_err.seek(0)
+            print("FAIL: p3view printed no URL: " + view_err.read())
+            return 1
+
+        browser = cdp.Browser(chromium, os.path.join(work, "profile"), 900, 700,
+                              log=open(os.path.join(work, "chromium.err"), "w"))
+        try:
+            browser.goto(url)
+            browser.wait_for("document.getElementById('access').textContent === "
+                             "'commands enabled' && S.state && S.state.pose && "
+                             "document.getElementById('mode').textContent === 'idle'",
+                             60, "the page shows the idle daemon with commands enabled")
+            print("ok: the page shows the idle daemon, commands enabled")
+            browser.click_element("#goal")
+            x0, y0 = browser.evaluate("toScreen(%r, %r)" % GOAL)
+            browser.drag(x0, y0, x0 + 60, y0)  # towards +x: heading 0
+            browser.wait_for("S.said.includes('goto sent')", 10, "the page says the goal was sent")
+            print("ok: the page says: goto sent")
+            goal = browser.evaluate("S.goal")
+            if not goal or goal[2] is None or abs(goal[2]) > 0.05:
+                raise cdp.CdpError("the drag gave the goal %r, not heading 0" % (goal,))
+            print("ok: the goal sent with the dragged heading %.3f rad" % goal[2])
+
+            def daemon_says(pattern):
+                daemon_log.seek(0)
+                return re.search(pattern, daemon_log.read())
+
+            accepted = browser.wait_for(
+                "S.said.find(m => /^goto: (accepted|rejected)/.test(m))", 20,
+                "the daemon's answer shown")
+            if not accepted.startswith("goto: accepted"):
+                raise cdp.CdpError("the daemon did not accept the goal: " + accepted)
+            print("ok: the page shows " + accepted)
+            m = daemon_says(r"mission \d+: goto to \((-?[\d.]+), (-?[\d.]+)\)")
+            if not m:
+                raise cdp.CdpError("the daemon logged no mission for the goal")
+            gx, gy = float(m.group(1)), float(m.group(2))
+            if math.hypot(gx - GOAL[0], gy - GOAL[1]) > 0.05:
+                raise cdp.CdpError("the daemon's goal (%g, %g) is not the clicked %r" % (gx, gy, GOAL))
+            print("ok: the daemon drives to the clicked point (%.2f, %.2f)" % (gx, gy))
+            browser.wait_for("document.getElementById('mode').textContent === 'tracking' || "
+                             "S.said.some(m => m.startsWith('goto: done'))",
+                             20, "the page shows the robot tracking")
+            print("ok: the page shows mode tracking")
+            done = browser.wait_for("S.said.find(m => /^goto: (done|failed)/.test(m))", 90,
+                                    "the mission's end shown")
+            if not done.startswith("goto: done goal_reached"):
+                raise cdp.CdpError("the goal was not reached: " + done)
+            print("ok: the page shows " + done)
+            pose = browser.evaluate("S.state.pose")
+            if math.hypot(pose[0] - GOAL[0], pose[1] - GOAL[1]) > 0.2:
+                raise cdp.CdpError("the page's robot at %r, not at the goal %r" % (pose, GOAL))
+            heading = math.atan2(math.sin(pose[2]), math.cos(pose[2]))
+            print("ok: the page's robot at the goal (%.2f, %.2f, %.2f rad)"
+                  % (pose[0], pose[1], heading))
+            errors = browser.evaluate("document.body.dataset.errors")
+            if errors != "0":
+                raise cdp.CdpError("the page counted %s script errors" % errors)
+            print("ok: no script error")
+            browser.screenshot(os.path.join(out, "p3view_goal.png"))
+        except cdp.CdpError as e:
+            print("FAIL: %s" % e)
+            try:
+                browser.screenshot(os.path.join(out, "p3view_goal.png"))
+            except cdp.CdpError:
+                pass
+            daemon_log.seek(0)
+            print("--- daemon\n" + daemon_log.read()[-3000:])
+            return 1
+        finally:
+            browser.close()
+        view.terminate()
+        view.wait(timeout=20)
+        view_err.seek(0)
+        counters = view_err.read()
+        if " 0 bad requests" not in counters:
+            print("FAIL: p3view: " + counters)
+            return 1
+        daemon.terminate()
+        if daemon.wait(timeout=30) != 0:
+            daemon_log.seek(0)
+            print("FAIL: the daemon did not end cleanly on SIGTERM:\n" + daemon_log.read()[-3000:])
+            return 1
+        print("ok: p3view and the daemon ended cleanly")
+        return 0
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
