@@ -230,6 +230,7 @@ class LoopRun {
                               w_.telemetry->errors()};
     p3dx::status_t status = makeStatus(now, fields, stats_.figures());
     if (w_.requests != nullptr) w_.requests->annotate(status);
+    if (w_.annotate_status) w_.annotate_status(status);
     w_.telemetry->offer(std::move(status));
     status_.sent(now, mode_);
   }

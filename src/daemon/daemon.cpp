@@ -8,12 +8,14 @@
 #include <optional>
 #include <sstream>
 
+#include "p3dx/arcos/arcos_robot.hpp"
 #include "p3dx/daemon/progress_lines.hpp"
 #include "p3dx/daemon/run_messages.hpp"
 #include "p3dx/daemon/service.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/mission/mission.hpp"
 #include "p3dx/mission/waypoints.hpp"
+#include "p3dx/planning/waypoint_check.hpp"
 #include "p3dx/telemetry/robot_channels.hpp"
 #include "wiring.hpp"
 
@@ -25,22 +27,32 @@ std::uint64_t filterSeed(unsigned localization_seed, std::uint64_t sim_seed) {
 
 namespace {
 
+// A start pose the robot does not fit at (outside the map, in a wall) is refused: driving
+// from there would only collide.
+void checkStartPose(const map::ConfigSpace& cspace, const geometry::Pose2& pose) {
+  const std::string problem =
+      planning::footprintProblem(cspace, {pose.x, pose.y}, "the initial pose");
+  if (!problem.empty()) throw DaemonError(problem + "; refusing to start there");
+}
+
 // The mission; a planned one on `grid` when given, else on the configuration's map.
-Mission prepare(const DaemonConfig& config, const map::OccupancyGrid* grid) {
+Mission prepare(const DaemonConfig& config, const map::OccupancyGrid* grid,
+                const std::atomic<bool>* stop) {
   Mission m;
+  const map::ConfigSpace cspace(grid != nullptr ? *grid : wiring::loadMap(config), config.cspace);
   if (!config.waypoints.empty()) {
     try {
       m.waypoints = mission::readWaypoints(config.waypoints);
     } catch (const std::exception& e) {
       throw DaemonError(std::string("waypoints: ") + e.what());
     }
-    const map::ConfigSpace cspace(grid != nullptr ? *grid : wiring::loadMap(config), config.cspace);
     mission::MissionResult plan;
     try {
-      plan = mission::planMission(cspace, m.waypoints, config.planner);
+      plan = mission::planMission(cspace, m.waypoints, config.planner, stop);
     } catch (const std::exception& e) {
       throw DaemonError(std::string("planner: ") + e.what());
     }
+    if (plan.cancelled) throw PlanningStopped();
     if (!plan.ok) throw DaemonError("planner: " + plan.error);
     m.reference = std::move(plan.trajectory);
     m.goal = m.waypoints.back();
@@ -51,23 +63,32 @@ Mission prepare(const DaemonConfig& config, const map::OccupancyGrid* grid) {
     } catch (const std::exception& e) {
       throw DaemonError(std::string("trajectory: ") + e.what());
     }
+    // A CSV was planned elsewhere, or by hand: the clearance check planMission makes of its
+    // own samples, before the robot moves.
+    const std::string problem = mission::referenceProblem(cspace, m.reference);
+    if (!problem.empty()) {
+      throw DaemonError("trajectory: " + config.trajectory + ": " + problem +
+                        "; refusing to drive it");
+    }
     const trajectory::Sample& last = m.reference.back();
     m.goal = {last.x, last.y};
     m.initial_pose = {m.reference.front().x, m.reference.front().y, m.reference.front().theta};
   }
   if (m.reference.size() < 2) throw DaemonError("planner: the reference has fewer than 2 samples");
   if (config.initial_pose) m.initial_pose = *config.initial_pose;
+  checkStartPose(cspace, m.initial_pose);
   return m;
 }
 
 }  // namespace
 
 Mission prepareMission(const DaemonConfig& config) {
-  return prepare(config, nullptr);
+  return prepare(config, nullptr, nullptr);
 }
 
-Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& grid) {
-  return prepare(config, &grid);
+Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& grid,
+                       const std::atomic<bool>* stop) {
+  return prepare(config, &grid, stop);
 }
 
 std::string checkConfig(const DaemonConfig& config) {
@@ -85,6 +106,7 @@ std::string checkConfig(const DaemonConfig& config) {
     o << "mission: " << m.reference.size() << " samples, " << m.reference.back().s << " m, "
       << m.reference.back().t << " s\n";
   } else {
+    checkStartPose(map::ConfigSpace(grid, config.cspace), *config.initial_pose);
     o << "mission: none (serves goals from " << config.initial_pose->x << ", "
       << config.initial_pose->y << ")\n";
   }
@@ -124,8 +146,23 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   }
   const map::OccupancyGrid grid = wiring::loadMap(config);
   std::optional<Mission> mission;
-  if (config.hasMission()) mission = prepareMission(config, grid);
+  if (config.hasMission()) {
+    try {
+      mission = prepareMission(config, grid, options.stop);
+    } catch (const PlanningStopped& e) {
+      // A signal while planning (an OMPL search may be given minutes): nothing has moved yet.
+      RunSummary stopped;
+      stopped.outcome = RunOutcome::kStopped;
+      stopped.fault = e.what();
+      return stopped;
+    }
+  }
   const geometry::Pose2 start = mission ? mission->initial_pose : *config.initial_pose;
+  std::unique_ptr<map::ConfigSpace> cspace;
+  if (serve) {
+    cspace = std::make_unique<map::ConfigSpace>(grid, config.cspace);
+    if (!mission) checkStartPose(*cspace, start);
+  }
   const std::unique_ptr<robot::Clock> clock = wiring::makeClock(manual);
   const wiring::RobotParts robot = wiring::makeRobot(config, grid, start, *clock, options.stop);
   const auto loc = wiring::makeLocalization(config, grid, start, manual);
@@ -157,12 +194,25 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
 
   std::atomic<bool> command_stop{false};
   const wiring::CommandChannel commands = wiring::openCommandChannel(config, options);
-  std::unique_ptr<map::ConfigSpace> cspace;
   std::unique_ptr<Service> service;
   std::unique_ptr<LineSink> summary_log;
   std::unique_ptr<ControlLoop> loop;
+  // Started below, after the loop it may stop; the loop thread starts after both.
+  std::unique_ptr<CommandListener> listener;
+  // What the loop cannot see: the link's receiver and the listener's malformed datagrams.
+  arcos::ArcosRobot* const arcos = robot.arcos;
+  auto annotate_status = [arcos, &listener](p3dx::status_t& status) {
+    if (listener)
+      status.commands_malformed = static_cast<std::int64_t>(listener->stats().malformed);
+    if (arcos != nullptr) {
+      const arcos::LinkStats l = arcos->linkStats();  // a copy under the driver's short lock
+      status.link_checksum_errors = static_cast<std::int64_t>(l.checksum_failures);
+      status.link_resyncs = static_cast<std::int64_t>(l.resyncs);
+      status.link_bytes_skipped = static_cast<std::int64_t>(l.bytes_skipped);
+      status.link_losses = static_cast<std::int64_t>(l.link_losses);
+    }
+  };
   if (serve) {
-    cspace = std::make_unique<map::ConfigSpace>(grid, config.cspace);
     summary_log = openSummaryLog(config.service.summary_log);
     ServiceWiring sw;
     sw.robot = robot.robot.get();
@@ -177,6 +227,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     };
     sw.odom_origin = start;
     sw.lines = options.lines;
+    sw.annotate_status = annotate_status;
     if (summary_log) {
       LineSink* sink = summary_log.get();
       sw.on_summary = [sink](const RunSummary& s) {
@@ -204,10 +255,10 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     w.avoidance = avoidance.get();
     w.stop = options.stop;
     w.command_stop = commands.lcm != nullptr ? &command_stop : nullptr;
+    w.annotate_status = annotate_status;
     loop = std::make_unique<ControlLoop>(w, config.control, config.sonar,
                                          wiring::loopOptions(config.control, config.localization));
   }
-  std::unique_ptr<CommandListener> listener;
   if (commands.lcm != nullptr) {
     CommandHandlers h;
     h.publish_plan = offerPlan;
@@ -263,6 +314,14 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     const CommandStats cs = listener->stats();
     summary.commands_accepted = service ? service->accepted() : cs.accepted;
     summary.commands_rejected = service ? service->rejected() : cs.rejected;
+    summary.commands_malformed = cs.malformed;
+  }
+  if (arcos != nullptr) {
+    const arcos::LinkStats l = arcos->linkStats();
+    summary.link_checksum_errors = l.checksum_failures;
+    summary.link_resyncs = l.resyncs;
+    summary.link_bytes_skipped = l.bytes_skipped;
+    summary.link_losses = l.link_losses;
   }
   if (summary_log) summary_log->close();
   if (telemetry.worker) {

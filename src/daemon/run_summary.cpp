@@ -92,6 +92,11 @@ std::string toJson(const RunSummary& s) {
     << "  \"missions_succeeded\": " << s.missions_succeeded << ",\n"
     << "  \"commands_accepted\": " << s.commands_accepted << ",\n"
     << "  \"commands_rejected\": " << s.commands_rejected << ",\n"
+    << "  \"commands_malformed\": " << s.commands_malformed << ",\n"
+    << "  \"link_checksum_errors\": " << s.link_checksum_errors << ",\n"
+    << "  \"link_resyncs\": " << s.link_resyncs << ",\n"
+    << "  \"link_bytes_skipped\": " << s.link_bytes_skipped << ",\n"
+    << "  \"link_losses\": " << s.link_losses << ",\n"
     << "  \"sonar_level1_cycles\": " << s.sonar_level1_cycles << ",\n"
     << "  \"sonar_level2_cycles\": " << s.sonar_level2_cycles << ",\n"
     << "  \"realtime_scheduling\": " << (s.realtime_scheduling ? "true" : "false") << ",\n"
@@ -134,7 +139,20 @@ std::string toHuman(const RunSummary& s) {
       s.duration_s, s.distance_m, static_cast<unsigned long long>(s.loop.cycles),
       s.loop.lateness_p50_s * 1e6, s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6,
       s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns));
-  return buf;
+  std::string text = buf;
+  // The link's and the listener's counters, when there is a link or something went wrong.
+  if (s.driver != "sim" || s.commands_malformed > 0 || s.link_checksum_errors > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "  link: %llu checksum errors, %llu resyncs (%llu bytes skipped), %llu losses; "
+                  "%llu malformed commands\n",
+                  static_cast<unsigned long long>(s.link_checksum_errors),
+                  static_cast<unsigned long long>(s.link_resyncs),
+                  static_cast<unsigned long long>(s.link_bytes_skipped),
+                  static_cast<unsigned long long>(s.link_losses),
+                  static_cast<unsigned long long>(s.commands_malformed));
+    text += buf;
+  }
+  return text;
 }
 
 }  // namespace p3dx::daemon

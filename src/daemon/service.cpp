@@ -297,6 +297,7 @@ RunSummary Service::runMission(const Mission& mission, const p3dx::command_t* cm
   lw.avoidance = avoidance.get();
   lw.stop = w_.stop;
   lw.requests = this;
+  lw.annotate_status = w_.annotate_status;
   paused_.store(false);
   cancel_.store(0);
   mission_running_.store(true);
@@ -435,6 +436,7 @@ ServiceResult Service::run(const Mission* first) {
       const StatusFields fields{mode, fault, 0.0, w_.telemetry->dropped(), w_.telemetry->errors()};
       p3dx::status_t st = makeStatus(wake, fields, stats.figures());
       annotate(st);
+      if (w_.annotate_status) w_.annotate_status(st);
       w_.telemetry->offer(std::move(st));
       status.sent(wake, mode);
     }

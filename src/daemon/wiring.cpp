@@ -103,7 +103,9 @@ RobotParts makeRobot(const DaemonConfig& config, const map::OccupancyGrid& grid,
     parts.robot = std::move(sim);
   } else {
     try {
-      parts.robot = std::make_unique<arcos::ArcosRobot>(driverParams(config, stop_request), clock);
+      auto driver = std::make_unique<arcos::ArcosRobot>(driverParams(config, stop_request), clock);
+      parts.arcos = driver.get();
+      parts.robot = std::move(driver);
     } catch (const std::exception& e) {
       throw DaemonError(std::string("driver: ") + e.what());
     }
@@ -164,7 +166,14 @@ Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
       t.fanout->add(std::make_unique<telemetry::LcmPublisher>(config.telemetry.lcm_url));
     }
     if (!options.record_path.empty()) {
-      auto log = std::make_unique<telemetry::LogPublisher>(options.record_path);
+      // In simulated time an event is stamped with its message's own utime (the loop's
+      // simulated clock), as lcm-logger would have stamped it had the run been in real time;
+      // the wall clock would squeeze a 340 s lap into the second it took.
+      const bool simulated_time =
+          config.driver == DriverKind::kSim && (options.fast || !config.sim.realtime);
+      auto log = std::make_unique<telemetry::LogPublisher>(
+          options.record_path,
+          simulated_time ? telemetry::LogStamp::kMessageUtime : telemetry::LogStamp::kClock);
       t.record = log.get();
       t.fanout->add(std::move(log));
     }

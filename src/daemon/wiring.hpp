@@ -43,6 +43,7 @@ arcos::DriverParams driverParams(const DaemonConfig& config, const std::atomic<b
 struct RobotParts {
   std::unique_ptr<robot::RobotInterface> robot;
   std::unique_ptr<GroundTruth> truth;
+  arcos::ArcosRobot* arcos = nullptr;  ///< `robot` when it is the ARCOS driver (its counters)
 };
 
 /// The simulator on `grid` (its true start: `initial_pose` + sim.initial_pose_offset) or the

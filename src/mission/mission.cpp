@@ -51,6 +51,8 @@ std::string statusText(PlanStatus s) {
       return "no path";
     case PlanStatus::kTimeout:
       return "no path found within the time limit";
+    case PlanStatus::kCancelled:
+      return "cancelled";
   }
   return "unknown status";
 }
@@ -183,7 +185,7 @@ const std::vector<std::pair<std::string, InterpKind>>& interpNames() {
 
 MissionResult planMission(const map::ConfigSpace& cspace,
                           const std::vector<Eigen::Vector2d>& waypoints,
-                          const MissionOptions& options) {
+                          const MissionOptions& options, const std::atomic<bool>* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
   validateOptions(options);
   trajectory::validate(timingOf(options));
@@ -213,11 +215,12 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     res.quadtree_free_leaves = tree.freeLeafCount();
   } else {
     planner = planning::makeOmplPlanner(cspace, options.planner, options.ompl_time_limit,
-                                        options.ompl_seed);
+                                        options.ompl_seed, cancel);
   }
 
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
     const LegResult leg = planner->plan(waypoints[i], waypoints[i + 1]);
+    res.cancelled = leg.status == PlanStatus::kCancelled;
     if (leg.status != PlanStatus::kOk || leg.points.size() < 2) {
       const std::string why = leg.message.empty() ? statusText(leg.status) : leg.message;
       return finish("no path for leg " + std::to_string(i + 1) + ", " +
@@ -242,6 +245,34 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     return finish(error);
   }
   return finish({});
+}
+
+std::string referenceProblem(const map::ConfigSpace& cspace,
+                             const trajectory::Trajectory& reference) {
+  // The same spacing buildTrajectory checks its curve at: a quarter cell.
+  const double step = 0.25 * cspace.grid().resolution();
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const Eigen::Vector2d p(reference[i].x, reference[i].y);
+    char what[96];
+    std::snprintf(what, sizeof what, "sample %zu (t = %.2f s) at", i + 1, reference[i].t);
+    std::string problem = planning::footprintProblem(cspace, p, what);
+    if (!problem.empty()) return problem;
+    if (i == 0) continue;
+    // Samples far apart (a hand-made CSV) could jump a wall: then the straight line between
+    // them. Closer than two radii, an obstacle between them would be within one radius of one
+    // of them, so the samples alone tell (and a planned curve's chords are not re-judged).
+    const Eigen::Vector2d a(reference[i - 1].x, reference[i - 1].y);
+    const double length = (p - a).norm();
+    if (length < 2.0 * cspace.params().robot_radius) continue;
+    const int n = static_cast<int>(std::ceil(length / step));
+    for (int k = 1; k < n; ++k) {
+      const Eigen::Vector2d q = a + (p - a) * (static_cast<double>(k) / n);
+      std::snprintf(what, sizeof what, "the line from sample %zu to %zu at", i, i + 1);
+      problem = planning::footprintProblem(cspace, q, what);
+      if (!problem.empty()) return problem;
+    }
+  }
+  return {};
 }
 
 }  // namespace p3dx::mission

@@ -57,8 +57,9 @@ class ScopedOmplLogLevel {
 
 class OmplPlanner final : public PathPlanner {
  public:
-  OmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind, double time_limit_s)
-      : cspace_(cspace), kind_(kind), time_limit_s_(time_limit_s) {
+  OmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind, double time_limit_s,
+              const std::atomic<bool>* cancel)
+      : cspace_(cspace), kind_(kind), time_limit_s_(time_limit_s), cancel_(cancel) {
     const map::OccupancyGrid& grid = cspace.grid();
     const double w = grid.width();
     const double h = grid.height();
@@ -125,7 +126,19 @@ class OmplPlanner final : public PathPlanner {
     g[0] = goal.x();
     g[1] = goal.y();
     setup_->setStartAndGoalStates(s, g);
-    const ob::PlannerStatus status = setup_->solve(time_limit_s_);
+    // The planners poll the condition in their loops (every iteration), so a raised flag
+    // ends the search within one iteration.
+    const std::atomic<bool>* cancel = cancel_;
+    const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+        ob::timedPlannerTerminationCondition(time_limit_s_),
+        ob::PlannerTerminationCondition(
+            [cancel] { return cancel != nullptr && cancel->load(std::memory_order_relaxed); }));
+    const ob::PlannerStatus status = setup_->solve(ptc);
+    if (cancel != nullptr && cancel->load()) {
+      r.status = PlanStatus::kCancelled;
+      r.message = plannerName(kind_) + " search from " + leg + " cancelled";
+      return r;
+    }
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.2f s", time_limit_s_);
@@ -172,13 +185,15 @@ class OmplPlanner final : public PathPlanner {
   const map::ConfigSpace& cspace_;
   PlannerKind kind_;
   double time_limit_s_;
+  const std::atomic<bool>* cancel_;
   std::unique_ptr<og::SimpleSetup> setup_;
 };
 
 }  // namespace
 
 std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind,
-                                             double time_limit_s, unsigned seed) {
+                                             double time_limit_s, unsigned seed,
+                                             const std::atomic<bool>* cancel) {
   if (kind == PlannerKind::kQuadtree) {
     throw std::invalid_argument("makeOmplPlanner: kQuadtree is not an OMPL planner");
   }
@@ -195,7 +210,7 @@ std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, Pla
     ompl::RNG::setSeed(seed);
   }
   const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
-  return std::make_unique<OmplPlanner>(cspace, kind, time_limit_s);
+  return std::make_unique<OmplPlanner>(cspace, kind, time_limit_s, cancel);
 }
 
 }  // namespace p3dx::planning

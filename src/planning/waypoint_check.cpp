@@ -35,6 +35,27 @@ double distanceToFreeSpace(const map::ConfigSpace& cspace, int col, int row) {
   return std::sqrt(static_cast<double>(best)) * grid.resolution();
 }
 
+// " is outside the map (x a..b m, y c..d m)".
+std::string outsideTheMap(const map::OccupancyGrid& grid) {
+  double x0 = std::numeric_limits<double>::infinity();
+  double y0 = x0;
+  double x1 = -x0;
+  double y1 = -x0;
+  for (const Eigen::Vector2d& uv :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(grid.width(), 0), Eigen::Vector2d(0, grid.height()),
+        Eigen::Vector2d(grid.width(), grid.height())}) {
+    const Eigen::Vector2d w = grid.gridToWorld(uv);
+    x0 = std::min(x0, w.x());
+    x1 = std::max(x1, w.x());
+    y0 = std::min(y0, w.y());
+    y1 = std::max(y1, w.y());
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " is outside the map (x %.2f..%.2f m, y %.2f..%.2f m)", x0, x1, y0,
+                y1);
+  return buf;
+}
+
 }  // namespace
 
 std::string formatPoint(const Eigen::Vector2d& p) {
@@ -43,30 +64,27 @@ std::string formatPoint(const Eigen::Vector2d& p) {
   return buf;
 }
 
-std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
-                            const std::string& what) {
+namespace {
+
+// Why the robot centre may not be at `p`: with the planner's margin (`with_margin`, the rule
+// for waypoints) or with the robot radius alone (the robot's footprint).
+std::string positionProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
+                            const std::string& what, bool with_margin) {
   const map::OccupancyGrid& grid = cspace.grid();
   const std::string name = what + " " + formatPoint(p);
   int col = 0;
   int row = 0;
-  if (!p.allFinite() || !grid.worldToCell(p, col, row)) {
-    double x0 = std::numeric_limits<double>::infinity();
-    double y0 = x0;
-    double x1 = -x0;
-    double y1 = -x0;
-    for (const Eigen::Vector2d& uv :
-         {Eigen::Vector2d(0, 0), Eigen::Vector2d(grid.width(), 0),
-          Eigen::Vector2d(0, grid.height()), Eigen::Vector2d(grid.width(), grid.height())}) {
-      const Eigen::Vector2d w = grid.gridToWorld(uv);
-      x0 = std::min(x0, w.x());
-      x1 = std::max(x1, w.x());
-      y0 = std::min(y0, w.y());
-      y1 = std::max(y1, w.y());
-    }
-    char buf[160];
-    std::snprintf(buf, sizeof buf, " is outside the map (x %.2f..%.2f m, y %.2f..%.2f m)", x0, x1,
-                  y0, y1);
-    return name + buf;
+  if (!p.allFinite() || !grid.worldToCell(p, col, row)) return name + outsideTheMap(grid);
+  const double clearance = cspace.clearance(col, row);
+  const double radius = cspace.params().robot_radius;
+  if (!with_margin) {
+    if (clearance >= radius) return {};
+    const char* where = grid.at(col, row) == map::CellState::kOccupied ? " is inside an obstacle"
+                        : grid.at(col, row) == map::CellState::kUnknown
+                            ? " is in unknown space"
+                            : " is too close to an obstacle";
+    return name + where + ": clearance " + fmtMetres(clearance) +
+           " is less than the robot radius " + fmtMetres(radius);
   }
   if (cspace.isFree(col, row)) return {};
   const double away = distanceToFreeSpace(cspace, col, row);
@@ -80,9 +98,21 @@ std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2
     case map::CellState::kFree:
       break;
   }
-  return name + " is " + from_free + ": clearance " + fmtMetres(cspace.clearance(col, row)) +
-         " is less than robot radius " + fmtMetres(cspace.params().robot_radius) + " + margin " +
+  return name + " is " + from_free + ": clearance " + fmtMetres(clearance) +
+         " is less than robot radius " + fmtMetres(radius) + " + margin " +
          fmtMetres(cspace.params().margin);
+}
+
+}  // namespace
+
+std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
+                            const std::string& what) {
+  return positionProblem(cspace, p, what, true);
+}
+
+std::string footprintProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
+                             const std::string& what) {
+  return positionProblem(cspace, p, what, false);
 }
 
 }  // namespace p3dx::planning

@@ -30,7 +30,8 @@ p3dx_add_test(daemon_crash_stop_test SOURCES crash_stop_test.cpp LIBS p3dx::arco
               TIMEOUT 120)
 add_dependencies(daemon_crash_stop_test p3dxd)
 # Real time: two daemons on one pty, SIGTERM during the handshake (about 5 s of wall time).
-p3dx_add_test(daemon_serial_port_test SOURCES serial_port_test.cpp LIBS p3dx::arcos_emulator
+p3dx_add_test(daemon_serial_port_test SOURCES serial_port_test.cpp
+              LIBS p3dx::arcos_emulator p3dx_test_support
               TIMEOUT 120)
 add_dependencies(daemon_serial_port_test p3dxd)
 p3dx_add_test(daemon_p3dxd_input_test SOURCES p3dxd_input_test.cpp TIMEOUT 120)
@@ -43,3 +44,11 @@ add_dependencies(daemon_udpm_netns_test p3dxd p3spy p3report)
 p3dx_add_test(daemon_service_test SOURCES service_test.cpp
               LIBS p3dx::telemetry p3dx_test_support Threads::Threads TIMEOUT 300)
 add_dependencies(daemon_service_test p3dxd p3cmd)
+# p3dxd refuses a trajectory or a start pose it cannot drive (a few short fast runs).
+p3dx_add_test(daemon_p3dxd_undrivable_test SOURCES p3dxd_undrivable_test.cpp
+              LIBS p3dx_test_support TIMEOUT 120)
+add_dependencies(daemon_p3dxd_undrivable_test p3dxd p3plan)
+# p3dxd --fast --record: the log in simulated time (one fast corridor run).
+p3dx_add_test(daemon_p3dxd_record_test SOURCES p3dxd_record_test.cpp
+              LIBS p3dx::telemetry p3dx_test_support TIMEOUT 120)
+add_dependencies(daemon_p3dxd_record_test p3dxd)

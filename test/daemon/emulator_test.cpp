@@ -10,6 +10,8 @@
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
+#include "p3dx/telemetry/memory_publisher.hpp"
+#include "p3dx/telemetry/messages.hpp"
 
 namespace p3dx::daemon {
 namespace {
@@ -94,6 +96,39 @@ TEST(DaemonOverEmulator, StopsShortOfABoxAcrossTheCorridor) {
   EXPECT_GT(core->core().minClearance(), 0.1);
   // It drove most of the way: the front (0.19 m ahead of the axle) within 0.6 m of the box.
   EXPECT_GT(core->truePose().x, 3.8 - 0.19 - 0.6);
+}
+
+// The receiver's counters were kept but nobody could see them: a link that flips bits and puts
+// junk between packets shows its checksum errors and resyncs in P3DX_STATUS and the summary.
+TEST(DaemonOverEmulator, TheLinksCountersAreInTheStatusAndTheSummary) {
+  const geometry::Pose2 start{1.5, 2.0, 0.0};
+  arcos::Emulator emulator({}, std::make_unique<arcos::UnicycleWorld>(start));
+  const std::string pty = emulator.openPty();
+  emulator.start();
+  arcos::FaultConfig faults;
+  faults.corrupt_fraction = 0.05;
+  faults.garbage_fraction = 0.05;
+  emulator.setFaults(faults);
+
+  telemetry::MemoryPublisher published;
+  RunOptions options;  // real time
+  options.publisher = &published;
+  const RunSummary s = runDaemon(corridorOverPty(pty, "daemon_emu_link", 2.5), options);
+  emulator.stop();
+
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
+  EXPECT_GT(s.link_checksum_errors, 0u) << toHuman(s);
+  EXPECT_GT(s.link_resyncs, 0u) << toHuman(s);
+  EXPECT_GT(s.link_bytes_skipped, 0u) << toHuman(s);
+  EXPECT_NE(toJson(s).find("\"link_checksum_errors\": " + std::to_string(s.link_checksum_errors)),
+            std::string::npos);
+  EXPECT_NE(toHuman(s).find("checksum errors"), std::string::npos) << toHuman(s);
+  const auto statuses = published.decoded<p3dx::status_t>(telemetry::kStatusChannel);
+  ASSERT_FALSE(statuses.empty());
+  const p3dx::status_t& last = statuses.back();
+  EXPECT_GT(last.link_checksum_errors, 0);
+  EXPECT_GT(last.link_resyncs, 0);
+  EXPECT_LE(last.link_checksum_errors, static_cast<std::int64_t>(s.link_checksum_errors));
 }
 
 }  // namespace

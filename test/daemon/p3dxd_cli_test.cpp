@@ -166,23 +166,28 @@ bool blocksSigterm(pid_t pid) {
   return false;
 }
 
-// SIGTERM in the middle of a real-time run: the robot is stopped, the summary says so, exit 0.
-TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
-  const std::string config = writeConfig("sigterm", "");
-  const std::string summary = testing::TempDir() + "/p3dxd_cli_sigterm.json";
+// Starts p3dxd --config @p config --summary @p summary in the background and returns once it
+// has SIGTERM blocked: a loaded machine can take seconds to load the libraries and reach main,
+// and from then on its signal thread takes SIGTERM.
+pid_t startDaemon(const std::string& config, const std::string& summary) {
   std::remove(summary.c_str());
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     execl(kBinary.c_str(), kBinary.c_str(), "--config", config.c_str(), "--summary",
           summary.c_str(), "--log-level", "off", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // A loaded machine can take seconds to load the libraries and reach main: wait until the
-  // daemon has SIGTERM blocked (its signal thread takes it from then on), then let it drive.
-  for (int i = 0; i < 3000 && !blocksSigterm(pid); ++i) {
+  for (int i = 0; pid > 0 && i < 3000 && !blocksSigterm(pid); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  return pid;
+}
+
+// SIGTERM in the middle of a real-time run: the robot is stopped, the summary says so, exit 0.
+TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
+  const std::string summary = testing::TempDir() + "/p3dxd_cli_sigterm.json";
+  const pid_t pid = startDaemon(writeConfig("sigterm", ""), summary);
+  ASSERT_GT(pid, 0);
   ASSERT_TRUE(blocksSigterm(pid)) << "p3dxd never reached its signal handling";
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // let it start driving
   ASSERT_EQ(kill(pid, SIGTERM), 0);
@@ -192,6 +197,34 @@ TEST(P3dxdCli, SigtermStopsTheRunAndExitsZero) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
   const std::string json = p3dx::test_support::readText(summary);
   EXPECT_NE(json.find("\"outcome\": \"stopped\""), std::string::npos) << json;
+}
+
+// An OMPL search may be given up to 600 s: SIGTERM during it ended nothing (the daemon was
+// still planning 21 s later). Now the search ends within a second: stopped, exit 0, no robot
+// touched.
+TEST(P3dxdCli, SigtermDuringALongOmplPlanEndsItWithinASecond) {
+  const std::string summary = testing::TempDir() + "/p3dxd_cli_sigterm_plan.json";
+  const pid_t pid = startDaemon(
+      writeConfig("sigterm_plan", "planner: {algorithm: rrtstar, ompl_time_limit: 600}\n"),
+      summary);
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(blocksSigterm(pid)) << "p3dxd never reached its signal handling";
+  // The corridor's map loads in milliseconds; RRT* then optimizes until its time limit.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  const bool exited = p3dx::test_support::waitExit(pid, 10.0, status);
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(exited) << "still planning 10 s after SIGTERM";
+  std::printf("SIGTERM during an OMPL plan -> exit after %.0f ms\n", took_s * 1e3);
+  EXPECT_LT(took_s, 1.0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string json = p3dx::test_support::readText(summary);
+  EXPECT_NE(json.find("\"outcome\": \"stopped\""), std::string::npos) << json;
+  EXPECT_NE(json.find("stopped while planning"), std::string::npos) << json;
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "p3dx/arcos/emu_endpoint.hpp"
 #include "p3dx/arcos/emulator.hpp"
 #include "p3dx/arcos/packet.hpp"
+#include "support/subprocess.hpp"
 
 namespace p3dx {
 namespace {
@@ -59,16 +60,6 @@ pid_t startDaemon(const std::string& config, const std::string& err_path) {
     _exit(127);
   }
   return pid;
-}
-
-/// Waits up to timeout_s for pid to exit; true with its status when it did.
-bool waitExit(pid_t pid, double timeout_s, int& status) {
-  const auto t0 = Clock::now();
-  while (since(t0) < timeout_s) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return false;
 }
 
 std::string slurp(const std::string& path) {
@@ -116,7 +107,7 @@ TEST(P3dxdSerialPort, ASecondDaemonOnTheSamePortIsRefusedAtOnce) {
   EXPECT_GT(min_v, 0.05);
 
   kill(first, SIGTERM);
-  ASSERT_TRUE(waitExit(first, 5.0, status));
+  ASSERT_TRUE(test_support::waitExit(first, 5.0, status));
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   emulator.stop();
 }
@@ -141,12 +132,8 @@ TEST(P3dxdSerialPort, SigtermDuringTheSerialHandshakeEndsItWithinASecond) {
   const auto t1 = Clock::now();
   ASSERT_EQ(kill(pid, SIGTERM), 0);
   int status = 0;
-  const bool exited = waitExit(pid, 3.0, status);
+  const bool exited = test_support::waitExit(pid, 3.0, status);
   const double took_s = since(t1);
-  if (!exited) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-  }
   ASSERT_TRUE(exited) << "still in the handshake 3 s after SIGTERM";
   std::printf("SIGTERM during the handshake -> exit after %.0f ms\n", took_s * 1e3);
   EXPECT_LT(took_s, 1.0);

@@ -3,6 +3,8 @@
 /// Runs a command line with /bin/sh for the tests of the programs, capturing its exit status and
 /// output, and the small file helpers those tests need.
 
+#include <sys/types.h>
+
 #include <string>
 
 namespace p3dx::test_support {
@@ -20,6 +22,11 @@ CommandResult run(const std::string& command);
 /// Runs @p command with /bin/sh; stdout and stderr are captured together in `out`, in the order
 /// written (2>&1).
 CommandResult runMerged(const std::string& command);
+
+/// Waits up to @p timeout_s for child @p pid to exit; true with its waitpid status when it did.
+/// Otherwise false, and the child is killed (SIGKILL) and reaped: a hung child never outlives
+/// its test.
+bool waitExit(pid_t pid, double timeout_s, int& status);
 
 /// The whole content of a file; empty when it cannot be read.
 std::string readText(const std::string& path);

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include <Eigen/Core>
@@ -100,6 +101,9 @@ struct LoopWiring {
   const std::atomic<bool>* command_stop = nullptr;
   /// Pause, cancel and set_pose (the service); null: none.
   LoopRequests* requests = nullptr;
+  /// Adds counters kept outside the loop (the robot link's, the command listener's) to each
+  /// status about to be offered. Loop thread; must not block. Empty: none.
+  std::function<void(p3dx::status_t&)> annotate_status;
 };
 
 /// The loop's own parameters (the daemon fills them from the `control` section).

@@ -74,8 +74,16 @@ struct Mission {
 
 /// Plans (or reads) the mission of a configuration. @throws DaemonError naming the problem.
 Mission prepareMission(const DaemonConfig& config);
-/// As above, planning on `grid` (the configuration's map, already loaded).
-Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& grid);
+/// As above, planning on `grid` (the configuration's map, already loaded). When @p stop becomes
+/// true during an OMPL search, the search ends at once with PlanningStopped.
+Mission prepareMission(const DaemonConfig& config, const map::OccupancyGrid& grid,
+                       const std::atomic<bool>* stop = nullptr);
+
+/// prepareMission was stopped (SIGINT / SIGTERM) before the mission was planned.
+class PlanningStopped : public DaemonError {
+ public:
+  PlanningStopped() : DaemonError("planner: stopped while planning, before the robot moved") {}
+};
 
 /// What `p3dxd --check` does: loads the map, plans the mission if the configuration has one,
 /// and says what it found (a few lines for a person). Never touches a robot.

@@ -58,8 +58,15 @@ struct RunSummary {
   std::uint64_t missions_succeeded = 0;  ///< serving: of which reached their goal
   std::uint64_t commands_accepted = 0;   ///< commands acted on
   std::uint64_t commands_rejected = 0;   ///< commands refused (docs/service.md)
-  double distance_m = 0.0;               ///< driven (odometry)
-  double progress = 0.0;                 ///< fraction of the reference's arc length covered
+  std::uint64_t commands_malformed = 0;  ///< command datagrams that were not a command_t
+  /// The ARCOS link's receiver (0 for the simulator): checksum failures, framing lost and
+  /// found again, bytes skipped meanwhile, sessions lost.
+  std::uint64_t link_checksum_errors = 0;
+  std::uint64_t link_resyncs = 0;
+  std::uint64_t link_bytes_skipped = 0;
+  std::uint64_t link_losses = 0;
+  double distance_m = 0.0;  ///< driven (odometry)
+  double progress = 0.0;    ///< fraction of the reference's arc length covered
   std::string localization = "odometry";
   /// The estimate's health (localization mcl; docs/localization.md, "Health and recovery"):
   /// its confidence at the end, the loop time spent uncertain and lost, the distance driven

@@ -75,6 +75,9 @@ struct ServiceWiring {
   LineSink* lines = nullptr;    ///< progress and summary lines; null: none
   /// Called with each finished mission's summary (the summary log); may be empty.
   std::function<void(const RunSummary&)> on_summary;
+  /// Adds counters kept outside the loop (the robot link's, the command listener's) to each
+  /// status about to be offered. Loop thread; must not block. Empty: none.
+  std::function<void(p3dx::status_t&)> annotate_status;
 };
 
 /// Figures of a whole service session.

@@ -4,6 +4,7 @@
 /// planner) -> shortened path -> interpolated, time-parameterised reference trajectory that
 /// keeps clearance at every sample. Used by p3plan and the daemon.
 
+#include <atomic>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,12 +59,22 @@ struct MissionResult {
     int min_cell_px = 0;
   };
   std::vector<RefinedLeg> refined_legs;
+  bool cancelled = false;  ///< ended by the caller's cancel flag (then ok is false)
 };
 
 /// Plans through `waypoints` in order. Never throws for planning failures (returns ok=false);
-/// throws std::invalid_argument for invalid options.
+/// throws std::invalid_argument for invalid options. When @p cancel becomes true an OMPL
+/// search in progress ends at once: ok=false, `cancelled` true.
 MissionResult planMission(const map::ConfigSpace& cspace,
                           const std::vector<Eigen::Vector2d>& waypoints,
-                          const MissionOptions& options);
+                          const MissionOptions& options, const std::atomic<bool>* cancel = nullptr);
+
+/// Empty when the robot can drive `reference` on `cspace`: every sample, and the straight line
+/// between consecutive ones, inside the map with at least the robot radius of clearance (what
+/// planMission checks of its own samples). Otherwise one phrase naming the first sample or line
+/// that is not and why, e.g. "sample 12 (t = 1.10 s) at (3.00, 0.50) is inside an obstacle:
+/// ...". For a trajectory read from a file rather than planned here.
+std::string referenceProblem(const map::ConfigSpace& cspace,
+                             const trajectory::Trajectory& reference);
 
 }  // namespace p3dx::mission

@@ -3,6 +3,7 @@
 /// Point-to-point planners over a configuration space. The mission (p3dx/mission/mission.hpp)
 /// chains them.
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,7 +16,8 @@
 namespace p3dx::planning {
 
 /// Outcome of one leg (OMPL's PlannerStatus in spirit).
-enum class PlanStatus { kOk, kStartInvalid, kGoalInvalid, kNoPath, kTimeout };
+/// kCancelled: the caller's cancel flag was raised during the search.
+enum class PlanStatus { kOk, kStartInvalid, kGoalInvalid, kNoPath, kTimeout, kCancelled };
 
 /// One leg: on kOk, `points` runs from exactly `start` to exactly `goal`; `message` says why not.
 struct LegResult {
@@ -44,9 +46,12 @@ std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace,
 
 /// An OMPL geometric planner (RRT*, PRM, BIT*) in the same configuration space, time-limited,
 /// seeded. The result is simplified by OMPL and checked against the configuration space.
+/// When @p cancel (which must outlive the planner) becomes true, a search in progress ends
+/// at once with kCancelled: a time limit of minutes must not outlast a SIGTERM.
 /// @throws std::invalid_argument for kQuadtree or a non-positive time limit.
 std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind,
-                                             double time_limit_s, unsigned seed);
+                                             double time_limit_s, unsigned seed,
+                                             const std::atomic<bool>* cancel = nullptr);
 
 /// Greedy line-of-sight shortening: keeps the first point, then repeatedly jumps to the
 /// farthest later point whose straight segment stays free. Endpoints are kept exactly.

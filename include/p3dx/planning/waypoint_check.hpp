@@ -20,4 +20,11 @@ std::string formatPoint(const Eigen::Vector2d& p);
 std::string waypointProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
                             const std::string& what);
 
+/// Empty when the robot itself fits at `p`: inside the map, with a clearance of at least the
+/// robot radius (the margin is the planner's reserve, not required where the robot may be, e.g.
+/// a configured start pose or a sample of a given trajectory); otherwise one phrase starting
+/// with `what` and the point, saying why not.
+std::string footprintProblem(const map::ConfigSpace& cspace, const Eigen::Vector2d& p,
+                             const std::string& what);
+
 }  // namespace p3dx::planning
