@@ -1,13 +1,13 @@
 /// p3view: the robot on its map, live in a browser, or a recorded run replayed (docs/view.md).
 ///
-///   p3view [--url URL] [--robot NAME] [--map MAP.yaml] [--listen 127.0.0.1:8080]
+///   p3view [--url URL] [--robot NAME[,NAME...]] [--map MAP.yaml] [--listen 127.0.0.1:8080]
 ///          [--key FILE] [--token SECRET] [--log FILE] [--duration S]
 ///
-/// Serves one page (share/p3view/index.html) and streams the robot's state, sonar, plan and
-/// status to it over a WebSocket, at most 20 frames a second. With --key the page can send
-/// goals and pause / resume / cancel / stop, signed as p3cmd signs them; without, it is
-/// view-only. Listening on a non-loopback address needs --token. Exit: 0 on SIGINT / SIGTERM
-/// or after --duration; 1 when a file, the URL or the address cannot be used; 2 a usage error.
+/// Serves one page (share/p3view/index.html) and streams each robot's state, sonar, plan and
+/// status to it over a WebSocket, at most 20 frames a second per robot and kind. With --key the
+/// page can send goals and pause / resume / cancel / stop, signed as p3cmd signs them; without, it
+/// is view-only. Listening on a non-loopback address needs --token. Exit: 0 on SIGINT / SIGTERM or
+/// after --duration; 1 when a file, the URL or the address cannot be used; 2 a usage error.
 
 #include <signal.h>
 #include <unistd.h>
@@ -38,6 +38,7 @@
 #include "p3dx/view/log_replay.hpp"
 #include "p3dx/view/map_image.hpp"
 #include "p3dx/view/page_message.hpp"
+#include "p3dx/view/view_fleet.hpp"
 #include "p3dx/view/view_model.hpp"
 #include "p3dx/view/view_server.hpp"
 
@@ -84,6 +85,12 @@ std::string findPage(const std::string& share_dir) {
                            (dirs.size() > 1 ? " nor " + dirs.back() : ""));
 }
 
+std::string robotList(const std::vector<std::string>& robots) {
+  std::string out;
+  for (const std::string& r : robots) out += (out.empty() ? "" : ", ") + r;
+  return out;
+}
+
 // SIGINT / SIGTERM are blocked in every thread (the mask is inherited by the threads started
 // after it) and polled by the main loop: no handler and no global are needed.
 class SignalMask {
@@ -107,11 +114,14 @@ class SignalMask {
 
 int main(int argc, char** argv) {
   CLI::App app{"p3view: the robot on its map, live in a browser (or a log replayed)"};
-  std::string url = p3dx::telemetry::kDefaultLcmUrl, robot = p3dx::telemetry::kDefaultRobotName,
-              map_path, listen = "127.0.0.1:8080", key_path, token, log_path, share_dir;
+  std::vector<std::string> robots{p3dx::telemetry::kDefaultRobotName};
+  std::string url = p3dx::telemetry::kDefaultLcmUrl, map_path, listen = "127.0.0.1:8080", key_path,
+              token, log_path, share_dir;
   double duration_s = 0.0;
   app.add_option("--url", url, "LCM URL (the daemon's telemetry.lcm_url)")->capture_default_str();
-  app.add_option("--robot", robot, "the daemon's robot.name")->capture_default_str();
+  app.add_option("--robot", robots, "the daemons' robot.name (several: a,b or repeated)")
+      ->delimiter(',')
+      ->capture_default_str();
   app.add_option("--map", map_path, "occupancy map drawn under the robot (ROS YAML or image)");
   app.add_option("--listen", listen, "HOST:PORT to serve on (port 0: any free one)")
       ->capture_default_str();
@@ -124,9 +134,16 @@ int main(int argc, char** argv) {
   p3dx::apps::addVersion(app, "p3view");
   if (const int rc = p3dx::apps::parseCommandLine(app, "p3view", argc, argv); rc >= 0) return rc;
 
-  if (const std::string why = p3dx::telemetry::robotNameError(robot); !why.empty()) {
-    std::cerr << "p3view: --robot '" << robot << "': " << why << "\n";
-    return p3dx::apps::kExitUsage;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    std::string why = p3dx::telemetry::robotNameError(robots[i]);
+    if (why.empty() && std::find(robots.begin(), robots.begin() + static_cast<std::ptrdiff_t>(i),
+                                 robots[i]) != robots.begin() + static_cast<std::ptrdiff_t>(i)) {
+      why = "given twice";
+    }
+    if (!why.empty()) {
+      std::cerr << "p3view: --robot '" << robots[i] << "': " << why << "\n";
+      return p3dx::apps::kExitUsage;
+    }
   }
   p3dx::view::ViewServerOptions server_options;
   try {
@@ -146,7 +163,7 @@ int main(int argc, char** argv) {
   server_options.token = token;
 
   p3dx::view::ViewHello hello;
-  hello.robot = robot;
+  hello.robots = robots;
   hello.replay = !log_path.empty();
   std::optional<p3dx::auth::SecretKey> key;
   try {
@@ -163,12 +180,12 @@ int main(int argc, char** argv) {
   hello.commands = key.has_value();
 
   const SignalMask signals;  // before any thread starts
-  p3dx::view::ViewModel model(robot);
+  p3dx::view::ViewFleet fleet(robots);
   std::unique_ptr<p3dx::view::LogReplay> replay;
   std::unique_ptr<lcm::LCM> lcm;
   if (!log_path.empty()) {
     try {
-      replay = std::make_unique<p3dx::view::LogReplay>(log_path, model);
+      replay = std::make_unique<p3dx::view::LogReplay>(log_path, fleet);
     } catch (const std::exception& e) {
       return fail(e.what());
     }
@@ -179,16 +196,15 @@ int main(int argc, char** argv) {
   }
 
   std::int64_t last_seq = 0;  // only the server's thread sends
-  const std::string command_channel = p3dx::telemetry::commandChannel(robot);
   auto snapshot = [&] {
-    std::vector<std::string> frames = model.snapshot(hello);
+    std::vector<std::string> frames = fleet.snapshot(hello);
     if (replay) frames.push_back(replay->positionFrame());
     return frames;
   };
   auto on_message = [&](const std::string& text, bool allowed) -> std::vector<std::string> {
     try {
       p3dx::view::PageMessage m =
-          p3dx::view::parsePageMessage(text, robot, p3dx::telemetry::wallClockUs());
+          p3dx::view::parsePageMessage(text, robots, p3dx::telemetry::wallClockUs());
       if (m.kind == p3dx::view::PageMessage::Kind::kReplay) {
         if (!replay) return {p3dx::view::errorFrame("live view: nothing to replay")};
         replay->control(m.replay);
@@ -203,11 +219,14 @@ int main(int argc, char** argv) {
       last_seq = cmd.seq;
       p3dx::auth::sign(cmd, *key);
       const std::vector<std::uint8_t> bytes = p3dx::telemetry::encode(cmd);
+      const std::string command_channel = p3dx::telemetry::commandChannel(cmd.robot);
       if (bytes.empty() ||
           lcm->publish(command_channel, bytes.data(), static_cast<unsigned>(bytes.size())) != 0) {
         return {p3dx::view::errorFrame("cannot publish on " + command_channel)};
       }
-      return {"{\"type\":\"sent\",\"command\":" + std::to_string(cmd.command) + ",\"name\":\"" +
+      // Robot and command names are [a-z0-9_]: nothing to escape.
+      return {"{\"type\":\"sent\",\"robot\":\"" + cmd.robot +
+              "\",\"command\":" + std::to_string(cmd.command) + ",\"name\":\"" +
               p3dx::telemetry::commandName(cmd.command) + "\",\"seq\":" + std::to_string(cmd.seq) +
               "}"};
     } catch (const p3dx::view::PageMessageError& e) {
@@ -224,7 +243,8 @@ int main(int argc, char** argv) {
     return fail(e.what());
   }
   std::cout << "p3view: http://" << listen.substr(0, listen.rfind(':')) << ":" << server->port()
-            << "/" << (token.empty() ? "" : "?token=...") << " robot " << robot << ", "
+            << "/" << (token.empty() ? "" : "?token=...") << " robot"
+            << (robots.size() > 1 ? "s " : " ") << robotList(robots) << ", "
             << (replay ? "replay of " + log_path : "live on " + url) << ", "
             << (key ? "commands signed by key " +
                           p3dx::auth::keyIdHex(p3dx::auth::keyIdOf(p3dx::auth::publicKeyOf(*key)))
@@ -234,9 +254,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<p3dx::telemetry::LcmSubscription> subscription;
   if (lcm) {
     subscription = std::make_unique<p3dx::telemetry::LcmSubscription>(
-        *lcm, model.channelRegex(),
-        [&model](const std::string& channel, const void* data, std::size_t size, std::int64_t) {
-          model.ingest(channel, data, size);
+        *lcm, fleet.channelRegex(),
+        [&fleet](const std::string& channel, const void* data, std::size_t size, std::int64_t) {
+          fleet.ingest(channel, data, size);
         });
   }
   p3dx::view::Throttle position_throttle(250000);  // the replay slider, 4 Hz
@@ -255,12 +275,12 @@ int main(int argc, char** argv) {
       if (position_throttle.allow(now_us)) server->broadcast(replay->positionFrame());
     }
     last_us = now_us;
-    for (const std::string& f : model.due(steadyUs())) server->broadcast(f);
+    for (const std::string& f : fleet.due(steadyUs())) server->broadcast(f);
   }
   server->stop();
   const p3dx::view::ViewServerStats s = server->stats();
   std::cerr << "p3view: " << s.frames_queued << " frames queued, " << s.frames_dropped
             << " dropped for slow clients, " << s.http_errors << " bad requests, "
-            << model.badMessages() << " undecodable messages\n";
+            << fleet.badMessages() << " undecodable messages\n";
   return 0;
 }

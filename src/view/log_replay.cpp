@@ -10,7 +10,7 @@
 
 namespace p3dx::view {
 
-LogReplay::LogReplay(const std::string& path, ViewModel& model) : model_(model) {
+LogReplay::LogReplay(const std::string& path, ViewFleet& model) : model_(model) {
   telemetry::LogReader reader(path);
   const std::regex channels(model.channelRegex());
   const std::regex clocked(".*_(STATE|SONAR)");

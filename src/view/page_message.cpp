@@ -1,5 +1,6 @@
 #include "p3dx/view/page_message.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -20,7 +21,7 @@ double finiteNumber(const json& j, const char* key) {
 
 }  // namespace
 
-PageMessage parsePageMessage(const std::string& text, const std::string& robot,
+PageMessage parsePageMessage(const std::string& text, const std::vector<std::string>& robots,
                              std::int64_t now_us) {
   const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) throw PageMessageError("not a JSON object");
@@ -51,7 +52,15 @@ PageMessage parsePageMessage(const std::string& text, const std::string& robot,
   p3dx::command_t& c = m.command;
   c.utime = now_us;
   c.seq = now_us;
-  c.robot = robot;
+  c.robot = robots.empty() ? std::string() : robots.front();
+  if (const auto r = j.find("robot"); r != j.end() && !r->is_null()) {
+    if (!r->is_string()) throw PageMessageError("'robot' must be a robot's name");
+    if (std::find(robots.begin(), robots.end(), r->get<std::string>()) == robots.end()) {
+      throw PageMessageError("robot '" + r->get<std::string>() + "' is not on this page");
+    }
+    c.robot = r->get<std::string>();
+  }
+  if (c.robot.empty()) throw PageMessageError("no robot to command");
   c.reason = "p3view";
   c.n = 0;
   c.std_xy = c.std_theta = 0.0;

@@ -29,7 +29,7 @@ std::int64_t intervalUs(double hz, const char* what) {
   return static_cast<std::int64_t>(1e6 / hz);
 }
 
-json planJson(const p3dx::plan_t& p) {
+json planJson(const std::string& robot, const p3dx::plan_t& p) {
   json x = json::array(), y = json::array(), wx = json::array(), wy = json::array();
   for (int i = 0; i < p.n; ++i) {
     x.push_back(r3(p.x[i]));
@@ -39,11 +39,12 @@ json planJson(const p3dx::plan_t& p) {
     wx.push_back(r3(p.waypoint_x[i]));
     wy.push_back(r3(p.waypoint_y[i]));
   }
-  return {{"type", "plan"}, {"x", x}, {"y", y}, {"wx", wx}, {"wy", wy}};
+  return {{"type", "plan"}, {"robot", robot}, {"x", x}, {"y", y}, {"wx", wx}, {"wy", wy}};
 }
 
-json statusJson(const p3dx::status_t& s) {
+json statusJson(const std::string& robot, const p3dx::status_t& s) {
   return {{"type", "status"},
+          {"robot", robot},
           {"mode", telemetry::modeName(s.mode)},
           {"fault", s.fault},
           {"last_rejection", s.last_rejection},
@@ -61,12 +62,10 @@ json statusJson(const p3dx::status_t& s) {
           {"commands_rejected", s.commands_rejected}};
 }
 
-json replyJson(const p3dx::reply_t& r) {
-  return {{"type", "reply"},
-          {"command", r.command},
-          {"name", p3dx::telemetry::commandName(r.command)},
-          {"seq", r.seq},
-          {"result", p3dx::telemetry::replyResultName(r.result)},
+json replyJson(const std::string& robot, const p3dx::reply_t& r) {
+  return {{"type", "reply"},      {"robot", robot},
+          {"command", r.command}, {"name", p3dx::telemetry::commandName(r.command)},
+          {"seq", r.seq},         {"result", p3dx::telemetry::replyResultName(r.result)},
           {"reason", r.reason}};
 }
 
@@ -82,6 +81,7 @@ bool decodeInto(const void* data, std::size_t size, std::optional<Msg>& slot) {
 
 ViewModel::ViewModel(const std::string& robot, ViewModelOptions options)
     : options_(options),
+      robot_(robot),
       state_throttle_(intervalUs(options.max_state_hz, "max_state_hz")),
       status_throttle_(intervalUs(options.max_status_hz, "max_status_hz")),
       plan_throttle_(intervalUs(options.max_plan_hz, "max_plan_hz")),
@@ -170,7 +170,7 @@ bool ViewModel::ingest(const std::string& channel, const void* data, std::size_t
 }
 
 std::string ViewModel::stateJson() const {
-  json j = {{"type", "state"}};
+  json j = {{"type", "state"}, {"robot", robot_}};
   if (state_) {
     const p3dx::state_t& s = *state_;
     j["t"] = static_cast<double>(s.utime) * 1e-6;
@@ -205,7 +205,11 @@ std::string ViewModel::traceJson() const {
     for (float v : t.xy) a.push_back(r3(v));
     return a;
   };
-  return json{{"type", "trace"}, {"odom", pts(odom_)}, {"pose", pts(pose_)}, {"truth", pts(truth_)}}
+  return json{{"type", "trace"},
+              {"robot", robot_},
+              {"odom", pts(odom_)},
+              {"pose", pts(pose_)},
+              {"truth", pts(truth_)}}
       .dump();
 }
 
@@ -213,15 +217,15 @@ std::vector<std::string> ViewModel::due(std::int64_t now_us) {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> out;
   if (plan_new_ && plan_ && plan_throttle_.allow(now_us)) {
-    out.push_back(planJson(*plan_).dump());
+    out.push_back(planJson(robot_, *plan_).dump());
     plan_new_ = false;
   }
   if (status_new_ && status_ && status_throttle_.allow(now_us)) {
-    out.push_back(statusJson(*status_).dump());
+    out.push_back(statusJson(robot_, *status_).dump());
     status_new_ = false;
   }
   if (reply_new_ && reply_ && reply_throttle_.allow(now_us)) {
-    out.push_back(replyJson(*reply_).dump());
+    out.push_back(replyJson(robot_, *reply_).dump());
     reply_new_ = false;
   }
   if (state_new_ && state_throttle_.allow(now_us)) {
@@ -231,10 +235,9 @@ std::vector<std::string> ViewModel::due(std::int64_t now_us) {
   return out;
 }
 
-std::vector<std::string> ViewModel::snapshot(const ViewHello& hello) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+std::string helloFrame(const ViewHello& hello) {
   json h = {{"type", "hello"},
-            {"robot", hello.robot},
+            {"robots", hello.robots},
             {"commands", hello.commands},
             {"replay", hello.replay}};
   if (hello.map) {
@@ -247,9 +250,14 @@ std::vector<std::string> ViewModel::snapshot(const ViewHello& hello) const {
   } else {
     h["map"] = nullptr;
   }
-  std::vector<std::string> out{h.dump()};
-  if (plan_) out.push_back(planJson(*plan_).dump());
-  if (status_) out.push_back(statusJson(*status_).dump());
+  return h.dump();
+}
+
+std::vector<std::string> ViewModel::snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  if (plan_) out.push_back(planJson(robot_, *plan_).dump());
+  if (status_) out.push_back(statusJson(robot_, *status_).dump());
   out.push_back(traceJson());
   if (state_ || sonar_) out.push_back(stateJson());
   return out;

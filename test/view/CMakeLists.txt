@@ -12,9 +12,12 @@ foreach(mode replay live)
   set_tests_properties(view_browser_${mode}_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 # A goal clicked on the page (Chromium driven over CDP, cdp.py) reaches a real p3dxd serving the
-# simulator in real time, on udpm inside unshare -n; the page shows its answers (about 30 s).
-add_test(NAME view_browser_goal_test
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_goal_test.py $<TARGET_FILE:p3view>
-                 $<TARGET_FILE:p3dxd> $<TARGET_FILE:p3cmd> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(view_browser_goal_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# simulator in real time, on udpm inside unshare -n; the page shows its answers (about 15 s).
+# fleet: two daemons on one page, the goal to the one selected by a click on it.
+foreach(mode goal fleet)
+  add_test(NAME view_browser_${mode}_test
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_goal_test.py $<TARGET_FILE:p3view>
+                   $<TARGET_FILE:p3dxd> $<TARGET_FILE:p3cmd> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR} ${mode})
+  set_tests_properties(view_browser_${mode}_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

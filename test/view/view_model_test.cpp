@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "p3dx/view/log_replay.hpp"
+#include "p3dx/view/view_fleet.hpp"
 
 namespace p3dx::view {
 namespace {
@@ -27,8 +28,8 @@ p3dx::state_t state(std::int64_t utime, double x) {
   return s;
 }
 
-template <class Msg>
-bool feed(ViewModel& m, const std::string& channel, const Msg& msg) {
+template <class Model, class Msg>
+bool feed(Model& m, const std::string& channel, const Msg& msg) {
   const std::vector<std::uint8_t> b = telemetry::encode(msg);
   return m.ingest(channel, b.data(), b.size());
 }
@@ -128,26 +129,70 @@ TEST(ViewModel, SnapshotHasHelloMapPlanTraceAndState) {
   ViewModel m("p3dx", o);
   for (int i = 0; i < 1000; ++i) feed(m, "P3DX_STATE", state(i, i * 0.05));  // 50 m of trace
   ViewHello h;
-  h.robot = "p3dx";
+  h.robots = {"p3dx"};
   h.commands = true;
   h.map = MapInfo{10, 20, 0.05, -1.0, -2.0};
-  const std::vector<std::string> snap = m.snapshot(h);
-  ASSERT_EQ(snap.size(), 3u);  // hello, trace, state (no plan or status yet)
-  const json hello = json::parse(snap[0]);
+  const json hello = json::parse(helloFrame(h));
   EXPECT_EQ(hello["type"], "hello");
+  EXPECT_EQ(hello["robots"], json::array({"p3dx"}));
   EXPECT_EQ(hello["commands"], true);
   EXPECT_EQ(hello["map"]["url"], "map.png");
   EXPECT_DOUBLE_EQ(hello["map"]["origin"][1].get<double>(), -2.0);
-  const json trace = json::parse(snap[1]);
+  const std::vector<std::string> snap = m.snapshot();
+  ASSERT_EQ(snap.size(), 2u);  // trace, state (no plan or status yet)
+  const json trace = json::parse(snap[0]);
+  EXPECT_EQ(trace["robot"], "p3dx");
   ASSERT_EQ(trace["type"], "trace");
   const std::size_t n = trace["pose"].size() / 2;
   EXPECT_LE(n, 101u);  // bounded ...
   EXPECT_GE(n, 50u);
   EXPECT_DOUBLE_EQ(trace["pose"][0].get<double>(), 0.0);  // ... and still from the start
   EXPECT_GT(trace["truth"][trace["truth"].size() - 2].get<double>(), 40.0);  // to the end
-  EXPECT_EQ(json::parse(snap[2])["truth"][0], 49.95);
+  EXPECT_EQ(json::parse(snap[1])["truth"][0], 49.95);
   m.reset();
-  EXPECT_EQ(m.snapshot(h).size(), 2u);  // hello and an empty trace
+  EXPECT_EQ(m.snapshot().size(), 1u);  // an empty trace
+}
+
+// Several robots on one page: each message goes to its robot's model, every frame names its
+// robot, a new page gets one hello and then each robot's frames.
+TEST(ViewFleet, RoutesEachRobotsChannelsAndTagsItsFrames) {
+  ViewFleet f({"alpha", "bravo"});
+  EXPECT_EQ(f.channelRegex(), "(ALPHA|BRAVO)_(STATE|SONAR|PLAN|STATUS|REPLY)");
+  EXPECT_TRUE(f.has("bravo"));
+  EXPECT_FALSE(f.has("p3dx"));
+  EXPECT_TRUE(feed(f, "ALPHA_STATE", state(1, 1.0)));
+  EXPECT_TRUE(feed(f, "BRAVO_STATE", state(1, 2.0)));
+  EXPECT_FALSE(feed(f, "P3DX_STATE", state(1, 3.0)));
+  std::vector<json> states = typed(f.due(0), "state");
+  ASSERT_EQ(states.size(), 2u);
+  EXPECT_EQ(states[0]["robot"], "alpha");
+  EXPECT_EQ(states[0]["pose"][0], 1.0);
+  EXPECT_EQ(states[1]["robot"], "bravo");
+  EXPECT_EQ(states[1]["pose"][0], 2.0);
+  // One robot's rate does not hold back the other's.
+  EXPECT_TRUE(feed(f, "BRAVO_STATE", state(2, 2.5)));
+  states = typed(f.due(60000), "state");
+  ASSERT_EQ(states.size(), 1u);
+  EXPECT_EQ(states[0]["robot"], "bravo");
+  const char junk[3] = {1, 2, 3};
+  EXPECT_TRUE(f.ingest("BRAVO_PLAN", junk, sizeof(junk)));
+  EXPECT_EQ(f.badMessages(), 1);
+
+  ViewHello h;
+  h.robots = f.robots();
+  const std::vector<std::string> snap = f.snapshot(h);
+  ASSERT_EQ(snap.size(), 5u);  // hello, then a trace and a state of each
+  EXPECT_EQ(json::parse(snap[0])["robots"], json::array({"alpha", "bravo"}));
+  EXPECT_EQ(json::parse(snap[1])["robot"], "alpha");
+  EXPECT_EQ(json::parse(snap[3])["robot"], "bravo");
+  EXPECT_EQ(json::parse(snap[4])["type"], "state");
+  f.reset();
+  EXPECT_EQ(f.snapshot(h).size(), 3u);  // hello and two empty traces
+
+  EXPECT_EQ(ViewFleet({"p3dx"}).channelRegex(), "P3DX_(STATE|SONAR|PLAN|STATUS|REPLY)");
+  EXPECT_THROW(ViewFleet({}), std::invalid_argument);
+  EXPECT_THROW(ViewFleet({"alpha", "alpha"}), std::invalid_argument);
+  EXPECT_THROW(ViewFleet({"alpha", "Bad Name"}), std::invalid_argument);
 }
 
 std::string writeLog(const std::string& name) {
@@ -167,13 +212,13 @@ std::string writeLog(const std::string& name) {
   return path;
 }
 
-double lastX(ViewModel& m, std::int64_t now_us) {
+double lastX(ViewFleet& m, std::int64_t now_us) {
   for (const json& j : typed(m.due(now_us), "state")) return j["pose"][0].get<double>();
   return -1.0;
 }
 
 TEST(LogReplay, PlaysPausesSeeksAndStopsAtTheEnd) {
-  ViewModel m("p3dx");
+  ViewFleet m({"p3dx"});
   LogReplay r(writeLog("/view_replay.lcmlog"), m);
   EXPECT_DOUBLE_EQ(r.duration(), 10.0);
   EXPECT_TRUE(r.playing());
@@ -199,7 +244,7 @@ TEST(LogReplay, PlaysPausesSeeksAndStopsAtTheEnd) {
 }
 
 TEST(LogReplay, MissingOrForeignLogIsAClearError) {
-  ViewModel m("alpha");
+  ViewFleet m({"alpha"});
   EXPECT_THROW(LogReplay(testing::TempDir() + "/no_such.lcmlog", m), std::runtime_error);
   EXPECT_THROW(LogReplay(writeLog("/view_foreign.lcmlog"), m), std::runtime_error);
 }

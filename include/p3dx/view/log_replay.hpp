@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Replays a recorded LCM log (`p3dxd --record`, `lcm-logger`) into a ViewModel, with play,
-/// pause, speed and seek (docs/view.md, "Replay"). Time is the log's own event timestamps.
+/// Replays a recorded LCM log (`p3dxd --record`, `lcm-logger`) into the models of a ViewFleet, with
+/// play, pause, speed and seek (docs/view.md, "Replay"). Time is the log's own event timestamps.
 
 #include <cstdint>
 #include <mutex>
@@ -10,17 +10,17 @@
 
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/view/page_message.hpp"
-#include "p3dx/view/view_model.hpp"
+#include "p3dx/view/view_fleet.hpp"
 
 namespace p3dx::view {
 
 /// Thread-safe: the replay thread advances, the server's thread controls.
 class LogReplay {
  public:
-  /// Reads the events of @p path on @p model's channels. A truncated or corrupt log keeps
+  /// Reads the events of @p path on @p fleet's channels. A truncated or corrupt log keeps
   /// what was read (warning() says where). @throws std::runtime_error naming the file when it
-  /// cannot be read or holds none of the robot's messages.
-  LogReplay(const std::string& path, ViewModel& model);
+  /// cannot be read or holds none of the robots' messages.
+  LogReplay(const std::string& path, ViewFleet& fleet);
 
   /// Applies a page's control. A seek re-feeds the model from the start up to that time.
   void control(const ReplayControl& c);
@@ -40,7 +40,7 @@ class LogReplay {
  private:
   void feedUntil(std::int64_t t_us);  // locked by the caller
 
-  ViewModel& model_;
+  ViewFleet& model_;
   std::vector<telemetry::LogEvent> events_;
   std::string warning_;
   mutable std::mutex mutex_;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "p3dx/command_t.hpp"
 
@@ -33,12 +34,14 @@ struct PageMessage {
   ReplayControl replay;  ///< kReplay
 };
 
-/// Parses `{"type":"command","command":"goto","x":X,"y":Y,"theta":T|null}` (also "pause",
-/// "resume", "cancel", "stop" without points) or `{"type":"replay","play":B,"speed":S,"seek":T}`
-/// into a message for @p robot at @p now_us (us since the Unix epoch).
+/// Parses `{"type":"command","command":"goto","x":X,"y":Y,"theta":T|null,"robot":NAME}` (also
+/// "pause", "resume", "cancel", "stop" without points) or
+/// `{"type":"replay","play":B,"speed":S,"seek":T}` into a message at @p now_us (us since the
+/// Unix epoch). A command is addressed to its `robot`, which must be one of @p robots (the
+/// robots the page shows); without one, to the first of them.
 /// @throws PageMessageError: not JSON, an unknown type or command, a missing or non-finite
-/// coordinate, a speed out of range.
-PageMessage parsePageMessage(const std::string& text, const std::string& robot,
+/// coordinate, a speed out of range, a robot not in @p robots.
+PageMessage parsePageMessage(const std::string& text, const std::vector<std::string>& robots,
                              std::int64_t now_us);
 
 /// The frame that tells a page why its message was refused: `{"type":"error","error":...}`.

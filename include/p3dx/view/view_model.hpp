@@ -53,10 +53,10 @@ struct ViewModelOptions {
 
 /// Facts the page needs on connecting: who, what it may do, the map.
 struct ViewHello {
-  std::string robot;           ///< robot.name
-  bool commands = false;       ///< the server signs commands (--key) for this page
-  bool replay = false;         ///< the data come from a log
-  std::optional<MapInfo> map;  ///< --map given
+  std::vector<std::string> robots;  ///< the robot.name of each robot shown
+  bool commands = false;            ///< the server signs commands (--key) for this page
+  bool replay = false;              ///< the data come from a log
+  std::optional<MapInfo> map;       ///< --map given
 };
 
 /// The model of one robot's telemetry. Thread-safe: the LCM (or replay) thread ingests and
@@ -78,8 +78,13 @@ class ViewModel {
   /// was last sent and whose rate allows it now.
   std::vector<std::string> due(std::int64_t now_us);
 
-  /// Everything a newly connected page needs, in order: hello, plan, status, trace, state.
-  std::vector<std::string> snapshot(const ViewHello& hello) const;
+  /// Everything a newly connected page needs of this robot, in order: plan, status, trace,
+  /// state (each kind only once received; the trace always). Every frame of the model names
+  /// its robot (`"robot"`).
+  std::vector<std::string> snapshot() const;
+
+  /// The robot's name.
+  const std::string& robot() const noexcept { return robot_; }
 
   /// Forgets everything received (a replay seeks backwards).
   void reset();
@@ -97,6 +102,7 @@ class ViewModel {
   std::string traceJson() const;
 
   ViewModelOptions options_;
+  std::string robot_;
   std::string prefix_;  // "NAME_"
   mutable std::mutex mutex_;
   std::optional<p3dx::state_t> state_;
@@ -111,5 +117,9 @@ class ViewModel {
   std::int64_t first_utime_ = 0;
   std::int64_t bad_messages_ = 0;
 };
+
+/// The first frame a page gets: `{"type":"hello","robots":[..],"commands":..,"replay":..,
+/// "map":{..}|null}`.
+std::string helloFrame(const ViewHello& hello);
 
 }  // namespace p3dx::view
