@@ -48,7 +48,12 @@ browse() {  # browse FLAG...: chromium on the page with a 3 s budget of virtual 
   timeout 90 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run \
     --user-data-dir="$work/profile" --window-size=900,700 --virtual-time-budget=3000 "$@" "$url"
 }
-browse --dump-dom >"$out/p3view_${mode}_dom.html" 2>"$work/chromium.err"
+# Virtual time runs while the page waits on nothing it knows of, so on a loaded machine the
+# budget can end before the WebSocket's first frame: then the page is loaded again (3 tries).
+for _ in 1 2 3; do
+  browse --dump-dom >"$out/p3view_${mode}_dom.html" 2>"$work/chromium.err"
+  grep -Eq 'id="pose">-?[0-9]' "$out/p3view_${mode}_dom.html" && break
+done
 browse --screenshot="$out/p3view_$mode.png" >/dev/null 2>>"$work/chromium.err"
 
 dom="$out/p3view_${mode}_dom.html"
