@@ -231,7 +231,7 @@ Packet EmuController::sip() {
   in.sonar_on = sonar_on_;
   in.stop_button = status_.stop_button;
   in.stall_bumpers = forced_bumpers_;
-  if (in.stall_bumpers == 0 && world_.inContact()) in.stall_bumpers = contactStallBumpers(in.v);
+  if (in.stall_bumpers == 0) in.stall_bumpers = contactStallBumpers(world_.contact());
   in.sonar_mm = pending_sonar_mm_;
   pending_sonar_mm_.fill(-1);
   ++status_.sips_sent;

@@ -23,8 +23,12 @@ std::int16_t headingUnits(double theta, double angle_rad_per_unit) {
 
 }  // namespace
 
-std::uint16_t contactStallBumpers(double v) {
-  return v >= 0.0 ? 0x0301 : 0x0103;
+std::uint16_t contactStallBumpers(const EmuContact& contact) {
+  std::uint16_t bits = 0;
+  if (contact.stalled) bits |= 0x0101;
+  if (contact.front) bits |= 0x0200;
+  if (contact.rear) bits |= 0x0002;
+  return bits;
 }
 
 Sip encodeSip(const SipInput& in, const ConversionFactors& f) {

@@ -20,6 +20,12 @@ void SimCoreWorld::step(double v, double omega, double dt) {
   robot_->advanceTo(t_);
 }
 
+EmuContact SimCoreWorld::contact() const {
+  // The odometry period is the physics step: the flags latched over the last step.
+  const sim::ContactFlags& f = robot_->contactFlags();
+  return {f.bump_front, f.bump_rear, f.stalled};
+}
+
 double SimCoreWorld::sonarRange(int i) const {
   if (i < 0 || i >= robot::kNumFrontSonars) return robot::kSonarMaxRange;
   return sim::sonarRangeNoisy(robot_->world(), robot_->truePose(), robot::kFrontSonarMounts[i],

@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -41,6 +43,60 @@ bool saveFigure(const Figure& figure, const std::filesystem::path& path, FigureL
   }
   log.written.push_back(path.string());
   return true;
+}
+
+// What the avoidance step saw and did (P3DX_AVOIDANCE), drawn on the map: every cell the local
+// layer held as static (a bench, a box: once each), the places it waited, each detour's path
+// and where it bumped.
+void drawAvoidance(const RunRecord& run, Panel& p) {
+  if (run.avoidances.empty()) return;
+  std::vector<double> cx, cy, wx, wy, bx, by, dx, dy;
+  std::set<std::pair<long, long>> seen;
+  const auto near = [](const std::vector<double>& xs, const std::vector<double>& ys, double x,
+                       double y, double d) {
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      if (std::hypot(xs[i] - x, ys[i] - y) < d) return true;
+    }
+    return false;
+  };
+  std::int32_t bumps = 0;
+  double detour_x = kNaN, detour_y = kNaN;
+  for (const p3dx::avoidance_t& a : run.avoidances) {
+    const double cell = a.cell_size > 0.0 ? a.cell_size : 0.1;
+    for (std::size_t i = 0; i < a.cell_static.size() && i < a.cell_x.size() && i < a.cell_y.size();
+         ++i) {
+      if (a.cell_static[i] == 0) continue;
+      const std::pair<long, long> key{std::lround(a.cell_x[i] / cell),
+                                      std::lround(a.cell_y[i] / cell)};
+      if (!seen.insert(key).second) continue;
+      cx.push_back(a.cell_x[i]);
+      cy.push_back(a.cell_y[i]);
+    }
+    if (a.mode == p3dx::avoidance_t::MODE_WAITING && !near(wx, wy, a.pose_x, a.pose_y, 0.3)) {
+      wx.push_back(a.pose_x);
+      wy.push_back(a.pose_y);
+    }
+    if (a.bumps > bumps) {
+      bx.push_back(a.pose_x);
+      by.push_back(a.pose_y);
+      bumps = a.bumps;
+    }
+    // A new detour (its first point moved): its path, NaN-separated from the others.
+    if (a.detour != p3dx::avoidance_t::DETOUR_NONE && !a.detour_x.empty() &&
+        a.detour_x.size() == a.detour_y.size() &&
+        !(a.detour_x.front() == detour_x && a.detour_y.front() == detour_y)) {
+      detour_x = a.detour_x.front();
+      detour_y = a.detour_y.front();
+      dx.insert(dx.end(), a.detour_x.begin(), a.detour_x.end());
+      dy.insert(dy.end(), a.detour_y.begin(), a.detour_y.end());
+      dx.push_back(kNaN);
+      dy.push_back(kNaN);
+    }
+  }
+  if (!cx.empty()) p.markers(cx, cy, solid(3), 2, "obstacles the sonars saw");
+  if (!dx.empty()) p.line(dx, dy, solid(4, 2), "detours");
+  if (!wx.empty()) p.markers(wx, wy, solid(7), 6, "waited");
+  if (!bx.empty()) p.markers(bx, by, solid(3), 8, "bumps");
 }
 
 bool drawMap(const RunRecord& run, const MapImage* map, const std::filesystem::path& out,
@@ -82,6 +138,7 @@ bool drawMap(const RunRecord& run, const MapImage* map, const std::filesystem::p
     p.line(ex, ey, solid(2, 1), "estimate");  // thin, on top of the truth
     extend(ex, ey);
   }
+  drawAvoidance(run, p);
   if (run.has_plan && !run.plan.waypoint_x.empty()) {
     p.markers(run.plan.waypoint_x, run.plan.waypoint_y, solid(5), 6, "waypoints");
     extend(run.plan.waypoint_x, run.plan.waypoint_y);

@@ -53,6 +53,8 @@ bool readRunLog(const std::string& path, RunRecord& run, std::string& error,
       decodeInto(e, run.sonars, run);
     } else if (fp == p3dx::status_t::getHash()) {
       decodeInto(e, run.statuses, run);
+    } else if (fp == p3dx::avoidance_t::getHash()) {
+      decodeInto(e, run.avoidances, run);
     } else if (fp == p3dx::plan_t::getHash()) {
       p3dx::plan_t plan{};
       if (decode(e.data, plan)) {

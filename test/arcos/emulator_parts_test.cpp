@@ -41,13 +41,29 @@ TEST(EmuSipEncoder, HeadingFollowsTheAngleFactorAndWrapsIntoOneRevolution) {
   EXPECT_EQ(encodeSip(in, factorsOf("p3dx-sh")).thpos, -1024);
 }
 
+TEST(EmuSipEncoder, BumperBitsSayWhichRingTouchedAndStallOnlyWhenPushing) {
+  EXPECT_EQ(contactStallBumpers({}), 0);
+  EXPECT_EQ(contactStallBumpers({true, false, false}), 0x0200);  // a front segment
+  EXPECT_EQ(contactStallBumpers({false, true, false}), 0x0002);  // a rear segment
+  EXPECT_EQ(contactStallBumpers({false, true, true}), 0x0103);   // and both wheels stalled
+  // Decoded by the driver as it decodes a real SIP's word.
+  Sip s;
+  s.stall_bumpers = contactStallBumpers({false, true, false});
+  const robot::RobotState state =
+      toRobotState(s, factorsOf("p3dx-sh"), 0.0, {}, robot::RobotState{});
+  EXPECT_TRUE(state.bumped);
+  EXPECT_TRUE(state.bump_rear);
+  EXPECT_FALSE(state.bump_front);
+  EXPECT_FALSE(state.stalled);
+}
+
 TEST(EmuSipEncoder, WheelSpeedsFlagsAndSonar) {
   SipInput in;
   in.v = 0.3;
   in.omega = 0.2;
   in.motors_enabled = true;
   in.sonar_on = true;
-  in.stall_bumpers = contactStallBumpers(in.v);
+  in.stall_bumpers = contactStallBumpers({true, false, true});
   in.sonar_mm[2] = 1234;
   in.sonar_mm[5] = 400;
   const ConversionFactors f = factorsOf("p3dx-sh");

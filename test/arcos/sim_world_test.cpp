@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "p3dx/arcos/arcos_robot.hpp"
+#include "p3dx/arcos/emu_packets.hpp"
 #include "p3dx/arcos/emulator.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
@@ -33,7 +34,26 @@ TEST(SimCoreWorld, SonarSeesTheCorridorWalls) {
   world.step(0.5, 0.0, 1.0);
   EXPECT_NEAR(world.truePose().x, 2.5, 1e-6);
   EXPECT_NEAR(world.odometry().x, 0.5, 1e-6);
-  EXPECT_FALSE(world.inContact());
+  EXPECT_FALSE(world.contact().front || world.contact().rear || world.contact().stalled);
+}
+
+// The bumper ring is the one of the half of the body that touches, whatever the sign of v: a
+// turn on the spot (v = 0) swings the rear-left corner into a box above the robot's tail.
+TEST(SimCoreWorld, ATurnOnTheSpotThatSwingsTheRearIntoABoxPressesTheRearRing) {
+  sim::SimParams sp = corridorStart();
+  // 0.12 m above the robot's left side, over its rear half only (x 1.6-2.0; the axle at 2.0).
+  sp.boxes.push_back({{1.8, 2.42, 0.0}, 0.4, 0.18});
+  SimCoreWorld world(map::loadMap(P3DX_SOURCE_DIR "/maps/corridor_test.yaml"), sp);
+  EmuContact touched;
+  for (int i = 0; i < 100 && !touched.rear && !touched.front; ++i) {
+    world.step(0.0, -0.5, 0.01);  // clockwise: the rear-left corner rises
+    touched = world.contact();
+  }
+  EXPECT_TRUE(touched.rear);
+  EXPECT_FALSE(touched.front);
+  // The SIP says the same.
+  EXPECT_EQ(contactStallBumpers(touched) & 0xFE00, 0);
+  EXPECT_NE(contactStallBumpers(touched) & 0x00FE, 0);
 }
 
 TEST(SimCoreWorld, DriverDrivesTheSimulatedRobotThroughTheEmulator) {

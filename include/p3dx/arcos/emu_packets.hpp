@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "p3dx/arcos/emu_params.hpp"
+#include "p3dx/arcos/emu_world.hpp"
 #include "p3dx/arcos/sip.hpp"
 #include "p3dx/geometry/pose2.hpp"
 
@@ -24,9 +25,10 @@ struct SipInput {
   std::array<int, 8> sonar_mm{-1, -1, -1, -1, -1, -1, -1, -1};  ///< new readings; -1: none
 };
 
-/// The STALL_BUMPERS bits of a robot pushing against an obstacle while driving at v (both
-/// wheels stalled, the front bumpers pressed when going forward, the rear ones backwards).
-std::uint16_t contactStallBumpers(double v);
+/// The STALL_BUMPERS bits of a contact: a segment of the front ring (bit 9) or of the rear
+/// ring (bit 1) for the half of the body that touches, both wheel stalls (bits 0 and 8) when a
+/// motion was cut (docs/arcos.md; the driver decodes bits 9-15 front, 1-7 rear).
+std::uint16_t contactStallBumpers(const EmuContact& contact);
 
 /// The SIP for `in`, positions and velocities in the units of `factors` (type 0x33 when moving,
 /// 0x32 when not; XPOS/YPOS in their 15 bits; THPOS in [-2048, 2047]; all tail fields).

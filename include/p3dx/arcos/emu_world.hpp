@@ -11,6 +11,14 @@
 
 namespace p3dx::arcos {
 
+/// Where the robot touches something: the bumper rings it presses (by which half of the body
+/// touches, ahead of or behind the wheel axle) and whether a motion was cut at contact.
+struct EmuContact {
+  bool front = false;    ///< the front bumper ring
+  bool rear = false;     ///< the rear bumper ring
+  bool stalled = false;  ///< the wheels pushed against it
+};
+
 /// The emulator's physical world. Called from the emulator thread only.
 class EmuWorld {
  public:
@@ -25,8 +33,8 @@ class EmuWorld {
   virtual geometry::Pose2 odometry() const = 0;
   /// Range of front sonar i (0..7) from the current pose, metres; >= 5 m means no echo.
   virtual double sonarRange(int i) const = 0;
-  /// True while the robot pushes against an obstacle (sets bumper and stall bits).
-  virtual bool inContact() const { return false; }
+  /// Where the robot touches something now (sets the SIP's bumper and stall bits).
+  virtual EmuContact contact() const { return {}; }
 };
 
 /// Stand-in physics: exact unicycle integration, perfect odometry, sonar against optional

@@ -28,7 +28,8 @@ class SimCoreWorld final : public EmuWorld {
   geometry::Pose2 truePose() const override { return robot_->truePose(); }
   geometry::Pose2 odometry() const override { return robot_->odometry().pose; }
   double sonarRange(int i) const override;
-  bool inContact() const override { return robot_->inContact(); }
+  /// The simulator's bumper and stall flags of the last physics step.
+  EmuContact contact() const override;
   /// The physics core (collisions, clearance) for summaries.
   const sim::SimRobot& core() const { return *robot_; }
 

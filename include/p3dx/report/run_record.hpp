@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "p3dx/avoidance_t.hpp"
 #include "p3dx/plan_t.hpp"
 #include "p3dx/sonar_t.hpp"
 #include "p3dx/state_t.hpp"
@@ -20,7 +21,8 @@ struct RunRecord {
   std::vector<p3dx::state_t> states;
   std::vector<p3dx::sonar_t> sonars;
   std::vector<p3dx::status_t> statuses;
-  p3dx::plan_t plan{};  ///< the last plan of the log
+  std::vector<p3dx::avoidance_t> avoidances;  ///< the avoidance step's (docs/safety.md)
+  p3dx::plan_t plan{};                        ///< the last plan of the log
   bool has_plan = false;
   std::int64_t t0_us = 0;       ///< time origin of the figures (set by readRunLog)
   std::size_t foreign = 0;      ///< messages of other types
