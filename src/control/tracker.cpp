@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace p3dx::control {
@@ -65,6 +66,28 @@ TrackOutput Tracker::step(const geometry::Pose2& pose, const robot::RobotState& 
                     : applyLimits(desired, last_command_, period_s_, control_.limits);
   last_command_ = out.command;
   return out;
+}
+
+void Tracker::rejoin(const geometry::Pose2& pose) {
+  if (phase_ == TrackPhase::kDone) return;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const trajectory::Sample& q : reference_) {
+    nearest = std::min(nearest, std::hypot(q.x - pose.x, q.y - pose.y));
+  }
+  const double s_last = reference_[search_.index].s;
+  std::size_t best = search_.index;
+  double best_ds = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < reference_.size(); ++i) {
+    const trajectory::Sample& q = reference_[i];
+    if (std::hypot(q.x - pose.x, q.y - pose.y) > nearest + 0.5) continue;
+    const double ds = std::abs(q.s - s_last);
+    if (ds < best_ds) {
+      best_ds = ds;
+      best = i;
+    }
+  }
+  search_.index = best;
+  phase_ = TrackPhase::kTracking;
 }
 
 void Tracker::locate(const geometry::Pose2& pose, TrackOutput& out) {

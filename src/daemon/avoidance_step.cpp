@@ -341,7 +341,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   }
   const bool held = g == avoidance::GuardMode::kWaiting || g == avoidance::GuardMode::kReplanDue;
   const bool approaching = closingIn(pose, now_s, state.v);
-  if (!held && !planning_now_) {
+  if (!held && !planning_now_ && !replan_requested_) {
     held_since_ = -1.0;
     detour_tried_ = false;
     // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.
@@ -351,7 +351,10 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   }
   if (held && held_since_ < 0.0) held_since_ = now_s;
   if (!planning_now_) {
-    if (g == avoidance::GuardMode::kReplanDue) {
+    if (replan_requested_) {
+      replan_requested_ = false;
+      submit(makeJob(pose, track, now_s, false));
+    } else if (g == avoidance::GuardMode::kReplanDue) {
       if (static_cast<int>(replans_) >= params_.max_replans) {
         blocked_ = "blocked at " + where(pose.x, pose.y) + ": still shut after " +
                    std::to_string(replans_) + " replans";

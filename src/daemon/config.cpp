@@ -274,6 +274,13 @@ void readMcl(Section s, localization::McLParams& m) {
            detail::formatNumber(m.recovery_alpha_fast) + " must exceed recovery_alpha_slow (" +
                detail::formatNumber(m.recovery_alpha_slow) + ") > 0, or both 0 (no recovery)");
   }
+  s.number("sweep_turn", m.sweep_turn, 0.1, 4.0 * geometry::kPi);
+  s.number("sweep_radius", m.sweep_radius, -1.0, 10000.0);
+  s.number("sweep_step", m.sweep_step, 0.01, 2.0);
+  s.number("sweep_heading_step", m.sweep_heading_step, 0.005, geometry::kPi / 2.0);
+  s.number("sweep_sigma", m.sweep_sigma, 0.01, 2.0);
+  s.integer("sweep_readings", m.sweep_readings, 1, 1024);
+  s.integer("sweep_refine", m.sweep_refine, 1, 1000);
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);
   s.integer("max_particles", m.max_particles, 10, 100000);
@@ -283,6 +290,18 @@ void readMcl(Section s, localization::McLParams& m) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(s.path() + ": " + e.what());
   }
+}
+
+void readRelocalize(Section s, RelocalizeOptions& r) {
+  s.flag("enabled", r.enabled);
+  s.number("lost_after", r.lost_after_s, 0.0, 3600.0);
+  s.number("uncertain_after", r.uncertain_after_s, 0.0, 3600.0);
+  s.number("turn_rate", r.turn_rate, 0.01, 2.0);
+  s.number("clearance", r.clearance, 0.0, 5.0);
+  s.number("timeout", r.timeout_s, 1.0, 3600.0);
+  s.integer("max_sweeps", r.max_sweeps, 1, 1000);
+  s.number("localized_for", r.localized_for_s, 0.0, 3600.0);
+  s.finish();
 }
 
 void readLocalization(Section s, LocalizationConfig& c) {
@@ -296,6 +315,7 @@ void readLocalization(Section s, LocalizationConfig& c) {
   s.number("uncertain_speed_scale", c.speed_scales.uncertain, 0.0, 1.0);
   s.number("lost_speed_scale", c.speed_scales.lost, 0.0, c.speed_scales.uncertain);
   readMcl(s.child("mcl"), c.mcl);
+  readRelocalize(s.child("relocalize"), c.relocalize);
   s.finish();
 }
 

@@ -53,7 +53,8 @@ class LoopRun {
         status_(start_s, o.status_period_s),
         avoidance_schedule_(start_s, o.avoidance_period_s),
         figures_(o.convergence_e_y),
-        odom_origin_(w.initial_pose) {
+        odom_origin_(w.initial_pose),
+        relocalization_(o.relocalize) {
     out_.ref = w.reference->front();
     summary_.localization = w.localization != nullptr ? "mcl" : "odometry";
     summary_.driver = w.robot->name();
@@ -114,6 +115,35 @@ class LoopRun {
     speed_scale_ = std::clamp(target, speed_scale_ - step, speed_scale_ + step);
     figures_.addHealth(snapshot_.health, 1.0 / o_.rate_hz);
     return &snapshot_;
+  }
+
+  // Lost (relocalization.hpp): the robot stopped and turned on the spot while the filter
+  // sweeps; once it answered, the way on from the new estimate (a replan, or the tracker
+  // rejoins the reference). True while the behaviour has the robot (the command is written).
+  bool relocalizing(double wake) {
+    if (w_.localization == nullptr || !o_.relocalize.enabled) return false;
+    const RelocalizeOutput& r = relocalization_.step(snapshot_.health, state_, wake);
+    if (r.request_sweep) w_.localization->requestSweep();
+    summary_.relocalization_sweeps = relocalization_.sweeps();
+    if (r.phase == RelocalizePhase::kFailed) {
+      end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, relocalization_.why());
+      return true;
+    }
+    if (r.rejoin) {
+      if (w_.avoidance != nullptr) {
+        w_.avoidance->requestReplan();
+      } else {
+        tracker_->rejoin(pose_);
+      }
+      watchdog_.rearm(wake);
+    }
+    if (!r.active) return false;
+    command_ = r.command;
+    out_.command = command_;
+    w_.robot->write(command_);
+    tracker_->setLastCommand(command_);
+    watchdog_.rearm(wake);
+    return true;
   }
 
   // A paused run: the robot held still, the watchdog rearmed; true while paused.
@@ -294,6 +324,7 @@ class LoopRun {
   geometry::Pose2 odom_origin_;     // world pose of the odometry frame (set_pose moves it)
   geometry::Pose2 pose_, odom_world_;
   double speed_scale_ = 1.0;
+  Relocalization relocalization_;
   std::int8_t mode_ = p3dx::status_t::MODE_TRACKING;
   const char* fault_ = "";
   bool finished_ = false;
@@ -352,6 +383,14 @@ RunSummary ControlLoop::run() {
       // Localize: the world pose the controller trusts.
       const localization::LocalizationSnapshot* estimate = r.localize();
       if (r.holding(wake)) {
+        r.publishStatus(wake, false);
+        r.stats().record(wake, deadline, secondsSince(c0));
+        deadline = r.stats().nextDeadline(deadline, clock.now());
+        continue;
+      }
+      if (r.relocalizing(wake)) {
+        if (r.finished()) break;
+        r.record(wake, estimate);
         r.publishStatus(wake, false);
         r.stats().record(wake, deadline, secondsSince(c0));
         deadline = r.stats().nextDeadline(deadline, clock.now());

@@ -86,6 +86,7 @@ std::string toJson(const RunSummary& s) {
     << "  \"min_likelihood_ratio\": " << num(s.min_likelihood_ratio) << ",\n"
     << "  \"recovery_particles\": " << s.recovery_particles << ",\n"
     << "  \"localization_resets\": " << s.localization_resets << ",\n"
+    << "  \"relocalization_sweeps\": " << s.relocalization_sweeps << ",\n"
     << "  \"driver\": " << quoted(s.driver) << ",\n"
     << "  \"telemetry_dropped\": " << s.telemetry_dropped << ",\n"
     << "  \"missions\": " << s.missions << ",\n"

@@ -233,6 +233,7 @@ std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config
 LoopOptions loopOptions(const ControlConfig& control, const LocalizationConfig& localization) {
   LoopOptions o;
   o.speed_scales = localization.speed_scales;
+  o.relocalize = localization.relocalize;
   o.rate_hz = control.rate_hz;
   o.no_progress_timeout_s = control.no_progress_timeout;
   o.link_timeout_s = control.link_timeout;

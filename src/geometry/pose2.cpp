@@ -3,7 +3,8 @@
 namespace p3dx::geometry {
 
 double wrapAngle(double angle) {
-  double a = std::remainder(angle, 2.0 * kPi);  // [-pi, pi]
+  if (angle > -kPi && angle <= kPi) return angle;  // the common case; remainder() is slow
+  double a = std::remainder(angle, 2.0 * kPi);     // [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;
 }

@@ -145,7 +145,9 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   // distanceTransform measures the distance to the nearest zero pixel: reflector cells are 0.
   cv::Mat mask(height_, width_, CV_8UC1);
-  state_.assign(n, 0);
+  // Built array by array, then packed into cells_.
+  std::vector<std::uint8_t> state(n, 0), nearest_unknown;
+  std::vector<float> dist_m, hit, normal_x, normal_y, wall_x, wall_y;
   bool any_occupied = false;
   for (int r = 0; r < height_; ++r) {
     auto* row = mask.ptr<std::uint8_t>(r);
@@ -155,14 +157,14 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
                              (s == map::CellState::kUnknown && params.unknown_reflects);
       row[c] = reflector ? 0 : 255;
       any_occupied = any_occupied || reflector;
-      state_[static_cast<std::size_t>(r) * width_ + c] = s == map::CellState::kFree ? kFreeCell
-                                                         : s == map::CellState::kOccupied
-                                                             ? kOccupiedCell
-                                                             : kUnknownCell;
+      state[static_cast<std::size_t>(r) * width_ + c] = s == map::CellState::kFree ? kFreeCell
+                                                        : s == map::CellState::kOccupied
+                                                            ? kOccupiedCell
+                                                            : kUnknownCell;
     }
   }
-  dist_m_.assign(n, static_cast<float>(params.max_dist));
-  nearest_unknown_.assign(n, 0);
+  dist_m.assign(n, static_cast<float>(params.max_dist));
+  nearest_unknown.assign(n, 0);
   if (any_occupied) {
     // Outside the walls: the distance to the nearest occupied cell. Inside a thick wall: the
     // depth below its surface (distance to the nearest non-occupied cell minus one cell), so
@@ -181,7 +183,7 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
         const double cells = mrow[c] == 0 ? std::max(0.0, static_cast<double>(drow[c]) - 1.0)
                                           : static_cast<double>(row[c]);
         const double d = std::min(cells * resolution_, params.max_dist);
-        dist_m_[static_cast<std::size_t>(r) * width_ + c] = static_cast<float>(d);
+        dist_m[static_cast<std::size_t>(r) * width_ + c] = static_cast<float>(d);
       }
     }
     // Which reflector explains a cell: a wall when an occupied cell is (about) as near as the
@@ -207,28 +209,45 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
         for (int c = 0; c < width_; ++c) {
           const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
           const double to_wall = orow != nullptr ? orow[c] * resolution_ : 1e300;
-          nearest_unknown_[i] = to_wall > dist_m_[i] + 1.5 * resolution_ ? 1 : 0;
+          nearest_unknown[i] = to_wall > dist_m[i] + 1.5 * resolution_ ? 1 : 0;
         }
       }
     }
   }
-  computeNormals(grid, mask, params_, normal_x_, normal_y_, wall_x_, wall_y_);
-  hit_.resize(n);
+  computeNormals(grid, mask, params_, normal_x, normal_y, wall_x, wall_y);
+  hit.resize(n);
   const double inv_two_sigma2 = 1.0 / (2.0 * params.sigma_hit * params.sigma_hit);
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = dist_m_[i];
+    const double d = dist_m[i];
     // Far from every wall (clamped) means "no wall explains this echo": likelihood 0, the
     // random term of the mixture takes over.
-    const double scale = nearest_unknown_[i] != 0 ? params.unknown_weight : 1.0;
-    hit_[i] =
+    const double scale = nearest_unknown[i] != 0 ? params.unknown_weight : 1.0;
+    hit[i] =
         d >= params.max_dist ? 0.0f : static_cast<float>(scale * std::exp(-d * d * inv_two_sigma2));
+  }
+  cells_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    FieldCell& k = cells_[i];
+    k.hit = hit[i];
+    k.dist = dist_m[i];
+    if (!normal_x.empty()) {  // world frame -> grid coordinates (v runs down the rows)
+      const double nx = normal_x[i], ny = normal_y[i];
+      k.normal_u = static_cast<float>(cos_ * nx + sin_ * ny);
+      k.normal_v = static_cast<float>(-(-sin_ * nx + cos_ * ny));
+      const double dx = wall_x[i] - origin_x_, dy = wall_y[i] - origin_y_;
+      k.wall_u = static_cast<float>((cos_ * dx + sin_ * dy) * inv_res_);
+      k.wall_v = static_cast<float>(height_ - (-sin_ * dx + cos_ * dy) * inv_res_);
+    }
+    k.state = state[i];
+    k.nearest_unknown = nearest_unknown[i];
+    k.has_wall = dist_m[i] < params.max_dist ? 1 : 0;
   }
 }
 
 std::vector<std::int32_t> LikelihoodField::freeCells(double clearance) const {
   std::vector<std::int32_t> cells;
-  for (std::size_t i = 0; i < state_.size(); ++i) {
-    if (state_[i] == kFreeCell && dist_m_[i] >= clearance) {
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    if (cells_[i].state == kFreeCell && cells_[i].dist >= clearance) {
       cells.push_back(static_cast<std::int32_t>(i));
     }
   }
@@ -237,12 +256,13 @@ std::vector<std::int32_t> LikelihoodField::freeCells(double clearance) const {
 
 double LikelihoodField::distance(int col, int row) const {
   if (col < 0 || row < 0 || col >= width_ || row >= height_) return params_.max_dist;
-  return dist_m_[static_cast<std::size_t>(row) * width_ + col];
+  return cells_[static_cast<std::size_t>(row) * width_ + col].dist;
 }
 
 double LikelihoodField::distanceAt(const Eigen::Vector2d& p_world) const {
   const int idx = cellIndex(p_world.x(), p_world.y());
-  return idx < 0 ? params_.max_dist : static_cast<double>(dist_m_[static_cast<std::size_t>(idx)]);
+  return idx < 0 ? params_.max_dist
+                 : static_cast<double>(cells_[static_cast<std::size_t>(idx)].dist);
 }
 
 }  // namespace p3dx::localization

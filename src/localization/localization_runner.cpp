@@ -70,13 +70,22 @@ void LocalizationRunner::requestResetGlobal() {
   reset_.kind = ResetRequest::Kind::kGlobal;
 }
 
+void LocalizationRunner::requestSweep() {
+  std::lock_guard<std::mutex> lock(mailbox_mutex_);
+  sweep_requested_ = true;
+}
+
 void LocalizationRunner::applyReset() {
   ResetRequest r;
+  bool sweep = false;
   {
     std::lock_guard<std::mutex> lock(mailbox_mutex_);
     r = reset_;
     reset_ = {};
+    sweep = sweep_requested_;
+    sweep_requested_ = false;
   }
+  if (sweep) localizer_->startSweep();
   if (r.kind == ResetRequest::Kind::kPose) {
     localizer_->resetTo(r.pose, r.std_x, r.std_y, r.std_theta);
   } else if (r.kind == ResetRequest::Kind::kGlobal) {

@@ -32,21 +32,32 @@ double gaussian(double stddev, std::mt19937_64& rng) {
 }
 }  // namespace
 
-Pose2 sampleMotionOdometry(const Pose2& pose, const OdometryDelta& delta, const MotionNoise& noise,
-                           std::mt19937_64& rng) {
+MotionStd motionStd(const OdometryDelta& delta, const MotionNoise& noise) {
   const double r1 = rotMagnitude(delta.rot1);
   const double r2 = rotMagnitude(delta.rot2);
   const double t = delta.trans;
-  const double rot1 =
-      delta.rot1 - gaussian(std::sqrt(noise.alpha1 * r1 * r1 + noise.alpha2 * t * t), rng);
-  const double trans =
-      delta.trans -
-      gaussian(std::sqrt(noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)), rng);
-  const double rot2 =
-      delta.rot2 - gaussian(std::sqrt(noise.alpha1 * r2 * r2 + noise.alpha2 * t * t), rng);
+  return {std::sqrt(noise.alpha1 * r1 * r1 + noise.alpha2 * t * t),
+          std::sqrt(noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)),
+          std::sqrt(noise.alpha1 * r2 * r2 + noise.alpha2 * t * t)};
+}
+
+Pose2 applyMotion(const Pose2& pose, const OdometryDelta& delta, const MotionStd& std, double n1,
+                  double n2, double n3) {
+  const double rot1 = delta.rot1 - std.rot1 * n1;
+  const double trans = delta.trans - std.trans * n2;
+  const double rot2 = delta.rot2 - std.rot2 * n3;
   const double heading = pose.theta + rot1;
   return {pose.x + trans * std::cos(heading), pose.y + trans * std::sin(heading),
           wrapAngle(pose.theta + rot1 + rot2)};
+}
+
+Pose2 sampleMotionOdometry(const Pose2& pose, const OdometryDelta& delta, const MotionNoise& noise,
+                           std::mt19937_64& rng) {
+  const MotionStd sd = motionStd(delta, noise);
+  const double n1 = sd.rot1 > 0.0 ? gaussian(1.0, rng) : 0.0;
+  const double n2 = sd.trans > 0.0 ? gaussian(1.0, rng) : 0.0;
+  const double n3 = sd.rot2 > 0.0 ? gaussian(1.0, rng) : 0.0;
+  return applyMotion(pose, delta, sd, n1, n2, n3);
 }
 
 }  // namespace p3dx::localization

@@ -97,6 +97,19 @@ void validate(const McLParams& p) {
   require(p.cluster_switch >= 1.0, "cluster_switch", p.cluster_switch, "must be >= 1");
   require(p.recovery_weight > 0.0 && p.recovery_weight <= 1.0, "recovery_weight", p.recovery_weight,
           "must be in (0, 1]");
+  require(p.sweep_turn > 0.0 && p.sweep_turn <= 4.0 * geometry::kPi, "sweep_turn", p.sweep_turn,
+          "must be in (0, 4 pi]");
+  require(std::isfinite(p.sweep_radius), "sweep_radius", p.sweep_radius, "must be finite");
+  require(p.sweep_step > 0.0, "sweep_step", p.sweep_step, "must be > 0");
+  require(p.sweep_heading_step > 0.0 && p.sweep_heading_step <= geometry::kPi / 2.0,
+          "sweep_heading_step", p.sweep_heading_step, "must be in (0, pi/2]");
+  require(p.sweep_sigma > 0.0, "sweep_sigma", p.sweep_sigma, "must be > 0");
+  require(p.sweep_readings >= 1 && p.sweep_readings <= 1024, "sweep_readings", p.sweep_readings,
+          "must be in [1, 1024]");
+  require(p.sweep_refine >= 1 && p.sweep_refine <= 1000, "sweep_refine", p.sweep_refine,
+          "must be in [1, 1000]");
+  require(p.sweep_std_xy >= 0.0, "sweep_std_xy", p.sweep_std_xy, "must be >= 0");
+  require(p.sweep_std_theta >= 0.0, "sweep_std_theta", p.sweep_std_theta, "must be >= 0");
   try {
     validate(p.confidence);
   } catch (const std::invalid_argument& e) {
@@ -141,6 +154,7 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   beam_p_.reserve(capacity * robot::kNumFrontSonars);
   beam_ok_.reserve(capacity * robot::kNumFrontSonars);
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
+  sweep_.reserve(kSweepCapacity);
   last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
   correction_ = initial_world;
   odom_ = Pose2{};
@@ -198,6 +212,218 @@ bool ParticleFilter::resetGlobal() {
   return true;
 }
 
+bool ParticleFilter::startSweep() {
+  sweep_active_ = true;
+  sweep_turned_ = 0.0;
+  sweep_last_theta_ = odom_.theta;
+  sweep_center_ = estimate_at_update_;
+  sweep_.clear();
+  health_.sweeping = true;
+  return true;
+}
+
+void ParticleFilter::sweepPoints(bool cone, std::vector<RayPoint>& out) const {
+  out.clear();
+  const std::size_t n = sweep_.size();
+  const std::size_t keep = std::min(n, static_cast<std::size_t>(params_.sweep_readings));
+  const Pose2 inv = geometry::inverse(odom_);
+  for (std::size_t j = 0; j < keep; ++j) {
+    const SweepReading& r = sweep_[j * n / keep];  // evenly over the turn
+    const Pose2 sensor = geometry::compose(inv, r.sensor_odom);
+    const double cs = std::cos(sensor.theta);
+    const double ss = std::sin(sensor.theta);
+    if (!cone) {
+      out.push_back({sensor.x + r.range * cs, sensor.y + r.range * ss, cs, ss, r.range});
+      continue;
+    }
+    for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
+      const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
+      const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
+      out.push_back({sensor.x + r.range * ux, sensor.y + r.range * uy, ux, uy, r.range});
+    }
+  }
+}
+
+double ParticleFilter::refine(Pose2& pose, const std::vector<RayPoint>& points) const {
+  // Coordinate ascent with shrinking steps (from half the coarse grid's).
+  double best = pointsLogLikelihood(pose, points);
+  double step_xy = 0.5 * params_.sweep_step;
+  double step_theta = 0.5 * params_.sweep_heading_step;
+  for (int round = 0; round < 4; ++round) {
+    bool moved = true;
+    for (int iteration = 0; moved && iteration < 8; ++iteration) {
+      moved = false;
+      const Pose2 steps[6] = {{step_xy, 0.0, 0.0},    {-step_xy, 0.0, 0.0},
+                              {0.0, step_xy, 0.0},    {0.0, -step_xy, 0.0},
+                              {0.0, 0.0, step_theta}, {0.0, 0.0, -step_theta}};
+      for (const Pose2& d : steps) {
+        const Pose2 q{pose.x + d.x, pose.y + d.y, wrapAngle(pose.theta + d.theta)};
+        const double ll = pointsLogLikelihood(q, points);
+        if (ll > best) {
+          best = ll;
+          pose = q;
+          moved = true;
+        }
+      }
+    }
+    step_xy *= 0.5;
+    step_theta *= 0.5;
+  }
+  return best;
+}
+
+void ParticleFilter::finishSweep() {
+  sweep_active_ = false;
+  health_.sweeping = false;
+  ++health_.sweeps;
+  health_.sweep_moved = 0.0;
+  if (sweep_.empty() || free_cells_.empty()) return;  // heard nothing: keep the belief
+  // Coarse: the axis end points on a field widened to sweep_sigma (a table over the distance),
+  // over a grid of positions and headings, in grid coordinates (two additions per reading).
+  sweepPoints(false, sweep_points_);
+  const double res = field_.resolution();
+  const double p_rand = params_.z_rand / params_.sonar_max_range;
+  constexpr int kTable = 256;
+  std::array<double, kTable + 1> log_hit{}, log_hit_unknown{};
+  const double max_dist = params_.field.max_dist;
+  for (int j = 0; j <= kTable; ++j) {
+    const double d = max_dist * j / kTable;
+    const double h =
+        j == kTable ? 0.0 : std::exp(-0.5 * d * d / (params_.sweep_sigma * params_.sweep_sigma));
+    log_hit[static_cast<std::size_t>(j)] = std::log(params_.z_hit * h + p_rand);
+    log_hit_unknown[static_cast<std::size_t>(j)] =
+        std::log(params_.z_hit * params_.field.unknown_weight * h + p_rand);
+  }
+  const double log_outside = std::log(p_rand);
+  const int stride = std::max(1, static_cast<int>(std::lround(params_.sweep_step / res)));
+  const int headings =
+      std::max(1, static_cast<int>(std::lround(2.0 * geometry::kPi / params_.sweep_heading_step)));
+  const double r2 = params_.sweep_radius * params_.sweep_radius;
+  struct Candidate {
+    double score;
+    Pose2 pose;
+  };
+  // The best coarse poses (many: neighbours of one place crowd the top), then the distinct ones.
+  const std::size_t keep = 16 * static_cast<std::size_t>(params_.sweep_refine);
+  std::vector<Candidate> best;  // sorted, best first
+  best.reserve(keep + 1);
+  // The candidate positions: free cells on the coarse grid, within the radius.
+  struct Place {
+    double u, v, x, y;
+  };
+  std::vector<Place> places;
+  for (const std::int32_t cell : free_cells_) {
+    const int col = cell % field_.width(), row = cell / field_.width();
+    if (col % stride != 0 || row % stride != 0) continue;
+    double x = 0.0, y = 0.0;
+    field_.cellCenter(cell, x, y);
+    const double dx = x - sweep_center_.x, dy = y - sweep_center_.y;
+    if (params_.sweep_radius > 0.0 && dx * dx + dy * dy > r2) continue;
+    places.push_back({col + 0.5, row + 0.5, x, y});
+  }
+  const std::size_t n_points = sweep_points_.size();
+  std::vector<double> pu(n_points), pv(n_points);
+  for (int h = 0; h < headings; ++h) {
+    const double theta = wrapAngle(2.0 * geometry::kPi * h / headings);
+    // The end points relative to the candidate's cell centre, in cells.
+    const LikelihoodField::GridPose g = field_.gridPose(0.0, 0.0, std::cos(theta), std::sin(theta));
+    for (std::size_t k = 0; k < n_points; ++k) {
+      const RayPoint& q = sweep_points_[k];
+      pu[k] = g.uu_x * q.x + g.uu_y * q.y;
+      pv[k] = g.vv_x * q.x + g.vv_y * q.y;
+    }
+    for (const Place& place : places) {
+      double score = 0.0;
+      for (std::size_t k = 0; k < n_points; ++k) {
+        const int idx = field_.indexAt(place.u + pu[k], place.v + pv[k]);
+        if (idx < 0) {
+          score += log_outside;
+          continue;
+        }
+        const FieldCell& f = field_.cell(idx);
+        if (f.state != LikelihoodField::kFreeCell && f.dist > params_.through_margin) {
+          score += log_outside;  // deep inside: the echo would have come from its surface
+          continue;
+        }
+        const int j = std::min(kTable, static_cast<int>(f.dist / max_dist * kTable));
+        score += f.nearest_unknown != 0 ? log_hit_unknown[static_cast<std::size_t>(j)]
+                                        : log_hit[static_cast<std::size_t>(j)];
+      }
+      if (best.size() == keep && score <= best.back().score) continue;
+      const Candidate cand{score, {place.x, place.y, theta}};
+      best.insert(std::upper_bound(
+                      best.begin(), best.end(), cand,
+                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; }),
+                  cand);
+      if (best.size() > keep) best.pop_back();
+    }
+  }
+  if (best.empty()) return;
+  const auto distinct = [](const Pose2& a, const std::vector<Candidate>& from) {
+    for (const Candidate& m : from) {
+      if (std::hypot(a.x - m.pose.x, a.y - m.pose.y) <= 0.5 &&
+          std::abs(wrapAngle(a.theta - m.pose.theta)) <= 0.35) {
+        return false;
+      }
+    }
+    return true;
+  };
+  {
+    std::vector<Candidate> kept;
+    for (const Candidate& cand : best) {
+      if (kept.size() < static_cast<std::size_t>(params_.sweep_refine) &&
+          distinct(cand.pose, kept)) {
+        kept.push_back(cand);
+      }
+    }
+    best.swap(kept);
+  }
+  // Fine: the full model (cone, specular, through-wall) from each, and from the belief.
+  sweepPoints(true, sweep_points_);
+  for (Candidate& cand : best) cand.score = refine(cand.pose, sweep_points_);
+  Pose2 belief = estimate_at_update_;
+  const double belief_score = refine(belief, sweep_points_);
+  best.push_back({belief_score, belief});
+  std::sort(best.begin(), best.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  // Distinct hypotheses (0.5 m or 20 deg from every better one), weighed by their tempered
+  // likelihood; the belief's particles are shared among those that count.
+  std::vector<Candidate> modes;
+  for (const Candidate& cand : best) {
+    const double w = std::exp(params_.beam_exponent * (cand.score - best.front().score));
+    if (w >= 0.01 && modes.size() < 5 && distinct(cand.pose, modes)) modes.push_back(cand);
+  }
+  double total = 0.0;
+  for (const Candidate& m : modes) {
+    total += std::exp(params_.beam_exponent * (m.score - modes.front().score));
+  }
+  const std::size_t n = static_cast<std::size_t>(params_.num_particles);
+  particles_.resize(n);
+  std::normal_distribution<double> nx(0.0, std::max(params_.sweep_std_xy, 1e-12));
+  std::normal_distribution<double> nt(0.0, std::max(params_.sweep_std_theta, 1e-12));
+  std::size_t i = 0;
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const double share =
+        std::exp(params_.beam_exponent * (modes[m].score - modes.front().score)) / total;
+    const std::size_t count =
+        m + 1 == modes.size() ? n - i
+                              : std::min(n - i, static_cast<std::size_t>(std::lround(share * n)));
+    for (std::size_t k = 0; k < count; ++k, ++i) {
+      const Pose2& c = modes[m].pose;
+      particles_[i].pose = {c.x + nx(rng_), c.y + nx(rng_), wrapAngle(c.theta + nt(rng_))};
+      particles_[i].weight = 1.0 / static_cast<double>(n);
+    }
+  }
+  health_.sweep_moved =
+      std::hypot(modes.front().pose.x - sweep_center_.x, modes.front().pose.y - sweep_center_.y);
+  health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
+  health_.ratio = 1.0;
+  estimate_at_update_ = modes.front().pose;
+  computeEstimate();
+  odom_at_update_ = odom_;
+  correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_));
+}
+
 Pose2 ParticleFilter::randomFreePose() {
   std::uniform_int_distribution<std::size_t> pick(0, free_cells_.size() - 1);
   std::uniform_real_distribution<double> jitter(-0.5, 0.5);
@@ -251,12 +477,24 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
   hist_head_ = (hist_head_ + 1) % kHistory;
   hist_count_ = std::min(hist_count_ + 1, kHistory);
   odom_ = odom_pose;
+  if (sweep_active_) {
+    sweep_turned_ += std::abs(wrapAngle(odom_pose.theta - sweep_last_theta_));
+    sweep_last_theta_ = odom_pose.theta;
+  }
 
   const OdometryDelta delta = decomposeOdometry(odom_at_update_, odom_pose);
   const double dtheta = std::abs(wrapAngle(odom_pose.theta - odom_at_update_.theta));
   if (delta.trans < params_.update_min_d && dtheta < params_.update_min_a) return;
 
-  for (auto& p : particles_) p.pose = sampleMotionOdometry(p.pose, delta, params_.motion, rng_);
+  // sampleMotionOdometry with the terms' deviations computed once, and one normal distribution
+  // kept across draws (it makes two draws per pair of uniforms).
+  const MotionStd sd = motionStd(delta, params_.motion);
+  for (auto& p : particles_) {
+    const double n1 = sd.rot1 > 0.0 ? normal_(rng_) : 0.0;
+    const double n2 = sd.trans > 0.0 ? normal_(rng_) : 0.0;
+    const double n3 = sd.rot2 > 0.0 ? normal_(rng_) : 0.0;
+    p.pose = applyMotion(p.pose, delta, sd, n1, n2, n3);
+  }
   collectBeams(sonar, now_s);
   health_.injected_fraction = 0.0;
   if (!ray_points_.empty()) {
@@ -276,6 +514,7 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
   odom_at_update_ = odom_pose;
   correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_pose));
   ++filter_updates_;
+  if (sweep_active_ && sweep_turned_ >= params_.sweep_turn) finishSweep();
 }
 
 Pose2 ParticleFilter::odomAt(double t) const {
@@ -312,6 +551,15 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
     if (!(s.range_m >= params_.min_range) || s.range_m >= params_.max_usable_range) continue;
     candidates[static_cast<std::size_t>(n_candidates++)] = i;
   }
+  if (sweep_active_) {  // every reading of the turn, in the odometry frame
+    for (int ci = 0; ci < n_candidates && sweep_.size() < kSweepCapacity; ++ci) {
+      const int i = candidates[static_cast<std::size_t>(ci)];
+      const robot::SonarReading& s = sonar[static_cast<std::size_t>(i)];
+      sweep_.push_back({geometry::compose(odomAt(s.stamp_s),
+                                          robot::kFrontSonarMounts[static_cast<std::size_t>(i)]),
+                        s.range_m});
+    }
+  }
   const int n_beams = std::min(n_candidates, params_.max_beams);
   const std::size_t start = n_candidates > 0 ? beam_cursor_ % n_candidates : 0;
   if (n_beams < n_candidates) ++beam_cursor_;
@@ -346,69 +594,80 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
 std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
                                               const std::vector<RayPoint>& points, double* out_p,
                                               std::uint8_t* explained) const {
-  const double c = std::cos(pose.theta);
-  const double s = std::sin(pose.theta);
+  // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
+  // transform per particle, one record per end point.
+  const LikelihoodField::GridPose g =
+      field_.gridPose(pose.x, pose.y, std::cos(pose.theta), std::sin(pose.theta));
+  const double inv_res = 1.0 / field_.resolution();
   const std::size_t rays = cone_cos_.size();
   const double p_rand = params_.z_rand / params_.sonar_max_range;
   const bool specular = params_.specular_weight < 1.0;
   const bool through = params_.through_wall_weight < 1.0;
+  const double margin = params_.through_margin;        // m
+  const double margin_cells = margin * inv_res;        // cells
+  const double margin2 = margin_cells * margin_cells;  // cells^2
+  // A ray direction below has length inv_res (cells per metre).
+  const double min_cos = cos_max_incidence_ * inv_res;
+  const double explained_min = explained_hit_ * params_.field.unknown_weight;
   std::size_t n_beams = 0;
   for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
     double best = 0.0;
     bool through_wall = false;
-    for (std::size_t k = b; k < b + rays; ++k) {
-      const RayPoint& q = points[k];
-      const double ex = pose.x + c * q.x - s * q.y;
-      const double ey = pose.y + s * q.x + c * q.y;
-      const int idx = field_.cellIndex(ex, ey);
+    // The end points' cells first (no branch; the look-ups below then overlap).
+    std::array<double, kMaxConeRays> eus{}, evs{};
+    std::array<int, kMaxConeRays> idxs{};
+    for (std::size_t j = 0; j < rays; ++j) {
+      const RayPoint& q = points[b + j];
+      eus[j] = g.u0 + g.uu_x * q.x + g.uu_y * q.y;
+      evs[j] = g.v0 + g.vv_x * q.x + g.vv_y * q.y;
+      idxs[j] = field_.indexAt(eus[j], evs[j]);
+    }
+    for (std::size_t j = 0; j < rays; ++j) {
+      const RayPoint& q = points[b + j];
+      const double eu = eus[j], ev = evs[j];
+      const int idx = idxs[j];
       if (idx < 0) continue;
-      double h = field_.hitLikelihood(idx);
+      const FieldCell& cell = field_.cell(idx);
+      double h = cell.hit;
       // Deep inside a wall: the ray went through its surface. Walls only: unknown space may be
       // open in the world (an unexplored room), and a cone's side rays end deep behind a wall
       // the axis meets obliquely (the side test below weighs those by incidence).
-      if (through && field_.isOccupied(idx) &&
-          field_.distanceOfCell(idx) > params_.through_margin) {
+      if (through && cell.state == LikelihoodField::kOccupiedCell && cell.dist > margin) {
         through_wall = true;
       }
       if (!specular && !through) {
         best = std::max(best, h);
         continue;
       }
-      double nx = 0.0, ny = 0.0;
-      field_.nearestNormal(idx, nx, ny);
-      const double ux = c * q.ux - s * q.uy;
-      const double uy = s * q.ux + c * q.uy;
-      if (nx == 0.0 && ny == 0.0) {  // a corner or clutter: echoes from anywhere
+      const double nu = cell.normal_u, nv = cell.normal_v;
+      const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
+      const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
+      if (nu == 0.0 && nv == 0.0) {  // a corner or clutter: echoes from anywhere
         best = std::max(best, h);
-        double wx = 0.0, wy = 0.0;
-        if (through && !through_wall && field_.nearestWall(idx, wx, wy)) {
+        if (through && !through_wall && cell.has_wall != 0) {
           // Behind it as seen from the sensor: the ray went past (through) it.
-          const double ex_w = ex - wx, ey_w = ey - wy;
-          const double sx_w = ex - ux * q.range - wx, sy_w = ey - uy * q.range - wy;
-          through_wall =
-              ex_w * sx_w + ey_w * sy_w < 0.0 &&
-              ex_w * ex_w + ey_w * ey_w > params_.through_margin * params_.through_margin;
+          const double eu_w = eu - cell.wall_u, ev_w = ev - cell.wall_v;
+          const double su_w = eu_w - du * q.range, sv_w = ev_w - dv * q.range;
+          through_wall = eu_w * su_w + ev_w * sv_w < 0.0 && eu_w * eu_w + ev_w * ev_w > margin2;
         }
         continue;
       }
-      const bool echoes = std::abs(nx * ux + ny * uy) >= cos_max_incidence_;
+      const double incidence = nu * du + nv * dv;
+      const bool echoes = std::abs(incidence) >= min_cos;
       if (specular && !echoes) h *= params_.specular_weight;
       best = std::max(best, h);
-      double wx = 0.0, wy = 0.0;
-      if (through && echoes && !through_wall && field_.nearestWall(idx, wx, wy)) {
+      if (through && echoes && !through_wall && cell.has_wall != 0) {
         // The sensor and the end point on opposite sides of an echoing wall.
-        const double side_end = nx * (ex - wx) + ny * (ey - wy);
-        const double sx = ex - ux * q.range;
-        const double sy = ey - uy * q.range;
-        const double side_sensor = nx * (sx - wx) + ny * (sy - wy);
-        through_wall = side_end * side_sensor < 0.0 && std::abs(side_end) > params_.through_margin;
+        const double side_end = nu * (eu - cell.wall_u) + nv * (ev - cell.wall_v);
+        const double side_sensor = side_end - q.range * incidence;
+        through_wall = side_end * side_sensor < 0.0 && std::abs(side_end) > margin_cells;
       }
     }
     double p = params_.z_hit * best;
     if (through_wall) p *= params_.through_wall_weight;
     out_p[n_beams] = p + p_rand;
     // An unknown reflector scores unknown_weight at best: the threshold scales with it.
-    explained[n_beams] = !through_wall && best >= explained_hit_ * params_.field.unknown_weight;
+    explained[n_beams] = !through_wall && best >= explained_min;
     ++n_beams;
   }
   return n_beams;
@@ -416,10 +675,20 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
 
 double ParticleFilter::combine(const Pose2& pose, const double* p, std::size_t n_beams,
                                const std::uint8_t* skip) const {
+  // One log per 16 beams rather than one per beam (each p >= z_rand / range: no underflow).
   double ll = 0.0;
+  double product = 1.0;
+  std::size_t in_product = 0;
   for (std::size_t b = 0; b < n_beams; ++b) {
-    if (skip == nullptr || skip[b] == 0) ll += std::log(p[b]);
+    if (skip != nullptr && skip[b] != 0) continue;
+    product *= p[b];
+    if (++in_product == 16) {
+      ll += std::log(product);
+      product = 1.0;
+      in_product = 0;
+    }
   }
+  ll += std::log(product);
   ll *= params_.beam_exponent;
   if (!field_.isFreeAt(pose.x, pose.y)) ll += std::log(params_.non_free_weight);
   return ll;

@@ -1,5 +1,6 @@
 p3dx_add_test(daemon_config_test SOURCES config_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_loop_stats_test SOURCES loop_stats_test.cpp LIBS p3dx::daemon)
+p3dx_add_test(daemon_relocalization_test SOURCES relocalization_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_control_loop_test SOURCES control_loop_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
 p3dx_add_test(daemon_lap_test SOURCES lap_test.cpp LIBS p3dx::daemon)

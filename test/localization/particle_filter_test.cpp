@@ -335,6 +335,70 @@ TEST(ParticleFilter, HealthIsLocalizedOnTrackAndFallsWhenTheReadingsStopFitting)
   EXPECT_EQ(bad.health.injected, 0u);  // recovery is off by default
 }
 
+// The robot 2.5 m (or `offset`) from where the filter believes it in the door corridor, heading
+// the other way, after a few metres on the wrong belief: a sweep (turning on the spot) finds it.
+struct Swept {
+  bool found = false;    // the estimate within 0.3 m and 10 deg of the truth after the sweep
+  double error = 0.0;    // m, then
+  double moved = 0.0;    // m, how far the sweep moved the estimate
+  double after_m = 0.0;  // error after driving 4 m on from there
+  Health health;
+};
+Swept sweepDisplaced(double offset, double turned, const McLParams& p, std::uint64_t seed) {
+  const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
+  Drive drive(grid, Pose2{7.0, 1.9, turned}, fieldError(), seed);
+  ParticleFilter pf(grid, p, Pose2{7.0 + offset, 1.9, 0.0}, seed);
+  const auto feed = [&](const Pose2& odom, const SonarArray& s, double t) {
+    pf.update(odom, s, t);
+  };
+  const double ahead = std::cos(turned) > 0.0 ? 2.0 : -2.0;
+  drive.driveTo(7.0 + ahead, 1.9, feed, [](const Pose2&) {});
+  EXPECT_TRUE(pf.startSweep());
+  EXPECT_TRUE(pf.health().sweeping);
+  const std::uint64_t sweeps = pf.health().sweeps;
+  drive.turn(1.25 * p.sweep_turn, 0.5, feed);
+  Swept w;
+  w.health = pf.health();
+  EXPECT_EQ(w.health.sweeps, sweeps + 1);
+  EXPECT_FALSE(w.health.sweeping);
+  w.error = geometry::distance(pf.estimate(), drive.truth());
+  w.found = w.error < 0.3 &&
+            std::abs(geometry::wrapAngle(pf.estimate().theta - drive.truth().theta)) < 0.17;
+  w.moved = w.health.sweep_moved;
+  drive.driveTo(drive.truth().x + (drive.truth().x < 10.0 ? 4.0 : -4.0), 1.9, feed,
+                [](const Pose2&) {});
+  w.after_m = geometry::distance(pf.estimate(), drive.truth());
+  return w;
+}
+
+TEST(ParticleFilter, SweepFindsTheRobotAgainInADoorCorridor) {
+  // 2.5 m off and heading the same way, then 4 m off and turned round: 10 seeds each.
+  int found = 0, found_turned = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Swept a = sweepDisplaced(2.5, 0.0, McLParams{}, seed);
+    const Swept b = sweepDisplaced(4.0, kPi, McLParams{}, seed);
+    std::printf(
+        "seed %llu: 2.5 m off: error %.2f m (moved %.2f), 4 m on %.2f; 4 m off, turned: "
+        "error %.2f m (moved %.2f), 4 m on %.2f\n",
+        static_cast<unsigned long long>(seed), a.error, a.moved, a.after_m, b.error, b.moved,
+        b.after_m);
+    found += a.found && a.after_m < 0.2 ? 1 : 0;
+    found_turned += b.found && b.after_m < 0.2 ? 1 : 0;
+  }
+  EXPECT_GE(found, 9);
+  EXPECT_GE(found_turned, 9);
+}
+
+TEST(ParticleFilter, SweepKeepsAGoodBelief) {
+  // On track, a sweep keeps the estimate where it is.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Swept w = sweepDisplaced(0.0, 0.0, McLParams{}, seed);
+    EXPECT_TRUE(w.found) << "seed " << seed << ": error " << w.error;
+    EXPECT_LT(w.moved, 0.5) << "seed " << seed;
+    EXPECT_EQ(w.health.confidence, Confidence::kLocalized) << "seed " << seed;
+  }
+}
+
 TEST(ParticleFilter, ResetGlobalAndResetTo) {
   const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
   McLParams p;

@@ -154,6 +154,17 @@ class Drive {
     }
   }
 
+  /// Turns on the spot by `angle` rad (sign: direction) at `omega` rad/s, feeding as driveTo.
+  template <typename Feed>
+  void turn(double angle, double omega, Feed&& feed) {
+    const double rate = angle < 0.0 ? -std::abs(omega) : std::abs(omega);
+    const int cycles = static_cast<int>(std::ceil(std::abs(angle / omega) / 0.1));
+    for (int cycle = 0; cycle < cycles; ++cycle) {
+      for (int k = 0; k < 10; ++k) step(0.0, rate, 0.01);
+      feed(odom_, sonar_, t_);
+    }
+  }
+
   const Pose2& truth() const { return truth_; }
   const Pose2& odom() const { return odom_; }
   double time() const { return t_; }

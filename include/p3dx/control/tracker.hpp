@@ -92,6 +92,11 @@ class Tracker {
   /// measured velocities); `now_s` the loop clock (for the sonar ages).
   TrackOutput step(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
 
+  /// Rejoins the reference after the pose jumped (the localization found the robot elsewhere):
+  /// the search restarts from the nearest sample of the whole reference (of those within 0.5 m
+  /// of the nearest, the one nearest in arc length to the last), tracking from there.
+  void rejoin(const geometry::Pose2& pose);
+
   /// Tells the tracker the command really sent (e.g. a safe stop), for the acceleration limits.
   void setLastCommand(const robot::VelocityCommand& command) { last_command_ = command; }
 

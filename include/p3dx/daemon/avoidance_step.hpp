@@ -115,6 +115,10 @@ class AvoidanceStep {
   const AvoidanceOutput& step(const geometry::Pose2& pose, const robot::RobotState& state,
                               double now_s, const control::TrackOutput& track);
 
+  /// Asks for a replan from the robot's pose at the next step() (the localization found the
+  /// robot elsewhere: the way on to the waypoints still ahead is planned from where it is).
+  void requestReplan() { replan_requested_ = true; }
+
   /// The plan of a kNewPlan cycle (owned by the step for the rest of the run).
   const AvoidancePlan& newPlan() const { return *plans_.back(); }
   /// Why the run is blocked (kBlocked).
@@ -194,6 +198,7 @@ class AvoidanceStep {
   Eigen::Vector2d last_detour_at_{1e9, 1e9};  // where the last detour started
   bool detour_tried_ = false;                 // in this hold
   bool planning_now_ = false;
+  bool replan_requested_ = false;
   std::uint64_t replans_ = 0;
   std::uint64_t detours_ = 0;
   double max_plan_s_ = 0.0;

@@ -14,6 +14,7 @@
 #include "p3dx/avoidance/guard.hpp"
 #include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/config_error.hpp"
+#include "p3dx/daemon/relocalization.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/config_space.hpp"
@@ -69,6 +70,9 @@ struct LocalizationConfig {
   /// `uncertain_speed_scale`, `lost_speed_scale`: the command's factor while the estimate is
   /// uncertain or lost.
   localization::SpeedScales speed_scales;
+  /// `relocalize`: lost, the loop stops and turns on the spot while the filter sweeps
+  /// (relocalization.hpp; MCL only).
+  RelocalizeOptions relocalize;
 };
 
 /// `sim`: the simulator's own parameter struct and how it runs.

@@ -18,6 +18,7 @@
 
 #include "p3dx/control/tracker.hpp"
 #include "p3dx/daemon/loop_stats.hpp"
+#include "p3dx/daemon/relocalization.hpp"
 #include "p3dx/daemon/run_summary.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/health.hpp"
@@ -120,6 +121,8 @@ struct LoopOptions {
   /// than drive on a belief it cannot trust).
   localization::SpeedScales speed_scales;
   double speed_scale_rate = 1.0;  ///< 1/s: the fastest change of that factor
+  /// Lost: stop, turn on the spot while the filter sweeps, go on from its answer (MCL only).
+  RelocalizeOptions relocalize;
 };
 
 /// Runs the loop until the goal, a failure, or a stop request. Not copyable.

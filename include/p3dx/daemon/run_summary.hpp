@@ -78,6 +78,7 @@ struct RunSummary {
   double min_likelihood_ratio = 1.0;
   std::uint64_t recovery_particles = 0;
   std::uint64_t localization_resets = 0;
+  std::uint64_t relocalization_sweeps = 0;  ///< times the loop stopped and swept (lost)
   std::string driver = "sim";
   std::uint64_t telemetry_dropped = 0;
   std::string record_error;  ///< why the --record log could not be written (empty: written)

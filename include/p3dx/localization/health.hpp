@@ -43,6 +43,11 @@ struct Health {
   double injected_fraction = 0.0;
   std::uint64_t injected = 0;  ///< recovery particles injected so far
   std::uint64_t resets = 0;    ///< resetTo() and resetGlobal() calls so far
+  /// A relocalization sweep is gathering readings (Localizer::startSweep()).
+  bool sweeping = false;
+  std::uint64_t sweeps = 0;  ///< relocalization sweeps finished so far
+  /// m: how far the last finished sweep moved the estimate (0 when it kept the belief).
+  double sweep_moved = 0.0;
 };
 
 /// Where the confidence levels start.

@@ -38,10 +38,32 @@ struct LikelihoodFieldParams {
   double unknown_weight = 0.5;
 };
 
+/// Everything the particle filter reads about one cell, packed in one record (32 bytes, two per
+/// cache line) so that a ray's end point costs one memory access rather than one per array.
+/// Directions and positions are in grid coordinates (u: columns, v: rows from the top, in cells;
+/// LikelihoodField::GridPose), where the filter's rays end.
+struct FieldCell {
+  float hit = 0.0f;       ///< hit likelihood (see LikelihoodField::hitLikelihoodAt)
+  float dist = 0.0f;      ///< m, distance to the nearest reflector (depth inside), clamped
+  float normal_u = 0.0f;  ///< unit normal of the nearest reflector face ((0, 0): none)
+  float normal_v = 0.0f;
+  float wall_u = 0.0f;  ///< grid position of the nearest reflector cell's centre
+  float wall_v = 0.0f;
+  std::uint8_t state = 0;            ///< LikelihoodField::kUnknownCell, kFreeCell, kOccupiedCell
+  std::uint8_t nearest_unknown = 0;  ///< 1: the nearest reflector is unknown space
+  std::uint8_t has_wall = 0;         ///< 1: a reflector lies within max_dist (wall_x/y valid)
+  std::uint8_t pad[5] = {};
+};
+static_assert(sizeof(FieldCell) == 32, "FieldCell: one half cache line");
+
 /// Distance to the nearest occupied cell and hit likelihood per cell. Immutable after
 /// construction; thread-safe to read; lookups are O(1), allocation-free and real-time safe.
 class LikelihoodField {
  public:
+  static constexpr std::uint8_t kUnknownCell = 0;  ///< FieldCell::state values
+  static constexpr std::uint8_t kFreeCell = 1;
+  static constexpr std::uint8_t kOccupiedCell = 2;
+
   /// Builds the field (one distance transform). A grid without occupied cells gives max_dist
   /// everywhere.
   /// @throws std::invalid_argument for an empty grid, non-positive sigma_hit / max_dist or an
@@ -64,39 +86,48 @@ class LikelihoodField {
   /// map, or far from any reflector). Hot path of the particle filter.
   double hitLikelihoodAt(double x, double y) const {
     const int idx = cellIndex(x, y);
-    return idx < 0 ? 0.0 : static_cast<double>(hit_[static_cast<std::size_t>(idx)]);
+    return idx < 0 ? 0.0 : static_cast<double>(cells_[static_cast<std::size_t>(idx)].hit);
   }
   /// Unit normal (nx, ny) of the wall surface nearest to cell `idx` (sign arbitrary); (0, 0)
   /// at corners, clutter and far from walls (any incidence echoes). Precondition: idx valid.
   void nearestNormal(int idx, double& nx, double& ny) const {
-    nx = normal_x_[static_cast<std::size_t>(idx)];
-    ny = normal_y_[static_cast<std::size_t>(idx)];
+    const FieldCell& k = cells_[static_cast<std::size_t>(idx)];
+    const double mx = k.normal_u, my = -k.normal_v;  // map frame
+    nx = cos_ * mx - sin_ * my;
+    ny = sin_ * mx + cos_ * my;
   }
   /// World position (wx, wy) of the centre of the reflector cell nearest to cell `idx`; false
   /// when there is none within max_dist. Precondition: idx valid.
   bool nearestWall(int idx, double& wx, double& wy) const {
-    const auto i = static_cast<std::size_t>(idx);
-    if (!(dist_m_[i] < params_.max_dist)) return false;
-    wx = wall_x_[i];
-    wy = wall_y_[i];
+    const FieldCell& k = cells_[static_cast<std::size_t>(idx)];
+    if (k.has_wall == 0) return false;
+    const double mx = k.wall_u * resolution_, my = (height_ - k.wall_v) * resolution_;
+    wx = origin_x_ + cos_ * mx - sin_ * my;
+    wy = origin_y_ + sin_ * mx + cos_ * my;
     return true;
   }
   /// Hit likelihood of cell `idx` (precondition: idx valid).
-  double hitLikelihood(int idx) const { return hit_[static_cast<std::size_t>(idx)]; }
+  double hitLikelihood(int idx) const { return cells_[static_cast<std::size_t>(idx)].hit; }
+  /// The packed record of cell `idx` (precondition: idx valid). Hot path of the filter.
+  const FieldCell& cell(int idx) const { return cells_[static_cast<std::size_t>(idx)]; }
 
   /// True when the cell holding the world point is in the map and free (not occupied, not
   /// unknown): where a robot centre can be.
   bool isFreeAt(double x, double y) const {
     const int idx = cellIndex(x, y);
-    return idx >= 0 && state_[static_cast<std::size_t>(idx)] == kFreeCell;
+    return idx >= 0 && cells_[static_cast<std::size_t>(idx)].state == kFreeCell;
   }
   /// distance() of cell `idx` (precondition: idx valid).
-  double distanceOfCell(int idx) const { return dist_m_[static_cast<std::size_t>(idx)]; }
+  double distanceOfCell(int idx) const { return cells_[static_cast<std::size_t>(idx)].dist; }
   /// True when cell `idx` is occupied (precondition: idx valid).
-  bool isOccupied(int idx) const { return state_[static_cast<std::size_t>(idx)] == kOccupiedCell; }
+  bool isOccupied(int idx) const {
+    return cells_[static_cast<std::size_t>(idx)].state == kOccupiedCell;
+  }
   /// True when cell `idx` is explained by unknown space rather than a wall: no occupied cell
   /// about as near as its nearest reflector (precondition: idx valid).
-  bool nearestIsUnknown(int idx) const { return nearest_unknown_[static_cast<std::size_t>(idx)]; }
+  bool nearestIsUnknown(int idx) const {
+    return cells_[static_cast<std::size_t>(idx)].nearest_unknown != 0;
+  }
 
   /// Row-major indices of the free cells whose distance() to every reflector is at least
   /// `clearance` m: where a robot's centre can be (global localization, recovery particles).
@@ -107,6 +138,32 @@ class LikelihoodField {
     const double v = (height_ - idx / width_ - 0.5) * resolution_;
     x = origin_x_ + cos_ * u - sin_ * v;
     y = origin_y_ + sin_ * u + cos_ * v;
+  }
+
+  /// A robot pose in grid coordinates (u: columns, v: rows from the top, in cells): a point
+  /// (px, py) of the robot frame lies at u = u0 + uu_x px + uu_y py, v = v0 + vv_x px + vv_y py.
+  /// The filter's rays go through this once per particle instead of through the world frame.
+  struct GridPose {
+    double u0 = 0.0, v0 = 0.0;
+    double uu_x = 0.0, uu_y = 0.0, vv_x = 0.0, vv_y = 0.0;
+  };
+  /// The GridPose of a robot at (x, y, theta) with cos(theta) = c, sin(theta) = s.
+  GridPose gridPose(double x, double y, double c, double s) const {
+    const double dx = x - origin_x_;
+    const double dy = y - origin_y_;
+    const double cr = (c * cos_ + s * sin_) * inv_res_;  // cos(theta - origin theta) / res
+    const double sr = (s * cos_ - c * sin_) * inv_res_;  // sin(theta - origin theta) / res
+    return {(cos_ * dx + sin_ * dy) * inv_res_,
+            static_cast<double>(height_) - (-sin_ * dx + cos_ * dy) * inv_res_,
+            cr,
+            -sr,
+            -sr,
+            -cr};
+  }
+  /// Row-major index of the cell at grid coordinates (u, v), or -1 outside the map.
+  int indexAt(double u, double v) const {
+    if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return -1;
+    return static_cast<int>(v) * width_ + static_cast<int>(u);
   }
 
   /// Row-major index of the cell holding (x, y) (row 0 at the top, as OccupancyGrid), or -1
@@ -130,17 +187,7 @@ class LikelihoodField {
   double origin_y_ = 0.0;
   double cos_ = 1.0;
   double sin_ = 0.0;
-  std::vector<float> dist_m_;  // row-major, clamped
-  std::vector<float> hit_;     // row-major, Gaussian of dist
-  static constexpr std::uint8_t kUnknownCell = 0;
-  static constexpr std::uint8_t kFreeCell = 1;
-  static constexpr std::uint8_t kOccupiedCell = 2;
-  std::vector<std::uint8_t> state_;            // row-major: kUnknownCell, kFreeCell, kOccupiedCell
-  std::vector<std::uint8_t> nearest_unknown_;  // row-major, 1: the nearest reflector is unknown
-  std::vector<float> normal_x_;  // row-major, normal of the nearest wall ((0, 0): none)
-  std::vector<float> normal_y_;
-  std::vector<float> wall_x_;  // row-major, world position of the nearest reflector cell
-  std::vector<float> wall_y_;
+  std::vector<FieldCell> cells_;  // row-major
 };
 
 }  // namespace p3dx::localization

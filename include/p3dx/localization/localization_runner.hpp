@@ -71,6 +71,9 @@ class LocalizationRunner {
   /// Asks for Localizer::resetGlobal() (`set_pose` without a pose: global localization), as
   /// requestResetTo(). Whether the localizer could is seen in latest().health.resets.
   void requestResetGlobal();
+  /// Asks for Localizer::startSweep() (the loop is about to turn the robot on the spot), applied
+  /// as requestResetTo(); whether it started is seen in latest().health.sweeping.
+  void requestSweep();
   /// The latest snapshot (copy); never blocks on the filter.
   LocalizationSnapshot latest() const;
   /// compose(latest().correction, odom): the world pose for a newer odometry pose.
@@ -103,7 +106,8 @@ class LocalizationRunner {
   LocalizationInput mailbox_;
   bool mailbox_full_ = false;
   bool stop_requested_ = false;
-  ResetRequest reset_;  // guarded by mailbox_mutex_
+  ResetRequest reset_;            // guarded by mailbox_mutex_
+  bool sweep_requested_ = false;  // guarded by mailbox_mutex_
   std::uint64_t dropped_ = 0;
 
   std::thread worker_;

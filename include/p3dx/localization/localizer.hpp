@@ -56,6 +56,12 @@ class Localizer {
   /// Global localization: forgets the belief and spreads it over the map's free space; false
   /// when the localizer cannot (OdometryOnly).
   virtual bool resetGlobal() = 0;
+  /// Relocalization sweep (docs/localization.md, "Relocalization sweep"): the readings of the
+  /// robot turning on the spot from now on are gathered, and once it has turned far enough to
+  /// have heard all round, the belief is searched for over a wide region with all of them at
+  /// once; health().sweeping while gathering, health().sweeps counts the finished ones. False
+  /// when the localizer cannot (OdometryOnly).
+  virtual bool startSweep() { return false; }
   /// Number of measurement updates done (0 for OdometryOnly).
   virtual std::uint64_t filterUpdates() const = 0;
   /// "odometry" or "mcl".

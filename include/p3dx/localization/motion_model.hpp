@@ -39,4 +39,18 @@ OdometryDelta decomposeOdometry(const geometry::Pose2& from, const geometry::Pos
 geometry::Pose2 sampleMotionOdometry(const geometry::Pose2& pose, const OdometryDelta& delta,
                                      const MotionNoise& noise, std::mt19937_64& rng);
 
+/// The standard deviations of sampleMotionOdometry's three terms for one increment: the same
+/// for every particle, so a filter computes them once per update.
+struct MotionStd {
+  double rot1 = 0.0;   ///< rad
+  double trans = 0.0;  ///< m
+  double rot2 = 0.0;   ///< rad
+};
+MotionStd motionStd(const OdometryDelta& delta, const MotionNoise& noise);
+
+/// `delta` applied to `pose` with the terms' errors drawn as std * n (n1, n2, n3 standard
+/// normal draws): sampleMotionOdometry without the generator.
+geometry::Pose2 applyMotion(const geometry::Pose2& pose, const OdometryDelta& delta,
+                            const MotionStd& std, double n1, double n2, double n3);
+
 }  // namespace p3dx::localization

@@ -123,6 +123,27 @@ struct McLParams {
   double cluster_switch = 2.0;
   ConfidenceParams confidence;  ///< where uncertain and lost start
 
+  // Relocalization sweep (startSweep(); docs/localization.md, "Relocalization sweep"): the
+  // robot turns on the spot, the readings of the turn are kept in the odometry frame, and once
+  // it turned sweep_turn the poses of a wide region are scored against all of them at once (a
+  // coarse grid on a widened field, the best refined on the full sonar model).
+  /// rad of odometry rotation to gather over: the 8 front sonars span 180 deg plus their
+  /// cones, so a little over half a turn hears all round (and the odometry's rotation error
+  /// smears a longer turn).
+  double sweep_turn = 200.0 * geometry::kPi / 180.0;
+  /// m: candidate positions within this of the estimate when the sweep started (a robot
+  /// pushed or carried along a corridor); <= 0: the whole map (global).
+  double sweep_radius = 10.0;
+  double sweep_step = 0.1;                                  ///< m, coarse candidate spacing
+  double sweep_heading_step = 5.0 * geometry::kPi / 180.0;  ///< rad, coarse heading spacing
+  /// m: std of the coarse score's hit Gaussian (wider than sigma_hit: the grid is coarse).
+  double sweep_sigma = 0.15;
+  int sweep_readings = 120;  ///< readings scored at most (evenly subsampled)
+  int sweep_refine = 24;     ///< best coarse candidates refined on the full model
+  /// Particles of the belief after a sweep: around each hypothesis with these stds.
+  double sweep_std_xy = 0.08;                            ///< m
+  double sweep_std_theta = 3.0 * geometry::kPi / 180.0;  ///< rad
+
   // KLD-sampling (Fox 2003) of the particle count at each resampling (AMCL pf_err, pf_z).
   bool kld = false;
   int min_particles = 200;
@@ -166,6 +187,7 @@ class ParticleFilter final : public Localizer {
   /// reflector, any heading); the confidence becomes lost until the set converges. False when
   /// the map has no such free cell.
   bool resetGlobal() override;
+  bool startSweep() override;
   std::uint64_t filterUpdates() const override { return filter_updates_; }
   std::string name() const override { return "mcl"; }
 
@@ -220,12 +242,19 @@ class ParticleFilter final : public Localizer {
   geometry::Pose2 candidatePose();
   geometry::Pose2 recoveryPose();
   void computeEstimate();
+  // The search at the end of a sweep; re-initialises the belief at what it finds.
+  void finishSweep();
+  // The sweep's readings as ray points in the current robot frame (all, or the axis only).
+  void sweepPoints(bool cone, std::vector<RayPoint>& out) const;
+  // Local search of the full model's log-likelihood from `pose` (returns the best).
+  double refine(geometry::Pose2& pose, const std::vector<RayPoint>& points) const;
   // Weighted mean (x, y) and weight of the particles within cluster_radius of (cx, cy).
   double clusterAround(double& cx, double& cy) const;
 
   McLParams params_;
   LikelihoodField field_;
   std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};  // the motion model's draws
   std::vector<Particle> particles_;
   std::vector<Particle> scratch_;
   std::vector<double> weights_scratch_;
@@ -262,6 +291,19 @@ class ParticleFilter final : public Localizer {
   std::uint64_t filter_updates_ = 0;
   std::uint64_t resamplings_ = 0;
   std::size_t beam_cursor_ = 0;  // rotates the subsampled beams
+
+  // Relocalization sweep.
+  struct SweepReading {
+    geometry::Pose2 sensor_odom;  // sensor pose in the odometry frame when it fired
+    double range = 0.0;
+  };
+  static constexpr std::size_t kSweepCapacity = 1024;
+  bool sweep_active_ = false;
+  double sweep_turned_ = 0.0;      // rad of odometry rotation since the start
+  double sweep_last_theta_ = 0.0;  // odometry heading at the last update()
+  geometry::Pose2 sweep_center_;   // estimate when it started
+  std::vector<SweepReading> sweep_;
+  std::vector<RayPoint> sweep_points_;  // scratch of finishSweep()
 };
 
 }  // namespace p3dx::localization
