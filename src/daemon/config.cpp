@@ -281,6 +281,8 @@ void readMcl(Section s, localization::McLParams& m) {
   s.number("sweep_sigma", m.sweep_sigma, 0.01, 2.0);
   s.integer("sweep_readings", m.sweep_readings, 1, 1024);
   s.integer("sweep_refine", m.sweep_refine, 1, 1000);
+  s.integer("sweep_modes", m.sweep_modes, 1, 100);
+  s.number("sweep_min_weight", m.sweep_min_weight, 1e-12, 1.0);
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);
   s.integer("max_particles", m.max_particles, 10, 100000);
@@ -301,6 +303,7 @@ void readRelocalize(Section s, RelocalizeOptions& r) {
   s.number("timeout", r.timeout_s, 1.0, 3600.0);
   s.integer("max_sweeps", r.max_sweeps, 1, 1000);
   s.number("localized_for", r.localized_for_s, 0.0, 3600.0);
+  s.number("drive_between", r.drive_between, 0.0, 1000.0);
   s.finish();
 }
 

@@ -31,6 +31,7 @@ void validate(const RelocalizeOptions& o) {
   require(o.clearance >= 0.0, "clearance", o.clearance, "must be >= 0");
   require(o.timeout_s > 0.0, "timeout_s", o.timeout_s, "must be > 0");
   require(o.max_sweeps >= 1, "max_sweeps", o.max_sweeps, "must be >= 1");
+  require(o.drive_between >= 0.0, "drive_between", o.drive_between, "must be >= 0");
   require(o.localized_for_s >= 0.0, "localized_for_s", o.localized_for_s, "must be >= 0");
 }
 
@@ -67,6 +68,9 @@ const RelocalizeOutput& Relocalization::step(const localization::Health& health,
     out_.active = out_.phase == RelocalizePhase::kFailed;
     return out_;
   }
+  if (have_odom_) driven_ += std::hypot(state.odom.x - last_odom_.x, state.odom.y - last_odom_.y);
+  last_odom_ = state.odom;
+  have_odom_ = true;
   const bool localized = health.confidence == localization::Confidence::kLocalized;
   const bool lost = health.confidence == localization::Confidence::kLost;
   if (out_.phase == RelocalizePhase::kIdle) {
@@ -83,7 +87,7 @@ const RelocalizeOutput& Relocalization::step(const localization::Health& health,
     if (lost && lost_since_ < 0.0) lost_since_ = now_s;
     const bool due = (lost && now_s - lost_since_ >= o_.lost_after_s) ||
                      now_s - unsure_since_ >= o_.uncertain_after_s;
-    if (!due || health.sweeping) {
+    if (!due || health.sweeping || (swept_ && driven_ < o_.drive_between)) {
       out_.active = false;
       return out_;
     }
@@ -119,6 +123,8 @@ const RelocalizeOutput& Relocalization::step(const localization::Health& health,
     out_.phase = RelocalizePhase::kIdle;
     out_.active = false;
     out_.rejoin = true;
+    swept_ = true;
+    driven_ = 0.0;
     lost_since_ = unsure_since_ = localized_since_ = -1.0;
     return out_;
   }

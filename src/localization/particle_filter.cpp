@@ -108,6 +108,10 @@ void validate(const McLParams& p) {
           "must be in [1, 1024]");
   require(p.sweep_refine >= 1 && p.sweep_refine <= 1000, "sweep_refine", p.sweep_refine,
           "must be in [1, 1000]");
+  require(p.sweep_modes >= 1 && p.sweep_modes <= 100, "sweep_modes", p.sweep_modes,
+          "must be in [1, 100]");
+  require(p.sweep_min_weight > 0.0 && p.sweep_min_weight <= 1.0, "sweep_min_weight",
+          p.sweep_min_weight, "must be in (0, 1]");
   require(p.sweep_std_xy >= 0.0, "sweep_std_xy", p.sweep_std_xy, "must be >= 0");
   require(p.sweep_std_theta >= 0.0, "sweep_std_theta", p.sweep_std_theta, "must be >= 0");
   try {
@@ -386,34 +390,38 @@ void ParticleFilter::finishSweep() {
   best.push_back({belief_score, belief});
   std::sort(best.begin(), best.end(),
             [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-  // Distinct hypotheses (0.5 m or 20 deg from every better one), weighed by their tempered
-  // likelihood; the belief's particles are shared among those that count.
+  // Distinct hypotheses (0.5 m or 20 deg from every better one) within sweep_min_weight of the
+  // best's tempered likelihood: a floor of regular offices, or a symmetric one, has several
+  // places that look the same from one spot, and driving on tells them apart. Each gets an
+  // equal share of the particles (global_particles when there are several), weighted by its
+  // likelihood.
   std::vector<Candidate> modes;
   for (const Candidate& cand : best) {
     const double w = std::exp(params_.beam_exponent * (cand.score - best.front().score));
-    if (w >= 0.01 && modes.size() < 5 && distinct(cand.pose, modes)) modes.push_back(cand);
+    if (w >= params_.sweep_min_weight &&
+        modes.size() < static_cast<std::size_t>(params_.sweep_modes) &&
+        distinct(cand.pose, modes)) {
+      modes.push_back(cand);
+    }
   }
-  double total = 0.0;
-  for (const Candidate& m : modes) {
-    total += std::exp(params_.beam_exponent * (m.score - modes.front().score));
-  }
-  const std::size_t n = static_cast<std::size_t>(params_.num_particles);
+  const std::size_t n =
+      modes.size() == 1
+          ? static_cast<std::size_t>(params_.num_particles)
+          : std::min(capacity_, static_cast<std::size_t>(
+                                    std::max(params_.global_particles, params_.num_particles)));
   particles_.resize(n);
   std::normal_distribution<double> nx(0.0, std::max(params_.sweep_std_xy, 1e-12));
   std::normal_distribution<double> nt(0.0, std::max(params_.sweep_std_theta, 1e-12));
-  std::size_t i = 0;
-  for (std::size_t m = 0; m < modes.size(); ++m) {
-    const double share =
-        std::exp(params_.beam_exponent * (modes[m].score - modes.front().score)) / total;
-    const std::size_t count =
-        m + 1 == modes.size() ? n - i
-                              : std::min(n - i, static_cast<std::size_t>(std::lround(share * n)));
-    for (std::size_t k = 0; k < count; ++k, ++i) {
-      const Pose2& c = modes[m].pose;
-      particles_[i].pose = {c.x + nx(rng_), c.y + nx(rng_), wrapAngle(c.theta + nt(rng_))};
-      particles_[i].weight = 1.0 / static_cast<double>(n);
-    }
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Candidate& m = modes[i * modes.size() / n];
+    particles_[i].pose = {m.pose.x + nx(rng_), m.pose.y + nx(rng_),
+                          wrapAngle(m.pose.theta + nt(rng_))};
+    particles_[i].weight = std::exp(params_.beam_exponent * (m.score - modes.front().score));
+    total += particles_[i].weight;
   }
+  for (auto& q : particles_) q.weight /= total;
+  health_.sweep_modes = static_cast<int>(modes.size());
   health_.sweep_moved =
       std::hypot(modes.front().pose.x - sweep_center_.x, modes.front().pose.y - sweep_center_.y);
   health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update

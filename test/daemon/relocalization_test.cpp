@@ -130,11 +130,26 @@ TEST(Relocalization, SweepsInARowWithoutBeingLocalizedEndTheRun) {
   std::uint64_t answered = 0;
   RelocalizeOutput out;
   for (int k = 0; k < 400 && out.phase != RelocalizePhase::kFailed; ++k, t += 0.1) {
-    out = r.step(health(Confidence::kLost, answered), standing(t), t);
+    // Driving on between the sweeps (drive_between), as the loop does, lost and slow.
+    robot::RobotState s = standing(t);
+    s.odom.x = 0.05 * k;
+    out = r.step(health(Confidence::kLost, answered), s, t);
     if (out.phase == RelocalizePhase::kTurning && !out.request_sweep) ++answered;
   }
   EXPECT_EQ(out.phase, RelocalizePhase::kFailed);
   EXPECT_EQ(r.sweeps(), 2u);
+}
+
+TEST(Relocalization, NoSecondSweepBeforeDrivingOn) {
+  const RelocalizeOptions o = on();
+  Relocalization r{o};
+  double t = 0.0;
+  std::uint64_t answered = 0;
+  for (int k = 0; k < 300; ++k, t += 0.1) {
+    const RelocalizeOutput& out = r.step(health(Confidence::kLost, answered), standing(t), t);
+    if (out.phase == RelocalizePhase::kTurning && !out.request_sweep) ++answered;
+  }
+  EXPECT_EQ(r.sweeps(), 1u);  // standing still after the first: nothing new to learn
 }
 
 TEST(Relocalization, ValidateNamesTheBadField) {

@@ -373,7 +373,7 @@ Swept sweepDisplaced(double offset, double turned, const McLParams& p, std::uint
 
 TEST(ParticleFilter, SweepFindsTheRobotAgainInADoorCorridor) {
   // 2.5 m off and heading the same way, then 4 m off and turned round: 10 seeds each.
-  int found = 0, found_turned = 0;
+  int found = 0, found_turned = 0, at_once = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const Swept a = sweepDisplaced(2.5, 0.0, McLParams{}, seed);
     const Swept b = sweepDisplaced(4.0, kPi, McLParams{}, seed);
@@ -382,11 +382,14 @@ TEST(ParticleFilter, SweepFindsTheRobotAgainInADoorCorridor) {
         "error %.2f m (moved %.2f), 4 m on %.2f\n",
         static_cast<unsigned long long>(seed), a.error, a.moved, a.after_m, b.error, b.moved,
         b.after_m);
-    found += a.found && a.after_m < 0.2 ? 1 : 0;
-    found_turned += b.found && b.after_m < 0.2 ? 1 : 0;
+    // Found: right after the sweep, or (several places alike: hypotheses kept) once it drove on.
+    found += a.after_m < 0.2 ? 1 : 0;
+    found_turned += b.after_m < 0.2 ? 1 : 0;
+    at_once += a.found ? 1 : 0;
   }
   EXPECT_GE(found, 9);
   EXPECT_GE(found_turned, 9);
+  EXPECT_GE(at_once, 7);
 }
 
 TEST(ParticleFilter, SweepKeepsAGoodBelief) {

@@ -31,6 +31,9 @@ struct RelocalizeOptions {
   /// ends: it found nothing it could trust.
   int max_sweeps = 3;
   double localized_for_s = 10.0;  ///< s localized that end a series of sweeps
+  /// m driven after a sweep before the next: a sweep may leave several hypotheses (places that
+  /// look alike), and driving on is what tells them apart.
+  double drive_between = 3.0;
 };
 
 /// Checks the options. @throws std::invalid_argument naming the field and the value.
@@ -83,7 +86,11 @@ class Relocalization {
   double started_s_ = 0.0;           // when the behaviour took the robot
   std::uint64_t sweeps_before_ = 0;  // health.sweeps when the sweep was asked for
   double turn_sign_ = 1.0;
-  int in_a_row_ = 0;  // sweeps since the filter was last localized for a while
+  int in_a_row_ = 0;
+  bool swept_ = false;   // a sweep finished (drive_between applies)
+  double driven_ = 0.0;  // m driven since the last sweep finished
+  geometry::Pose2 last_odom_;
+  bool have_odom_ = false;  // sweeps since the filter was last localized for a while
   std::uint64_t sweeps_ = 0;
   const char* why_ = "";
 };

@@ -48,6 +48,7 @@ struct Health {
   std::uint64_t sweeps = 0;  ///< relocalization sweeps finished so far
   /// m: how far the last finished sweep moved the estimate (0 when it kept the belief).
   double sweep_moved = 0.0;
+  int sweep_modes = 0;  ///< places the last finished sweep kept as hypotheses
 };
 
 /// Where the confidence levels start.

@@ -140,6 +140,10 @@ struct McLParams {
   double sweep_sigma = 0.15;
   int sweep_readings = 120;  ///< readings scored at most (evenly subsampled)
   int sweep_refine = 24;     ///< best coarse candidates refined on the full model
+  /// Hypotheses kept after a sweep at most, and how unlikely (tempered likelihood relative to
+  /// the best) one may be.
+  int sweep_modes = 12;
+  double sweep_min_weight = 1e-3;
   /// Particles of the belief after a sweep: around each hypothesis with these stds.
   double sweep_std_xy = 0.08;                            ///< m
   double sweep_std_theta = 3.0 * geometry::kPi / 180.0;  ///< rad
