@@ -175,7 +175,11 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     progress = std::make_unique<ProgressLines>(telemetry::robotChannels(config.robot.name),
                                                config.service.progress_period_s, *options.lines);
   }
-  const wiring::Telemetry telemetry = wiring::makeTelemetry(config, options, std::move(progress));
+  // utime is the Unix time (LCM's convention): the wall clock at the start plus the loop
+  // clock's time since, so that it never jumps within a run (docs/telemetry.md, "Time").
+  const std::int64_t utime_offset_us = telemetry::wallClockUs() - toUtime(clock->now());
+  const wiring::Telemetry telemetry =
+      wiring::makeTelemetry(config, options, utime_offset_us, std::move(progress));
   // The plan as published at start; its stamp is renewed in real time only (a ManualClock
   // belongs to the loop thread, so in fast mode a re-offered plan keeps the start stamp).
   const std::int64_t start_utime = toUtime(clock->now());
@@ -279,8 +283,15 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   // The control loop (or the service) on its own thread: it owns the robot until it returns.
   RunSummary summary;
   ServiceResult served;
-  const int priority = manual ? 0 : config.control.realtime_priority;
-  const bool rt = wiring::runOnControlThread(
+  // In real time only: simulated time has no deadlines to keep.
+  wiring::ControlThreadSetup setup;
+  if (!manual) {
+    setup.priority = config.control.realtime_priority;
+    setup.timer_slack_ns = config.control.timer_slack_ns;
+    setup.lock_memory = config.control.lock_memory;
+    setup.cpu = config.control.cpu;
+  }
+  const wiring::ControlThreadFigures thread = wiring::runOnControlThread(
       [&] {
         if (service) {
           served = service->run(mission ? &*mission : nullptr);
@@ -288,7 +299,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
           summary = loop->run();
         }
       },
-      priority);
+      setup);
   if (service) {
     summary = served.last;
     summary.missions = served.missions;
@@ -298,7 +309,10 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
       summary.fault = "stop requested";
     }
   }
-  summary.realtime_scheduling = rt;
+  summary.realtime_scheduling = thread.fifo;
+  summary.timer_slack_ns = thread.timer_slack_ns;
+  summary.memory_locked = thread.memory_locked;
+  summary.cpu = thread.cpu;
   robot.robot->deactivate();
   if (loc) loc->stop();
   if (listener) {

@@ -101,6 +101,9 @@ std::string toJson(const RunSummary& s) {
     << "  \"sonar_level1_cycles\": " << s.sonar_level1_cycles << ",\n"
     << "  \"sonar_level2_cycles\": " << s.sonar_level2_cycles << ",\n"
     << "  \"realtime_scheduling\": " << (s.realtime_scheduling ? "true" : "false") << ",\n"
+    << "  \"timer_slack_ns\": " << s.timer_slack_ns << ",\n"
+    << "  \"memory_locked\": " << (s.memory_locked ? "true" : "false") << ",\n"
+    << "  \"cpu\": " << s.cpu << ",\n"
     << "  \"loop\": {\n"
     << "    \"period_s\": " << num(s.loop.period_s) << ",\n"
     << "    \"period_mean_s\": " << num(s.loop.period_mean_s) << ",\n"
@@ -128,7 +131,8 @@ std::string toHuman(const RunSummary& s) {
       "  localization %s at the end, uncertain %.1f s, lost %.1f s (%.1f m driven), "
       "recovery particles %llu\n"
       "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
-      "compute p99 %.1f us, overruns %llu\n",
+      "compute p99 %.1f us, overruns %llu\n"
+      "  loop thread: SCHED_FIFO %s, timer slack %ld ns, memory locked %s, cpu %d\n",
       outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(), s.driver.c_str(),
       s.localization.c_str(), s.final_error_m, s.odometry_drift_m, s.estimate_rms_m,
       s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
@@ -139,7 +143,9 @@ std::string toHuman(const RunSummary& s) {
       s.lost_s, s.not_localized_m, static_cast<unsigned long long>(s.recovery_particles),
       s.duration_s, s.distance_m, static_cast<unsigned long long>(s.loop.cycles),
       s.loop.lateness_p50_s * 1e6, s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6,
-      s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns));
+      s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns),
+      s.realtime_scheduling ? "yes" : "no", s.timer_slack_ns, s.memory_locked ? "yes" : "no",
+      s.cpu);
   std::string text = buf;
   // The link's and the listener's counters, when there is a link or something went wrong.
   if (s.driver != "sim" || s.commands_malformed > 0 || s.link_checksum_errors > 0) {

@@ -2,6 +2,8 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <thread>
@@ -155,7 +157,7 @@ std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
 }
 
 Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
-                        std::unique_ptr<telemetry::Publisher> extra) {
+                        std::int64_t utime_offset_us, std::unique_ptr<telemetry::Publisher> extra) {
   Telemetry t;
   t.fanout = std::make_unique<telemetry::FanoutPublisher>();
   try {
@@ -184,6 +186,7 @@ Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
     telemetry::TelemetryWorkerOptions wo;
     wo.capacity = static_cast<std::size_t>(config.telemetry.queue_size);
     wo.channels = telemetry::robotChannels(config.robot.name);
+    wo.utime_offset_us = utime_offset_us;
     t.worker = std::make_unique<telemetry::TelemetryWorker>(*t.fanout, wo);
   }
   return t;
@@ -240,19 +243,55 @@ LoopOptions loopOptions(const ControlConfig& control, const LocalizationConfig& 
   return o;
 }
 
-bool runOnControlThread(const std::function<void()>& body, int priority) {
-  bool rt = false;
-  std::thread control_thread([&body, priority, &rt] {
-    if (priority > 0) {
+namespace {
+
+// Touches the 256 KiB of stack below the caller, so that the pages a deep cycle may reach are
+// mapped (and, with mlockall, locked) before the first cycle rather than faulted in during one.
+__attribute__((noinline)) void prefaultStack() {
+  constexpr std::size_t kBytes = 256 * 1024;
+  volatile unsigned char stack[kBytes];
+  for (std::size_t i = 0; i < kBytes; i += 4096) stack[i] = 0;
+  asm volatile("" : : "r"(&stack[0]) : "memory");  // the array is used: keep the stores
+}
+
+// mlockall under AddressSanitizer would try to fault in its terabytes of shadow memory.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kCanLockMemory = false;
+#else
+constexpr bool kCanLockMemory = true;
+#endif
+
+}  // namespace
+
+ControlThreadFigures runOnControlThread(const std::function<void()>& body,
+                                        const ControlThreadSetup& setup) {
+  ControlThreadFigures f;
+  std::thread control_thread([&body, &setup, &f] {
+    if (setup.cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(setup.cpu, &set);
+      if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0) f.cpu = setup.cpu;
+    }
+    if (setup.timer_slack_ns > 0) {
+      prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(setup.timer_slack_ns), 0, 0, 0);
+    }
+    f.timer_slack_ns = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
+    if (setup.lock_memory) {
+      prefaultStack();
+      f.memory_locked = kCanLockMemory && mlockall(MCL_CURRENT) == 0;
+    }
+    if (setup.priority > 0) {
       // Best effort: EPERM without CAP_SYS_NICE; the loop then runs on the normal scheduler.
       sched_param sp{};
-      sp.sched_priority = priority;
-      rt = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+      sp.sched_priority = setup.priority;
+      f.fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
     }
     body();
+    if (f.memory_locked) munlockall();
   });
   control_thread.join();
-  return rt;
+  return f;
 }
 
 }  // namespace p3dx::daemon::wiring

@@ -71,8 +71,10 @@ struct Telemetry {
   std::unique_ptr<telemetry::TelemetryWorker> worker;  ///< null: no telemetry
   telemetry::LogPublisher* record = nullptr;           ///< the --record log, owned by fanout
 };
-/// @p extra (may be null) is fed every message too (ProgressLines).
+/// @p extra (may be null) is fed every message too (ProgressLines). @p utime_offset_us moves
+/// the loop's clock to the Unix epoch in what is published (TelemetryWorkerOptions).
 Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
+                        std::int64_t utime_offset_us,
                         std::unique_ptr<telemetry::Publisher> extra = nullptr);
 
 /// Where P3DX_COMMAND is listened for: the caller's LCM instance, or one of our own on the
@@ -94,8 +96,25 @@ std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config
 /// The loop's parameters of the `control` section, and the speed scales of `localization`.
 LoopOptions loopOptions(const ControlConfig& control, const LocalizationConfig& localization);
 
-/// Runs @p body on its own thread (SCHED_FIFO at `priority` when > 0, best effort) and waits;
-/// true when it ran under SCHED_FIFO.
-bool runOnControlThread(const std::function<void()>& body, int priority);
+/// How the control thread is set up (real time; all best effort).
+struct ControlThreadSetup {
+  int priority = 0;          ///< SCHED_FIFO priority; 0: the normal scheduler
+  int timer_slack_ns = 0;    ///< PR_SET_TIMERSLACK; 0: left as it is
+  bool lock_memory = false;  ///< mlockall(MCL_CURRENT) and a pre-faulted stack
+  int cpu = -1;              ///< pin to this CPU; -1: not pinned
+};
+
+/// What the control thread was granted (RunSummary::realtime_scheduling, timer_slack_ns,
+/// memory_locked, cpu).
+struct ControlThreadFigures {
+  bool fifo = false;
+  long timer_slack_ns = -1;  ///< read back (PR_GET_TIMERSLACK)
+  bool memory_locked = false;
+  int cpu = -1;
+};
+
+/// Runs @p body on its own thread set up as @p setup says and waits.
+ControlThreadFigures runOnControlThread(const std::function<void()>& body,
+                                        const ControlThreadSetup& setup);
 
 }  // namespace p3dx::daemon::wiring

@@ -2,12 +2,39 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 namespace p3dx::telemetry {
+namespace {
+
+// The loop's clock -> the Unix epoch (TelemetryWorkerOptions::utime_offset_us).
+void shiftUtime(Message& message, std::int64_t offset_us) {
+  if (offset_us == 0) return;
+  std::visit(
+      [offset_us](auto& m) {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, p3dx::reply_t>) {
+          return;  // the wall clock already
+        } else {
+          m.utime += offset_us;
+          if constexpr (std::is_same_v<T, p3dx::sonar_t>) {
+            for (std::int64_t& t : m.range_utime) {
+              if (t >= 0) t += offset_us;  // < 0: never read
+            }
+          }
+          if constexpr (std::is_same_v<T, p3dx::status_t>) m.loop_clock_offset_us = offset_us;
+        }
+      },
+      message);
+}
+
+}  // namespace
 
 TelemetryWorker::TelemetryWorker(Publisher& publisher, TelemetryWorkerOptions options)
-    : publisher_(publisher), channels_(std::move(options.channels)) {
+    : publisher_(publisher),
+      channels_(std::move(options.channels)),
+      utime_offset_us_(options.utime_offset_us) {
   if (options.capacity == 0) {
     throw std::invalid_argument("TelemetryWorker: capacity must be at least 1");
   }
@@ -90,6 +117,7 @@ void TelemetryWorker::run() {
       --size_;
       busy_ = true;
     }
+    shiftUtime(message, utime_offset_us_);
     bool ok = false;
     try {
       ok = encode(message, buffer) && publisher_.publish(channelOf(message), buffer);

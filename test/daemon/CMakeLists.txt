@@ -53,3 +53,6 @@ add_dependencies(daemon_p3dxd_undrivable_test p3dxd p3plan)
 p3dx_add_test(daemon_p3dxd_record_test SOURCES p3dxd_record_test.cpp
               LIBS p3dx::telemetry p3dx_test_support TIMEOUT 120)
 add_dependencies(daemon_p3dxd_record_test p3dxd)
+# Counts operator new on the loop's thread (replaces the global operator new: a binary of its own).
+p3dx_add_test(daemon_loop_allocation_test SOURCES loop_allocation_test.cpp
+              LIBS p3dx::daemon p3dx_test_support)

@@ -2,6 +2,8 @@
 // error naming the key path and the value.
 #include "p3dx/daemon/config.hpp"
 
+#include <unistd.h>
+
 #include <string>
 #include <vector>
 
@@ -133,6 +135,9 @@ struct BadCase {
 TEST(Config, EveryBadKeyOrValueIsNamed) {
   const std::vector<BadCase> cases = {
       {"control: {rate_hz: 500}\n", "control.rate_hz: 500 is out of range [1, 100]"},
+      {"control: {timer_slack_ns: 0}\n", "control.timer_slack_ns: 0 is out of range"},
+      {"control: {lock_memory: maybe}\n", "control.lock_memory: 'maybe' is not a boolean"},
+      {"control: {cpu: 4096}\n", "control.cpu: 4096 is out of range [-1, "},
       {"control: {rate_hz: fast}\n", "control.rate_hz: 'fast' is not a number"},
       {"control: {rate_hz: [1, 2]}\n", "control.rate_hz: '[1, 2]' is not a number"},
       {"control: {v_ref: -0.1}\n", "control.v_ref: -0.1 is out of range"},
@@ -265,6 +270,23 @@ TEST(Config, MissingOrUnreadableFilesAreNamed) {
                 .find("map: 'maps/nowhere.yaml' is not a readable file"),
             std::string::npos);
   EXPECT_NE(errorOf("map: [\n").find("YAML syntax error"), std::string::npos);
+}
+
+// The loop thread's set-up: defaults, and a CPU only when this machine has it.
+TEST(Config, TheLoopThreadKeys) {
+  DaemonConfig c = parse("");
+  EXPECT_EQ(c.control.timer_slack_ns, 1);
+  EXPECT_TRUE(c.control.lock_memory);
+  EXPECT_EQ(c.control.cpu, -1);
+  c = parse("control: {timer_slack_ns: 50000, lock_memory: false, cpu: 0}\n");
+  EXPECT_EQ(c.control.timer_slack_ns, 50000);
+  EXPECT_FALSE(c.control.lock_memory);
+  EXPECT_EQ(c.control.cpu, 0);
+  const long cpus = sysconf(_SC_NPROCESSORS_CONF);
+  EXPECT_NE(errorOf(kMinimal + "control: {cpu: " + std::to_string(cpus) + "}\n")
+                .find("control.cpu: " + std::to_string(cpus) + " is out of range [-1, " +
+                      std::to_string(cpus - 1) + "]"),
+            std::string::npos);
 }
 
 TEST(Config, BadOverridesAreNamed) {

@@ -21,25 +21,10 @@ namespace {
 using test::FakeRobot;
 using test::TestClock;
 
-// A straight 3 m reference along +x from (1, 2).
-trajectory::Trajectory line() {
-  trajectory::Trajectory t;
-  for (int i = 0; i <= 100; ++i) {
-    trajectory::Sample s;
-    s.t = 0.1 * i;
-    s.x = 1.0 + 0.03 * i;
-    s.y = 2.0;
-    s.v = 0.3;
-    s.s = 0.03 * i;
-    t.push_back(s);
-  }
-  return t;
-}
-
 struct Fixture {
   TestClock clock;
   FakeRobot robot{clock};
-  trajectory::Trajectory reference = line();
+  trajectory::Trajectory reference = test::lineAlongX(100);
   control::TrackerParams control;
   control::SonarReactionParams sonar;
   LoopOptions options;

@@ -1,6 +1,7 @@
 // `p3dxd --fast --record FILE` stamps its events in simulated time, as README says: the log of
 // a 60 s corridor run spans about 60 s at the loop's 10 Hz (it spanned the half second of wall
-// time the run took, so p3spy --log showed P3DX_STATE at 6603 Hz).
+// time the run took, so p3spy --log showed P3DX_STATE at 6603 Hz); and utime, in us since the
+// Unix epoch, starts at the run's start (docs/telemetry.md, "Time").
 #include <algorithm>
 #include <cstdint>
 #include <string>
@@ -31,6 +32,7 @@ TEST_F(P3dxdRecord, AFastRunIsRecordedInSimulatedTime) {
                                                     "telemetry: {enabled: false}\n"
                                                     "localization: {mode: odometry}\n");
   const std::string log = (dir_ / "run.lcm").string();
+  const std::int64_t started_us = telemetry::wallClockUs();
   const std::string summary = (dir_ / "run.json").string();
   const auto r = test_support::run(kP3dxd + " --config " + config + " --fast --log-level off " +
                                    "--record " + log + " --summary " + summary);
@@ -58,6 +60,10 @@ TEST_F(P3dxdRecord, AFastRunIsRecordedInSimulatedTime) {
   EXPECT_NEAR(span_s, duration_s, 0.5);
   const double rate_hz = static_cast<double>(states.size() - 1) / span_s;
   EXPECT_NEAR(rate_hz, 10.0, 0.5);
+  // utime is Unix time (LCM's convention): the simulated time starts at the start's wall clock
+  // (it started at 0, the simulated clock's own origin).
+  EXPECT_GE(states.front(), started_us);
+  EXPECT_LT(states.front(), started_us + 60'000'000);
 }
 
 }  // namespace

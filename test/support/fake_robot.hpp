@@ -13,6 +13,7 @@
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/trajectory/trajectory.hpp"
 
 namespace p3dx::test {
 
@@ -94,5 +95,21 @@ class FakeRobot final : public robot::RobotInterface {
   robot::VelocityCommand cmd_;
   double last_t_ = 0.0;
 };
+
+/// A straight reference along +x from (1, 2): @p samples + 1 samples 0.1 s and 0.03 m apart
+/// (0.3 m/s), for a FakeRobot started at (1, 2) facing +x.
+inline trajectory::Trajectory lineAlongX(int samples) {
+  trajectory::Trajectory t;
+  for (int i = 0; i <= samples; ++i) {
+    trajectory::Sample s;
+    s.t = 0.1 * i;
+    s.x = 1.0 + 0.03 * i;
+    s.y = 2.0;
+    s.v = 0.3;
+    s.s = 0.03 * i;
+    t.push_back(s);
+  }
+  return t;
+}
 
 }  // namespace p3dx::test

@@ -55,6 +55,43 @@ TEST(TelemetryWorker, PublishesEverySnapshotOnItsChannelInOrder) {
   EXPECT_EQ(stats.errors, 0u);
 }
 
+// The daemon stamps with its loop's clock (seconds since boot, or simulated time); LCM's
+// convention, and lcm-logger's event times, are microseconds since the Unix epoch.
+TEST(TelemetryWorker, TheUtimeOffsetMovesTheLoopsClockToTheUnixEpoch) {
+  MemoryPublisher memory;
+  TelemetryWorkerOptions options;
+  const std::int64_t offset = 1'765'000'000'000'000;  // December 2025, us
+  options.utime_offset_us = offset;
+  TelemetryWorker worker(memory, options);
+  worker.offer(stateAt(900'000'000));  // 900 s after boot
+  p3dx::sonar_t sonar{};
+  sonar.utime = 900'000'000;
+  for (std::int64_t& t : sonar.range_utime) t = -1;  // never read
+  sonar.range_utime[3] = 899'950'000;
+  worker.offer(sonar);
+  p3dx::status_t status{};
+  status.utime = 900'000'000;
+  worker.offer(status);
+  p3dx::plan_t plan{};
+  plan.utime = 1;
+  worker.offer(plan);
+  p3dx::reply_t reply{};
+  reply.utime = 1'765'000'000'123'456;  // the wall clock already
+  worker.offer(reply);
+  ASSERT_TRUE(worker.flush(10.0));
+
+  EXPECT_EQ(memory.decoded<p3dx::state_t>("P3DX_STATE").at(0).utime, offset + 900'000'000);
+  const p3dx::sonar_t s = memory.decoded<p3dx::sonar_t>("P3DX_SONAR").at(0);
+  EXPECT_EQ(s.utime, offset + 900'000'000);
+  EXPECT_EQ(s.range_utime[3], offset + 899'950'000);
+  EXPECT_EQ(s.range_utime[0], -1);
+  const p3dx::status_t st = memory.decoded<p3dx::status_t>("P3DX_STATUS").at(0);
+  EXPECT_EQ(st.utime, offset + 900'000'000);
+  EXPECT_EQ(st.loop_clock_offset_us, offset);  // utime - this = the loop's own clock
+  EXPECT_EQ(memory.decoded<p3dx::plan_t>("P3DX_PLAN").at(0).utime, offset + 1);
+  EXPECT_EQ(memory.decoded<p3dx::reply_t>("P3DX_REPLY").at(0).utime, 1'765'000'000'123'456);
+}
+
 TEST(TelemetryWorker, ChannelsCanBeRenamed) {
   MemoryPublisher memory;
   TelemetryWorkerOptions options;

@@ -48,6 +48,16 @@ struct ControlConfig : control::TrackerParams {
   /// SCHED_FIFO priority of the control thread in real time (1..99; 0: the normal scheduler).
   /// Best effort: without the privilege the loop runs on the normal scheduler (logged).
   int realtime_priority = 0;
+  /// Timer slack of the control thread in real time, ns (PR_SET_TIMERSLACK): how late the
+  /// kernel may wake it to merge timers. A normal thread's default, 50 us, is most of its
+  /// lateness; SCHED_FIFO threads have none. [1, 50 000 000].
+  int timer_slack_ns = 1;
+  /// In real time, lock the memory mapped at the start (mlockall MCL_CURRENT: the map, the
+  /// filter, the plan, the libraries) and pre-fault the control thread's stack, so that no page
+  /// fault lands in a cycle. Best effort (RLIMIT_MEMLOCK); unlocked when the loop ends.
+  bool lock_memory = true;
+  /// Pin the control thread to this CPU in real time; -1: not pinned. A CPU this machine has.
+  int cpu = -1;
 };
 
 /// `sonar`: the reactions of table 1 (distances in mm as in the original).

@@ -85,6 +85,9 @@ struct RunSummary {
   std::uint64_t sonar_level1_cycles = 0;
   std::uint64_t sonar_level2_cycles = 0;
   bool realtime_scheduling = false;  ///< the control thread ran under SCHED_FIFO
+  long timer_slack_ns = -1;          ///< the control thread's timer slack, ns (-1: unknown)
+  bool memory_locked = false;        ///< mlockall held while the loop ran
+  int cpu = -1;                      ///< the CPU the control thread was pinned to; -1: none
   LoopFigures loop;
 };
 

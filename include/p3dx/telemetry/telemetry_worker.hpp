@@ -31,6 +31,12 @@ struct Channels {
 struct TelemetryWorkerOptions {
   std::size_t capacity = 256;  ///< queue slots (>= 1); a full queue drops new snapshots
   Channels channels;           ///< channel of each message type
+  /// Added on the way out to the utime of every state_t, sonar_t (with its range_utime of the
+  /// readings taken), plan_t, status_t and avoidance_t, and written into status_t's
+  /// loop_clock_offset_us: the daemon stamps its messages with the loop's clock and publishes
+  /// them in microseconds since the Unix epoch (the LCM convention; docs/telemetry.md). A
+  /// reply_t is stamped with the wall clock already and is left as it is.
+  std::int64_t utime_offset_us = 0;
 };
 
 /// Counters of a TelemetryWorker (monotonic; read at any time from any thread).
@@ -90,6 +96,7 @@ class TelemetryWorker {
 
   Publisher& publisher_;
   Channels channels_;
+  std::int64_t utime_offset_us_;
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;     // worker waits for work / stop
