@@ -41,7 +41,7 @@ TEST_F(MapLimits, DeclaredSizeIsCheckedAgainstTheFileBeforeAllocating) {
   const auto p2 = write("huge_ascii.pgm", "P2\n20000 20000\n255\n" + std::string(1000, '1'));
   rlimit saved{};
   ASSERT_EQ(::getrlimit(RLIMIT_AS, &saved), 0);
-  rlimit small = saved;
+  [[maybe_unused]] rlimit small = saved;
   small.rlim_cur = 256u << 20;
   // Skip the limit under AddressSanitizer (it reserves terabytes of address space).
 #if !defined(__SANITIZE_ADDRESS__)
