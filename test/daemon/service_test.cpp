@@ -305,7 +305,15 @@ TEST(ServiceInNetns, StopPauseResumeCancelMissionAndSetPose) {
   EXPECT_NE(r.out.find("done: goal_reached"), std::string::npos) << r.out;
   EXPECT_LT(distance(*net.state("p3dx"), 12.0, 5.5), 0.2);
 
-  // set_pose: "the robot is here" moves the estimate.
+  // set_pose: "the robot is here" moves the estimate. The mission ends within the goal
+  // tolerance while the robot still rolls to a stop; wait until it stands, so that the
+  // pose after set_pose is the one given and not that plus the last centimetres rolled.
+  const auto standing_by = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while ((std::abs(net.state("p3dx")->v_meas) > 0.002 ||
+          std::abs(net.state("p3dx")->omega_meas) > 0.005) &&
+         std::chrono::steady_clock::now() < standing_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
   EXPECT_EQ(p3cmd(key + "pose 20 5.5 0").status, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   EXPECT_LT(distance(*net.state("p3dx"), 20.0, 5.5), 0.05);
