@@ -63,7 +63,11 @@ TEST(FifthFloorLap, MclStaysOnTheTruthWithFieldDrift) {
 TEST(FifthFloorLap, OdometryAloneEndsFarFromTheGoal) {
   const Mission& m = mission();
   OdometryOnly odo(m.start);
-  const testing::LapResult r = testing::runLap(m.grid, m.wp, simParams(1, m.start), odo);
+  // Stopped at the first collision (it fails there; pushing on against the wall until the time
+  // limit only made the test slow).
+  testing::LapOptions options;
+  options.stop_on_collision = true;
+  const testing::LapResult r = testing::runLap(m.grid, m.wp, simParams(1, m.start), odo, options);
   std::printf("odometry: reached %d final %.3f rms %.3f max %.3f drift %.3f coll %d\n", r.reached,
               r.final_error_m, r.estimate_rms_m, r.estimate_max_m, r.odometry_drift_m,
               r.collisions);

@@ -22,6 +22,9 @@ struct LapOptions {
   double max_omega = 0.8;  // rad/s
   double max_time = 1500.0;
   double rate_hz = 10.0;
+  // End the lap at the first collision (a test that only needs to know the lap fails: without
+  // it a robot stuck against a wall pushes on until max_time).
+  bool stop_on_collision = false;
   // Called every cycle with (time, truth, estimate, odometry pose in the world).
   std::function<void(double, const geometry::Pose2&, const geometry::Pose2&,
                      const geometry::Pose2&)>
@@ -77,6 +80,7 @@ inline LapResult runLap(const map::OccupancyGrid& grid, const std::vector<Eigen:
       if (res.error_at_5m < 0.0) res.error_at_5m = e;
       res.estimate_max_after_5m = std::max(res.estimate_max_after_5m, e);
     }
+    if (opt.stop_on_collision && simulator.truth().collisions > 0) break;
     double v = 0.0;
     double omega = 0.0;
     const Step step = follower.step(est, v, omega);
