@@ -38,7 +38,8 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PNG REQUIRED)
 find_package(ompl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
@@ -50,8 +51,8 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 include(cmake/P3dxHelpers.cmake)
 
 # Modules in dependency order (docs/architecture.md).
-foreach(module io geometry map trajectory planning mission robot control avoidance localization sim
-               arcos telemetry auth report daemon view)
+foreach(module io image geometry map trajectory planning mission robot control avoidance
+               localization sim arcos telemetry auth report daemon view)
   add_subdirectory(src/${module})
 endforeach()
 add_subdirectory(apps)

@@ -2,12 +2,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
-#include <opencv2/imgcodecs.hpp>
 
+#include "p3dx/image/png.hpp"
 #include "p3dx/io/files.hpp"
 #include "p3dx/io/yaml_document.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
@@ -35,6 +36,12 @@ struct GreyImage {
   int height = 0;
   std::vector<std::uint8_t> grey;
   std::vector<std::uint8_t> alpha;  // empty: opaque
+  // An 8-bit P5 PGM is not copied: its pixels are read where the file's bytes are, through a
+  // table of their grey levels (grey is then empty).
+  std::string file_bytes;
+  std::size_t raw_offset = 0;
+  std::uint8_t raw_grey[256] = {};
+  bool raw = false;
 };
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) {
@@ -56,8 +63,22 @@ void checkSize(const std::string& file, long long w, long long h, const LoadOpti
   }
 }
 
+// The file's bytes read one at a time, as std::istream::get would, without copying them into a
+// stream (a map image is tens of megabytes).
+class ByteCursor {
+ public:
+  explicit ByteCursor(const std::string& bytes) : bytes_(bytes) {}
+  int get() { return pos_ < bytes_.size() ? static_cast<unsigned char>(bytes_[pos_++]) : EOF; }
+  void unget() { --pos_; }
+  std::size_t tellg() const { return pos_; }
+
+ private:
+  const std::string& bytes_;
+  std::size_t pos_ = 0;
+};
+
 // Reads the next header token of a PNM file, skipping whitespace and '#' comments.
-bool pnmToken(std::istream& in, std::string& tok) {
+bool pnmToken(ByteCursor& in, std::string& tok) {
   tok.clear();
   int c = in.get();
   while (c != EOF) {
@@ -77,7 +98,7 @@ bool pnmToken(std::istream& in, std::string& tok) {
   return !tok.empty();
 }
 
-long long pnmNumber(std::istream& in, const std::string& file, const char* what) {
+long long pnmNumber(ByteCursor& in, const std::string& file, const char* what) {
   std::string tok;
   if (!pnmToken(in, tok)) fail(file, std::string("truncated PGM header (no ") + what + ")");
   long long v = 0;
@@ -100,8 +121,8 @@ std::string readBytes(const std::string& file, std::size_t max_bytes, const char
   }
 }
 
-GreyImage readPgm(const std::string& file, const std::string& bytes, const LoadOptions& opt) {
-  std::istringstream in(bytes);
+GreyImage readPgm(const std::string& file, std::string&& bytes, const LoadOptions& opt) {
+  ByteCursor in(bytes);
   std::string magic;
   if (!pnmToken(in, magic) || (magic != "P5" && magic != "P2")) {
     fail(file, "not a PGM image (expected P5 or P2)");
@@ -116,8 +137,8 @@ GreyImage readPgm(const std::string& file, const std::string& bytes, const LoadO
   const std::size_t bpp = maxval < 256 ? 1 : 2;
   // The declared size must fit in the file before anything is allocated for it: P5 holds
   // n * bpp pixel bytes, P2 at least one digit and one separator per pixel.
-  const std::streamoff at = in.tellg();
-  const std::size_t left = at < 0 ? 0 : bytes.size() - static_cast<std::size_t>(at);
+  const std::size_t at = in.tellg();
+  const std::size_t left = bytes.size() - at;
   const std::size_t need = magic == "P5" ? n * bpp : 2 * n - 1;
   if (need > left) {
     fail(file, "truncated PGM: " + std::to_string(w) + " x " + std::to_string(h) + " px need " +
@@ -126,20 +147,32 @@ GreyImage readPgm(const std::string& file, const std::string& bytes, const LoadO
   GreyImage img;
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);
-  img.grey.resize(n);
   auto scale = [maxval](long long v) {
     return static_cast<std::uint8_t>(std::lround(255.0 * static_cast<double>(v) / maxval));
   };
-  if (magic == "P5") {
-    // The header ends with exactly one whitespace byte, already consumed by pnmToken.
+  if (magic == "P5" && bpp == 1) {
+    // The header ends with exactly one whitespace byte, already consumed by pnmToken. One table
+    // lookup a pixel (the grey level of each raw value), after one pass for the largest value.
+    const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
+    if (maxval < 255) {
+      unsigned char top = 0;
+      for (std::size_t i = 0; i < n; ++i) top = std::max(top, raw[i]);
+      if (top > maxval) fail(file, "PGM pixel value " + std::to_string(top) + " exceeds maxval");
+    }
+    for (int v = 0; v < 256; ++v) img.raw_grey[v] = scale(std::min<long long>(v, maxval));
+    img.raw = true;
+    img.raw_offset = at;
+    img.file_bytes = std::move(bytes);
+  } else if (magic == "P5") {
+    img.grey.resize(n);
     const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
     for (std::size_t i = 0; i < n; ++i) {
-      long long v = raw[i * bpp];
-      if (bpp == 2) v = (v << 8) | raw[i * bpp + 1];
+      const long long v = (static_cast<long long>(raw[2 * i]) << 8) | raw[2 * i + 1];
       if (v > maxval) fail(file, "PGM pixel value " + std::to_string(v) + " exceeds maxval");
       img.grey[i] = scale(v);
     }
   } else {
+    img.grey.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       std::string tok;
       if (!pnmToken(in, tok)) {
@@ -159,58 +192,45 @@ GreyImage readImage(const std::string& file, const LoadOptions& opt) {
     const std::string kind = io::nonRegularKind(file);
     fail(file, kind.empty() ? "no such image file" : "is " + kind + ", not an image file");
   }
-  const std::string bytes = readBytes(file, opt.max_file_bytes, "image");
+  std::string bytes = readBytes(file, opt.max_file_bytes, "image");
   const std::string ext = lower(fs::path(file).extension().string());
-  if (ext == ".pgm") return readPgm(file, bytes, opt);
-  const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
-  if (bytes.size() < 24 || u[0] != 0x89 || u[1] != 'P' || u[2] != 'N' || u[3] != 'G') {
+  if (ext == ".pgm") return readPgm(file, std::move(bytes), opt);
+  const auto* u = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  long long w = 0;
+  long long h = 0;
+  if (!image::pngSize(u, bytes.size(), w, h)) {
     fail(file, "not a readable image (PGM or PNG expected)");
   }
-  {
-    // Check the size before decoding so an absurd image is refused without allocating it:
-    // the side limit, and the deflate bound (at most 1032 bytes out per byte in, RFC 1951) on
-    // the smallest raw PNG of that size (1 bit a pixel, one filter byte a row).
-    auto be32 = [](const unsigned char* p) {
-      return (static_cast<long long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
-    };
-    const long long w = be32(u + 16);
-    const long long h = be32(u + 20);
-    checkSize(file, w, h, opt);
-    const long long smallest = h * ((w + 7) / 8 + 1);
-    if (smallest > 1032LL * static_cast<long long>(bytes.size())) {
-      fail(file, "PNG of " + std::to_string(w) + " x " + std::to_string(h) +
-                     " px cannot be held in " + std::to_string(bytes.size()) + " bytes");
-    }
+  // Check the size before decoding so an absurd image is refused without allocating it: the
+  // side limit, and the deflate bound (at most 1032 bytes out per byte in, RFC 1951) on the
+  // smallest raw PNG of that size (1 bit a pixel, one filter byte a row).
+  checkSize(file, w, h, opt);
+  const long long smallest = h * ((w + 7) / 8 + 1);
+  if (smallest > 1032LL * static_cast<long long>(bytes.size())) {
+    fail(file, "PNG of " + std::to_string(w) + " x " + std::to_string(h) +
+                   " px cannot be held in " + std::to_string(bytes.size()) + " bytes");
   }
-  cv::Mat m;
+  image::Image m;
   try {
-    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U,
-                      const_cast<char*>(bytes.data()));  // imdecode only reads it
-    m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    m = cv::Mat();
+    m = image::decodePng(u, bytes.size());
+  } catch (const image::PngError&) {
+    fail(file, "not a readable image (PGM or PNG expected)");
   }
-  if (m.empty()) fail(file, "not a readable image (PGM or PNG expected)");
-  checkSize(file, m.cols, m.rows, opt);
-  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257.0);
-  if (m.depth() != CV_8U) fail(file, "unsupported image depth");
   GreyImage img;
-  img.width = m.cols;
-  img.height = m.rows;
-  const int ch = m.channels();
-  img.grey.resize(static_cast<std::size_t>(m.cols) * m.rows);
-  if (ch == 4 || ch == 2) img.alpha.resize(img.grey.size());
-  for (int r = 0; r < m.rows; ++r) {
-    const std::uint8_t* p = m.ptr<std::uint8_t>(r);
-    for (int c = 0; c < m.cols; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * m.cols + c;
-      const int colour = ch >= 3 ? 3 : 1;
-      int sum = 0;
-      for (int k = 0; k < colour; ++k) sum += p[c * ch + k];
-      // Nav2 averages the colour channels.
-      img.grey[i] = static_cast<std::uint8_t>((sum + colour / 2) / colour);
-      if (!img.alpha.empty()) img.alpha[i] = p[c * ch + ch - 1];
-    }
+  img.width = m.width;
+  img.height = m.height;
+  const int ch = m.channels;
+  const std::size_t n = static_cast<std::size_t>(m.width) * m.height;
+  img.grey.resize(n);
+  if (ch == 4 || ch == 2) img.alpha.resize(n);
+  const int colour = ch >= 3 ? 3 : 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = m.pixels.data() + i * ch;
+    int sum = 0;
+    for (int k = 0; k < colour; ++k) sum += p[k];
+    // Nav2 averages the colour channels.
+    img.grey[i] = static_cast<std::uint8_t>((sum + colour / 2) / colour);
+    if (!img.alpha.empty()) img.alpha[i] = p[ch - 1];
   }
   return img;
 }
@@ -341,10 +361,32 @@ OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
   }
   const GreyImage img = readImage(image_path, options);
   OccupancyGrid grid(img.width, img.height, meta.resolution, meta.origin, CellState::kUnknown);
+  // The cell of every grey level (opaque), looked up per pixel.
+  CellState opaque[256];
+  for (int v = 0; v < 256; ++v) opaque[v] = classify(meta, static_cast<std::uint8_t>(v), 255);
+  const CellState transparent = classify(meta, 0, 0);
+  if (img.raw) {
+    // One lookup a pixel from the file's bytes: raw value -> cell.
+    CellState cell_of[256];
+    for (int v = 0; v < 256; ++v) cell_of[v] = opaque[img.raw_grey[v]];
+    const auto* raw = reinterpret_cast<const std::uint8_t*>(img.file_bytes.data()) + img.raw_offset;
+    for (int r = 0; r < img.height; ++r) {
+      const std::uint8_t* px = raw + static_cast<std::size_t>(r) * img.width;
+      for (int c = 0; c < img.width; ++c) grid.set(c, r, cell_of[px[c]]);
+    }
+    return grid;
+  }
+  const std::uint8_t* grey = img.grey.data();
   for (int r = 0; r < img.height; ++r) {
-    for (int c = 0; c < img.width; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * img.width + c;
-      grid.set(c, r, classify(meta, img.grey[i], img.alpha.empty() ? 255 : img.alpha[i]));
+    const std::size_t row = static_cast<std::size_t>(r) * img.width;
+    if (img.alpha.empty()) {
+      for (int c = 0; c < img.width; ++c) grid.set(c, r, opaque[grey[row + c]]);
+    } else {
+      for (int c = 0; c < img.width; ++c) {
+        // Raw mode ignores alpha (classify); the others read a transparent pixel as unknown.
+        const bool clear = img.alpha[row + c] == 0 && meta.mode != Mode::kRaw;
+        grid.set(c, r, clear ? transparent : opaque[grey[row + c]]);
+      }
     }
   }
   return grid;

@@ -2,4 +2,4 @@
 p3dx_add_library(report SOURCES plot.cpp run_record.cpp run_figures.cpp mission_render.cpp
                  PUBLIC_DEPS p3dx::telemetry p3dx::mission p3dx::planning p3dx::map
                              opencv_core
-                 PRIVATE_DEPS p3dx::io opencv_imgproc opencv_imgcodecs)
+                 PRIVATE_DEPS p3dx::io p3dx::image opencv_imgproc)

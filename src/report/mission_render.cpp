@@ -8,10 +8,11 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "p3dx/image/png.hpp"
 #include "p3dx/io/files.hpp"
+#include "p3dx/report/plot.hpp"
 
 namespace p3dx::report {
 namespace {
@@ -190,9 +191,9 @@ void renderMission(const RenderInput& in, const std::string& png_path) {
 
   std::vector<std::uint8_t> png;
   try {
-    if (!cv::imencode(".png", img, png)) png.clear();
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(png_path + ": cannot encode the render (" + e.msg + ")");
+    png = encodeBgrPng(img);
+  } catch (const image::PngError& e) {
+    throw std::runtime_error(png_path + ": cannot encode the render (" + e.what() + ")");
   }
   if (png.empty()) throw std::runtime_error(png_path + ": cannot encode the render");
   // A full disk or a closed pipe is an error, and never leaves half a PNG (docs/robustness.md).

@@ -7,9 +7,9 @@
 #include <limits>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "p3dx/image/png.hpp"
 #include "p3dx/io/files.hpp"
 
 namespace p3dx::report {
@@ -351,6 +351,14 @@ Panel& Figure::addPanel(double weight) {
   return panels_.back();
 }
 
+std::vector<std::uint8_t> encodeBgrPng(const cv::Mat& bgr) {
+  if (bgr.depth() != CV_8U ||
+      !(bgr.channels() == 1 || bgr.channels() == 3 || bgr.channels() == 4)) {
+    throw image::PngError("cannot encode a picture that is not 8-bit grey, BGR or BGRA");
+  }
+  return image::encodePng(bgr.data, bgr.cols, bgr.rows, bgr.channels(), true, bgr.step[0]);
+}
+
 cv::Mat Figure::render() const {
   cv::Mat canvas(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
   const int title_h = 40;
@@ -371,8 +379,8 @@ cv::Mat Figure::render() const {
 bool Figure::save(const std::string& path) const {
   std::vector<std::uint8_t> png;
   try {
-    if (!cv::imencode(".png", render(), png)) return false;
-  } catch (const cv::Exception&) {
+    png = encodeBgrPng(render());
+  } catch (const std::exception&) {
     return false;
   }
   // Checked and whole: a full disk is an error, never half a PNG (docs/robustness.md).

@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "p3dx/map/occupancy_grid.hpp"

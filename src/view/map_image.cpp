@@ -1,25 +1,23 @@
 #include "p3dx/view/map_image.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "p3dx/image/png.hpp"
 
 namespace p3dx::view {
 
 std::string mapPng(const map::OccupancyGrid& grid) {
-  cv::Mat img(grid.height(), grid.width(), CV_8UC1);
-  for (int r = 0; r < grid.height(); ++r) {
-    for (int c = 0; c < grid.width(); ++c) {
-      const map::CellState s = grid.at(c, r);
-      img.at<unsigned char>(r, c) = s == map::CellState::kFree       ? 254
-                                    : s == map::CellState::kOccupied ? 0
-                                                                     : 205;
-    }
+  std::vector<std::uint8_t> img(grid.cells().size());
+  for (std::size_t i = 0; i < img.size(); ++i) {
+    const map::CellState s = grid.cells()[i];
+    img[i] = s == map::CellState::kFree ? 254 : s == map::CellState::kOccupied ? 0 : 205;
   }
-  std::vector<unsigned char> png;
-  if (img.empty() || !cv::imencode(".png", img, png)) {
+  std::vector<std::uint8_t> png;
+  try {
+    png = image::encodePng(img.data(), grid.width(), grid.height(), 1);
+  } catch (const image::PngError&) {
     throw std::runtime_error("view: the map cannot be encoded as PNG");
   }
   return std::string(png.begin(), png.end());

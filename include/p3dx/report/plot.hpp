@@ -4,6 +4,7 @@
 /// panels, each with axes, "nice" ticks (1-2-5 steps), a grid, labelled axes with units, lines,
 /// horizontal reference lines, markers, an optional raster background (a map) and a legend.
 
+#include <cstdint>
 #include <deque>
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@ struct Style {
   int thickness = 2;          ///< pixels
   bool dashed = false;        ///< drawn as dashes
 };
+
+/// A drawn picture (8-bit grey, BGR or BGRA, as OpenCV draws) as PNG bytes.
+/// @throws image::PngError for any other kind of cv::Mat.
+std::vector<std::uint8_t> encodeBgrPng(const cv::Mat& bgr);
 
 /// Tick positions between @p lo and @p hi at a 1-2-5 step giving about @p target ticks; the
 /// step is returned in @p step.
