@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "p3dx/io/memory.hpp"
+
 namespace p3dx::io {
 namespace {
 
@@ -80,13 +82,31 @@ std::string readFile(const std::string& path, std::size_t max_bytes) {
     throwFileError(path, "larger than the limit of " + std::to_string(max_bytes) + " bytes");
   };
   if (size > max_bytes) tooLarge();
-  std::string out(size, '\0');
+  std::string out;
+  if (size >= (1u << 21)) {
+    // A large file (a map image): on huge pages (include/p3dx/io/memory.hpp).
+    out.reserve(size);
+    adviseHugePages(out.data(), out.capacity());
+  }
+  out.resize(size);
   std::size_t got = 0;
   for (;;) {
-    // One byte more than the limit, so a file growing while read is still caught.
     if (got == out.size()) {
-      if (out.size() > max_bytes) tooLarge();
+      // As large as fstat said: one more byte read (into a small buffer, not a doubled
+      // string) tells the end from a file growing while read.
+      char extra[4096];
+      const ssize_t n = ::read(fd.get(), extra, sizeof extra);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throwFileError(path, std::string("read error: ") + std::strerror(errno));
+      }
+      if (n == 0) break;
+      if (out.size() + static_cast<std::size_t>(n) > max_bytes) tooLarge();
+      out.append(extra, static_cast<std::size_t>(n));
+      got = out.size();
+      // Grown past fstat's size: read on in doubling steps, one byte past the limit at most.
       out.resize(std::min(max_bytes + 1, std::max<std::size_t>(out.size() * 2, 4096)));
+      continue;
     }
     const ssize_t n = ::read(fd.get(), out.data() + got, out.size() - got);
     if (n < 0) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "p3dx/io/memory.hpp"
+
 namespace p3dx::map {
 
 OccupancyGrid::OccupancyGrid(int width, int height, double resolution, geometry::Pose2 origin,
@@ -14,7 +16,9 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, geometry:
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw MapError("map resolution " + std::to_string(resolution) + " m/px is not positive");
   }
-  cells_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  io::reserveHuge(cells_, n);
+  cells_.assign(n, fill);
 }
 
 Eigen::Vector2d OccupancyGrid::gridToWorld(const Eigen::Vector2d& uv) const {
