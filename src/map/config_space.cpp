@@ -2,10 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
-#include <opencv2/imgproc.hpp>
+#include "p3dx/io/memory.hpp"
 
 namespace p3dx::map {
+namespace {
+
+// Clearance (m) of a cell whose nearest non-free cell centre is sqrt(d2) cells away, as the
+// field has always been defined: the transform measures centre to centre; the obstacle cell's
+// near edge is half a cell closer, so subtract it: clearance never overstates the room.
+double clearanceOf(long long d2, double res) {
+  const float d = static_cast<float>(std::sqrt(static_cast<double>(d2)));
+  return std::max(0.0, (static_cast<double>(d) - 0.5) * res);
+}
+
+}  // namespace
 
 ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
     : grid_(std::move(grid)), params_(params) {
@@ -14,36 +27,132 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
   }
   const int w = grid_.width();
   const int h = grid_.height();
-  // One pixel of non-free border: outside the map counts as an obstacle.
-  cv::Mat src(h + 2, w + 2, CV_8U, cv::Scalar(0));
-  for (int r = 0; r < h; ++r) {
-    auto* p = src.ptr<std::uint8_t>(r + 1);
-    for (int c = 0; c < w; ++c) p[c + 1] = grid_.at(c, r) == CellState::kFree ? 255 : 0;
+  if (h > std::numeric_limits<std::uint16_t>::max() - 1) {
+    throw MapError("configuration space: maps of more than 65534 rows are not supported, got " +
+                   std::to_string(h));
   }
-  cv::Mat dist;
-  cv::distanceTransform(src, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  clearance_m_.resize(static_cast<std::size_t>(w) * h);
-  free_.resize(clearance_m_.size());
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  const CellState* cells = grid_.cells().data();
+
+  // Column distances (Felzenszwalb and Huttenlocher 2012, first pass): rows to the nearest
+  // non-free cell of the same column, the rows above and below the map counting as non-free.
+  // Two sweeps over whole rows (top down, bottom up), so memory is read in order.
+  io::reserveHuge(column_, n);
+  column_.resize(n);
+  for (int c = 0; c < w; ++c) column_[c] = cells[c] == CellState::kFree ? 1 : 0;
+  for (int r = 1; r < h; ++r) {
+    const CellState* cr = cells + static_cast<std::size_t>(r) * w;
+    const std::uint16_t* up = column_.data() + static_cast<std::size_t>(r - 1) * w;
+    std::uint16_t* out = column_.data() + static_cast<std::size_t>(r) * w;
+    for (int c = 0; c < w; ++c) {
+      out[c] = cr[c] == CellState::kFree ? static_cast<std::uint16_t>(up[c] + 1) : 0;
+    }
+  }
+  {
+    std::uint16_t* last = column_.data() + static_cast<std::size_t>(h - 1) * w;
+    for (int c = 0; c < w; ++c) last[c] = std::min<std::uint16_t>(last[c], 1);
+  }
+  for (int r = h - 2; r >= 0; --r) {
+    const std::uint16_t* down = column_.data() + static_cast<std::size_t>(r + 1) * w;
+    std::uint16_t* out = column_.data() + static_cast<std::size_t>(r) * w;
+    for (int c = 0; c < w; ++c) {
+      out[c] = std::min<std::uint16_t>(out[c], static_cast<std::uint16_t>(down[c] + 1));
+    }
+  }
+
+  // Free mask: the squared distance that is enough, as the smallest integer whose clearance
+  // (computed as clearance() does) reaches the inflation.
   const double res = grid_.resolution();
   const double need = inflation();
+  long long need2 = static_cast<long long>(std::floor(std::pow(need / res + 0.5, 2))) - 2;
+  need2 = std::max(0LL, need2);
+  while (clearanceOf(need2, res) < need) ++need2;
+  while (need2 > 0 && clearanceOf(need2 - 1, res) >= need) --need2;
+  // A column q whose nearest non-free cell is dy rows away blocks the cells x of its row with
+  // (x - q)^2 + dy^2 < need2: |x - q| <= reach[dy]. reach[dy] for dy up to `big`, beyond which
+  // no column blocks anything (reach -1); the columns left and right of the map are non-free.
+  const int big = static_cast<int>(std::sqrt(static_cast<double>(need2))) + 1;
+  std::vector<int> reach(static_cast<std::size_t>(big) + 1, -1);
+  for (long long dy = 0; dy <= big; ++dy) {
+    long long k = -1;
+    while ((k + 1) * (k + 1) + dy * dy < need2) ++k;
+    reach[static_cast<std::size_t>(dy)] = static_cast<int>(k);
+  }
+  const int taps = reach[0];  // the widest reach, of a non-free cell
+  io::reserveHuge(free_, n);
+  free_.resize(n);
+  if (big <= 127) {
+    // The usual case (inflation up to 127 cells): per row, the smallest k^2 + min(dy, big)^2
+    // over the 2 * taps + 1 columns around each cell, in 16-bit lanes the compiler vectorizes.
+    const int pad = std::max(taps, 0);
+    std::vector<std::int16_t> sq(static_cast<std::size_t>(w + 2 * pad), 0);  // pads: non-free
+    std::vector<std::int16_t> acc(static_cast<std::size_t>(w));
+    const auto need16 = static_cast<std::int16_t>(need2);
+    for (int r = 0; r < h; ++r) {
+      const std::size_t row = static_cast<std::size_t>(r) * w;
+      const std::uint16_t* dy = column_.data() + row;
+      std::int16_t* s = sq.data() + pad;
+      for (int x = 0; x < w; ++x) {
+        const int d = std::min<int>(dy[x], big);
+        s[x] = static_cast<std::int16_t>(d * d);
+      }
+      std::copy(s, s + w, acc.begin());
+      for (int k = 1; k <= taps; ++k) {
+        const auto k2 = static_cast<std::int16_t>(k * k);
+        const std::int16_t* left = s - k;
+        const std::int16_t* right = s + k;
+        std::int16_t* a = acc.data();
+        for (int x = 0; x < w; ++x) {
+          const std::int16_t m = static_cast<std::int16_t>(std::min(left[x], right[x]) + k2);
+          a[x] = std::min(a[x], m);
+        }
+      }
+      std::uint8_t* out = free_.data() + row;
+      for (int x = 0; x < w; ++x) out[x] = acc[x] >= need16 && dy[x] != 0 ? 1 : 0;
+    }
+    return;
+  }
+  // A large inflation in cells: constant work a cell whatever the reach, one sweep left to right
+  // (columns blocking to their right), one right to left.
+  auto reachOf = [&](std::uint16_t dy) { return reach[std::min<int>(dy, big)]; };
   for (int r = 0; r < h; ++r) {
-    const float* d = dist.ptr<float>(r + 1);
-    for (int c = 0; c < w; ++c) {
-      // The transform measures centre to centre; the obstacle cell's near edge is half a cell
-      // closer, so subtract it: clearance never overstates the room the robot has.
-      const double cl = std::max(0.0, (static_cast<double>(d[c + 1]) - 0.5) * res);
-      const std::size_t i = static_cast<std::size_t>(r) * w + c;
-      clearance_m_[i] = static_cast<float>(cl);
-      free_[i] = (grid_.at(c, r) == CellState::kFree && cl >= need) ? 1 : 0;
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    const std::uint16_t* dy = column_.data() + row;
+    std::uint8_t* out = free_.data() + row;
+    int blocked_to = -1 + taps;  // rightmost cell blocked from the left so far
+    for (int x = 0; x < w; ++x) {
+      blocked_to = std::max(blocked_to, x + reachOf(dy[x]));
+      out[x] = blocked_to >= x || dy[x] == 0 ? 0 : 1;
+    }
+    int blocked_from = w - taps;  // leftmost cell blocked from the right so far
+    for (int x = w - 1; x >= 0; --x) {
+      blocked_from = std::min(blocked_from, x - reachOf(dy[x]));
+      out[x] = blocked_from <= x ? 0 : out[x];
     }
   }
 }
 
-double ConfigSpace::clearance(int col, int row) const {
-  if (!grid_.inBounds(col, row)) return 0.0;
-  return clearance_m_[static_cast<std::size_t>(row) * grid_.width() + col];
+long long ConfigSpace::squaredDistance(int col, int row) const {
+  const int w = grid_.width();
+  const std::uint16_t* dy = column_.data() + static_cast<std::size_t>(row) * w;
+  long long best = static_cast<long long>(dy[col]) * dy[col];
+  // Columns further than sqrt(best) cannot be nearer; the columns beyond the map's left and
+  // right edges are non-free.
+  for (long long k = 1; k * k < best; ++k) {
+    const long long k2 = k * k;
+    const int left = col - static_cast<int>(k);
+    const int right = col + static_cast<int>(k);
+    const long long dl = left < 0 ? 0 : dy[left];
+    const long long dr = right >= w ? 0 : dy[right];
+    best = std::min(best, k2 + std::min(dl, dr) * std::min(dl, dr));
+  }
+  return best;
 }
 
+double ConfigSpace::clearance(int col, int row) const {
+  if (!grid_.inBounds(col, row)) return 0.0;
+  return clearanceOf(squaredDistance(col, row), grid_.resolution());
+}
 double ConfigSpace::clearanceAt(const Eigen::Vector2d& p_world) const {
   int c = 0;
   int r = 0;

@@ -1,8 +1,11 @@
 #pragma once
 /// @file
 /// The configuration space of a disc robot over an occupancy grid: obstacles and unknown cells
-/// inflated by robot radius + margin, computed once with a Euclidean distance transform.
+/// inflated by robot radius + margin. Built in time linear in the cells from the first pass of
+/// an exact Euclidean distance transform (Felzenszwalb and Huttenlocher 2012); 4 bytes a cell
+/// with the grid (docs/planning.md).
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,7 +32,9 @@ class ConfigSpace {
   double inflation() const { return params_.robot_radius + params_.margin; }
 
   /// Distance (m) from the centre of a cell to the nearest non-free (occupied or unknown) cell
-  /// centre; 0 for a non-free cell. Cells outside the map count as non-free.
+  /// centre, less half a cell; 0 for a non-free cell. Cells outside the map count as non-free.
+  /// Exact; costs time proportional to the clearance in cells (a scan of the row's column
+  /// distances out to it).
   double clearance(int col, int row) const;
   /// Clearance at a world point (of the cell holding it); 0 outside the map.
   double clearanceAt(const Eigen::Vector2d& p_world) const;
@@ -48,8 +53,11 @@ class ConfigSpace {
  private:
   OccupancyGrid grid_;
   ConfigSpaceParams params_;
-  std::vector<float> clearance_m_;  // row-major
-  std::vector<std::uint8_t> free_;  // row-major
+  // Squared distance (cells^2) from (col, row) to the nearest non-free cell centre.
+  long long squaredDistance(int col, int row) const;
+
+  std::vector<std::uint16_t> column_;  // rows to the nearest non-free cell of the column, row-major
+  std::vector<std::uint8_t> free_;     // row-major
 };
 
 }  // namespace p3dx::map
