@@ -2,6 +2,8 @@
 // Plans a P3-DX mission through the waypoints and writes the reference trajectory as CSV.
 // Every error is one line on stderr with a non-zero exit status and nothing on stdout.
 
+#include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -56,6 +58,13 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// CPU time of this thread, ms: the stage figures of --timing, comparable on a loaded machine.
+double cpuMs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 // Prints one line (newlines flattened) and returns the exit status for errors.
 int fail(const std::string& message, int status = 1) {
   std::string line = message;
@@ -106,6 +115,7 @@ int main(int argc, char** argv) {
   std::string render_path;
   std::string output_path;
   bool quiet = false;
+  bool timing = false;
   app.add_option("MAP", map_path, "map: ROS map_server .yaml, or a .pgm/.png image")->required();
   app.add_option("WAYPOINTS", waypoints_path, "waypoints file: 'x y' in metres per line")
       ->required();
@@ -146,32 +156,48 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--render", render_path, "write a PNG of the plan");
   app.add_flag("--quiet,-q", quiet, "no diagnostics on stderr");
+  app.add_flag("--timing", timing,
+               "print the time of every stage on stderr (one 'p3plan: timing' line), also with "
+               "--quiet");
   app.add_option("-o,--output", output_path, "write the CSV to FILE instead of stdout");
   p3dx::apps::addVersion(app, "p3plan");
   if (const int rc = p3dx::apps::parseCommandLine(app, "p3plan", argc, argv); rc >= 0) return rc;
   const auto t_start = Clock::now();
   std::ostringstream diag;
   char buf[512];
+  double load_ms = 0.0;  // wall, for the diagnostics
+  double cspace_ms = 0.0;
+  double render_ms = 0.0;
+  double load_cpu = 0.0;  // CPU, for --timing
+  double cspace_cpu = 0.0;
+  double waypoints_cpu = 0.0;
+  double csv_cpu = 0.0;
+  double render_cpu = 0.0;
 
   // Map and configuration space.
   auto t0 = Clock::now();
+  double c0 = cpuMs();
   std::unique_ptr<map::ConfigSpace> cspace;
   try {
     map::LoadOptions load;
     load.default_resolution = resolution;
     map::OccupancyGrid grid = map::loadMap(map_path, load);
-    const double load_ms = msSince(t0);
+    load_ms = msSince(t0);
+    load_cpu = cpuMs() - c0;
     std::snprintf(buf, sizeof buf,
                   "map %s: %d x %d px at %.3f m/px (%.1f x %.1f m), loaded in %.1f ms\n",
                   map_path.c_str(), grid.width(), grid.height(), grid.resolution(),
                   grid.width() * grid.resolution(), grid.height() * grid.resolution(), load_ms);
     diag << buf;
     t0 = Clock::now();
+    c0 = cpuMs();
     cspace = std::make_unique<map::ConfigSpace>(
         std::move(grid), map::ConfigSpaceParams{robot::kRobotRadius, margin});
+    cspace_ms = msSince(t0);
+    cspace_cpu = cpuMs() - c0;
     std::snprintf(buf, sizeof buf,
                   "configuration space: robot radius %.2f m + margin %.2f m, built in %.1f ms\n",
-                  robot::kRobotRadius, margin, msSince(t0));
+                  robot::kRobotRadius, margin, cspace_ms);
     diag << buf;
   } catch (const map::MapError& e) {
     return fail(e.what());
@@ -181,8 +207,10 @@ int main(int argc, char** argv) {
   const double res_m = cspace->grid().resolution();
 
   std::vector<Eigen::Vector2d> waypoints;
+  c0 = cpuMs();
   try {
     waypoints = mission::readWaypoints(waypoints_path);
+    waypoints_cpu = cpuMs() - c0;
   } catch (const std::exception& e) {
     return fail(e.what());
   }
@@ -209,22 +237,20 @@ int main(int argc, char** argv) {
   }
   if (!result.ok) return fail(waypoints_path + ": " + result.error);
 
+  c0 = cpuMs();
   std::ostringstream csv;
   trajectory::writeCsv(csv, result.trajectory);
+  csv_cpu = cpuMs() - c0;
 
   if (!render_path.empty()) {
     t0 = Clock::now();
+    c0 = cpuMs();
     try {
-      std::unique_ptr<planning::Quadtree> tree;
-      if (opt.planner == planning::PlannerKind::kQuadtree) {
-        tree = std::make_unique<planning::Quadtree>(cspace->freeMask(), cspace->grid().width(),
-                                                    cspace->grid().height(), opt.min_cell_px);
-      }
       report::RenderInput in;
       in.cspace = cspace.get();
       in.result = &result;
       in.waypoints = &waypoints;
-      in.tree = tree.get();
+      in.tree = result.quadtree.get();  // the planner's own: no second decomposition
       std::snprintf(buf, sizeof buf, "%s  |  %s + %s%s  |  path %.1f m  |  %.1f s",
                     map_path.c_str(), planner_name.c_str(), interp_name.c_str(),
                     raw ? " (raw)" : "", result.path_length_m, result.trajectory.back().t);
@@ -234,12 +260,15 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       return fail(e.what());
     }
+    render_ms = msSince(t0);
+    render_cpu = cpuMs() - c0;
     std::snprintf(buf, sizeof buf, "render %s written in %.1f ms\n", render_path.c_str(),
-                  msSince(t0));
+                  render_ms);
     diag << buf;
   }
 
   // Every write checked; a file is replaced only whole (docs/robustness.md).
+  c0 = cpuMs();
   if (!output_path.empty()) {
     try {
       io::writeFileAtomic(output_path, csv.str());
@@ -252,6 +281,7 @@ int main(int argc, char** argv) {
     if (err != 0)
       return fail(std::string("cannot write the trajectory to stdout: ") + std::strerror(err));
   }
+  csv_cpu += cpuMs() - c0;
 
   if (!quiet) {
     if (opt.planner == planning::PlannerKind::kQuadtree) {
@@ -296,6 +326,24 @@ int main(int argc, char** argv) {
     diag << buf;
     std::istringstream lines(diag.str());
     for (std::string l; std::getline(lines, l);) std::cerr << "p3plan: " << l << '\n';
+  }
+  if (timing) {
+    // One line for bench/planning: the CPU time of every stage (ms), then main's wall time and
+    // the process's CPU time and peak memory so far (the start-up before main is only in the
+    // last two; the benchmark measures the whole process from outside too).
+    rusage ru{};
+    ::getrusage(RUSAGE_SELF, &ru);
+    const double cpu_ms = 1e3 * (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                          1e-3 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    std::snprintf(buf, sizeof buf,
+                  "p3plan: timing (CPU ms) load=%.2f cspace=%.2f waypoints=%.2f setup=%.2f "
+                  "search=%.2f shorten=%.2f trajectory=%.2f csv=%.2f render=%.2f; main wall "
+                  "%.2f ms, process CPU %.2f ms, peak RSS %.1f MB\n",
+                  load_cpu, cspace_cpu, waypoints_cpu, result.setup_time_s * 1e3,
+                  result.search_time_s * 1e3, result.shorten_time_s * 1e3,
+                  result.trajectory_time_s * 1e3, csv_cpu, render_cpu, msSince(t_start), cpu_ms,
+                  ru.ru_maxrss / 1024.0);
+    std::cerr << buf;
   }
   return 0;
 }

@@ -3,7 +3,9 @@
 
 #include "p3dx/mission/mission.hpp"
 
+#include <time.h>
 #include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -205,21 +207,31 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     if (!problem.empty()) return finish(problem);
   }
 
+  // Stage times in CPU time of this thread: comparable on a loaded machine, and planMission runs
+  // on one thread.
+  auto now = [] {
+    timespec ts{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  auto since = [&](double t) { return now() - t; };
+  double t_stage = now();
   std::unique_ptr<PathPlanner> planner;
   if (options.planner == PlannerKind::kQuadtree) {
     planner = planning::makeQuadtreePlanner(cspace, options.min_cell_px);
-    // The planner keeps its tree private; one more decomposition gives the counts.
-    const planning::Quadtree tree(cspace.freeMask(), cspace.grid().width(), cspace.grid().height(),
-                                  options.min_cell_px);
-    res.quadtree_leaves = tree.leafCount();
-    res.quadtree_free_leaves = tree.freeLeafCount();
+    res.quadtree = planner->quadtree();
+    res.quadtree_leaves = res.quadtree->leafCount();
+    res.quadtree_free_leaves = res.quadtree->freeLeafCount();
   } else {
     planner = planning::makeOmplPlanner(cspace, options.planner, options.ompl_time_limit,
                                         options.ompl_seed, cancel);
   }
+  res.setup_time_s = since(t_stage);
 
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    t_stage = now();
     const LegResult leg = planner->plan(waypoints[i], waypoints[i + 1]);
+    res.search_time_s += since(t_stage);
     res.cancelled = leg.status == PlanStatus::kCancelled;
     if (leg.status != PlanStatus::kOk || leg.points.size() < 2) {
       const std::string why = leg.message.empty() ? statusText(leg.status) : leg.message;
@@ -231,8 +243,10 @@ MissionResult planMission(const map::ConfigSpace& cspace,
     // Shortened leg by leg, so that every waypoint stays on the path.
     // The dense variant may cut corners between centroids, which keeps the path within a few
     // percent of the shortest (bench/planning).
+    t_stage = now();
     appendLeg(res.path,
               options.shorten ? planning::shortenPathDense(cspace, leg.points) : leg.points);
+    res.shorten_time_s += since(t_stage);
     if (leg.refined_min_cell_px > 0) {
       res.refined_legs.push_back({static_cast<int>(i) + 1, leg.refined_min_cell_px});
     }
@@ -240,7 +254,10 @@ MissionResult planMission(const map::ConfigSpace& cspace,
   res.path_length_m = geometry::polylineLength(res.path);
 
   std::string error;
-  if (!buildTrajectory(cspace, res.path, options, res.trajectory, error)) {
+  t_stage = now();
+  const bool built = buildTrajectory(cspace, res.path, options, res.trajectory, error);
+  res.trajectory_time_s = since(t_stage);
+  if (!built) {
     res.trajectory.clear();
     return finish(error);
   }

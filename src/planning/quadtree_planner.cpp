@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -21,9 +22,12 @@ class QuadtreeLevel {
  public:
   QuadtreeLevel(const map::ConfigSpace& cspace, int min_cell_px)
       : cspace_(cspace),
-        tree_(cspace.freeMask(), cspace.grid().width(), cspace.grid().height(), min_cell_px) {}
+        shared_(std::make_shared<const Quadtree>(cspace.freeMask(), cspace.grid().width(),
+                                                 cspace.grid().height(), min_cell_px)),
+        tree_(*shared_) {}
 
   int minCellPx() const { return tree_.minCellPx(); }
+  std::shared_ptr<const Quadtree> tree() const { return shared_; }
 
   LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) const {
     LegResult r;
@@ -116,7 +120,8 @@ class QuadtreeLevel {
   }
 
   const map::ConfigSpace& cspace_;
-  Quadtree tree_;
+  std::shared_ptr<const Quadtree> shared_;
+  const Quadtree& tree_;
 };
 
 // The original method at the configured minimum cell; when a leg fails only because a passage
@@ -152,6 +157,8 @@ class QuadtreePlanner final : public PathPlanner {
     first.message += " (also with finer cells down to 1 px)";
     return first;
   }
+
+  std::shared_ptr<const Quadtree> quadtree() const override { return levels_.front()->tree(); }
 
  private:
   const map::ConfigSpace& cspace_;

@@ -5,6 +5,7 @@
 /// keeps clearance at every sample. Used by p3plan and the daemon.
 
 #include <atomic>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/planning/planner_kind.hpp"
+#include "p3dx/planning/quadtree.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
 namespace p3dx::mission {
@@ -50,7 +52,16 @@ struct MissionResult {
   // Diagnostics.
   int quadtree_leaves = 0;
   int quadtree_free_leaves = 0;
+  /// The quadtree planner's tree at the configured minimum cell (for drawing); null otherwise.
+  std::shared_ptr<const planning::Quadtree> quadtree;
   double plan_time_s = 0.0;
+  /// plan_time_s by stage, CPU time of the calling thread, s: planner set-up (the quadtree), leg
+  /// searches (finer trees built on need included), shortening, interpolation with timing and
+  /// clearance checks.
+  double setup_time_s = 0.0;
+  double search_time_s = 0.0;
+  double shorten_time_s = 0.0;
+  double trajectory_time_s = 0.0;
   double path_length_m = 0.0;
   /// Legs (numbered from 1) the quadtree planner could pass only with a finer minimum cell
   /// (a door narrower than the configured cell), with the cell size used, px.

@@ -29,11 +29,16 @@ struct LegResult {
   int refined_min_cell_px = 0;
 };
 
+class Quadtree;
+
 /// A planner bound to one configuration space. Not thread-safe; one per thread.
 class PathPlanner {
  public:
   virtual ~PathPlanner() = default;
   virtual LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) = 0;
+  /// The quadtree planner's tree at the configured minimum cell (for counts and drawing, without
+  /// a second decomposition); nullptr for the other planners.
+  virtual std::shared_ptr<const Quadtree> quadtree() const { return nullptr; }
 };
 
 /// Quadtree decomposition + A* through free-leaf centroids (the original method). With
