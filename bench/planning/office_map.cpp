@@ -26,30 +26,41 @@ void paint(map::OccupancyGrid& g, double x0, double y0, double x1, double y1, ma
 }  // namespace
 
 OfficeMap makeOfficeMap(int side_px, double resolution, unsigned seed) {
+  return makeOfficeMap(side_px, side_px, resolution, seed);
+}
+
+OfficeMap makeOfficeMap(int width_px, int height_px, double resolution, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  OfficeMap out{map::OccupancyGrid(side_px, side_px, resolution, geometry::Pose2{},
+  OfficeMap out{map::OccupancyGrid(width_px, height_px, resolution, geometry::Pose2{},
                                    map::CellState::kOccupied),
+                {},
                 {},
                 {}};
   map::OccupancyGrid& g = out.grid;
-  const double side = side_px * resolution;
+  const double side_x = width_px * resolution;
+  const double side_y = height_px * resolution;
   const double pitch = kBlock + kCorridor;
   // Corridor centre lines at 1 + k * pitch (k = 0..n), the last one within the map.
-  const int n = std::max(1, static_cast<int>((side - 2.0 - kCorridor) / pitch));
+  const int nx = std::max(1, static_cast<int>((side_x - 2.0 - kCorridor) / pitch));
+  const int ny = std::max(1, static_cast<int>((side_y - 2.0 - kCorridor) / pitch));
   const double c_first = 0.5 + kCorridor / 2;
-  const double c_last = c_first + n * pitch;
+  const double cx_last = c_first + nx * pitch;
+  const double cy_last = c_first + ny * pitch;
   auto corridorAt = [&](int k) { return c_first + k * pitch; };
-  for (int k = 0; k <= n; ++k) {
+  for (int k = 0; k <= nx; ++k) {
     const double c = corridorAt(k);
-    paint(g, c - kCorridor / 2, c_first - kCorridor / 2, c + kCorridor / 2, c_last + kCorridor / 2,
+    paint(g, c - kCorridor / 2, c_first - kCorridor / 2, c + kCorridor / 2, cy_last + kCorridor / 2,
           map::CellState::kFree);
-    paint(g, c_first - kCorridor / 2, c - kCorridor / 2, c_last + kCorridor / 2, c + kCorridor / 2,
+  }
+  for (int k = 0; k <= ny; ++k) {
+    const double c = corridorAt(k);
+    paint(g, c_first - kCorridor / 2, c - kCorridor / 2, cx_last + kCorridor / 2, c + kCorridor / 2,
           map::CellState::kFree);
   }
   // Blocks: two rows of rooms, each opening onto its corridor (below or above the block).
-  for (int bx = 0; bx < n; ++bx) {
-    for (int by = 0; by < n; ++by) {
+  for (int bx = 0; bx < nx; ++bx) {
+    for (int by = 0; by < ny; ++by) {
       const double x0 = corridorAt(bx) + kCorridor / 2 + kWall;
       const double x1 = corridorAt(bx + 1) - kCorridor / 2 - kWall;
       const double y0 = corridorAt(by) + kCorridor / 2 + kWall;
@@ -88,11 +99,103 @@ OfficeMap makeOfficeMap(int side_px, double resolution, unsigned seed) {
     }
   }
   // Some unknown space outside the building (beyond the last corridor).
-  paint(g, c_last + kCorridor / 2 + 0.5, 0.0, side, side, map::CellState::kUnknown);
-  paint(g, 0.0, c_last + kCorridor / 2 + 0.5, side, side, map::CellState::kUnknown);
+  paint(g, cx_last + kCorridor / 2 + 0.5, 0.0, side_x, side_y, map::CellState::kUnknown);
+  paint(g, 0.0, cy_last + kCorridor / 2 + 0.5, side_x, side_y, map::CellState::kUnknown);
   // Start top-left, goal bottom-right (world y up: the top is the largest y).
-  out.start = {corridorAt(0), corridorAt(n)};
-  out.goal = {corridorAt(n), corridorAt(0)};
+  out.start = {corridorAt(0), corridorAt(ny)};
+  out.goal = {corridorAt(nx), corridorAt(0)};
+  out.mission = {
+      out.start, {corridorAt(nx), corridorAt(ny)}, {corridorAt(0), corridorAt(0)}, out.goal};
+  return out;
+}
+
+OfficeMap makeWingsMap(int width_px, int height_px, double resolution, double door_m,
+                       unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  OfficeMap out{map::OccupancyGrid(width_px, height_px, resolution, geometry::Pose2{},
+                                   map::CellState::kOccupied),
+                {},
+                {},
+                {}};
+  map::OccupancyGrid& g = out.grid;
+  const double w = width_px * resolution;
+  const double h = height_px * resolution;
+  const double mid = 0.5 * w;
+  // Each wing: a corridor along its outer side and one along the dividing wall, rooms between
+  // them opening onto both; the dividing wall has three doors of door_m.
+  for (int wing = 0; wing < 2; ++wing) {
+    const double x0 = wing == 0 ? 0.5 : mid + kWall / 2;
+    const double x1 = wing == 0 ? mid - kWall / 2 : w - 0.5;
+    paint(g, x0, 0.5, x0 + kCorridor, h - 0.5, map::CellState::kFree);
+    paint(g, x1 - kCorridor, 0.5, x1, h - 0.5, map::CellState::kFree);
+    paint(g, x0, 0.5, x1, 0.5 + kCorridor, map::CellState::kFree);
+    paint(g, x0, h - 0.5 - kCorridor, x1, h - 0.5, map::CellState::kFree);
+    const double rx0 = x0 + kCorridor + kWall;
+    const double rx1 = x1 - kCorridor - kWall;
+    double y = 0.5 + kCorridor + kWall;
+    while (h - 0.5 - kCorridor - kWall - y > 3.0 && rx1 - rx0 > 1.0) {
+      double rh = 3.0 + 3.0 * u01(rng);
+      if (h - 0.5 - kCorridor - kWall - (y + rh) < 3.0) rh = h - 0.5 - kCorridor - kWall - y;
+      paint(g, rx0, y, rx1, y + rh, map::CellState::kFree);
+      const double door = 1.0 + 0.6 * u01(rng);
+      const double dy = y + 0.3 + (rh - door - 0.6) * u01(rng);
+      paint(g, rx0 - kWall - 0.01, dy, rx0, dy + door, map::CellState::kFree);
+      paint(g, rx1, dy, rx1 + kWall + 0.01, dy + door, map::CellState::kFree);
+      y += rh + kWall;
+    }
+  }
+  for (const double f : {0.2, 0.5, 0.8}) {
+    const double dy = 0.5 + kCorridor + f * (h - 1.0 - 2 * kCorridor - door_m);
+    paint(g, mid - kWall / 2 - 0.01, dy, mid + kWall / 2 + 0.01, dy + door_m,
+          map::CellState::kFree);
+  }
+  const double west = 0.5 + kCorridor / 2;
+  const double east = w - 0.5 - kCorridor / 2;
+  const double south = 0.5 + kCorridor / 2;
+  const double north = h - 0.5 - kCorridor / 2;
+  out.start = {west, north};
+  out.goal = {east, south};
+  out.mission = {out.start, {east, north}, {west, south}, out.goal};
+  return out;
+}
+
+OfficeMap makeHallMap(int width_px, int height_px, double resolution, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  OfficeMap out{
+      map::OccupancyGrid(width_px, height_px, resolution, geometry::Pose2{}, map::CellState::kFree),
+      {},
+      {},
+      {}};
+  map::OccupancyGrid& g = out.grid;
+  const double w = width_px * resolution;
+  const double h = height_px * resolution;
+  // Outer walls, pillars (0.6 m) on a 8 m grid, and free-standing boxes.
+  paint(g, 0.0, 0.0, w, 0.3, map::CellState::kOccupied);
+  paint(g, 0.0, h - 0.3, w, h, map::CellState::kOccupied);
+  paint(g, 0.0, 0.0, 0.3, h, map::CellState::kOccupied);
+  paint(g, w - 0.3, 0.0, w, h, map::CellState::kOccupied);
+  for (double x = 8.0; x < w - 4.0; x += 8.0) {
+    for (double y = 8.0; y < h - 4.0; y += 8.0) {
+      paint(g, x - 0.3, y - 0.3, x + 0.3, y + 0.3, map::CellState::kOccupied);
+    }
+  }
+  const int boxes = static_cast<int>(w * h / 400.0);
+  for (int i = 0; i < boxes; ++i) {
+    const double x = 4.0 + (w - 8.0) * u01(rng);
+    const double y = 4.0 + (h - 8.0) * u01(rng);
+    const double bw = 0.5 + 2.5 * u01(rng);
+    const double bh = 0.5 + 2.5 * u01(rng);
+    paint(g, x, y, x + bw, y + bh, map::CellState::kOccupied);
+  }
+  const Eigen::Vector2d tl{2.0, h - 2.0}, tr{w - 2.0, h - 2.0}, bl{2.0, 2.0}, br{w - 2.0, 2.0};
+  for (const Eigen::Vector2d& p : {tl, tr, bl, br}) {
+    paint(g, p.x() - 1.0, p.y() - 1.0, p.x() + 1.0, p.y() + 1.0, map::CellState::kFree);
+  }
+  out.start = tl;
+  out.goal = br;
+  out.mission = {tl, tr, bl, br};
   return out;
 }
 
