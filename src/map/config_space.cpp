@@ -18,6 +18,32 @@ double clearanceOf(long long d2, double res) {
   return std::max(0.0, (static_cast<double>(d) - 0.5) * res);
 }
 
+// One row of the top-down sweep: rows to the nearest non-free cell above, this one included.
+// Separate (restrict) pointers, so that the compiler vectorizes it.
+void sweepDown(const CellState* __restrict cells, const std::uint16_t* __restrict up,
+               std::uint16_t* __restrict out, int w) {
+  static_assert(static_cast<int>(CellState::kFree) == 0, "a free cell is the byte 0");
+  const auto* raw = reinterpret_cast<const std::uint8_t*>(cells);
+  for (int c = 0; c < w; ++c) {
+    // All ones for a free cell, else zero: no branch in the loop.
+    const auto keep = static_cast<std::uint16_t>(raw[c] == 0 ? 0xffff : 0);
+    out[c] = static_cast<std::uint16_t>((up[c] + 1) & keep);
+  }
+}
+
+// One row of the bottom-up sweep: the nearer of this row's distance and the row below's + 1.
+void sweepUp(const std::uint16_t* __restrict down, std::uint16_t* __restrict out, int w) {
+  for (int c = 0; c < w; ++c) {
+    out[c] = std::min<std::uint16_t>(out[c], static_cast<std::uint16_t>(down[c] + 1));
+  }
+}
+
+// A row's free cells: far enough (acc, the squared distance up to need) and free themselves.
+void freeCells(const std::int16_t* __restrict acc, const std::uint16_t* __restrict dy,
+               std::uint8_t* __restrict out, int w, std::int16_t need) {
+  for (int x = 0; x < w; ++x) out[x] = static_cast<std::uint8_t>((acc[x] >= need) & (dy[x] != 0));
+}
+
 }  // namespace
 
 ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
@@ -33,32 +59,6 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
   }
   const std::size_t n = static_cast<std::size_t>(w) * h;
   const CellState* cells = grid_.cells().data();
-
-  // Column distances (Felzenszwalb and Huttenlocher 2012, first pass): rows to the nearest
-  // non-free cell of the same column, the rows above and below the map counting as non-free.
-  // Two sweeps over whole rows (top down, bottom up), so memory is read in order.
-  io::reserveHuge(column_, n);
-  column_.resize(n);
-  for (int c = 0; c < w; ++c) column_[c] = cells[c] == CellState::kFree ? 1 : 0;
-  for (int r = 1; r < h; ++r) {
-    const CellState* cr = cells + static_cast<std::size_t>(r) * w;
-    const std::uint16_t* up = column_.data() + static_cast<std::size_t>(r - 1) * w;
-    std::uint16_t* out = column_.data() + static_cast<std::size_t>(r) * w;
-    for (int c = 0; c < w; ++c) {
-      out[c] = cr[c] == CellState::kFree ? static_cast<std::uint16_t>(up[c] + 1) : 0;
-    }
-  }
-  {
-    std::uint16_t* last = column_.data() + static_cast<std::size_t>(h - 1) * w;
-    for (int c = 0; c < w; ++c) last[c] = std::min<std::uint16_t>(last[c], 1);
-  }
-  for (int r = h - 2; r >= 0; --r) {
-    const std::uint16_t* down = column_.data() + static_cast<std::size_t>(r + 1) * w;
-    std::uint16_t* out = column_.data() + static_cast<std::size_t>(r) * w;
-    for (int c = 0; c < w; ++c) {
-      out[c] = std::min<std::uint16_t>(out[c], static_cast<std::uint16_t>(down[c] + 1));
-    }
-  }
 
   // Free mask: the squared distance that is enough, as the smallest integer whose clearance
   // (computed as clearance() does) reaches the inflation.
@@ -79,18 +79,18 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
     reach[static_cast<std::size_t>(dy)] = static_cast<int>(k);
   }
   const int taps = reach[0];  // the widest reach, of a non-free cell
-  io::reserveHuge(free_, n);
-  free_.resize(n);
-  if (big <= 127) {
-    // The usual case (inflation up to 127 cells): per row, the smallest k^2 + min(dy, big)^2
-    // over the 2 * taps + 1 columns around each cell, in 16-bit lanes the compiler vectorizes.
-    const int pad = std::max(taps, 0);
-    std::vector<std::int16_t> sq(static_cast<std::size_t>(w + 2 * pad), 0);  // pads: non-free
-    std::vector<std::int16_t> acc(static_cast<std::size_t>(w));
-    const auto need16 = static_cast<std::int16_t>(need2);
-    for (int r = 0; r < h; ++r) {
-      const std::size_t row = static_cast<std::size_t>(r) * w;
-      const std::uint16_t* dy = column_.data() + row;
+  const int pad = std::max(taps, 0);
+  std::vector<std::int16_t> sq(static_cast<std::size_t>(w + 2 * pad), 0);  // pads: non-free
+  std::vector<std::int16_t> acc(static_cast<std::size_t>(w));
+  auto reachOf = [&](std::uint16_t dy) { return reach[std::min<int>(dy, big)]; };
+  // The free cells of one row from its final column distances.
+  auto freeRow = [&](int r) {
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    const std::uint16_t* dy = column_.data() + row;
+    std::uint8_t* out = free_.data() + row;
+    if (big <= 127) {
+      // The usual case (inflation up to 127 cells): the smallest k^2 + min(dy, big)^2 over the
+      // 2 * taps + 1 columns around each cell, in 16-bit lanes the compiler vectorizes.
       std::int16_t* s = sq.data() + pad;
       for (int x = 0; x < w; ++x) {
         const int d = std::min<int>(dy[x], big);
@@ -103,22 +103,15 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
         const std::int16_t* right = s + k;
         std::int16_t* a = acc.data();
         for (int x = 0; x < w; ++x) {
-          const std::int16_t m = static_cast<std::int16_t>(std::min(left[x], right[x]) + k2);
+          const auto m = static_cast<std::int16_t>(std::min(left[x], right[x]) + k2);
           a[x] = std::min(a[x], m);
         }
       }
-      std::uint8_t* out = free_.data() + row;
-      for (int x = 0; x < w; ++x) out[x] = acc[x] >= need16 && dy[x] != 0 ? 1 : 0;
+      freeCells(acc.data(), dy, out, w, static_cast<std::int16_t>(need2));
+      return;
     }
-    return;
-  }
-  // A large inflation in cells: constant work a cell whatever the reach, one sweep left to right
-  // (columns blocking to their right), one right to left.
-  auto reachOf = [&](std::uint16_t dy) { return reach[std::min<int>(dy, big)]; };
-  for (int r = 0; r < h; ++r) {
-    const std::size_t row = static_cast<std::size_t>(r) * w;
-    const std::uint16_t* dy = column_.data() + row;
-    std::uint8_t* out = free_.data() + row;
+    // A large inflation in cells: constant work a cell whatever the reach, one sweep left to
+    // right (columns blocking to their right), one right to left.
     int blocked_to = -1 + taps;  // rightmost cell blocked from the left so far
     for (int x = 0; x < w; ++x) {
       blocked_to = std::max(blocked_to, x + reachOf(dy[x]));
@@ -129,16 +122,40 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
       blocked_from = std::min(blocked_from, x - reachOf(dy[x]));
       out[x] = blocked_from <= x ? 0 : out[x];
     }
+  };
+
+  // Column distances (Felzenszwalb and Huttenlocher 2012, first pass): rows to the nearest
+  // non-free cell of the same column, the rows above and below the map counting as non-free.
+  // A sweep top down over whole rows, then one bottom up that finishes each row and filters it
+  // into the free mask while it is in the cache.
+  io::reserveHuge(column_, n);
+  column_.resize(n);  // not zeroed: written whole below
+  io::reserveHuge(free_, n);
+  free_.resize(n);
+  for (int c = 0; c < w; ++c) column_[c] = cells[c] == CellState::kFree ? 1 : 0;
+  for (int r = 1; r < h; ++r) {
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    sweepDown(cells + row, column_.data() + row - w, column_.data() + row, w);
+  }
+  {
+    std::uint16_t* last = column_.data() + static_cast<std::size_t>(h - 1) * w;
+    for (int c = 0; c < w; ++c) last[c] = std::min<std::uint16_t>(last[c], 1);
+    freeRow(h - 1);
+  }
+  for (int r = h - 2; r >= 0; --r) {
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    sweepUp(column_.data() + row + w, column_.data() + row, w);
+    freeRow(r);
   }
 }
 
-long long ConfigSpace::squaredDistance(int col, int row) const {
+long long ConfigSpace::squaredDistance(int col, int row, long long limit) const {
   const int w = grid_.width();
   const std::uint16_t* dy = column_.data() + static_cast<std::size_t>(row) * w;
   long long best = static_cast<long long>(dy[col]) * dy[col];
   // Columns further than sqrt(best) cannot be nearer; the columns beyond the map's left and
-  // right edges are non-free.
-  for (long long k = 1; k * k < best; ++k) {
+  // right edges are non-free. Past sqrt(limit) the caller knows enough.
+  for (long long k = 1; k * k < best && k * k < limit; ++k) {
     const long long k2 = k * k;
     const int left = col - static_cast<int>(k);
     const int right = col + static_cast<int>(k);
@@ -153,6 +170,18 @@ double ConfigSpace::clearance(int col, int row) const {
   if (!grid_.inBounds(col, row)) return 0.0;
   return clearanceOf(squaredDistance(col, row), grid_.resolution());
 }
+bool ConfigSpace::hasClearance(const Eigen::Vector2d& p_world, double required) const {
+  int c = 0;
+  int r = 0;
+  if (!grid_.worldToCell(p_world, c, r)) return 0.0 >= required;
+  const double res = grid_.resolution();
+  // The squared distance whose clearance is `required`, rounded down a little: cells at least
+  // that far are then decided by their exact clearance.
+  const double cells = std::max(0.0, required / res + 0.5);
+  const auto limit = static_cast<long long>(std::min(cells * cells, 1e18)) + 2;
+  return clearanceOf(squaredDistance(c, r, limit), res) >= required;
+}
+
 double ConfigSpace::clearanceAt(const Eigen::Vector2d& p_world) const {
   int c = 0;
   int r = 0;
@@ -191,8 +220,25 @@ bool ConfigSpace::segmentFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b
   const double len = (b - a).norm();
   const double step = 0.5 * grid_.resolution();
   const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
-  for (int i = 0; i <= n; ++i) {
-    if (!isFreeAt(a + (b - a) * (static_cast<double>(i) / n))) return false;
+  // The samples a + (b - a) i / n, in grid coordinates (the map's placement is affine, so one
+  // transform of the ends does). Every 8th sample first: a blocked segment usually shows it
+  // there, and the answer does not depend on the order.
+  const Eigen::Vector2d ua = grid_.worldToGrid(a);
+  const Eigen::Vector2d d = grid_.worldToGrid(b) - ua;
+  const int w = grid_.width();
+  const int h = grid_.height();
+  auto freeSample = [&](int i) {
+    const Eigen::Vector2d uv = ua + d * (static_cast<double>(i) / n);
+    if (!(uv.x() >= 0.0 && uv.y() >= 0.0 && uv.x() < w && uv.y() < h)) return false;
+    return free_[static_cast<std::size_t>(uv.y()) * w + static_cast<std::size_t>(uv.x())] != 0;
+  };
+  constexpr int kStride = 8;
+  for (int i = 0; i <= n; i += kStride) {
+    if (!freeSample(i)) return false;
+  }
+  if (!freeSample(n)) return false;
+  for (int i = 1; i < n; ++i) {
+    if (i % kStride != 0 && !freeSample(i)) return false;
   }
   return true;
 }

@@ -6,6 +6,10 @@
 /// huge pages (Linux, where enabled "always" or "madvise") take one fault per 2 MiB.
 
 #include <cstddef>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace p3dx::io {
@@ -14,10 +18,32 @@ namespace p3dx::io {
 /// (madvise MADV_HUGEPAGE). Best effort: nothing happens where unsupported or too small.
 void adviseHugePages(void* data, std::size_t bytes) noexcept;
 
+/// std::allocator that default-initialises (leaves a trivial type uninitialised) where
+/// std::vector would value-initialise: for buffers that are written whole before being read,
+/// resize() then costs no pass of zeros.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 /// Reserves room for `n` elements in an empty vector and advises huge pages for it, before any
 /// of it is touched: the vector's later resize or assign faults in 2 MiB pages.
-template <typename T>
-void reserveHuge(std::vector<T>& v, std::size_t n) {
+template <typename T, typename A>
+void reserveHuge(std::vector<T, A>& v, std::size_t n) {
   v.reserve(n);
   adviseHugePages(v.data(), v.capacity() * sizeof(T));
 }

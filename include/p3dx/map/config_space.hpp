@@ -6,10 +6,12 @@
 /// with the grid (docs/planning.md).
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "p3dx/io/memory.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::map {
@@ -38,6 +40,9 @@ class ConfigSpace {
   double clearance(int col, int row) const;
   /// Clearance at a world point (of the cell holding it); 0 outside the map.
   double clearanceAt(const Eigen::Vector2d& p_world) const;
+  /// clearanceAt(p_world) >= required, in time proportional to `required` (in cells) rather than
+  /// to the clearance: for checks against a threshold far from walls.
+  bool hasClearance(const Eigen::Vector2d& p_world, double required) const;
   /// Bilinearly interpolated clearance at a world point (smooth; used by localization).
   double clearanceInterpolated(const Eigen::Vector2d& p_world) const;
 
@@ -53,11 +58,14 @@ class ConfigSpace {
  private:
   OccupancyGrid grid_;
   ConfigSpaceParams params_;
-  // Squared distance (cells^2) from (col, row) to the nearest non-free cell centre.
-  long long squaredDistance(int col, int row) const;
+  // Squared distance (cells^2) from (col, row) to the nearest non-free cell centre, or any value
+  // >= limit once it is known to be at least limit.
+  long long squaredDistance(int col, int row,
+                            long long limit = std::numeric_limits<long long>::max()) const;
 
-  std::vector<std::uint16_t> column_;  // rows to the nearest non-free cell of the column, row-major
-  std::vector<std::uint8_t> free_;     // row-major
+  // Rows to the nearest non-free cell of the column, row-major.
+  std::vector<std::uint16_t, io::UninitializedAllocator<std::uint16_t>> column_;
+  std::vector<std::uint8_t> free_;  // row-major
 };
 
 }  // namespace p3dx::map
