@@ -135,8 +135,8 @@ bool buildTrajectory(const map::ConfigSpace& cspace, const std::vector<Eigen::Ve
     ClearanceViolations v;
     v.bad_piece.assign(static_cast<std::size_t>(curve.pieces()), 0);
     for (const trajectory::CurvePoint& cp : dense) {
-      const double c = cspace.clearanceAt(cp.p);
-      if (c < required) v.add(cp.piece, cp.p, c);
+      // The threshold check costs the required clearance, not the (large) clearance of a hall.
+      if (!cspace.hasClearance(cp.p, required)) v.add(cp.piece, cp.p, cspace.clearanceAt(cp.p));
     }
     if (v.count == 0) {
       try {
@@ -148,8 +148,8 @@ bool buildTrajectory(const map::ConfigSpace& cspace, const std::vector<Eigen::Ve
       // The samples lie on the checked curve; check them anyway, against the nearest piece.
       for (const trajectory::Sample& s : out) {
         const Eigen::Vector2d p(s.x, s.y);
+        if (cspace.hasClearance(p, required)) continue;
         const double c = cspace.clearanceAt(p);
-        if (c >= required) continue;
         std::size_t nearest = 0;
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < dense.size(); ++i) {
