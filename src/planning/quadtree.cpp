@@ -51,24 +51,24 @@ Quadtree::Quadtree(const std::vector<std::uint8_t>& mask, int width, int height,
   std::vector<std::vector<std::uint8_t>> pyramid(static_cast<std::size_t>(levels));
   pyramid[0].assign(static_cast<std::size_t>(nb) * nb, kBlocked);
   {
+    // Per row of minimum cells: free pixels per column summed over its rows (whole rows, which
+    // the compiler vectorizes), then per cell over its columns.
     const long long full = static_cast<long long>(m) * m;
-    std::vector<long long> count(static_cast<std::size_t>(blocks_w_));
+    std::vector<std::uint32_t> column(static_cast<std::size_t>(width));
     for (int br = 0; br < blocks_h_; ++br) {
-      std::fill(count.begin(), count.end(), 0);
+      std::fill(column.begin(), column.end(), 0u);
       const int r1 = std::min(height, (br + 1) * m);
       for (int r = br * m; r < r1; ++r) {
         const std::uint8_t* p = mask.data() + static_cast<std::size_t>(r) * width;
-        for (int bc = 0; bc < blocks_w_; ++bc) {
-          const int x0 = bc * m;
-          const int x1 = std::min(width, x0 + m);
-          int s = 0;
-          for (int x = x0; x < x1; ++x) s += p[x] != 0;
-          count[static_cast<std::size_t>(bc)] += s;
-        }
+        std::uint32_t* col = column.data();
+        for (int x = 0; x < width; ++x) col[x] += p[x] != 0 ? 1u : 0u;
       }
       std::uint8_t* out = pyramid[0].data() + static_cast<std::size_t>(br) * nb;
       for (int bc = 0; bc < blocks_w_; ++bc) {
-        const long long c = count[static_cast<std::size_t>(bc)];
+        const int x0 = bc * m;
+        const int x1 = std::min(width, x0 + m);
+        long long c = 0;
+        for (int x = x0; x < x1; ++x) c += column[static_cast<std::size_t>(x)];
         out[bc] = c == full ? kFree : (c == 0 ? kBlocked : kMixed);
       }
     }
