@@ -52,11 +52,18 @@ double PathCurve::curvature(double u, int piece) const {
 
 std::vector<CurvePoint> PathCurve::sample(double max_step) const {
   if (!(max_step > 0.0)) throw std::invalid_argument("PathCurve::sample: max_step must be > 0");
+  auto stepsOf = [&](int k) {
+    const double h = u_[static_cast<std::size_t>(k) + 1] - u_[static_cast<std::size_t>(k)];
+    return std::max(2, static_cast<int>(std::ceil(h / max_step)));
+  };
+  std::size_t count = 1;
+  for (int k = 0; k < pieces(); ++k) count += static_cast<std::size_t>(stepsOf(k));
   std::vector<CurvePoint> out;
+  out.reserve(count);  // a long mission has 10^5 points: no copies while growing
   for (int k = 0; k < pieces(); ++k) {
     const double u0 = u_[static_cast<std::size_t>(k)];
     const double h = u_[static_cast<std::size_t>(k) + 1] - u0;
-    const int steps = std::max(2, static_cast<int>(std::ceil(h / max_step)));
+    const int steps = stepsOf(k);
     for (int j = 0; j < steps; ++j) {
       const double u = u0 + h * j / steps;
       out.push_back({u, k, position(u, k)});

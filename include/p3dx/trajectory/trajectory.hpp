@@ -31,6 +31,8 @@ class TrajectoryError : public std::runtime_error {
 
 /// Writes the header `t,x,y,theta,v,omega,curvature,s` and one line per sample.
 void writeCsv(std::ostream& out, const Trajectory& trajectory);
+/// The same CSV as one string.
+std::string csvText(const Trajectory& trajectory);
 
 /// Reads a CSV written by writeCsv (or any CSV whose first six columns are t,x,y,theta,v,omega).
 /// @throws TrajectoryError naming the file and line for malformed content, non-increasing t,
