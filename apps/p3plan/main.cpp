@@ -2,6 +2,7 @@
 // Plans a P3-DX mission through the waypoints and writes the reference trajectory as CSV.
 // Every error is one line on stderr with a non-zero exit status and nothing on stdout.
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
@@ -162,6 +163,12 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output_path, "write the CSV to FILE instead of stdout");
   p3dx::apps::addVersion(app, "p3plan");
   if (const int rc = p3dx::apps::parseCommandLine(app, "p3plan", argc, argv); rc >= 0) return rc;
+  // One short run with a few large buffers (a 16 MB map, 48 MB of configuration space) and many
+  // medium ones (the trajectory's): served from the heap and kept there when freed, instead of
+  // fresh mmap()ed pages for each, whose page faults cost more than the planning on a virtual
+  // machine (docs/performance.md).
+  ::mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
+  ::mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   const auto t_start = Clock::now();
   std::ostringstream diag;
   char buf[512];
@@ -238,8 +245,7 @@ int main(int argc, char** argv) {
   if (!result.ok) return fail(waypoints_path + ": " + result.error);
 
   c0 = cpuMs();
-  std::ostringstream csv;
-  trajectory::writeCsv(csv, result.trajectory);
+  const std::string csv = trajectory::csvText(result.trajectory);
   csv_cpu = cpuMs() - c0;
 
   if (!render_path.empty()) {
@@ -271,13 +277,12 @@ int main(int argc, char** argv) {
   c0 = cpuMs();
   if (!output_path.empty()) {
     try {
-      io::writeFileAtomic(output_path, csv.str());
+      io::writeFileAtomic(output_path, csv);
     } catch (const io::FileError& e) {
       return fail(std::string("cannot write the trajectory: ") + e.what());
     }
   } else {
-    const std::string text = csv.str();
-    const int err = io::writeAll(STDOUT_FILENO, text.data(), text.size());
+    const int err = io::writeAll(STDOUT_FILENO, csv.data(), csv.size());
     if (err != 0)
       return fail(std::string("cannot write the trajectory to stdout: ") + std::strerror(err));
   }
@@ -310,7 +315,10 @@ int main(int argc, char** argv) {
     double max_omega = 0.0;
     double max_v = 0.0;
     for (const trajectory::Sample& s : result.trajectory) {
-      min_clear = std::min(min_clear, cspace->clearanceAt({s.x, s.y}));
+      // Exact only where it could be a new minimum (a clearance costs its size in cells).
+      if (!cspace->hasClearance({s.x, s.y}, min_clear)) {
+        min_clear = std::min(min_clear, cspace->clearanceAt({s.x, s.y}));
+      }
       max_omega = std::max(max_omega, std::abs(s.omega));
       max_v = std::max(max_v, s.v);
     }
