@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -144,6 +145,7 @@ int main(int argc, char** argv) {
   if (seed >= 0) overrides.push_back("sim.seed=" + std::to_string(seed));
 
   p3dx::daemon::DaemonConfig config;
+  const auto t_config = std::chrono::steady_clock::now();
   try {
     config = p3dx::daemon::loadConfig(config_path, overrides);
   } catch (const p3dx::daemon::ConfigError& e) {
@@ -154,6 +156,8 @@ int main(int argc, char** argv) {
     return kExitConfig;
   }
 
+  const double config_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_config).count();
   if (once && !config.hasMission()) {
     std::cerr << "p3dxd: --once: the config has no mission (waypoints or trajectory)\n";
     return kExitConfig;
@@ -177,6 +181,8 @@ int main(int argc, char** argv) {
   options.lines = &lines;
   options.record_path = record_path;
   options.stop = &stop;
+  p3dx::daemon::StartupTimes startup;
+  options.startup = &startup;
   spdlog::info("p3dxd: robot {}, map {}, {} {}, {}", config.robot.name, config.map,
                !config.hasMission()       ? "mission"
                : config.waypoints.empty() ? "trajectory"
@@ -200,6 +206,12 @@ int main(int argc, char** argv) {
     std::cerr << "p3dxd: " << e.what() << "\n";
     return kExitFailure;
   }
+  spdlog::info(
+      "p3dxd: start-up {:.1f} ms ({:.1f} ms CPU from the map on): configuration {:.1f}, map "
+      "{:.1f}, plan {:.1f}, world {:.1f}, localization {:.1f}, the rest {:.1f}",
+      1e3 * (config_s + startup.total_s), 1e3 * startup.total_cpu_s, 1e3 * config_s,
+      1e3 * startup.map_s, 1e3 * startup.plan_s, 1e3 * startup.world_s,
+      1e3 * startup.localization_s, 1e3 * startup.rest_s);
 
   lines.close();
   if (options.serve) {

@@ -1,6 +1,9 @@
 #include "p3dx/daemon/daemon.hpp"
 
+#include <time.h>
+
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -144,7 +147,24 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
         "a service waits for goals in real time: no --fast, and sim.realtime: true "
         "(run a configured mission with --once for simulated time)");
   }
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t_start = Clock::now();
+  Clock::time_point t_stage = t_start;
+  auto lap = [&t_stage] {
+    const Clock::time_point t = Clock::now();
+    const double s = std::chrono::duration<double>(t - t_stage).count();
+    t_stage = t;
+    return s;
+  };
+  StartupTimes startup;
+  auto threadCpu = [] {
+    timespec ts{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double cpu_start = threadCpu();
   const map::OccupancyGrid grid = wiring::loadMap(config);
+  startup.map_s = lap();
   std::optional<Mission> mission;
   if (config.hasMission()) {
     try {
@@ -157,6 +177,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
       return stopped;
     }
   }
+  startup.plan_s = lap();
   const geometry::Pose2 start = mission ? mission->initial_pose : *config.initial_pose;
   std::unique_ptr<map::ConfigSpace> cspace;
   if (serve) {
@@ -165,7 +186,9 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   }
   const std::unique_ptr<robot::Clock> clock = wiring::makeClock(manual);
   const wiring::RobotParts robot = wiring::makeRobot(config, grid, start, *clock, options.stop);
+  startup.world_s = lap();
   const auto loc = wiring::makeLocalization(config, grid, start, manual);
+  startup.localization_s = lap();
   // Per mission: its plan is what detours rejoin and replans continue.
   const std::unique_ptr<AvoidanceStep> avoidance =
       mission ? wiring::makeAvoidance(config, grid, *mission, manual) : nullptr;
@@ -279,6 +302,11 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     }
     listener = wiring::startCommandListener(config, commands, std::move(h));
   }
+
+  startup.rest_s = lap();
+  startup.total_s = std::chrono::duration<double>(t_stage - t_start).count();
+  startup.total_cpu_s = threadCpu() - cpu_start;
+  if (options.startup != nullptr) *options.startup = startup;
 
   // The control loop (or the service) on its own thread: it owns the robot until it returns.
   RunSummary summary;

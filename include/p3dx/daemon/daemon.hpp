@@ -43,6 +43,17 @@ class DaemonError : public std::runtime_error {
 };
 
 /// How to run, beyond the configuration.
+/// Where a run's start-up went (wall time, s), from the map to the loop's start.
+struct StartupTimes {
+  double map_s = 0.0;           ///< reading the map
+  double plan_s = 0.0;          ///< the mission: configuration space and planMission
+  double world_s = 0.0;         ///< the robot (the simulator's world)
+  double localization_s = 0.0;  ///< the localization (its likelihood field)
+  double rest_s = 0.0;          ///< avoidance, telemetry, command channel, the loop
+  double total_s = 0.0;         ///< all of the above
+  double total_cpu_s = 0.0;     ///< CPU time of the calling thread over all of the above
+};
+
 struct RunOptions {
   /// Simulated time (robot::ManualClock) instead of real time; only with driver: sim.
   bool fast = false;
@@ -62,6 +73,9 @@ struct RunOptions {
   bool serve = false;
   /// Progress and mission lines for a person (serve mode); not owned; null: none.
   LineSink* lines = nullptr;
+  /// Filled with the start-up's stage times before the loop starts; not owned; null: not
+  /// measured.
+  StartupTimes* startup = nullptr;
 };
 
 /// The mission's reference and its goal.
