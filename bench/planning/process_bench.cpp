@@ -102,6 +102,15 @@ std::vector<Eigen::Vector2d> farMission(const map::ConfigSpace& cs) {
   const int h = cs.grid().height();
   const auto& mask = cs.freeMask();
   const std::size_t n = mask.size();
+  // The 4-connected neighbours of cell u inside the map.
+  auto forEachNeighbour = [w, h](std::size_t u, auto&& fn) {
+    const int c = static_cast<int>(u % w);
+    const int r = static_cast<int>(u / w);
+    if (c + 1 < w) fn(u + 1);
+    if (c > 0) fn(u - 1);
+    if (r + 1 < h) fn(u + w);
+    if (r > 0) fn(u - w);
+  };
   std::vector<int> label(n, -1);
   int best_label = -1;
   std::size_t best_size = 0;
@@ -116,20 +125,12 @@ std::vector<Eigen::Vector2d> farMission(const map::ConfigSpace& cs) {
       const std::size_t u = q.front();
       q.pop_front();
       ++size;
-      const int c = static_cast<int>(u % w);
-      const int r = static_cast<int>(u / w);
-      const int dc[4] = {1, -1, 0, 0};
-      const int dr[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int vc = c + dc[k];
-        const int vr = r + dr[k];
-        if (vc < 0 || vr < 0 || vc >= w || vr >= h) continue;
-        const std::size_t v = static_cast<std::size_t>(vr) * w + vc;
+      forEachNeighbour(u, [&](std::size_t v) {
         if (mask[v] && label[v] < 0) {
           label[v] = next;
           q.push_back(v);
         }
-      }
+      });
     }
     if (size > best_size) {
       best_size = size;
@@ -148,20 +149,12 @@ std::vector<Eigen::Vector2d> farMission(const map::ConfigSpace& cs) {
     while (!q.empty()) {
       const std::size_t u = q.front();
       q.pop_front();
-      const int c = static_cast<int>(u % w);
-      const int r = static_cast<int>(u / w);
-      const int dc[4] = {1, -1, 0, 0};
-      const int dr[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int vc = c + dc[k];
-        const int vr = r + dr[k];
-        if (vc < 0 || vr < 0 || vc >= w || vr >= h) continue;
-        const std::size_t v = static_cast<std::size_t>(vr) * w + vc;
+      forEachNeighbour(u, [&](std::size_t v) {
         if (label[v] == best_label && d[v] < 0) {
           d[v] = d[u] + 1;
           q.push_back(v);
         }
-      }
+      });
     }
     std::size_t far = sources.front();
     for (std::size_t i = 0; i < n; ++i) {
