@@ -41,6 +41,7 @@ void decodeAll(const std::vector<std::uint8_t>& bytes) {
   roundTrip<p3dx::status_t>(bytes);
   roundTrip<p3dx::command_t>(bytes);
   roundTrip<p3dx::avoidance_t>(bytes);
+  roundTrip<p3dx::sim_truth_t>(bytes);
   p3dx::telemetry::DecodedMessage fields;
   if (p3dx::telemetry::decodeFields(bytes.data(), bytes.size(), fields)) {
     check(!fields.type.empty());
@@ -54,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   std::vector<std::uint8_t> bytes;
   bytes.reserve(size + 8);
-  switch (data[0] % 7) {
+  switch (data[0] % 8) {
     case 0:
       putFingerprint(p3dx::state_t::getHash(), bytes);
       break;
@@ -72,6 +73,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 5:
       putFingerprint(p3dx::avoidance_t::getHash(), bytes);
+      break;
+    case 6:
+      putFingerprint(p3dx::sim_truth_t::getHash(), bytes);
       break;
     default:
       break;  // the bytes as they came

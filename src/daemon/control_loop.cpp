@@ -52,6 +52,7 @@ class LoopRun {
         watchdog_(o.no_progress_timeout_s, start_s),
         status_(start_s, o.status_period_s),
         avoidance_schedule_(start_s, o.avoidance_period_s),
+        sim_truth_schedule_(start_s, o.sim_truth_period_s),
         figures_(o.convergence_e_y),
         odom_origin_(w.initial_pose),
         relocalization_(o.relocalize) {
@@ -238,6 +239,7 @@ class LoopRun {
     w_.telemetry->offer(
         makeState(wake, state_, odom_world_, pose_, t, estimate, out_, speed_scale_));
     w_.telemetry->offer(makeSonar(wake, state_, out_));
+    offerSimTruth(*w_.telemetry, w_.truth, wake, sim_truth_schedule_);
   }
 
   // The goal reached, or no progress for too long.
@@ -315,6 +317,7 @@ class LoopRun {
   ProgressWatchdog watchdog_;
   StatusSchedule status_;
   StatusSchedule avoidance_schedule_;
+  StatusSchedule sim_truth_schedule_;
   RunFigures figures_;
   RunSummary summary_;
   robot::RobotState state_;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "p3dx/daemon/avoidance_step.hpp"
+#include "p3dx/daemon/control_loop.hpp"
 #include "p3dx/localization/localization_runner.hpp"
 #include "p3dx/telemetry/log_file.hpp"
 
@@ -241,6 +242,14 @@ p3dx::avoidance_t makeAvoidance(double now_s, const AvoidanceStep& step) {
 
 std::int8_t avoidanceKey(const AvoidanceStep& step) {
   return static_cast<std::int8_t>(avoidanceMode(step.output()) * 3 + detourKind(step));
+}
+
+void offerSimTruth(telemetry::TelemetryWorker& telemetry, const GroundTruth* truth, double now_s,
+                   StatusSchedule& schedule) {
+  if (truth == nullptr || !schedule.due(now_s, 0)) return;
+  p3dx::sim_truth_t m;
+  if (truth->simTruth(now_s, m)) telemetry.offer(std::move(m));
+  schedule.sent(now_s, 0);
 }
 
 }  // namespace p3dx::daemon

@@ -338,6 +338,7 @@ ServiceResult Service::run(const Mission* first) {
   LoopStats stats(period);
   double deadline = clock.now();
   StatusSchedule status(deadline, loop_options_.status_period_s);
+  StatusSchedule sim_truth(deadline, loop_options_.sim_truth_period_s);
   std::future<Planned> planning;
   std::optional<p3dx::command_t> planning_cmd;
   std::optional<Mission> next;
@@ -397,6 +398,7 @@ ServiceResult Service::run(const Mission* first) {
                                       w_.truth != nullptr ? &truth : nullptr,
                                       w_.localization != nullptr ? &snapshot : nullptr, out, 1.0));
         w_.telemetry->offer(makeSonar(wake, state, out));
+        offerSimTruth(*w_.telemetry, w_.truth, wake, sim_truth);
       }
       // A plan finished: go, or say why not.
       if (planning.valid() &&

@@ -10,8 +10,10 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "p3dx/daemon/run_messages.hpp"
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/sim/simulator.hpp"
+#include "p3dx/sim/world.hpp"
 #include "p3dx/telemetry/lcm_publisher.hpp"
 #include "p3dx/telemetry/log_file.hpp"
 #include "p3dx/telemetry/robot_channels.hpp"
@@ -32,6 +34,35 @@ class SimGroundTruth final : public GroundTruth {
     return static_cast<std::uint64_t>(sim_.collisionsMoving());
   }
   double minClearance() const override { return sim_.minClearance(); }
+  bool simTruth(double now_s, p3dx::sim_truth_t& out) const override {
+    const sim::World* w = sim_.world();
+    if (w == nullptr) return false;
+    out = {};
+    out.utime = toUtime(now_s);
+    const std::vector<sim::PersonState>& crowd = w->peopleState();
+    for (std::size_t i = 0; i < crowd.size() && i < w->people().size(); ++i) {
+      if (!crowd[i].present) continue;
+      out.person_x.push_back(crowd[i].position.x());
+      out.person_y.push_back(crowd[i].position.y());
+      out.person_radius.push_back(w->people()[i].radius);
+    }
+    for (const sim::BoxObstacle& b : w->boxes()) {
+      out.box_x.push_back(b.pose.x);
+      out.box_y.push_back(b.pose.y);
+      out.box_yaw.push_back(b.pose.theta);
+      out.box_length.push_back(b.length);
+      out.box_width.push_back(b.width);
+    }
+    for (const sim::DiscObstacle& d : w->discs()) {
+      out.disc_x.push_back(d.center.x());
+      out.disc_y.push_back(d.center.y());
+      out.disc_radius.push_back(d.radius);
+    }
+    out.n_people = static_cast<std::int32_t>(out.person_x.size());
+    out.n_boxes = static_cast<std::int32_t>(out.box_x.size());
+    out.n_discs = static_cast<std::int32_t>(out.disc_x.size());
+    return true;
+  }
 
  private:
   const sim::Simulator& sim_;

@@ -47,7 +47,8 @@ bool p3dxMessage(const void* data, std::size_t size) {
   const std::int64_t fp = fingerprintOf(data, size);
   return fp == p3dx::state_t::getHash() || fp == p3dx::sonar_t::getHash() ||
          fp == p3dx::plan_t::getHash() || fp == p3dx::status_t::getHash() ||
-         fp == p3dx::reply_t::getHash() || fp == p3dx::avoidance_t::getHash();
+         fp == p3dx::reply_t::getHash() || fp == p3dx::avoidance_t::getHash() ||
+         fp == p3dx::sim_truth_t::getHash();
 }
 
 }  // namespace

@@ -193,6 +193,24 @@ void fieldsOf(const p3dx::avoidance_t& m, Fields& f) {
   f.vec("detour_y", m.detour_y);
 }
 
+void fieldsOf(const p3dx::sim_truth_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.integer("n_people", m.n_people);
+  f.vec("person_x", m.person_x);
+  f.vec("person_y", m.person_y);
+  f.vec("person_radius", m.person_radius);
+  f.integer("n_boxes", m.n_boxes);
+  f.vec("box_x", m.box_x);
+  f.vec("box_y", m.box_y);
+  f.vec("box_yaw", m.box_yaw);
+  f.vec("box_length", m.box_length);
+  f.vec("box_width", m.box_width);
+  f.integer("n_discs", m.n_discs);
+  f.vec("disc_x", m.disc_x);
+  f.vec("disc_y", m.disc_y);
+  f.vec("disc_radius", m.disc_radius);
+}
+
 template <class Msg>
 bool decodeAs(const void* data, std::size_t size, DecodedMessage& out) {
   Msg msg{};
@@ -217,6 +235,7 @@ const char* p3dxTypeName(const void* data, std::size_t size) noexcept {
   if (fp == p3dx::command_t::getHash()) return "p3dx.command_t";
   if (fp == p3dx::reply_t::getHash()) return "p3dx.reply_t";
   if (fp == p3dx::avoidance_t::getHash()) return "p3dx.avoidance_t";
+  if (fp == p3dx::sim_truth_t::getHash()) return "p3dx.sim_truth_t";
   return nullptr;
 }
 
@@ -230,6 +249,7 @@ bool decodeFields(const void* data, std::size_t size, DecodedMessage& out) {
   if (fp == p3dx::command_t::getHash()) return decodeAs<p3dx::command_t>(data, size, out);
   if (fp == p3dx::reply_t::getHash()) return decodeAs<p3dx::reply_t>(data, size, out);
   if (fp == p3dx::avoidance_t::getHash()) return decodeAs<p3dx::avoidance_t>(data, size, out);
+  if (fp == p3dx::sim_truth_t::getHash()) return decodeAs<p3dx::sim_truth_t>(data, size, out);
   return false;
 }
 

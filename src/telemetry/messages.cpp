@@ -19,7 +19,8 @@ const char* defaultChannel(const Message& message) noexcept {
                                [](const p3dx::plan_t&) { return kPlanChannel; },
                                [](const p3dx::status_t&) { return kStatusChannel; },
                                [](const p3dx::reply_t&) { return kReplyChannel; },
-                               [](const p3dx::avoidance_t&) { return kAvoidanceChannel; }},
+                               [](const p3dx::avoidance_t&) { return kAvoidanceChannel; },
+                               [](const p3dx::sim_truth_t&) { return kSimTruthChannel; }},
                     message);
 }
 
@@ -171,6 +172,18 @@ bool plausibleLengths(const p3dx::avoidance_t& /*tag*/, const void* data,
   c.count(4, n_returns).arrays(n_returns, sizeof(double), 2);
   c.skip(8).count(4, n_cells).arrays(n_cells, 2 * sizeof(double) + 1);
   c.skip(1).count(4, n_detour).arrays(n_detour, sizeof(double), 2);
+  return c.ok();
+}
+
+bool plausibleLengths(const p3dx::sim_truth_t& /*tag*/, const void* data,
+                      std::size_t size) noexcept {
+  // lcmtypes/sim_truth_t.lcm: utime; the people (three double arrays), the boxes (five), the
+  // discs (three).
+  std::int64_t n_people = 0, n_boxes = 0, n_discs = 0;
+  Cursor c(data, size);
+  c.skip(8).count(4, n_people).arrays(n_people, sizeof(double), 3);
+  c.count(4, n_boxes).arrays(n_boxes, sizeof(double), 5);
+  c.count(4, n_discs).arrays(n_discs, sizeof(double), 3);
   return c.ok();
 }
 

@@ -33,6 +33,7 @@ Channels robotChannels(const std::string& name) {
   c.status = robotChannel(name, "STATUS");
   c.reply = robotChannel(name, "REPLY");
   c.avoidance = robotChannel(name, "AVOIDANCE");
+  c.sim_truth = robotChannel(name, "SIM_TRUTH");
   return c;
 }
 

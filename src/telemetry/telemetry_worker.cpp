@@ -97,8 +97,10 @@ const std::string& TelemetryWorker::channelOf(const Message& message) const noex
       return channels_.status;
     case 4:
       return channels_.reply;
-    default:
+    case 5:
       return channels_.avoidance;
+    default:
+      return channels_.sim_truth;
   }
 }
 

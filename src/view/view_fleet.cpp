@@ -31,7 +31,9 @@ std::string ViewFleet::channelRegex() const {
     prefix.pop_back();
     names += (names.empty() ? "" : "|") + prefix;
   }
-  return "(" + names + ")_(STATE|SONAR|PLAN|STATUS|REPLY)";
+  // Every model's regex is NAME_(KINDS): the kinds are the same for all.
+  const std::string one = models_.front()->channelRegex();
+  return "(" + names + ")_" + one.substr(one.find('('));
 }
 
 bool ViewFleet::ingest(const std::string& channel, const void* data, std::size_t size) {

@@ -1,6 +1,9 @@
 #include "p3dx/view/view_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +14,9 @@ namespace p3dx::view {
 namespace {
 
 using nlohmann::json;
+
+// The kinds of a robot's channels the page draws.
+constexpr const char* kKinds = "STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH";
 
 // Millimetres and milliradians are all the page can show; rounding keeps frames short
 // (nlohmann prints the shortest decimal that round-trips).
@@ -69,6 +75,68 @@ json replyJson(const std::string& robot, const p3dx::reply_t& r) {
           {"reason", r.reason}};
 }
 
+// The avoidance step's codes as the page names them (lcmtypes/avoidance_t.lcm).
+const char* avoidanceModeName(std::int8_t mode) {
+  static const char* const kNames[] = {"clear",    "waiting", "replan due", "backing off",
+                                       "planning", "blocked", "bump fault"};
+  return mode >= 0 && mode < 7 ? kNames[mode] : "unknown";
+}
+
+// Columns of equal length as one flat array, row after row: [x0, y0, x1, y1, ...] (the
+// shortest column bounds the rows).
+json columnsJson(std::initializer_list<const std::vector<double>*> columns) {
+  json a = json::array();
+  std::size_t n = SIZE_MAX;
+  for (const auto* c : columns) n = std::min(n, c->size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto* c : columns) a.push_back(r3((*c)[i]));
+  }
+  return a;
+}
+
+json xyJson(const std::vector<double>& x, const std::vector<double>& y) {
+  return columnsJson({&x, &y});
+}
+
+json avoidanceJson(const std::string& robot, const p3dx::avoidance_t& a) {
+  static const char* const kZones[] = {"free", "slow", "stop"};
+  static const char* const kDetours[] = {"none", "round", "aside"};
+  json statics = json::array();
+  for (std::int8_t c : a.cell_static) statics.push_back(c != 0 ? 1 : 0);
+  return {{"type", "avoidance"},
+          {"robot", robot},
+          {"mode", avoidanceModeName(a.mode)},
+          {"held_s", r3(a.held_s)},
+          {"pose", pose(a.pose_x, a.pose_y, a.pose_theta)},
+          {"footprint", {r3(a.footprint_front), r3(a.footprint_rear), r3(a.footprint_width)}},
+          {"side_margin", r3(a.side_margin)},
+          {"stop_distance", r3(a.stop_distance)},
+          {"v_in", r3(a.v_in)},
+          {"omega_in", r3(a.omega_in)},
+          {"zone", a.zone >= 0 && a.zone < 3 ? kZones[a.zone] : "unknown"},
+          {"travel_to_contact", r3(a.travel_to_contact)},
+          {"wait_s", r3(a.wait_s)},
+          {"replans", a.replans},
+          {"detours", a.detours},
+          {"bumps", a.bumps},
+          {"returns", xyJson(a.return_x, a.return_y)},
+          {"cell_size", r3(a.cell_size)},
+          {"cells", xyJson(a.cell_x, a.cell_y)},
+          {"static", statics},
+          {"detour", a.detour >= 0 && a.detour < 3 ? kDetours[a.detour] : "unknown"},
+          {"detour_xy", xyJson(a.detour_x, a.detour_y)}};
+}
+
+// SIMULATION TRUTH: people [x, y, radius, ...], boxes [x, y, yaw, length, width, ...], discs
+// [x, y, radius, ...] (flat: a few numbers each, many times a second).
+json simJson(const std::string& robot, const p3dx::sim_truth_t& m) {
+  return {{"type", "sim"},
+          {"robot", robot},
+          {"people", columnsJson({&m.person_x, &m.person_y, &m.person_radius})},
+          {"boxes", columnsJson({&m.box_x, &m.box_y, &m.box_yaw, &m.box_length, &m.box_width})},
+          {"discs", columnsJson({&m.disc_x, &m.disc_y, &m.disc_radius})}};
+}
+
 template <class Msg>
 bool decodeInto(const void* data, std::size_t size, std::optional<Msg>& slot) {
   Msg m{};
@@ -85,7 +153,9 @@ ViewModel::ViewModel(const std::string& robot, ViewModelOptions options)
       state_throttle_(intervalUs(options.max_state_hz, "max_state_hz")),
       status_throttle_(intervalUs(options.max_status_hz, "max_status_hz")),
       plan_throttle_(intervalUs(options.max_plan_hz, "max_plan_hz")),
-      reply_throttle_(intervalUs(options.max_status_hz, "max_status_hz")) {
+      reply_throttle_(intervalUs(options.max_status_hz, "max_status_hz")),
+      avoidance_throttle_(intervalUs(options.max_avoidance_hz, "max_avoidance_hz")),
+      sim_throttle_(intervalUs(options.max_sim_hz, "max_sim_hz")) {
   if (const std::string why = telemetry::robotNameError(robot); !why.empty()) {
     throw std::invalid_argument("view: robot '" + robot + "': " + why);
   }
@@ -94,7 +164,7 @@ ViewModel::ViewModel(const std::string& robot, ViewModelOptions options)
 }
 
 std::string ViewModel::channelRegex() const {
-  return prefix_ + "(STATE|SONAR|PLAN|STATUS|REPLY)";
+  return prefix_ + "(" + kKinds + ")";
 }
 
 void ViewModel::reset() {
@@ -104,7 +174,9 @@ void ViewModel::reset() {
   plan_.reset();
   status_.reset();
   reply_.reset();
-  state_new_ = plan_new_ = status_new_ = reply_new_ = false;
+  avoidance_.reset();
+  sim_.reset();
+  state_new_ = plan_new_ = status_new_ = reply_new_ = avoidance_new_ = sim_new_ = false;
   has_first_utime_ = false;
   for (Trace* t : {&odom_, &pose_, &truth_}) {
     t->xy.clear();
@@ -162,6 +234,12 @@ bool ViewModel::ingest(const std::string& channel, const void* data, std::size_t
   } else if (kind == "REPLY") {
     ok = decodeInto(data, size, reply_);
     reply_new_ = reply_new_ || ok;
+  } else if (kind == "AVOIDANCE") {
+    ok = decodeInto(data, size, avoidance_);
+    avoidance_new_ = avoidance_new_ || ok;
+  } else if (kind == "SIM_TRUTH") {
+    ok = decodeInto(data, size, sim_);
+    sim_new_ = sim_new_ || ok;
   } else {
     return false;
   }
@@ -228,6 +306,14 @@ std::vector<std::string> ViewModel::due(std::int64_t now_us) {
     out.push_back(replyJson(robot_, *reply_).dump());
     reply_new_ = false;
   }
+  if (avoidance_new_ && avoidance_ && avoidance_throttle_.allow(now_us)) {
+    out.push_back(avoidanceJson(robot_, *avoidance_).dump());
+    avoidance_new_ = false;
+  }
+  if (sim_new_ && sim_ && sim_throttle_.allow(now_us)) {
+    out.push_back(simJson(robot_, *sim_).dump());
+    sim_new_ = false;
+  }
   if (state_new_ && state_throttle_.allow(now_us)) {
     out.push_back(stateJson());
     state_new_ = false;
@@ -258,6 +344,8 @@ std::vector<std::string> ViewModel::snapshot() const {
   std::vector<std::string> out;
   if (plan_) out.push_back(planJson(robot_, *plan_).dump());
   if (status_) out.push_back(statusJson(robot_, *status_).dump());
+  if (avoidance_) out.push_back(avoidanceJson(robot_, *avoidance_).dump());
+  if (sim_) out.push_back(simJson(robot_, *sim_).dump());
   out.push_back(traceJson());
   if (state_ || sonar_) out.push_back(stateJson());
   return out;

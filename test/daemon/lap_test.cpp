@@ -70,6 +70,39 @@ TEST(Lap, PersonCrossingTheWayIsNotHit) {
   EXPECT_GT(runLab(blind).collisions, 0u) << "the person does not cross the robot's way";
 }
 
+// SIMULATION TRUTH on P3DX_SIM_TRUTH, for viewers: the simulator's people where they are (the
+// one crossing the corridor stands at its start, then at its end) and its boxes as configured,
+// 5 times a second.
+TEST(Lap, SimulationTruthHasThePeopleWhereTheyAreAndTheBoxes) {
+  telemetry::MemoryPublisher publisher;
+  const RunSummary s =
+      runLab({"sim.odometry_error=nominal", "localization.mode=odometry",
+              "sim.people=[{from: [16.0, 4.7], to: [16.0, 6.3], speed: 0.5, start_delay: 31, "
+              "back_and_forth: false, behavior: blind}]",
+              "sim.obstacles=[{at: [25.0, 19.9], length: 1.5, width: 0.5, yaw: 0.1}]",
+              "telemetry.queue_size=100000"},
+             &publisher);
+  EXPECT_TRUE(s.goal_reached) << toHuman(s);
+  const auto truth = publisher.decoded<p3dx::sim_truth_t>(telemetry::kSimTruthChannel);
+  EXPECT_NEAR(static_cast<double>(truth.size()), 5.0 * s.duration_s, 3.0);
+  ASSERT_FALSE(truth.empty());
+  for (const p3dx::sim_truth_t& t : truth) {
+    ASSERT_EQ(t.n_boxes, 1);
+    EXPECT_EQ(t.box_x[0], 25.0);
+    EXPECT_EQ(t.box_y[0], 19.9);
+    EXPECT_EQ(t.box_yaw[0], 0.1);
+    EXPECT_EQ(t.box_length[0], 1.5);
+    EXPECT_EQ(t.box_width[0], 0.5);
+    EXPECT_EQ(t.n_discs, 0);
+    ASSERT_EQ(t.n_people, 1);
+    EXPECT_EQ(t.person_radius[0], 0.25);
+    EXPECT_NEAR(t.person_x[0], 16.0, 1e-9);
+  }
+  EXPECT_NEAR(truth.front().person_y[0], 4.7, 1e-9);
+  EXPECT_NEAR(truth.back().person_y[0], 6.3, 1e-9);
+  EXPECT_LT(truth.front().utime, truth.back().utime);
+}
+
 // The north corridor closed by a box: the robot stops short of it, waits, replans the rest of
 // the mission from where it is (the floor's other way round), publishes the new plan on
 // P3DX_PLAN and reaches the lab without touching anything.

@@ -262,6 +262,49 @@ TEST(Messages, AvoidanceRoundTripsWithItsArrays) {
   EXPECT_EQ(fields.type, "p3dx.avoidance_t");
 }
 
+TEST(Messages, SimTruthRoundTripsAndRefusesImplausibleCounts) {
+  p3dx::sim_truth_t in{};
+  in.utime = 77;
+  in.n_people = 2;
+  in.person_x = {1.0, 2.0};
+  in.person_y = {3.0, 4.0};
+  in.person_radius = {0.25, 0.3};
+  in.n_boxes = 1;
+  in.box_x = {5.0};
+  in.box_y = {6.0};
+  in.box_yaw = {0.5};
+  in.box_length = {1.2};
+  in.box_width = {0.6};
+  in.n_discs = 1;
+  in.disc_x = {7.0};
+  in.disc_y = {8.0};
+  in.disc_radius = {0.2};
+  const std::vector<std::uint8_t> good = encode(in);
+  p3dx::sim_truth_t out{};
+  ASSERT_TRUE(decode(good, out));
+  EXPECT_EQ(out.person_y, in.person_y);
+  EXPECT_EQ(out.person_radius, in.person_radius);
+  EXPECT_EQ(out.box_yaw, in.box_yaw);
+  EXPECT_EQ(out.box_width, in.box_width);
+  EXPECT_EQ(out.disc_radius, in.disc_radius);
+  const std::size_t n_people_at = 8 + 8;
+  const std::size_t n_boxes_at = n_people_at + 4 + 2 * 3 * 8;
+  const std::size_t n_discs_at = n_boxes_at + 4 + 1 * 5 * 8;
+  for (const std::size_t at : {n_people_at, n_boxes_at, n_discs_at}) {
+    for (const std::int32_t n : {-1, 1000, INT32_MAX}) {
+      std::vector<std::uint8_t> bad = good;
+      const auto u = static_cast<std::uint32_t>(n);
+      for (int k = 0; k < 4; ++k) bad[at + k] = static_cast<std::uint8_t>(u >> (24 - 8 * k));
+      p3dx::sim_truth_t ignored{};
+      EXPECT_FALSE(decode(bad, ignored)) << "count at " << at << " = " << n;
+    }
+  }
+  DecodedMessage fields;
+  ASSERT_TRUE(decodeFields(good.data(), good.size(), fields));
+  EXPECT_EQ(fields.type, "p3dx.sim_truth_t");
+  EXPECT_STREQ(defaultChannel(Message(in)), "P3DX_SIM_TRUTH");
+}
+
 TEST(Messages, DecodeRejectsAnotherTypeAndTruncatedBytes) {
   const std::vector<std::uint8_t> bytes = encode(makeState());
   p3dx::sonar_t sonar{};

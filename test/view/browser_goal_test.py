@@ -30,6 +30,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cdp  # noqa: E402
 
 SKIP = 77
+# A person standing and a box in the north corridor, out of every robot's way: the page draws
+# them from P3DX_SIM_TRUTH.
+SIM_PEOPLE = "sim.people=[{from: [20.0, 19.5], to: [20.0, 19.5], speed: 0}]"
+SIM_OBSTACLES = "sim.obstacles=[{at: [25.0, 19.9], length: 1.5, width: 0.5}]"
+
 # Each robot: name, initial pose (None: config/service.yaml's, in the lab facing its door), and
 # the goal 1.5 m ahead of it that the test clicks when it is the robot commanded.
 ROBOTS = {
@@ -75,6 +80,7 @@ def main():
                     "--set", "robot.name=" + name]
             if pose:
                 args += ["--set", "initial_pose=" + pose]
+            args += ["--set", SIM_PEOPLE, "--set", SIM_OBSTACLES]
             daemons[name] = subprocess.Popen(args, stdout=logs[name], stderr=subprocess.STDOUT)
             procs.append(daemons[name])
         daemon_log = logs[target]
@@ -111,6 +117,11 @@ def main():
                              "&& S.robots[n].status.mode === 'idle')" % json.dumps(names),
                              60, "the page shows the idle daemons with commands enabled")
             print("ok: the page shows %s idle, commands enabled" % ", ".join(names))
+            sim = browser.wait_for("S.robots[%s].sim" % json.dumps(target), 10,
+                                   "the simulation truth on the page")
+            if sim["people"][:2] != [20.0, 19.5] or sim["boxes"] != [25.0, 19.9, 0, 1.5, 0.5]:
+                raise cdp.CdpError("the simulation truth on the page is %r" % (sim,))
+            print("ok: the page has the simulator's person and box")
             prefix = ""
             if len(robots) > 1:
                 prefix = target + " "
@@ -168,6 +179,10 @@ def main():
             heading = math.atan2(math.sin(pose[2]), math.cos(pose[2]))
             print("ok: the page's robot at the goal (%.2f, %.2f, %.2f rad)"
                   % (pose[0], pose[1], heading))
+            avoid = browser.wait_for("S.robots[%s].avoidance && "
+                                     "document.getElementById('avoid').textContent" % json.dumps(target),
+                                     5, "the avoidance step's state on the page")
+            print("ok: the panel shows the avoidance step: " + avoid)
             for name, _, _ in robots[:-1]:  # the others did not move
                 logs[name].seek(0)
                 if re.search(r"mission \d+:", logs[name].read()):

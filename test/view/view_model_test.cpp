@@ -110,7 +110,7 @@ TEST(ViewModel, PlanAtMost2HzAndStatusPassesWhenNew) {
 
 TEST(ViewModel, OtherRobotsAndBadBytesIgnored) {
   ViewModel m("alpha");
-  EXPECT_EQ(m.channelRegex(), "ALPHA_(STATE|SONAR|PLAN|STATUS|REPLY)");
+  EXPECT_EQ(m.channelRegex(), "ALPHA_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH)");
   EXPECT_FALSE(feed(m, "P3DX_STATE", state(1, 5.0)));
   EXPECT_FALSE(feed(m, "ALPHA_COMMAND", state(1, 5.0)));
   const char junk[3] = {1, 2, 3};
@@ -157,7 +157,7 @@ TEST(ViewModel, SnapshotHasHelloMapPlanTraceAndState) {
 // robot, a new page gets one hello and then each robot's frames.
 TEST(ViewFleet, RoutesEachRobotsChannelsAndTagsItsFrames) {
   ViewFleet f({"alpha", "bravo"});
-  EXPECT_EQ(f.channelRegex(), "(ALPHA|BRAVO)_(STATE|SONAR|PLAN|STATUS|REPLY)");
+  EXPECT_EQ(f.channelRegex(), "(ALPHA|BRAVO)_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH)");
   EXPECT_TRUE(f.has("bravo"));
   EXPECT_FALSE(f.has("p3dx"));
   EXPECT_TRUE(feed(f, "ALPHA_STATE", state(1, 1.0)));
@@ -189,10 +189,76 @@ TEST(ViewFleet, RoutesEachRobotsChannelsAndTagsItsFrames) {
   f.reset();
   EXPECT_EQ(f.snapshot(h).size(), 3u);  // hello and two empty traces
 
-  EXPECT_EQ(ViewFleet({"p3dx"}).channelRegex(), "P3DX_(STATE|SONAR|PLAN|STATUS|REPLY)");
+  EXPECT_EQ(ViewFleet({"p3dx"}).channelRegex(),
+            "P3DX_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH)");
   EXPECT_THROW(ViewFleet({}), std::invalid_argument);
   EXPECT_THROW(ViewFleet({"alpha", "alpha"}), std::invalid_argument);
   EXPECT_THROW(ViewFleet({"alpha", "Bad Name"}), std::invalid_argument);
+}
+
+// The avoidance step's layer, stop zone and detour, and the simulator's people and boxes, go to
+// the page (named, flat arrays), at most 5 and 10 times a second, and in a new page's snapshot.
+TEST(ViewModel, AvoidanceAndSimulationTruthFrames) {
+  ViewModel m("p3dx");
+  p3dx::avoidance_t a{};
+  a.mode = p3dx::avoidance_t::MODE_WAITING;
+  a.zone = p3dx::avoidance_t::ZONE_STOP;
+  a.detour = p3dx::avoidance_t::DETOUR_ROUND;
+  a.held_s = 2.5;
+  a.n_returns = 1;
+  a.return_x = {1.0};
+  a.return_y = {2.0};
+  a.cell_size = 0.1;
+  a.n_cells = 2;
+  a.cell_x = {3.05, 3.15};
+  a.cell_y = {4.05, 4.05};
+  a.cell_static = {1, 0};
+  a.n_detour = 2;
+  a.detour_x = {5.0, 6.0};
+  a.detour_y = {7.0, 8.0};
+  p3dx::sim_truth_t t{};
+  t.n_people = 1;
+  t.person_x = {10.0};
+  t.person_y = {11.0};
+  t.person_radius = {0.25};
+  t.n_boxes = 1;
+  t.box_x = {20.0};
+  t.box_y = {19.5};
+  t.box_yaw = {0.5};
+  t.box_length = {0.4};
+  t.box_width = {1.9};
+  t.n_discs = 0;
+  int avoidance_frames = 0, sim_frames = 0;
+  for (int i = 0; i < 100; ++i) {  // 1 s at 100 Hz
+    ASSERT_TRUE(feed(m, "P3DX_AVOIDANCE", a));
+    ASSERT_TRUE(feed(m, "P3DX_SIM_TRUTH", t));
+    const std::vector<std::string> f = m.due(i * 10000);
+    for (const json& j : typed(f, "avoidance")) {
+      ++avoidance_frames;
+      EXPECT_EQ(j["robot"], "p3dx");
+      EXPECT_EQ(j["mode"], "waiting");
+      EXPECT_EQ(j["zone"], "stop");
+      EXPECT_EQ(j["detour"], "round");
+      EXPECT_EQ(j["held_s"], 2.5);
+      EXPECT_EQ(j["returns"], json::array({1.0, 2.0}));
+      EXPECT_EQ(j["cells"], json::array({3.05, 4.05, 3.15, 4.05}));
+      EXPECT_EQ(j["static"], json::array({1, 0}));
+      EXPECT_EQ(j["detour_xy"], json::array({5.0, 7.0, 6.0, 8.0}));
+    }
+    for (const json& j : typed(f, "sim")) {
+      ++sim_frames;
+      EXPECT_EQ(j["people"], json::array({10.0, 11.0, 0.25}));
+      EXPECT_EQ(j["boxes"], json::array({20.0, 19.5, 0.5, 0.4, 1.9}));
+      EXPECT_EQ(j["discs"], json::array());
+    }
+  }
+  EXPECT_EQ(avoidance_frames, 5);
+  EXPECT_EQ(sim_frames, 10);
+  const std::vector<std::string> snap = m.snapshot();
+  EXPECT_EQ(typed(snap, "avoidance").size(), 1u);
+  EXPECT_EQ(typed(snap, "sim").size(), 1u);
+  m.reset();
+  EXPECT_TRUE(typed(m.snapshot(), "sim").empty());
 }
 
 std::string writeLog(const std::string& name) {

@@ -50,6 +50,10 @@ class GroundTruth {
   virtual std::uint64_t collisionsMoving() const = 0;
   /// Smallest footprint clearance seen so far, m.
   virtual double minClearance() const = 0;
+  /// SIMULATION TRUTH for viewers: where the people are now and the obstacles not in the map,
+  /// stamped @p now_s; false when there is no such world. Allocates (the arrays): built at a
+  /// low rate (LoopOptions::sim_truth_period_s), never read back by the daemon.
+  virtual bool simTruth(double /*now_s*/, p3dx::sim_truth_t& /*out*/) const { return false; }
 };
 
 /// A new belief "the robot is here now" (the service's set_pose), applied between cycles.
@@ -115,6 +119,8 @@ struct LoopOptions {
   double status_period_s = 1.0;         ///< P3DX_STATUS period (and on every mode change)
   /// P3DX_AVOIDANCE period (and when the avoidance step's mode or detour changes)
   double avoidance_period_s = 0.5;
+  /// P3DX_SIM_TRUTH period, with a GroundTruth (the simulator's people and obstacles)
+  double sim_truth_period_s = 0.2;
   double convergence_e_y = 0.05;   ///< m: cross-track figures count after |e_y| first drops below
   double max_duration_s = 3600.0;  ///< hard cap on a run (loop clock)
   /// Factors on the command while the localization is uncertain or lost (it slows down rather

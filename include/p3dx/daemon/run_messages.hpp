@@ -14,6 +14,7 @@
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/robot_interface.hpp"
 #include "p3dx/telemetry/messages.hpp"
+#include "p3dx/telemetry/telemetry_worker.hpp"
 #include "p3dx/trajectory/trajectory.hpp"
 
 namespace p3dx::localization {
@@ -91,5 +92,12 @@ class StatusSchedule {
   double period_s_;
   std::int8_t published_mode_ = -1;
 };
+
+class GroundTruth;
+
+/// Offers P3DX_SIM_TRUTH (GroundTruth::simTruth) to @p telemetry when @p schedule says it is
+/// due; nothing without a @p truth. Allocates when due: a low rate.
+void offerSimTruth(telemetry::TelemetryWorker& telemetry, const GroundTruth* truth, double now_s,
+                   StatusSchedule& schedule);
 
 }  // namespace p3dx::daemon

@@ -64,6 +64,9 @@ class Simulator final : public robot::RobotInterface {
   SimTruth truth() const;
   /// The physics core (nullptr before activate()).
   const SimRobot* robot() const { return robot_.get(); }
+  /// The world: map, obstacles, people (nullptr before activate(); activate() hands it to the
+  /// physics core).
+  const World* world() const { return robot_ ? &robot_->world() : nullptr; }
   /// Last error of configure()/activate(), empty when none.
   std::string lastError() const override { return error_; }
 

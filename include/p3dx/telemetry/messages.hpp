@@ -14,6 +14,7 @@
 #include "p3dx/command_t.hpp"    // generated from lcmtypes/command_t.lcm (received, not published)
 #include "p3dx/plan_t.hpp"       // generated at build time from lcmtypes/plan_t.lcm
 #include "p3dx/reply_t.hpp"      // generated from lcmtypes/reply_t.lcm
+#include "p3dx/sim_truth_t.hpp"  // generated from lcmtypes/sim_truth_t.lcm (simulation only)
 #include "p3dx/sonar_t.hpp"      // generated from lcmtypes/sonar_t.lcm
 #include "p3dx/state_t.hpp"      // generated from lcmtypes/state_t.lcm
 #include "p3dx/status_t.hpp"     // generated from lcmtypes/status_t.lcm
@@ -34,6 +35,9 @@ inline constexpr const char* kCommandChannel = "P3DX_COMMAND";
 inline constexpr const char* kReplyChannel = "P3DX_REPLY";
 /// Channel of p3dx::avoidance_t: the stop zone, the local layer and the detour (low rate).
 inline constexpr const char* kAvoidanceChannel = "P3DX_AVOIDANCE";
+/// Channel of p3dx::sim_truth_t: SIMULATION TRUTH, the simulator's people and obstacles
+/// (driver sim only; a real robot never publishes it).
+inline constexpr const char* kSimTruthChannel = "P3DX_SIM_TRUTH";
 // These are the channels of the robot named "p3dx" (the default); robot_channels.hpp names
 // those of any robot.
 
@@ -42,7 +46,7 @@ inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 /// Any telemetry message: the snapshot the control loop hands to the TelemetryWorker.
 using Message = std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t,
-                             p3dx::reply_t, p3dx::avoidance_t>;
+                             p3dx::reply_t, p3dx::avoidance_t, p3dx::sim_truth_t>;
 
 /// The default channel of the message held by @p message (kStateChannel for a state_t, ...).
 const char* defaultChannel(const Message& message) noexcept;
@@ -84,6 +88,9 @@ bool plausibleLengths(const p3dx::status_t& /*tag*/, const void* data, std::size
 bool plausibleLengths(const p3dx::reply_t& /*tag*/, const void* data, std::size_t size) noexcept;
 /// The same for the arrays of an avoidance_t.
 bool plausibleLengths(const p3dx::avoidance_t& /*tag*/, const void* data,
+                      std::size_t size) noexcept;
+/// The same for the arrays of a sim_truth_t.
+bool plausibleLengths(const p3dx::sim_truth_t& /*tag*/, const void* data,
                       std::size_t size) noexcept;
 template <class Msg>
 bool plausibleLengths(const Msg& /*tag*/, const void* /*data*/, std::size_t /*size*/) noexcept {

@@ -25,6 +25,7 @@ struct Channels {
   std::string status = kStatusChannel;        ///< for p3dx::status_t
   std::string reply = kReplyChannel;          ///< for p3dx::reply_t
   std::string avoidance = kAvoidanceChannel;  ///< for p3dx::avoidance_t
+  std::string sim_truth = kSimTruthChannel;   ///< for p3dx::sim_truth_t (simulation only)
 };
 
 /// Options of a TelemetryWorker.

@@ -47,6 +47,8 @@ struct ViewModelOptions {
   double max_state_hz = 20.0;           ///< state + sonar frames, at most this often
   double max_status_hz = 20.0;          ///< status and reply frames
   double max_plan_hz = 2.0;             ///< a plan can be hundreds of kB: at most this often
+  double max_avoidance_hz = 5.0;        ///< the avoidance step's layer, zone and detour
+  double max_sim_hz = 10.0;             ///< the simulator's people and obstacles
   std::size_t max_trace_points = 4000;  ///< per trace; when full, every other point is dropped
   double trace_spacing = 0.02;          ///< m: a trace point only when moved this far
 };
@@ -67,7 +69,7 @@ class ViewModel {
   /// for a bad robot name or non-positive rates.
   ViewModel(const std::string& robot, ViewModelOptions options = {});
 
-  /// The channels, as an LCM subscription regex: NAME_(STATE|SONAR|PLAN|STATUS|REPLY).
+  /// The channels, as an LCM subscription regex: NAME_(STATE|SONAR|PLAN|STATUS|REPLY|...).
   std::string channelRegex() const;
 
   /// Decodes one message (any channel; other robots' and undecodable ones are counted and
@@ -78,9 +80,9 @@ class ViewModel {
   /// was last sent and whose rate allows it now.
   std::vector<std::string> due(std::int64_t now_us);
 
-  /// Everything a newly connected page needs of this robot, in order: plan, status, trace,
-  /// state (each kind only once received; the trace always). Every frame of the model names
-  /// its robot (`"robot"`).
+  /// Everything a newly connected page needs of this robot, in order: plan, status,
+  /// avoidance, sim, trace, state (each kind only once received; the trace always). Every frame of
+  /// the model names its robot (`"robot"`).
   std::vector<std::string> snapshot() const;
 
   /// The robot's name.
@@ -110,8 +112,12 @@ class ViewModel {
   std::optional<p3dx::plan_t> plan_;
   std::optional<p3dx::status_t> status_;
   std::optional<p3dx::reply_t> reply_;
-  bool state_new_ = false, plan_new_ = false, status_new_ = false, reply_new_ = false;
-  Throttle state_throttle_, status_throttle_, plan_throttle_, reply_throttle_;
+  std::optional<p3dx::avoidance_t> avoidance_;
+  std::optional<p3dx::sim_truth_t> sim_;
+  bool state_new_ = false, plan_new_ = false, status_new_ = false, reply_new_ = false,
+       avoidance_new_ = false, sim_new_ = false;
+  Throttle state_throttle_, status_throttle_, plan_throttle_, reply_throttle_, avoidance_throttle_,
+      sim_throttle_;
   Trace odom_, pose_, truth_;
   bool has_first_utime_ = false;  // the first state's utime since reset(): "elapsed"
   std::int64_t first_utime_ = 0;
