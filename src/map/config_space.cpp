@@ -18,28 +18,56 @@ double clearanceOf(long long d2, double res) {
   return std::max(0.0, (static_cast<double>(d) - 0.5) * res);
 }
 
-// One row of the top-down sweep: rows to the nearest non-free cell above, this one included.
-// Separate (restrict) pointers, so that the compiler vectorizes it.
-void sweepDown(const CellState* __restrict cells, const std::uint16_t* __restrict up,
-               std::uint16_t* __restrict out, int w) {
+// One row of the top-down sweep: rows to the nearest non-free cell above, this one included,
+// saturating at the type's largest value. Separate (restrict) pointers, so that the compiler
+// vectorizes it.
+template <typename T>
+void sweepDown(const CellState* __restrict cells, const T* __restrict up, T* __restrict out,
+               int w) {
   static_assert(static_cast<int>(CellState::kFree) == 0, "a free cell is the byte 0");
+  constexpr T kTop = std::numeric_limits<T>::max();
   const auto* raw = reinterpret_cast<const std::uint8_t*>(cells);
   for (int c = 0; c < w; ++c) {
     // All ones for a free cell, else zero: no branch in the loop.
-    const auto keep = static_cast<std::uint16_t>(raw[c] == 0 ? 0xffff : 0);
-    out[c] = static_cast<std::uint16_t>((up[c] + 1) & keep);
+    const auto keep = static_cast<T>(raw[c] == 0 ? kTop : 0);
+    out[c] = static_cast<T>((up[c] + (up[c] != kTop ? 1 : 0)) & keep);
   }
 }
 
 // One row of the bottom-up sweep: the nearer of this row's distance and the row below's + 1.
-void sweepUp(const std::uint16_t* __restrict down, std::uint16_t* __restrict out, int w) {
+template <typename T>
+void sweepUp(const T* __restrict down, T* __restrict out, int w) {
+  constexpr T kTop = std::numeric_limits<T>::max();
   for (int c = 0; c < w; ++c) {
-    out[c] = std::min<std::uint16_t>(out[c], static_cast<std::uint16_t>(down[c] + 1));
+    const auto below = static_cast<T>(down[c] + (down[c] != kTop ? 1 : 0));
+    out[c] = std::min(out[c], below);
+  }
+}
+
+// Column distances (Felzenszwalb and Huttenlocher 2012, first pass) into `column`: rows to the
+// nearest non-free cell of the same column, the rows above and below the map counting as
+// non-free, saturating at T's largest value. A sweep top down over whole rows, then one bottom
+// up that finishes each row and hands it to freeRow(r, row's distances) while it is in the cache.
+template <typename T, typename FreeRow>
+void columnDistances(const CellState* cells, int w, int h, T* column, FreeRow&& freeRow) {
+  for (int c = 0; c < w; ++c) column[c] = cells[c] == CellState::kFree ? 1 : 0;
+  for (int r = 1; r < h; ++r) {
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    sweepDown(cells + row, column + row - w, column + row, w);
+  }
+  T* last = column + static_cast<std::size_t>(h - 1) * w;
+  for (int c = 0; c < w; ++c) last[c] = std::min<T>(last[c], 1);
+  freeRow(h - 1, static_cast<const T*>(last));
+  for (int r = h - 2; r >= 0; --r) {
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    sweepUp(column + row + w, column + row, w);
+    freeRow(r, static_cast<const T*>(column + row));
   }
 }
 
 // A row's free cells: far enough (acc, the squared distance up to need) and free themselves.
-void freeCells(const std::int16_t* __restrict acc, const std::uint16_t* __restrict dy,
+template <typename T>
+void freeCells(const std::int16_t* __restrict acc, const T* __restrict dy,
                std::uint8_t* __restrict out, int w, std::int16_t need) {
   for (int x = 0; x < w; ++x) out[x] = static_cast<std::uint8_t>((acc[x] >= need) & (dy[x] != 0));
 }
@@ -53,7 +81,7 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
   }
   const int w = grid_.width();
   const int h = grid_.height();
-  if (h > std::numeric_limits<std::uint16_t>::max() - 1) {
+  if (h > std::numeric_limits<std::uint16_t>::max() - 1) {  // the wide distances' range
     throw MapError("configuration space: maps of more than 65534 rows are not supported, got " +
                    std::to_string(h));
   }
@@ -82,12 +110,10 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
   const int pad = std::max(taps, 0);
   std::vector<std::int16_t> sq(static_cast<std::size_t>(w + 2 * pad), 0);  // pads: non-free
   std::vector<std::int16_t> acc(static_cast<std::size_t>(w));
-  auto reachOf = [&](std::uint16_t dy) { return reach[std::min<int>(dy, big)]; };
+  auto reachOf = [&](int dy) { return reach[std::min(dy, big)]; };
   // The free cells of one row from its final column distances.
-  auto freeRow = [&](int r) {
-    const std::size_t row = static_cast<std::size_t>(r) * w;
-    const std::uint16_t* dy = column_.data() + row;
-    std::uint8_t* out = free_.data() + row;
+  auto freeRow = [&](int r, const auto* dy) {
+    std::uint8_t* out = free_.data() + static_cast<std::size_t>(r) * w;
     if (big <= 127) {
       // The usual case (inflation up to 127 cells): the smallest k^2 + min(dy, big)^2 over the
       // 2 * taps + 1 columns around each cell, in 16-bit lanes the compiler vectorizes.
@@ -124,34 +150,31 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
     }
   };
 
-  // Column distances (Felzenszwalb and Huttenlocher 2012, first pass): rows to the nearest
-  // non-free cell of the same column, the rows above and below the map counting as non-free.
-  // A sweep top down over whole rows, then one bottom up that finishes each row and filters it
-  // into the free mask while it is in the cache.
-  io::reserveHuge(column_, n);
-  column_.resize(n);  // not zeroed: written whole below
+  // The column distances are kept in one byte a cell (clearance() saturates at kSaturation
+  // cells). The free mask needs them exact up to `big`: past 254 cells of inflation they are
+  // computed in two bytes first, then narrowed.
   io::reserveHuge(free_, n);
   free_.resize(n);
-  for (int c = 0; c < w; ++c) column_[c] = cells[c] == CellState::kFree ? 1 : 0;
-  for (int r = 1; r < h; ++r) {
-    const std::size_t row = static_cast<std::size_t>(r) * w;
-    sweepDown(cells + row, column_.data() + row - w, column_.data() + row, w);
-  }
-  {
-    std::uint16_t* last = column_.data() + static_cast<std::size_t>(h - 1) * w;
-    for (int c = 0; c < w; ++c) last[c] = std::min<std::uint16_t>(last[c], 1);
-    freeRow(h - 1);
-  }
-  for (int r = h - 2; r >= 0; --r) {
-    const std::size_t row = static_cast<std::size_t>(r) * w;
-    sweepUp(column_.data() + row + w, column_.data() + row, w);
-    freeRow(r);
+  if (big < kSaturation) {
+    io::reserveHuge(column_, n);
+    column_.resize(n);  // not zeroed: written whole
+    columnDistances(cells, w, h, column_.data(), freeRow);
+  } else {
+    std::vector<std::uint16_t, io::UninitializedAllocator<std::uint16_t>> wide(n);
+    columnDistances(cells, w, h, wide.data(), freeRow);
+    column_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      column_[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(wide[i], kSaturation));
+    }
   }
 }
 
 long long ConfigSpace::squaredDistance(int col, int row, long long limit) const {
   const int w = grid_.width();
-  const std::uint16_t* dy = column_.data() + static_cast<std::size_t>(row) * w;
+  const std::uint8_t* dy = column_.data() + static_cast<std::size_t>(row) * w;
+  // A saturated column distance (kSaturation) is a lower bound, so best is exact below
+  // kSaturation^2 and at least that otherwise: clamped there.
+  constexpr long long kTop = static_cast<long long>(kSaturation) * kSaturation;
   long long best = static_cast<long long>(dy[col]) * dy[col];
   // Columns further than sqrt(best) cannot be nearer; the columns beyond the map's left and
   // right edges are non-free. Past sqrt(limit) the caller knows enough.
@@ -163,7 +186,7 @@ long long ConfigSpace::squaredDistance(int col, int row, long long limit) const 
     const long long dr = right >= w ? 0 : dy[right];
     best = std::min(best, k2 + std::min(dl, dr) * std::min(dl, dr));
   }
-  return best;
+  return std::min(best, kTop);
 }
 
 double ConfigSpace::clearance(int col, int row) const {

@@ -136,6 +136,44 @@ TEST(ConfigSpace, FreeMaskIsExactForAnInflationOfManyCells) {
   EXPECT_GT(free_cells, 0);
 }
 
+TEST(ConfigSpace, ClearanceSaturatesFarFromWalls) {
+  // A 30 m x 30 m hall at 0.05 m/px: the centre is 300 cells from the border, the clearance
+  // reads as the saturation (254.5 cells); 101 cells from the border it is still exact.
+  OccupancyGrid g(600, 600, 0.05, {0.0, 0.0, 0.0});
+  const ConfigSpace cs(g, {0.25, 0.05});
+  const double top = (ConfigSpace::kSaturation - 0.5) * 0.05;
+  EXPECT_NEAR(cs.clearance(300, 300), top, 1e-6);
+  EXPECT_NEAR(cs.clearance(100, 300), 100.5 * 0.05, 1e-6);
+  EXPECT_TRUE(cs.hasClearance(g.cellCenter(300, 300), top - 0.01));
+  EXPECT_FALSE(cs.hasClearance(g.cellCenter(100, 300), 100.5 * 0.05 + 0.01));
+  EXPECT_TRUE(cs.isFree(300, 300));
+}
+
+TEST(ConfigSpace, FreeMaskIsExactForAnInflationPastTheSaturation) {
+  // 0.3 m at 1 mm a cell: 300 cells, more than the one-byte column distances hold. One
+  // obstacle cell; the border counts as non-free.
+  const int w = 900;
+  const int h = 800;
+  OccupancyGrid g(w, h, 0.001, {0.0, 0.0, 0.0});
+  const Eigen::Vector2i o(100, 100);
+  g.set(o.x(), o.y(), CellState::kOccupied);
+  const ConfigSpace cs(g, {0.25, 0.05});
+  int free_cells = 0;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      long long d2 = std::min({c + 1, w - c, r + 1, h - r});
+      d2 *= d2;
+      d2 = std::min<long long>(d2, static_cast<long long>(o.x() - c) * (o.x() - c) +
+                                       static_cast<long long>(o.y() - r) * (o.y() - r));
+      const double want = std::max(0.0, (std::sqrt(static_cast<double>(d2)) - 0.5) * 0.001);
+      const bool free = g.at(c, r) == CellState::kFree && want >= 0.3;
+      free_cells += free ? 1 : 0;
+      ASSERT_EQ(cs.isFree(c, r), free) << c << "," << r;
+    }
+  }
+  EXPECT_GT(free_cells, 0);
+}
+
 TEST(ConfigSpace, RejectsNegativeRadius) {
   EXPECT_THROW(ConfigSpace(roomWithLeftWall(), {-0.1, 0.0}), MapError);
 }

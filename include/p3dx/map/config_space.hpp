@@ -2,7 +2,7 @@
 /// @file
 /// The configuration space of a disc robot over an occupancy grid: obstacles and unknown cells
 /// inflated by robot radius + margin. Built in time linear in the cells from the first pass of
-/// an exact Euclidean distance transform (Felzenszwalb and Huttenlocher 2012); 4 bytes a cell
+/// an exact Euclidean distance transform (Felzenszwalb and Huttenlocher 2012); 3 bytes a cell
 /// with the grid (docs/planning.md).
 
 #include <cstdint>
@@ -28,6 +28,9 @@ class ConfigSpace {
   /// @throws MapError for a negative radius or margin.
   ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params);
 
+  /// Cells beyond which clearance() saturates.
+  static constexpr int kSaturation = 255;
+
   const OccupancyGrid& grid() const { return grid_; }
   const ConfigSpaceParams& params() const { return params_; }
   /// robot_radius + margin, metres.
@@ -35,8 +38,10 @@ class ConfigSpace {
 
   /// Distance (m) from the centre of a cell to the nearest non-free (occupied or unknown) cell
   /// centre, less half a cell; 0 for a non-free cell. Cells outside the map count as non-free.
-  /// Exact; costs time proportional to the clearance in cells (a scan of the row's column
-  /// distances out to it).
+  /// Exact up to kSaturation cells, saturating there: a larger clearance reads as
+  /// (kSaturation - 0.5) cells (12.7 m at 0.05 m/px; every use compares it with a margin of a
+  /// few cells). Costs time proportional to the clearance in cells (a scan of the row's column
+  /// distances out to it), at most kSaturation steps.
   double clearance(int col, int row) const;
   /// Clearance at a world point (of the cell holding it); 0 outside the map.
   double clearanceAt(const Eigen::Vector2d& p_world) const;
@@ -63,8 +68,8 @@ class ConfigSpace {
   long long squaredDistance(int col, int row,
                             long long limit = std::numeric_limits<long long>::max()) const;
 
-  // Rows to the nearest non-free cell of the column, row-major.
-  std::vector<std::uint16_t, io::UninitializedAllocator<std::uint16_t>> column_;
+  // Rows to the nearest non-free cell of the column, row-major, saturating at kSaturation.
+  std::vector<std::uint8_t, io::UninitializedAllocator<std::uint8_t>> column_;
   std::vector<std::uint8_t> free_;  // row-major
 };
 
