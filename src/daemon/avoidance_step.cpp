@@ -32,6 +32,32 @@ constexpr double kEarlyDetourPause = 3.0;  // s
 // A detour that got the robot nowhere (held again within this distance, m) is not tried again
 // there: the wait goes on to a replan.
 constexpr double kDetourAgain = 0.5;
+// A replan through a narrowed place keeps the robot's half width plus this (m) from what is
+// known, rather than the planner's margin, when that saves this much of the way (m).
+constexpr double kNarrowSafety = 0.05;
+constexpr double kNarrowGain = 10.0;
+
+map::ConfigSpaceParams narrowed(const map::ConfigSpaceParams& cspace) {
+  map::ConfigSpaceParams p = cspace;
+  p.margin = std::clamp(0.5 * robot::kRobotWidth + kNarrowSafety - cspace.robot_radius, 0.0,
+                        cspace.margin);
+  return p;
+}
+
+// Detours and narrow replans look for a way past an obstacle's edge: quadtree cells of the
+// local layer's resolution (the mission's coarser cells merge a narrowed way into its walls).
+constexpr int kFineCellPx = 1;
+
+mission::MissionOptions fine(const mission::MissionOptions& options) {
+  mission::MissionOptions o = options;
+  o.min_cell_px = std::min(o.min_cell_px, kFineCellPx);
+  return o;
+}
+
+// A hold goes on through releases shorter than this (s), unless the robot got this far from
+// where it was first stopped (m).
+constexpr double kHoldGap = 3.0;
+constexpr double kHoldMoved = 0.5;
 // Stepping aside for someone coming head-on: to this far ahead on the reference, this far to
 // its side (m).
 constexpr double kAsideAhead = 1.0;
@@ -148,7 +174,9 @@ AvoidanceStep::AvoidanceStep(const avoidance::AvoidanceParams& params,
       map_(grid, planning_.cspace),
       guard_(params, &map_),
       replanner_(grid, planning_.cspace, planning_.planner, params.replan_memory),
-      detour_planner_(grid, {planning_.cspace.robot_radius, 0.0}, planning_.planner),
+      narrow_planner_(grid, narrowed(planning_.cspace), fine(planning_.planner),
+                      params.replan_memory),
+      detour_planner_(grid, {planning_.cspace.robot_radius, 0.0}, fine(planning_.planner)),
       reference_(&reference),
       waypoints_(planning_.waypoints.empty() ? std::vector<Eigen::Vector2d>{planning_.goal}
                                              : planning_.waypoints),
@@ -181,7 +209,18 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
   job.request.min_turn = 1.5 * planning_.tracker.pivot_min_angle + 0.01;
   job.request.obstacle_radius = cellRadius(params_.layer);
   guard_.layer().occupiedCells(now_s, cells_);
-  guard_.recentReturns(pose, cells_);  // also what the map seems to explain
+  // The stop zone's returns too: the layer leaves out a whole cone's arc that touches the map,
+  // so a box against a wall is only there up to the wall in them. A return on a wall of the map
+  // (within map_tolerance: the off-axis points of an oblique echo fall short of it) is the
+  // wall, which the planner has: it would narrow the way.
+  const std::size_t layer_cells = cells_.size();
+  guard_.recentReturns(pose, cells_);
+  cells_.erase(
+      std::remove_if(cells_.begin() + static_cast<std::ptrdiff_t>(layer_cells), cells_.end(),
+                     [this](const Eigen::Vector2d& p) {
+                       return map_.clearanceAt(p) <= params_.layer.map_tolerance;
+                     }),
+      cells_.end());
   job.request.obstacles = cells_;
   // The waypoints still ahead of the nearest sample (the goal always).
   for (std::size_t i = 0; i < waypoints_.size(); ++i) {
@@ -231,7 +270,23 @@ AvoidanceStep::Job AvoidanceStep::makeStepAside(const geometry::Pose2& pose,
 AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   Result r;
   r.detour = job.detour;
-  r.result = (job.detour ? detour_planner_ : replanner_).plan(job.request);
+  if (job.detour) {
+    r.result = detour_planner_.plan(job.request);
+  } else {
+    // Where an obstacle narrows the way (a bench half across a corridor) the planner's margin
+    // may shut it: the same plan with the narrow margin is taken when it is much shorter (the
+    // stop zone and the detours still keep the robot off what the sonars see).
+    r.result = replanner_.plan(job.request);
+    avoidance::ReplanResult narrow = narrow_planner_.plan(job.request);
+    const double time_s = r.result.plan_time_s + narrow.plan_time_s;
+    const auto length = [](const avoidance::ReplanResult& p) {
+      return p.reference.back().s - p.reference.front().s;
+    };
+    if (narrow.ok && (!r.result.ok || length(narrow) + kNarrowGain < length(r.result))) {
+      r.result = std::move(narrow);
+    }
+    r.result.plan_time_s = time_s;
+  }
   if (!r.result.ok) return r;
   const trajectory::Trajectory& ref = r.result.reference;
   const double length = ref.back().s - ref.front().s;
@@ -339,22 +394,38 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     out_.mode = AvoidanceMode::kBumpFault;
     return out_;
   }
-  const bool held = g == avoidance::GuardMode::kWaiting || g == avoidance::GuardMode::kReplanDue;
-  const bool approaching = closingIn(pose, now_s, state.v);
-  if (!held && !planning_now_ && !replan_requested_) {
+  // A hold lasts through short releases: the stop zone lets the robot creep on at v_creep
+  // and stops it again a few centimetres on (someone in the way, a bench beside the way), so
+  // the time held counts from the first stop until the robot has been free for kHoldGap or has
+  // got kHoldMoved away from where it was first stopped.
+  const bool held_now =
+      g == avoidance::GuardMode::kWaiting || g == avoidance::GuardMode::kReplanDue;
+  if (held_now) {
+    if (held_since_ < 0.0) {
+      held_since_ = now_s;
+      hold_at_ = {pose.x, pose.y};
+    }
+    last_held_ = now_s;
+  } else if (held_since_ >= 0.0 &&
+             (now_s - last_held_ > kHoldGap ||
+              std::hypot(pose.x - hold_at_.x(), pose.y - hold_at_.y()) > kHoldMoved)) {
     held_since_ = -1.0;
     detour_tried_ = false;
+  }
+  const bool held = held_since_ >= 0.0;
+  const bool approaching = closingIn(pose, now_s, state.v);
+  if (!held && !planning_now_ && !replan_requested_) {
     // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.
     if (!approaching || now_s < next_early_detour_) return out_;
     next_early_detour_ = now_s + kEarlyDetourPause;
     submit(makeStepAside(pose, track, now_s));
   }
-  if (held && held_since_ < 0.0) held_since_ = now_s;
-  if (!planning_now_) {
-    if (replan_requested_) {
-      replan_requested_ = false;
-      submit(makeJob(pose, track, now_s, false));
-    } else if (g == avoidance::GuardMode::kReplanDue) {
+  if (!planning_now_ && replan_requested_) {
+    replan_requested_ = false;
+    submit(makeJob(pose, track, now_s, false));
+  } else if (held && !planning_now_) {
+    const double held_for = now_s - held_since_;
+    if (held_now && (g == avoidance::GuardMode::kReplanDue || held_for >= params_.wait_timeout)) {
       if (static_cast<int>(replans_) >= params_.max_replans) {
         blocked_ = "blocked at " + where(pose.x, pose.y) + ": still shut after " +
                    std::to_string(replans_) + " replans";
@@ -363,7 +434,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
         return out_;
       }
       submit(makeJob(pose, track, now_s, false));
-    } else if (!detour_tried_ && now_s - held_since_ >= params_.detour_after &&
+    } else if (!detour_tried_ && held_for >= params_.detour_after &&
                std::hypot(pose.x - last_detour_at_.x(), pose.y - last_detour_at_.y()) >
                    kDetourAgain) {
       detour_tried_ = true;

@@ -158,6 +158,37 @@ TEST(Lap, AClosedNorthCorridorIsReplannedRoundAndThePlanPublished) {
   EXPECT_NEAR(avoid.back().wait_s, s.wait_s, 0.5);
 }
 
+// The suite's bench (config/scenarios/bench.yaml): 0.9 m of the 1.8 m north corridor, its
+// edge on the robot's line. Held short of it, the robot takes local detours through the
+// narrowed way (quadtree cells of the layer's resolution; the stop zone's returns on the walls
+// left to the map) and reaches the lab without touching it, its detour on P3DX_AVOIDANCE.
+TEST(Lap, ABenchHalfAcrossTheNorthCorridorIsPassedByADetour) {
+  telemetry::MemoryPublisher publisher;
+  const RunSummary s =
+      runLab({"sim.seed=2", "sim.obstacles=[{at: [25.0, 19.95], length: 1.5, width: 0.9, yaw: 0}]",
+              "telemetry.queue_size=100000"},
+             &publisher);
+  EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
+  EXPECT_EQ(s.collisions, 0u) << toHuman(s);
+  EXPECT_GE(s.detours, 1u) << toHuman(s);
+  EXPECT_EQ(s.replans, 0u) << toHuman(s);
+  EXPECT_LT(s.wait_s, 5.0) << toHuman(s);
+  // The first detour, taken where the robot was held short of the bench (east of its face at
+  // x = 25.75), goes round the face south of the bench's edge (y 19.5) by more than the robot's
+  // half width; what lies behind the face the sonars see only on the way past it (then the
+  // stop zone and the next detour take over).
+  bool passed = false;
+  for (const auto& a : publisher.decoded<p3dx::avoidance_t>(telemetry::kAvoidanceChannel)) {
+    if (a.detour != p3dx::avoidance_t::DETOUR_ROUND || a.n_detour == 0) continue;
+    ASSERT_GT(a.detour_x.front(), 25.75) << "the first detour starts at the bench's face";
+    for (int i = 0; i < a.n_detour; ++i) {
+      passed = passed || (a.detour_x[i] > 25.3 && a.detour_x[i] < 25.75 && a.detour_y[i] < 19.3);
+    }
+    break;
+  }
+  EXPECT_TRUE(passed);
+}
+
 // Issue 4 in process: the lap publishes the expected channels at the expected rates, and the
 // run is the same, cycle for cycle, whether telemetry is on or off.
 TEST(Lap, TelemetryChannelsAndRatesAndTheLoopUnchanged) {

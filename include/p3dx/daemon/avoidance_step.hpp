@@ -7,11 +7,15 @@
 /// - something ahead closing in faster than the robot drives (someone coming head-on): a
 ///   detour through a point 0.45 m to the freer side, where the stop zone holds the robot
 ///   while they pass;
-/// - held for `detour_after`: a local detour, planned round what the layer holds (for this plan
-///   only, with the robot's radius but not the planner's margin) back to the rest of the
-///   mission, taken when it adds at most `detour_max_extra` m;
+/// - held for `detour_after` (a hold lasts through short releases: the stop zone lets the robot
+///   creep and stops it again): a local detour, planned round what the layer holds (for this
+///   plan only, with the robot's radius but not the planner's margin, on quadtree cells of the
+///   layer's resolution) back to the rest of the mission, taken when it adds at most
+///   `detour_max_extra` m;
 /// - held for `wait_timeout`: a replan, the layer's obstacles kept in the planning map (the
-///   floor's other way round when a corridor is shut), at most `max_replans` times;
+///   floor's other way round when a corridor is shut), at most `max_replans` times; planned
+///   with the planner's margin and with the robot's half width plus 5 cm, the second taken when
+///   it is much shorter (a way narrowed by a bench);
 /// - no way at all: `blocked`, naming where.
 ///
 /// Planning (the configuration space's distance transform, the quadtree planner: tens to
@@ -176,6 +180,7 @@ class AvoidanceStep {
   // The worker's (or the loop's, inline) only. Detours keep the robot's radius from what the
   // layer holds but not the planner's margin (the stop zone still has the last word).
   avoidance::Replanner replanner_;
+  avoidance::Replanner narrow_planner_;  // the same with a narrower margin (avoidance_step.cpp)
   avoidance::Replanner detour_planner_;
   AvoidanceOutput out_;
   // The plan followed now: the mission's, or the last of plans_.
@@ -184,7 +189,9 @@ class AvoidanceStep {
   std::vector<std::size_t> waypoint_samples_;
   std::vector<std::unique_ptr<AvoidancePlan>> plans_;
   std::vector<Eigen::Vector2d> cells_;  // scratch: the layer's marked cells
-  double held_since_ = -1.0;
+  double held_since_ = -1.0;            // the hold (through short releases), AvoidanceStep::step
+  double last_held_ = -1.0;
+  Eigen::Vector2d hold_at_{0.0, 0.0};
   // The stop zone's travel to contact and the distance driven, over the last cycles.
   struct ClosingSample {
     double t = 0.0, travel = 0.0, driven = 0.0;
