@@ -38,11 +38,12 @@ std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference
 }
 
 void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt,
-                 double min_turn) {
+                 double min_turn, bool long_way) {
   if (reference.empty() || !(omega > 0.0) || !(dt > 0.0)) return;
   const trajectory::Sample first = reference.front();
-  const double turn = geometry::wrapAngle(first.theta - heading);
+  double turn = geometry::wrapAngle(first.theta - heading);
   if (std::abs(turn) < min_turn) return;
+  if (long_way) turn -= std::copysign(2.0 * geometry::kPi, turn);
   const int n = std::max(2, static_cast<int>(std::ceil(std::abs(turn) / (omega * dt))));
   trajectory::Trajectory out;
   out.reserve(reference.size() + n);
@@ -62,6 +63,55 @@ void prependTurn(trajectory::Trajectory& reference, double heading, double omega
     out.push_back(s);
   }
   reference = std::move(out);
+}
+
+double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
+               double radius, const geometry::Pose2& at, double turn,
+               const control::MonitorFootprint& footprint) {
+  constexpr double kAngleStep = 0.05;    // rad
+  constexpr double kOutlineStep = 0.05;  // m
+  const double front = footprint.front;
+  const double rear = -footprint.rear;
+  const double half = 0.5 * footprint.width;
+  // The outline in the robot frame (the map's check) and the points near enough to matter.
+  std::vector<Eigen::Vector2d> outline;
+  const auto edge = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kOutlineStep)));
+    for (int i = 0; i < n; ++i) outline.push_back(a + (b - a) * (static_cast<double>(i) / n));
+  };
+  edge({front, -half}, {front, half});
+  edge({front, half}, {rear, half});
+  edge({rear, half}, {rear, -half});
+  edge({rear, -half}, {front, -half});
+  const Eigen::Vector2d c(at.x, at.y);
+  const double reach = std::hypot(std::max(front, -rear), half) + radius + 0.5;
+  std::vector<Eigen::Vector2d> near;
+  for (const Eigen::Vector2d& p : points) {
+    if ((p - c).norm() < reach) near.push_back(p - c);
+  }
+  double gap = 1e9;
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / kAngleStep)));
+  for (int k = 1; k <= n; ++k) {
+    const double a = at.theta + turn * k / n;
+    const double ca = std::cos(a);
+    const double sa = std::sin(a);
+    for (const Eigen::Vector2d& q : outline) {
+      const Eigen::Vector2d w =
+          c + Eigen::Vector2d(ca * q.x() - sa * q.y(), sa * q.x() + ca * q.y());
+      gap = std::min(gap, cspace.clearanceInterpolated(w));
+    }
+    for (const Eigen::Vector2d& p : near) {
+      // The point in the turned robot frame, its signed distance to the rectangle.
+      const double x = ca * p.x() + sa * p.y();
+      const double y = -sa * p.x() + ca * p.y();
+      const double dx = std::max(rear - x, x - front);
+      const double dy = std::abs(y) - half;
+      const double d = dx > 0.0 || dy > 0.0 ? std::hypot(std::max(dx, 0.0), std::max(dy, 0.0))
+                                            : std::max(dx, dy);
+      gap = std::min(gap, d - radius);
+    }
+  }
+  return gap;
 }
 
 Replanner::Replanner(map::OccupancyGrid grid, const map::ConfigSpaceParams& cspace,
@@ -147,7 +197,19 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
       return out;
     }
     out.reference = std::move(plan.trajectory);
-    prependTurn(out.reference, req.start.theta, options_.max_omega, options_.dt, req.min_turn);
+    // The turn on the spot onto the new path: the shorter way unless it swings the robot's tail
+    // or nose into something the other way does not (the stop zone sees only ahead).
+    const double turn = geometry::wrapAngle(out.reference.front().theta - req.start.theta);
+    bool long_way = false;
+    if (std::abs(turn) >= req.min_turn) {
+      const double gap =
+          turnGap(cspace, req.obstacles, req.obstacle_radius, req.start, turn, req.footprint);
+      long_way = gap < kTurnGap &&
+                 turnGap(cspace, req.obstacles, req.obstacle_radius, req.start,
+                         turn - std::copysign(2.0 * geometry::kPi, turn), req.footprint) > gap;
+    }
+    prependTurn(out.reference, req.start.theta, options_.max_omega, options_.dt, req.min_turn,
+                long_way);
     out.ok = out.reference.size() >= 2;
     if (!out.ok) out.error = "the new reference is too short";
   } catch (const std::exception& e) {

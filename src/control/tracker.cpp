@@ -94,8 +94,9 @@ void Tracker::locate(const geometry::Pose2& pose, TrackOutput& out) {
   // Searched forward from the last one (not while turning on a corner: the search would stay on
   // the run's first sample anyway).
   if (phase_ == TrackPhase::kPivoting) {
-    const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
-    if (std::fabs(err) < control_.pivot_tolerance) {
+    pivot_left_ -= geometry::wrapAngle(pose.theta - pivot_heading_);
+    pivot_heading_ = pose.theta;
+    if (std::fabs(pivot_left_) < control_.pivot_tolerance) {
       phase_ = TrackPhase::kTracking;
       search_.index = pivot_to_;
     }
@@ -107,6 +108,18 @@ void Tracker::locate(const geometry::Pose2& pose, TrackOutput& out) {
       phase_ = TrackPhase::kPivoting;  // on the corner: stop and turn
       pivot_to_ = pivot_end_[p];
       search_.index = p;
+      // The way the run's samples go: a run of more than half a turn goes the long way round
+      // (a replan keeping the tail off a wall on the short side, avoidance::prependTurn), and
+      // the turn left is counted from the heading on, not wrapped to the shorter way.
+      double run = 0.0;
+      for (std::size_t k = p; k < pivot_to_; ++k) {
+        run += geometry::wrapAngle(reference_[k + 1].theta - reference_[k].theta);
+      }
+      pivot_left_ = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
+      if (std::fabs(run) > geometry::kPi && pivot_left_ * run < 0.0) {
+        pivot_left_ += std::copysign(2.0 * geometry::kPi, run);
+      }
+      pivot_heading_ = pose.theta;
     }
   }
   out.ref_index = search_.index;
@@ -154,7 +167,7 @@ void Tracker::advancePhase(double now_s, const TrackOutput& out) {
 }
 
 Twist Tracker::pivot(const geometry::Pose2& pose, TrackOutput& out) const {
-  const double err = geometry::wrapAngle(reference_[pivot_to_].theta - pose.theta);
+  const double err = pivot_left_;
   const Twist desired{0.0, control_.pivot_gain * err};
   const TrackingErrors e = trackingErrors(referenceFromSample(out.ref), pose);
   out.e_x = e.e_x;

@@ -208,6 +208,7 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
   // A turn the tracker would drive through is not a turn on the spot (it would stop on it).
   job.request.min_turn = 1.5 * planning_.tracker.pivot_min_angle + 0.01;
   job.request.obstacle_radius = cellRadius(params_.layer);
+  job.request.footprint = params_.monitor.footprint;
   guard_.layer().occupiedCells(now_s, cells_);
   // The stop zone's returns too: the layer leaves out a whole cone's arc that touches the map,
   // so a box against a wall is only there up to the wall in them. A return on a wall of the map

@@ -133,5 +133,50 @@ TEST(Replanner, PrependTurnAddsATurnOnTheSpot) {
   EXPECT_NEAR(ref.back().x, 0.2, 1e-12);
 }
 
+// Stopped beside the south wall of the north corridor, at an office door's east jamb, heading
+// east-north-east (where a detour round a bench left the robot), and planned west: turning the
+// shorter way (counter-clockwise, through north) swings the tail's corner 0.37 m behind the
+// axle into the jamb; clockwise the nose passes the wall with room, so the turn goes that way.
+TEST(Replanner, AReplanTurnsTheWayThatKeepsTheTailOffTheWall) {
+  map::ConfigSpaceParams cs;
+  cs.margin = 0.0;
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options());
+  ReplanRequest req;
+  req.start = {25.71, 18.94, 0.33};
+  req.waypoints = {{20.0, 19.5}, {5.5, 19.5}};
+  const ReplanResult r = replanner.plan(req);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_GT(r.reference.size(), 2u);
+  EXPECT_LT(r.reference.front().omega, 0.0) << "clockwise, the longer way";
+  const map::ConfigSpace cspace(map::loadMap("maps/fifth_floor.yaml"), cs);
+  const double ccw = geometry::wrapAngle(r.reference[0].theta - req.start.theta);
+  EXPECT_NEAR(ccw, 0.0, 1e-9);
+  double total = 0.0;  // the prepended turn, as the tracker follows it (control::Tracker)
+  for (std::size_t i = 1; i < r.reference.size() && r.reference[i].s == r.reference[0].s; ++i) {
+    total += geometry::wrapAngle(r.reference[i].theta - r.reference[i - 1].theta);
+  }
+  EXPECT_LT(total, -geometry::kPi);
+  const double short_way = total + 2.0 * geometry::kPi;
+  EXPECT_LT(turnGap(cspace, {}, 0.0, req.start, short_way, req.footprint), 0.02);
+  EXPECT_GT(turnGap(cspace, {}, 0.0, req.start, total, req.footprint), kTurnGap - 0.02);
+}
+
+TEST(Replanner, TurnGapSeesTheTailAndThePoints) {
+  map::ConfigSpaceParams cs;
+  const map::ConfigSpace cspace(map::loadMap("maps/fifth_floor.yaml"), cs);
+  control::MonitorFootprint fp;
+  // The middle of the 1.8 m north corridor: a whole turn keeps 0.9 - 0.37 m off the walls.
+  const geometry::Pose2 mid{20.0, 19.5, 0.0};
+  const double open = turnGap(cspace, {}, 0.0, mid, 2.0 * geometry::kPi, fp);
+  EXPECT_GT(open, 0.45);
+  EXPECT_LT(open, 0.6);
+  // A point 0.45 m behind the axle: the tail (0.3 m) misses it heading east, a turn of a
+  // quarter swings the tail's corner (0.37 m) to within 0.08 m of it.
+  const std::vector<Eigen::Vector2d> behind = {{19.55, 19.5}};
+  EXPECT_NEAR(turnGap(cspace, behind, 0.0, mid, 0.05, fp), 0.45 - fp.rear, 0.01);
+  EXPECT_LT(turnGap(cspace, behind, 0.0, mid, geometry::kPi / 2, fp), 0.1);
+  EXPECT_LT(turnGap(cspace, behind, 0.1, mid, geometry::kPi / 2, fp), 0.0);
+}
+
 }  // namespace
 }  // namespace p3dx::avoidance

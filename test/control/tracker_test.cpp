@@ -109,6 +109,43 @@ TEST(Tracker, StopsOnACornerTurnsOnTheSpotThenTracksOn) {
   EXPECT_LT(std::hypot(pose.x - 1.0, pose.y - 1.5), c.goal_tolerance);
 }
 
+// A turn on the spot whose samples go the long way round (a replan keeping the tail off a wall,
+// avoidance::prependTurn): the robot turns the way they go, not the shorter way.
+TEST(Tracker, ATurnOnTheSpotGoesTheWayItsSamplesGo) {
+  // From heading 0 to -90 degrees counter-clockwise (270 degrees), then along -y.
+  trajectory::Trajectory ref;
+  double t = 0.0;
+  const int n = 40;
+  for (int k = 0; k <= n; ++k) {
+    const double a = geometry::wrapAngle(1.5 * geometry::kPi * k / n);
+    ref.push_back({t, 0.0, 0.0, a, 0.0, 1.2, 0.0, 0.0});
+    t += 0.1;
+  }
+  for (int i = 1; i <= 50; ++i) {
+    ref.push_back({t, 0.0, -0.03 * i, -geometry::kPi / 2, 0.3, 0.0, 0.0, 0.03 * i});
+    t += 0.1;
+  }
+  TrackerParams c;
+  SonarReactionParams so;
+  Tracker tracker(ref, {0.0, -1.5}, c, so, 0.1);
+  geometry::Pose2 pose{0.0, 0.0, 0.0};
+  double turned = 0.0;
+  double min_omega = 0.0;
+  TrackOutput out;
+  for (int k = 0; k < 600 && out.phase != TrackPhase::kDone; ++k) {
+    out = tracker.step(pose, clearSonar(), 0.1 * k);
+    if (out.phase == TrackPhase::kPivoting) min_omega = std::min(min_omega, out.command.omega);
+    turned += out.command.omega * 0.1;
+    pose.theta = geometry::wrapAngle(pose.theta + out.command.omega * 0.1);
+    pose.x += out.command.v * 0.1 * std::cos(pose.theta);
+    pose.y += out.command.v * 0.1 * std::sin(pose.theta);
+  }
+  EXPECT_GT(min_omega, -1e-6) << "never clockwise while turning";
+  EXPECT_NEAR(turned, 1.5 * geometry::kPi, 0.15);
+  EXPECT_EQ(out.phase, TrackPhase::kDone);
+  EXPECT_LT(std::hypot(pose.x, pose.y + 1.5), c.goal_tolerance);
+}
+
 TEST(Tracker, RefusesAShortReference) {
   TrackerParams c;
   SonarReactionParams so;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "p3dx/control/collision_monitor.hpp"
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
@@ -35,7 +36,14 @@ struct ReplanRequest {
   bool keep_obstacles = true;
   double stamp_s = 0.0;    ///< when (s, the loop clock): kept obstacles expire after `memory_s`
   double min_turn = 0.05;  ///< rad: a smaller turn from start.theta is not prepended
+  /// The robot's outline, for the turn on the spot: the shorter way is taken unless its tail or
+  /// nose would come within kTurnGap of the map or of `obstacles` and the longer way keeps more.
+  control::MonitorFootprint footprint;
 };
+
+/// A turn on the spot keeps at least this gap (m) from what is known, or goes the way that keeps
+/// more.
+inline constexpr double kTurnGap = 0.05;
 
 /// The new plan.
 struct ReplanResult {
@@ -53,11 +61,22 @@ std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference
                                          const std::vector<Eigen::Vector2d>& waypoints);
 
 /// Prepends to `reference` a turn on the spot at its first sample from `heading` (rad) to the
-/// first sample's heading, sampled every `dt` s at `omega` rad/s; later samples are shifted in
-/// time. Nothing happens for a turn below `min_turn` rad (the tracker drives through a turn
-/// smaller than its pivot_min_angle, but would stop on a short run of turn samples).
+/// first sample's heading, sampled every `dt` s at `omega` rad/s, the shorter way or (`long_way`)
+/// the other; later samples are shifted in time. Nothing happens for a turn below `min_turn`
+/// rad (the tracker drives through a turn smaller than its pivot_min_angle, but would stop on a
+/// short run of turn samples).
 void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt,
-                 double min_turn = 0.05);
+                 double min_turn = 0.05, bool long_way = false);
+
+/// The smallest gap (m; 0 or less: touching) between the footprint turning on the spot at `at`
+/// by `turn` rad (signed: > 0 counter-clockwise; the pose at `at` itself left out) and the
+/// non-free cells of `cspace` (its interpolated clearance) or the `points` (each blocking
+/// `radius` m round it), checked every 0.05 rad and 0.05 m of the outline. The P3-DX turns about
+/// its axle, its tail 0.3 m behind it: turning beside a wall swings the tail's corners 0.37 m out,
+/// where the rear sonars look (the front ring does not).
+double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
+               double radius, const geometry::Pose2& at, double turn,
+               const control::MonitorFootprint& footprint);
 
 /// The planner with its own copy of the map.
 class Replanner {

@@ -122,6 +122,8 @@ class Tracker {
   std::vector<std::size_t> next_pivot_;  // first turn-on-the-spot run at or after each sample
   std::vector<std::size_t> pivot_end_;   // last sample of the run starting at each sample
   std::size_t pivot_to_ = 0;             // while kPivoting: the run's last sample
+  double pivot_left_ = 0.0;              // while kPivoting: the turn still to do, signed, rad
+  double pivot_heading_ = 0.0;           // the heading pivot_left_ was last counted from
   NearestPointState search_;
   TrackPhase phase_ = TrackPhase::kTracking;
   double regulating_since_ = 0.0;
