@@ -36,6 +36,24 @@ bool Guard::rearClear(const geometry::Pose2& pose, double now_s) const {
   return true;
 }
 
+bool Guard::unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const {
+  // The returns within stop_distance (and a little) of travel along the commanded arc.
+  const control::CollisionMonitorParams& p = params_.monitor;
+  const int direction = desired.v > 0.0 ? 1 : -1;
+  const double curvature = desired.omega / desired.v;
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  for (std::size_t i = 0; i < n_points_; ++i) {
+    const Eigen::Vector2d& q = robot_points_[i];
+    const double travel = control::travelToContact(q, curvature, direction, p.footprint,
+                                                   p.side_margin, p.stop_distance + 0.1);
+    if (travel > p.stop_distance + 0.05) continue;
+    const Eigen::Vector2d w(pose.x + c * q.x() - s * q.y(), pose.y + s * q.x() + c * q.y());
+    if (map_ == nullptr || map_->clearanceAt(w) > params_.layer.map_tolerance) return true;
+  }
+  return false;
+}
+
 void Guard::recentReturns(const geometry::Pose2& pose, std::vector<Eigen::Vector2d>& out) const {
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
@@ -138,6 +156,10 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   out.command = m.command;
   out.monitor = m.state;
   out.travel_to_contact = m.travel_to_contact;
+
+  if (m.state == control::MonitorState::kStop && std::abs(desired.v) > 1e-6) {
+    out.unmapped_stop = unmappedStop(pose, desired);
+  }
 
   // 3. Held by the stop zone while the tracker wants to go on: waiting.
   const bool held = m.state == control::MonitorState::kStop && desired.v > kWantsToMove;

@@ -98,18 +98,21 @@ void LocalLayer::addReading(const geometry::Pose2& sensor, double range_m, doubl
     }
   }
   if (!echo || range_m > params_.max_range) return;
-  // The echo's arc: explained by the map if any of it lies on a map obstacle.
+  // The echo's arc: explained by the map if any of it lies on a map obstacle; else its central
+  // part is marked (local_layer.hpp).
   const int n_a = 1 + 2 * static_cast<int>(std::ceil(range_m * params_.half_angle / (0.5 * res)));
+  auto offset = [&](int j) {  // from the sonar's axis, rad
+    return n_a == 1 ? 0.0 : -params_.half_angle + 2.0 * params_.half_angle * j / (n_a - 1);
+  };
   auto arcPoint = [&](int j) {
-    const double a =
-        sensor.theta +
-        (n_a == 1 ? 0.0 : -params_.half_angle + 2.0 * params_.half_angle * j / (n_a - 1));
+    const double a = sensor.theta + offset(j);
     return Eigen::Vector2d(o + range_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
   };
   for (int j = 0; j < n_a; ++j) {
     if (explained(arcPoint(j))) return;
   }
   for (int j = 0; j < n_a; ++j) {
+    if (std::abs(offset(j)) > params_.clear_half_angle + 1e-9) continue;
     int c, rr;
     if (!cellOf(arcPoint(j), c, rr)) continue;
     Cell& cell = cells_[static_cast<std::size_t>(rr) * n_ + c];

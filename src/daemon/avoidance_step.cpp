@@ -374,6 +374,7 @@ void AvoidanceStep::adopt(std::unique_ptr<AvoidancePlan> plan) {
   guard_.resetWait();
   held_since_ = -1.0;
   detour_tried_ = false;
+  hold_unmapped_ = false;
   out_.mode = AvoidanceMode::kNewPlan;
 }
 
@@ -398,7 +399,10 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   // A hold lasts through short releases: the stop zone lets the robot creep on at v_creep
   // and stops it again a few centimetres on (someone in the way, a bench beside the way), so
   // the time held counts from the first stop until the robot has been free for kHoldGap or has
-  // got kHoldMoved away from where it was first stopped.
+  // got kHoldMoved away from where it was first stopped. Only for something the map does not
+  // have: creeping through a narrow door of the map (the stop zone stopping on its jambs) is
+  // the reference's own way, which no detour improves (one planned there turned on the spot
+  // into the jamb).
   const bool held_now =
       g == avoidance::GuardMode::kWaiting || g == avoidance::GuardMode::kReplanDue;
   if (held_now) {
@@ -407,11 +411,13 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
       hold_at_ = {pose.x, pose.y};
     }
     last_held_ = now_s;
+    hold_unmapped_ = hold_unmapped_ || out_.guard.unmapped_stop;
   } else if (held_since_ >= 0.0 &&
-             (now_s - last_held_ > kHoldGap ||
+             (!hold_unmapped_ || now_s - last_held_ > kHoldGap ||
               std::hypot(pose.x - hold_at_.x(), pose.y - hold_at_.y()) > kHoldMoved)) {
     held_since_ = -1.0;
     detour_tried_ = false;
+    hold_unmapped_ = false;
   }
   const bool held = held_since_ >= 0.0;
   const bool approaching = closingIn(pose, now_s, state.v);

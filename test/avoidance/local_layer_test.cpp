@@ -34,6 +34,25 @@ TEST(LocalLayer, MarksAnEchoTheMapDoesNotExplainAndNotTheWall) {
   EXPECT_FALSE(layer.occupied({15.0, 7.0}, 1.0));
 }
 
+// An echo's bearing is anywhere in the cone; a surface seen obliquely echoes from the cone's
+// edge nearest to square-on, so the whole arc at that range would put the surface up to
+// r tan(12.5 deg) (0.44 m at 2 m) beside where it is: only the cone's central part is marked.
+TEST(LocalLayer, MarksTheConesCentralPartNotTheWholeArc) {
+  const map::ConfigSpace map = room();
+  LocalLayer layer({}, &map);
+  layer.recenter({11.0, 5.0});
+  layer.addReading({10.0, 5.0, 0.0}, 2.0, kNoEcho, 1.0);
+  const auto arc = [](double a) {
+    return Eigen::Vector2d(10.0 + 2.0 * std::cos(a), 5.0 + 2.0 * std::sin(a));
+  };
+  const double inner = layer.params().clear_half_angle - 0.02;
+  const double outer = layer.params().half_angle - 0.02;
+  EXPECT_TRUE(layer.occupied(arc(inner), 1.0));
+  EXPECT_TRUE(layer.occupied(arc(-inner), 1.0));
+  EXPECT_FALSE(layer.occupied(arc(outer), 1.0));
+  EXPECT_FALSE(layer.occupied(arc(-outer), 1.0));
+}
+
 TEST(LocalLayer, FreeSpaceSeenLaterClearsAMark) {
   const map::ConfigSpace map = room();
   LocalLayer layer({}, &map);

@@ -61,6 +61,10 @@ struct GuardOutput {
   control::MonitorState monitor = control::MonitorState::kFree;
   double travel_to_contact = 1e9;  ///< m along the commanded arc to the nearest return
   bool bumped = false;             ///< a new bump this cycle
+  /// Stopped (or slowed to within stop_distance) by a return the map does not explain (more
+  /// than `layer.map_tolerance` from its obstacles): something in the way, not a wall the
+  /// reference passes close to.
+  bool unmapped_stop = false;
 };
 
 /// The avoidance step. Not thread-safe (the loop thread owns it).
@@ -92,6 +96,7 @@ class Guard {
 
  private:
   bool rearClear(const geometry::Pose2& pose, double now_s) const;
+  bool unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const;
 
   AvoidanceParams params_;
   const map::ConfigSpace* map_;

@@ -4,8 +4,13 @@
 /// pose) holding what the sonars see and the map does not explain — people, a box, a bench.
 /// After the obstacle and range-sensor layers of Nav2's costmap, with the sonar cone model:
 ///
-/// - a return at range r marks the cells of the cone's arc at r, unless some point of that arc
-///   lies within `map_tolerance` of a map obstacle (the map explains the echo);
+/// - a return at range r marks the cells of the cone's central part (`clear_half_angle`) at r,
+///   unless some point of the whole arc lies within `map_tolerance` of a map obstacle (the map
+///   explains the echo). The echo comes from the nearest surface anywhere in the cone: a
+///   surface seen obliquely echoes from the cone's edge nearest to square-on, and marking the
+///   whole arc put a bench's edge up to r tan(half_angle) (0.25 m) into the way past it, which
+///   shut that way for the detours. Readings from other bearings as the robot drives by fill
+///   in the rest;
 /// - the cone's central part short of r is free space seen: it clears what was marked there;
 ///   a reading without echo clears up to `clear_range`;
 /// - a cell not hit again within `fade_time` is forgotten (what moves fades within seconds),
@@ -31,7 +36,7 @@ struct LocalLayerParams {
   double static_time = 2.0;                          ///< s of hits making a cell static
   double clear_range = 2.5;                          ///< m a no-echo reading clears
   double half_angle = 12.5 * geometry::kPi / 180.0;  ///< rad, half-width of a sonar cone
-  double clear_half_angle = 6.0 * geometry::kPi / 180.0;  ///< rad, part of the cone that clears
+  double clear_half_angle = 6.0 * geometry::kPi / 180.0;  ///< rad, part that clears and marks
   double map_tolerance = 0.2;  ///< m: an echo this close to the map is the map
   double max_range = 4.0;      ///< m: farther echoes are not marked
   double blind_range = 0.2;    ///< m: a sonar sees nothing this close, so it clears nothing there

@@ -192,6 +192,7 @@ class AvoidanceStep {
   double held_since_ = -1.0;            // the hold (through short releases), AvoidanceStep::step
   double last_held_ = -1.0;
   Eigen::Vector2d hold_at_{0.0, 0.0};
+  bool hold_unmapped_ = false;  // the hold met a return the map does not explain
   // The stop zone's travel to contact and the distance driven, over the last cycles.
   struct ClosingSample {
     double t = 0.0, travel = 0.0, driven = 0.0;
