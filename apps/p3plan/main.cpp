@@ -25,6 +25,7 @@
 
 #include "p3dx/geometry/polyline.hpp"
 #include "p3dx/io/files.hpp"
+#include "p3dx/io/memory.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 #include "p3dx/mission/mission.hpp"
@@ -350,7 +351,7 @@ int main(int argc, char** argv) {
                   load_cpu, cspace_cpu, waypoints_cpu, result.setup_time_s * 1e3,
                   result.search_time_s * 1e3, result.shorten_time_s * 1e3,
                   result.trajectory_time_s * 1e3, csv_cpu, render_cpu, msSince(t_start), cpu_ms,
-                  ru.ru_maxrss / 1024.0);
+                  static_cast<double>(io::peakResidentBytes()) / (1024.0 * 1024.0));
     std::cerr << buf;
   }
   return 0;

@@ -8,7 +8,8 @@ target_link_libraries(planning_make_floor PRIVATE p3dx::map p3dx_warnings)
 
 # The baseline as a whole process, and the whole-process benchmark of p3plan beside it.
 add_executable(planning_grid_plan grid_plan.cpp grid_astar.cpp)
-target_link_libraries(planning_grid_plan PRIVATE p3dx::planning p3dx::mission p3dx_warnings)
+target_link_libraries(planning_grid_plan PRIVATE p3dx::planning p3dx::mission p3dx::io
+                      p3dx_warnings)
 set(P3DX_SHARED_MAPS "${PROJECT_SOURCE_DIR}/../shared/maps"
     CACHE PATH "folder holding the public ROS maps (willow_garage.yaml, ...)")
 add_executable(planning_process_bench process_bench.cpp office_map.cpp)

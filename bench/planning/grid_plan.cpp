@@ -12,6 +12,7 @@
 
 #include "grid_astar.hpp"
 #include "p3dx/geometry/polyline.hpp"
+#include "p3dx/io/memory.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/mission/waypoints.hpp"
 #include "p3dx/planning/shortening.hpp"
@@ -63,8 +64,11 @@ int main(int argc, char** argv) {
       shorten_ms += ms(t);
       for (std::size_t k = path.empty() ? 0 : 1; k < leg.size(); ++k) path.push_back(leg[k]);
     }
-    std::fprintf(stderr, "grid: path %.3f m, load=%.2f cspace=%.2f search=%.2f shorten=%.2f (ms)\n",
-                 geometry::polylineLength(path), load_ms, cspace_ms, search_ms, shorten_ms);
+    std::fprintf(stderr,
+                 "grid: path %.3f m, load=%.2f cspace=%.2f search=%.2f shorten=%.2f (ms), peak "
+                 "RSS %.1f MB\n",
+                 geometry::polylineLength(path), load_ms, cspace_ms, search_ms, shorten_ms,
+                 static_cast<double>(io::peakResidentBytes()) / (1024.0 * 1024.0));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "planning_grid_plan: %s\n", e.what());
     return 1;

@@ -3,9 +3,9 @@
 // 4000^2 and 9000 x 6000 px (bench/planning/office_map.hpp: streets between blocks, a mission of
 // four waypoints corner to corner), a two-wing floor joined by 0.9 m doors, an open hall, the
 // project's fifth floor and the public maps (P3DX_SHARED_MAPS, when there). Wall time per run
-// (manual time), peak resident memory, CPU time, p3plan's own stage figures (--timing), the
-// path lengths and their ratio to the shortened grid path. Maps are written once per build
-// under the build tree.
+// (manual time), peak resident memory (the program's own figure), CPU time, p3plan's own stage
+// figures (--timing), the path lengths and their ratio to the shortened grid path. Maps are
+// written once per build under the build tree.
 
 #include <benchmark/benchmark.h>
 
@@ -51,11 +51,10 @@ struct Run {
   bool ok = false;
   double wall_s = 0.0;
   double cpu_s = 0.0;
-  double maxrss_mb = 0.0;
   std::string err;
 };
 
-// Runs argv with stderr into a file, waits, and measures it from outside.
+// Runs argv with stderr into a file, waits, and measures its time from outside.
 Run runProcess(const std::vector<std::string>& args) {
   Run r;
   const std::string err_path = std::string(P3DX_BENCH_DIR) + "/stderr.txt";
@@ -80,7 +79,6 @@ Run runProcess(const std::vector<std::string>& args) {
   posix_spawn_file_actions_destroy(&fa);
   r.cpu_s =
       ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  r.maxrss_mb = ru.ru_maxrss / 1024.0;
   std::ifstream in(err_path);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -235,11 +233,13 @@ std::map<std::string, double>& gridLengths() {
   return m;
 }
 
+// The peak memory is the program's own (its "peak RSS N MB"): wait4's ru_maxrss also counts
+// this benchmark's memory, which the child shares until its exec (posix_spawn).
 void report(benchmark::State& state, const Floor& f, const std::vector<Run>& runs) {
   double rss = 0.0;
   double cpu = 0.0;
   for (const Run& r : runs) {
-    rss = std::max(rss, r.maxrss_mb);
+    rss = std::max(rss, number(r.err, "peak RSS ([0-9.]+) MB"));
     cpu += r.cpu_s;
   }
   state.counters["peak_MB"] = rss;

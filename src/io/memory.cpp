@@ -3,6 +3,8 @@
 #include <sys/mman.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 
 namespace p3dx::io {
 
@@ -15,6 +17,22 @@ void adviseHugePages(void* data, std::size_t bytes) noexcept {
 #ifdef MADV_HUGEPAGE
   ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 #endif
+}
+
+std::size_t peakResidentBytes() noexcept {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return 0;
+  std::size_t kib = 0;
+  char line[256];
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    unsigned long long v = 0;
+    if (std::sscanf(line, "VmHWM: %llu kB", &v) == 1) {
+      kib = static_cast<std::size_t>(v);
+      break;
+    }
+  }
+  std::fclose(f);
+  return kib * 1024u;
 }
 
 }  // namespace p3dx::io

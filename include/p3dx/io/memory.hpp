@@ -18,6 +18,11 @@ namespace p3dx::io {
 /// (madvise MADV_HUGEPAGE). Best effort: nothing happens where unsupported or too small.
 void adviseHugePages(void* data, std::size_t bytes) noexcept;
 
+/// The process's peak resident memory (bytes) since it started its program (VmHWM of
+/// /proc/self/status); 0 where unknown. Not getrusage's ru_maxrss, which also counts the
+/// parent's memory when the process was started by vfork + exec (posix_spawn).
+std::size_t peakResidentBytes() noexcept;
+
 /// std::allocator that default-initialises (leaves a trivial type uninitialised) where
 /// std::vector would value-initialise: for buffers that are written whole before being read,
 /// resize() then costs no pass of zeros.
