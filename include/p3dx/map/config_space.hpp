@@ -3,7 +3,7 @@
 /// The configuration space of a disc robot over an occupancy grid: obstacles and unknown cells
 /// inflated by robot radius + margin. Built in time linear in the cells from the first pass of
 /// an exact Euclidean distance transform (Felzenszwalb and Huttenlocher 2012); 3 bytes a cell
-/// with the grid (docs/planning.md).
+/// with the grid (docs/performance.md, "Planner, whole process").
 
 #include <cstdint>
 #include <limits>
