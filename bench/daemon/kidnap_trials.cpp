@@ -134,11 +134,15 @@ int main(int argc, char** argv) {
       const RunSummary& s = k.summary;
       std::printf(
           "seed %zu: carried %.2f m, found after %.1f m, %s, collisions %llu, uncertain "
-          "%.1f s, lost %.1f s, recovery particles %llu, min ratio %.2f, sweeps %llu%s%s\n",
+          "%.1f s, lost %.1f s, recovery particles %llu, min ratio %.2f, sweeps %llu, path checks "
+          "%llu, path relocalizations %llu, max margin %.1f%s%s\n",
           i + 1, k.carried_m, k.found_after_m, outcomeName(s.outcome),
           static_cast<unsigned long long>(s.collisions), s.uncertain_s, s.lost_s,
           static_cast<unsigned long long>(s.recovery_particles), s.min_likelihood_ratio,
-          static_cast<unsigned long long>(s.relocalization_sweeps), s.fault.empty() ? "" : ": ",
+          static_cast<unsigned long long>(s.relocalization_sweeps),
+          static_cast<unsigned long long>(s.path_checks),
+          static_cast<unsigned long long>(s.path_relocalizations), s.max_path_margin,
+          s.fault.empty() ? "" : ": ",
           s.fault.c_str());
       if (k.found_after_m >= 0.0) ++found;
       if (s.collisions > 0) ++collided;

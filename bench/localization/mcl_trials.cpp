@@ -72,6 +72,11 @@ McLParams paramsFrom(const std::map<std::string, std::string>& kv) {
   p.through_wall_weight = get(kv, "through_wall_weight", p.through_wall_weight);
   p.through_margin = get(kv, "through_margin", p.through_margin);
   p.field.corner_ratio = get(kv, "corner_ratio", p.field.corner_ratio);
+  p.path_check = get(kv, "path_check", p.path_check ? 1.0 : 0.0) != 0.0;
+  p.path_window = get(kv, "path_window", p.path_window);
+  p.path_radius = get(kv, "path_radius", p.path_radius);
+  p.path_readings = static_cast<int>(get(kv, "path_readings", p.path_readings));
+  p.path_margin = get(kv, "path_margin", p.path_margin);
   return p;
 }
 
@@ -127,6 +132,10 @@ int lap(const std::map<std::string, std::string>& kv) {
     } else {
       localization::ParticleFilter pf(grid, p, start, 1000 + static_cast<std::uint64_t>(s));
       r = localization::testing::runLap(grid, wp, sp, pf, opt);
+      const localization::Health h = pf.health();
+      std::printf("seed %d: path checks %llu, path relocalizations %llu, last margin %.1f\n", s,
+                  static_cast<unsigned long long>(h.path_checks),
+                  static_cast<unsigned long long>(h.path_relocalizations), h.path_margin);
     }
     const bool good = r.reached && r.final_error_m < 0.15 && r.collisions == 0;
     ok += good ? 1 : 0;

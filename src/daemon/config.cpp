@@ -289,6 +289,15 @@ void readMcl(Section s, localization::McLParams& m) {
   s.integer("sweep_refine", m.sweep_refine, 1, 1000);
   s.integer("sweep_modes", m.sweep_modes, 1, 100);
   s.number("sweep_min_weight", m.sweep_min_weight, 1e-12, 1.0);
+  s.flag("path_check", m.path_check);
+  s.number("path_window", m.path_window, 0.5, 50.0);
+  s.number("path_min_window", m.path_min_window, 0.0, 50.0);
+  s.number("path_check_every", m.path_check_every, 0.05, 100.0);
+  s.number("path_radius", m.path_radius, -1.0, 10000.0);
+  s.integer("path_readings", m.path_readings, 2, 1024);
+  s.integer("path_refine", m.path_refine, 1, 1000);
+  s.number("path_margin", m.path_margin, 0.0, 1e6);
+  s.number("path_clearance", m.path_clearance, 0.0, 0.99);
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);
   s.integer("max_particles", m.max_particles, 10, 100000);

@@ -17,6 +17,11 @@ namespace {
 
 using SteadyTime = std::chrono::steady_clock;
 
+// m: the estimate moved this much more than the odometry in one cycle (a sweep or a path check
+// re-initialised the belief, or it switched to another hypothesis): the plan from the old pose
+// is no plan from the new one. Ordinary corrections are a few centimetres per cycle.
+constexpr double kEstimateJump = 0.5;
+
 const trajectory::Trajectory& requireParts(const LoopWiring& w) {
   if (w.robot == nullptr || w.clock == nullptr || w.reference == nullptr) {
     throw std::invalid_argument("ControlLoop: robot, clock and reference are required");
@@ -108,8 +113,11 @@ class LoopRun {
       return nullptr;
     }
     w_.localization->push({state_.odom, state_.sonar, state_.stamp_s});
+    const bool had_estimate = snapshot_.stamp_s >= 0.0;
+    const geometry::Pose2 before = geometry::compose(snapshot_.correction, state_.odom);
     snapshot_ = w_.localization->latest();
     pose_ = w_.localization->worldPose(state_.odom);
+    if (had_estimate && geometry::distance(pose_, before) > kEstimateJump) jumped_ = true;
     // Towards the confidence's scale at a bounded rate: a smooth change of the command.
     const double target = localization::speedScale(snapshot_.health.confidence, o_.speed_scales);
     const double step = o_.speed_scale_rate / o_.rate_hz;
@@ -130,14 +138,7 @@ class LoopRun {
       end(RunOutcome::kFault, p3dx::status_t::MODE_FAULT, relocalization_.why());
       return true;
     }
-    if (r.rejoin) {
-      if (w_.avoidance != nullptr) {
-        w_.avoidance->requestReplan();
-      } else {
-        tracker_->rejoin(pose_);
-      }
-      watchdog_.rearm(wake);
-    }
+    if (r.rejoin) jumped_ = true;
     if (!r.active) return false;
     command_ = r.command;
     out_.command = command_;
@@ -145,6 +146,20 @@ class LoopRun {
     tracker_->setLastCommand(command_);
     watchdog_.rearm(wake);
     return true;
+  }
+
+  // The estimate jumped (kEstimateJump, or a sweep finished): the way on from the new estimate,
+  // a replan from there to the waypoints still ahead (the avoidance step), or the tracker
+  // rejoins its reference at the nearest sample.
+  void goOnIfJumped(double wake) {
+    if (!jumped_) return;
+    jumped_ = false;
+    if (w_.avoidance != nullptr) {
+      w_.avoidance->requestReplan();
+    } else {
+      tracker_->rejoin(pose_);
+    }
+    watchdog_.rearm(wake);
   }
 
   // A paused run: the robot held still, the watchdog rearmed; true while paused.
@@ -332,6 +347,7 @@ class LoopRun {
   const char* fault_ = "";
   bool finished_ = false;
   bool new_plan_ = false;  // followed since the last checkEnd
+  bool jumped_ = false;    // the estimate jumped: goOnIfJumped() at the next tracking cycle
 };
 
 }  // namespace
@@ -399,6 +415,7 @@ RunSummary ControlLoop::run() {
         deadline = r.stats().nextDeadline(deadline, clock.now());
         continue;
       }
+      r.goOnIfJumped(wake);
       // Nearest point -> tracking law -> sonar reactions -> limits (the tracker's step).
       r.track(wake);
       // Stop zone, waiting, bumps (the avoidance step), slower while the estimate is not

@@ -47,6 +47,9 @@ void RunFigures::addHealth(const localization::Health& h, double dt) {
   min_ratio_ = std::min(min_ratio_, h.ratio);
   recovery_particles_ = h.injected;
   resets_ = h.resets;
+  if (h.path_checks > path_checks_) max_path_margin_ = std::max(max_path_margin_, h.path_margin);
+  path_checks_ = h.path_checks;
+  path_relocalizations_ = h.path_relocalizations;
 }
 
 void RunFigures::fill(RunSummary& s, bool with_truth) const {
@@ -58,6 +61,9 @@ void RunFigures::fill(RunSummary& s, bool with_truth) const {
     s.min_likelihood_ratio = min_ratio_;
     s.recovery_particles = recovery_particles_;
     s.localization_resets = resets_;
+    s.path_checks = path_checks_;
+    s.path_relocalizations = path_relocalizations_;
+    s.max_path_margin = path_checks_ > 0 ? max_path_margin_ : 0.0;
   }
   s.distance_m = distance_m_;
   s.sonar_level1_cycles = sonar_level1_cycles_;

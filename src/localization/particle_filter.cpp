@@ -114,6 +114,20 @@ void validate(const McLParams& p) {
           p.sweep_min_weight, "must be in (0, 1]");
   require(p.sweep_std_xy >= 0.0, "sweep_std_xy", p.sweep_std_xy, "must be >= 0");
   require(p.sweep_std_theta >= 0.0, "sweep_std_theta", p.sweep_std_theta, "must be >= 0");
+  require(p.path_window > 0.0 && p.path_window <= 50.0, "path_window", p.path_window,
+          "must be in (0, 50] m");
+  require(p.path_min_window >= 0.0 && p.path_min_window <= p.path_window, "path_min_window",
+          p.path_min_window, "must be in [0, path_window]");
+  require(p.path_check_every > 0.0, "path_check_every", p.path_check_every, "must be > 0");
+  require(std::isfinite(p.path_radius), "path_radius", p.path_radius, "must be finite");
+  require(p.path_readings >= 2 && p.path_readings <= 1024, "path_readings", p.path_readings,
+          "must be in [2, 1024]");
+  require(p.path_refine >= 1 && p.path_refine <= 1000, "path_refine", p.path_refine,
+          "must be in [1, 1000]");
+  require(std::isfinite(p.path_margin) && p.path_margin >= 0.0, "path_margin", p.path_margin,
+          "must be >= 0");
+  require(p.path_clearance >= 0.0 && p.path_clearance < p.field.max_dist, "path_clearance",
+          p.path_clearance, "must be in [0, field.max_dist)");
   try {
     validate(p.confidence);
   } catch (const std::invalid_argument& e) {
@@ -149,6 +163,20 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
                                             : params_.num_particles));
   const std::size_t capacity = capacity_;
   free_cells_ = field_.freeCells(params_.recovery_clearance);
+  const std::size_t cells = static_cast<std::size_t>(field_.width()) * field_.height();
+  coarse_code_.resize(cells);
+  coarse_drivable_.resize(cells);
+  for (std::size_t i = 0; i < cells; ++i) {
+    const FieldCell& f = field_.cell(static_cast<int>(i));
+    const bool free = f.state == LikelihoodField::kFreeCell;
+    coarse_drivable_[i] = free && f.dist >= params_.path_clearance ? 1 : 0;
+    if (!free && f.dist > params_.through_margin) {
+      coarse_code_[i] = static_cast<std::uint8_t>(kCodeInside);  // the echo: from its surface
+      continue;
+    }
+    const int q = std::min(kCodeFar, static_cast<int>(f.dist / params_.field.max_dist * kCodeFar));
+    coarse_code_[i] = static_cast<std::uint8_t>(q | (f.nearest_unknown != 0 ? kCodeUnknown : 0));
+  }
   particles_.reserve(capacity);
   scratch_.reserve(capacity);
   weights_scratch_.reserve(capacity);
@@ -159,6 +187,8 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   beam_ok_.reserve(capacity * robot::kNumFrontSonars);
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
   sweep_.reserve(kSweepCapacity);
+  path_.reserve(kPathCapacity);
+  path_poses_.reserve(static_cast<std::size_t>(std::ceil(params_.path_window)) + 4);
   last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
   correction_ = initial_world;
   odom_ = Pose2{};
@@ -180,6 +210,7 @@ void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y,
     p.weight = w;
   }
   odom_at_update_ = odom_;
+  window_start_ = travel_;  // a belief given from outside: no path check before new evidence
   health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
   health_.ratio = 1.0;
   health_.injected_fraction = 0.0;
@@ -214,222 +245,6 @@ bool ParticleFilter::resetGlobal() {
   computeEstimate();
   correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_));
   return true;
-}
-
-bool ParticleFilter::startSweep() {
-  sweep_active_ = true;
-  sweep_turned_ = 0.0;
-  sweep_last_theta_ = odom_.theta;
-  sweep_center_ = estimate_at_update_;
-  sweep_.clear();
-  health_.sweeping = true;
-  return true;
-}
-
-void ParticleFilter::sweepPoints(bool cone, std::vector<RayPoint>& out) const {
-  out.clear();
-  const std::size_t n = sweep_.size();
-  const std::size_t keep = std::min(n, static_cast<std::size_t>(params_.sweep_readings));
-  const Pose2 inv = geometry::inverse(odom_);
-  for (std::size_t j = 0; j < keep; ++j) {
-    const SweepReading& r = sweep_[j * n / keep];  // evenly over the turn
-    const Pose2 sensor = geometry::compose(inv, r.sensor_odom);
-    const double cs = std::cos(sensor.theta);
-    const double ss = std::sin(sensor.theta);
-    if (!cone) {
-      out.push_back({sensor.x + r.range * cs, sensor.y + r.range * ss, cs, ss, r.range});
-      continue;
-    }
-    for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
-      const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
-      const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
-      out.push_back({sensor.x + r.range * ux, sensor.y + r.range * uy, ux, uy, r.range});
-    }
-  }
-}
-
-double ParticleFilter::refine(Pose2& pose, const std::vector<RayPoint>& points) const {
-  // Coordinate ascent with shrinking steps (from half the coarse grid's).
-  double best = pointsLogLikelihood(pose, points);
-  double step_xy = 0.5 * params_.sweep_step;
-  double step_theta = 0.5 * params_.sweep_heading_step;
-  for (int round = 0; round < 4; ++round) {
-    bool moved = true;
-    for (int iteration = 0; moved && iteration < 8; ++iteration) {
-      moved = false;
-      const Pose2 steps[6] = {{step_xy, 0.0, 0.0},    {-step_xy, 0.0, 0.0},
-                              {0.0, step_xy, 0.0},    {0.0, -step_xy, 0.0},
-                              {0.0, 0.0, step_theta}, {0.0, 0.0, -step_theta}};
-      for (const Pose2& d : steps) {
-        const Pose2 q{pose.x + d.x, pose.y + d.y, wrapAngle(pose.theta + d.theta)};
-        const double ll = pointsLogLikelihood(q, points);
-        if (ll > best) {
-          best = ll;
-          pose = q;
-          moved = true;
-        }
-      }
-    }
-    step_xy *= 0.5;
-    step_theta *= 0.5;
-  }
-  return best;
-}
-
-void ParticleFilter::finishSweep() {
-  sweep_active_ = false;
-  health_.sweeping = false;
-  ++health_.sweeps;
-  health_.sweep_moved = 0.0;
-  if (sweep_.empty() || free_cells_.empty()) return;  // heard nothing: keep the belief
-  // Coarse: the axis end points on a field widened to sweep_sigma (a table over the distance),
-  // over a grid of positions and headings, in grid coordinates (two additions per reading).
-  sweepPoints(false, sweep_points_);
-  const double res = field_.resolution();
-  const double p_rand = params_.z_rand / params_.sonar_max_range;
-  constexpr int kTable = 256;
-  std::array<double, kTable + 1> log_hit{}, log_hit_unknown{};
-  const double max_dist = params_.field.max_dist;
-  for (int j = 0; j <= kTable; ++j) {
-    const double d = max_dist * j / kTable;
-    const double h =
-        j == kTable ? 0.0 : std::exp(-0.5 * d * d / (params_.sweep_sigma * params_.sweep_sigma));
-    log_hit[static_cast<std::size_t>(j)] = std::log(params_.z_hit * h + p_rand);
-    log_hit_unknown[static_cast<std::size_t>(j)] =
-        std::log(params_.z_hit * params_.field.unknown_weight * h + p_rand);
-  }
-  const double log_outside = std::log(p_rand);
-  const int stride = std::max(1, static_cast<int>(std::lround(params_.sweep_step / res)));
-  const int headings =
-      std::max(1, static_cast<int>(std::lround(2.0 * geometry::kPi / params_.sweep_heading_step)));
-  const double r2 = params_.sweep_radius * params_.sweep_radius;
-  struct Candidate {
-    double score;
-    Pose2 pose;
-  };
-  // The best coarse poses (many: neighbours of one place crowd the top), then the distinct ones.
-  const std::size_t keep = 16 * static_cast<std::size_t>(params_.sweep_refine);
-  std::vector<Candidate> best;  // sorted, best first
-  best.reserve(keep + 1);
-  // The candidate positions: free cells on the coarse grid, within the radius.
-  struct Place {
-    double u, v, x, y;
-  };
-  std::vector<Place> places;
-  for (const std::int32_t cell : free_cells_) {
-    const int col = cell % field_.width(), row = cell / field_.width();
-    if (col % stride != 0 || row % stride != 0) continue;
-    double x = 0.0, y = 0.0;
-    field_.cellCenter(cell, x, y);
-    const double dx = x - sweep_center_.x, dy = y - sweep_center_.y;
-    if (params_.sweep_radius > 0.0 && dx * dx + dy * dy > r2) continue;
-    places.push_back({col + 0.5, row + 0.5, x, y});
-  }
-  const std::size_t n_points = sweep_points_.size();
-  std::vector<double> pu(n_points), pv(n_points);
-  for (int h = 0; h < headings; ++h) {
-    const double theta = wrapAngle(2.0 * geometry::kPi * h / headings);
-    // The end points relative to the candidate's cell centre, in cells.
-    const LikelihoodField::GridPose g = field_.gridPose(0.0, 0.0, std::cos(theta), std::sin(theta));
-    for (std::size_t k = 0; k < n_points; ++k) {
-      const RayPoint& q = sweep_points_[k];
-      pu[k] = g.uu_x * q.x + g.uu_y * q.y;
-      pv[k] = g.vv_x * q.x + g.vv_y * q.y;
-    }
-    for (const Place& place : places) {
-      double score = 0.0;
-      for (std::size_t k = 0; k < n_points; ++k) {
-        const int idx = field_.indexAt(place.u + pu[k], place.v + pv[k]);
-        if (idx < 0) {
-          score += log_outside;
-          continue;
-        }
-        const FieldCell& f = field_.cell(idx);
-        if (f.state != LikelihoodField::kFreeCell && f.dist > params_.through_margin) {
-          score += log_outside;  // deep inside: the echo would have come from its surface
-          continue;
-        }
-        const int j = std::min(kTable, static_cast<int>(f.dist / max_dist * kTable));
-        score += f.nearest_unknown != 0 ? log_hit_unknown[static_cast<std::size_t>(j)]
-                                        : log_hit[static_cast<std::size_t>(j)];
-      }
-      if (best.size() == keep && score <= best.back().score) continue;
-      const Candidate cand{score, {place.x, place.y, theta}};
-      best.insert(std::upper_bound(
-                      best.begin(), best.end(), cand,
-                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; }),
-                  cand);
-      if (best.size() > keep) best.pop_back();
-    }
-  }
-  if (best.empty()) return;
-  const auto distinct = [](const Pose2& a, const std::vector<Candidate>& from) {
-    for (const Candidate& m : from) {
-      if (std::hypot(a.x - m.pose.x, a.y - m.pose.y) <= 0.5 &&
-          std::abs(wrapAngle(a.theta - m.pose.theta)) <= 0.35) {
-        return false;
-      }
-    }
-    return true;
-  };
-  {
-    std::vector<Candidate> kept;
-    for (const Candidate& cand : best) {
-      if (kept.size() < static_cast<std::size_t>(params_.sweep_refine) &&
-          distinct(cand.pose, kept)) {
-        kept.push_back(cand);
-      }
-    }
-    best.swap(kept);
-  }
-  // Fine: the full model (cone, specular, through-wall) from each, and from the belief.
-  sweepPoints(true, sweep_points_);
-  for (Candidate& cand : best) cand.score = refine(cand.pose, sweep_points_);
-  Pose2 belief = estimate_at_update_;
-  const double belief_score = refine(belief, sweep_points_);
-  best.push_back({belief_score, belief});
-  std::sort(best.begin(), best.end(),
-            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-  // Distinct hypotheses (0.5 m or 20 deg from every better one) within sweep_min_weight of the
-  // best's tempered likelihood: a floor of regular offices, or a symmetric one, has several
-  // places that look the same from one spot, and driving on tells them apart. Each gets an
-  // equal share of the particles (global_particles when there are several), weighted by its
-  // likelihood.
-  std::vector<Candidate> modes;
-  for (const Candidate& cand : best) {
-    const double w = std::exp(params_.beam_exponent * (cand.score - best.front().score));
-    if (w >= params_.sweep_min_weight &&
-        modes.size() < static_cast<std::size_t>(params_.sweep_modes) &&
-        distinct(cand.pose, modes)) {
-      modes.push_back(cand);
-    }
-  }
-  const std::size_t n =
-      modes.size() == 1
-          ? static_cast<std::size_t>(params_.num_particles)
-          : std::min(capacity_, static_cast<std::size_t>(
-                                    std::max(params_.global_particles, params_.num_particles)));
-  particles_.resize(n);
-  std::normal_distribution<double> nx(0.0, std::max(params_.sweep_std_xy, 1e-12));
-  std::normal_distribution<double> nt(0.0, std::max(params_.sweep_std_theta, 1e-12));
-  double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Candidate& m = modes[i * modes.size() / n];
-    particles_[i].pose = {m.pose.x + nx(rng_), m.pose.y + nx(rng_),
-                          wrapAngle(m.pose.theta + nt(rng_))};
-    particles_[i].weight = std::exp(params_.beam_exponent * (m.score - modes.front().score));
-    total += particles_[i].weight;
-  }
-  for (auto& q : particles_) q.weight /= total;
-  health_.sweep_modes = static_cast<int>(modes.size());
-  health_.sweep_moved =
-      std::hypot(modes.front().pose.x - sweep_center_.x, modes.front().pose.y - sweep_center_.y);
-  health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
-  health_.ratio = 1.0;
-  estimate_at_update_ = modes.front().pose;
-  computeEstimate();
-  odom_at_update_ = odom_;
-  correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_));
 }
 
 Pose2 ParticleFilter::randomFreePose() {
@@ -484,6 +299,7 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
   hist_pose_[hist_head_] = odom_pose;
   hist_head_ = (hist_head_ + 1) % kHistory;
   hist_count_ = std::min(hist_count_ + 1, kHistory);
+  travel_ += std::hypot(odom_pose.x - odom_.x, odom_pose.y - odom_.y);
   odom_ = odom_pose;
   if (sweep_active_) {
     sweep_turned_ += std::abs(wrapAngle(odom_pose.theta - sweep_last_theta_));
@@ -522,7 +338,13 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
   odom_at_update_ = odom_pose;
   correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_pose));
   ++filter_updates_;
-  if (sweep_active_ && sweep_turned_ >= params_.sweep_turn) finishSweep();
+  if (sweep_active_ && sweep_turned_ >= params_.sweep_turn) {
+    finishSweep();
+  } else if (params_.path_check && !sweep_active_ &&
+             travel_ - last_check_travel_ >= params_.path_check_every &&
+             travel_ - window_start_ >= params_.path_min_window) {
+    checkPath();
+  }
 }
 
 Pose2 ParticleFilter::odomAt(double t) const {
@@ -565,9 +387,10 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
       const robot::SonarReading& s = sonar[static_cast<std::size_t>(i)];
       sweep_.push_back({geometry::compose(odomAt(s.stamp_s),
                                           robot::kFrontSonarMounts[static_cast<std::size_t>(i)]),
-                        s.range_m});
+                        s.range_m, travel_});
     }
   }
+  keepPathReadings(candidates.data(), n_candidates, sonar);
   const int n_beams = std::min(n_candidates, params_.max_beams);
   const std::size_t start = n_candidates > 0 ? beam_cursor_ % n_candidates : 0;
   if (n_beams < n_candidates) ++beam_cursor_;

@@ -91,10 +91,11 @@ TEST(PublicMaps, FieldDriftRoundTripsComeHomeWithTheEstimateWithinHalfAMetre) {
     const RunSummary& s = r.summary;
     std::printf(
         "%-20s %s home %d final %.3f est rms %.3f max %.3f drift %.2f contacts %llu, uncertain "
-        "%.1f s, lost %.1f s, min ratio %.2f\n",
+        "%.1f s, lost %.1f s, min ratio %.2f, path relocalizations %llu (max margin %.1f)\n",
         r.map.c_str(), r.overrides.back().c_str(), home(s), s.final_error_m, s.estimate_rms_m,
         s.estimate_max_m, s.odometry_drift_m, static_cast<unsigned long long>(s.collisions),
-        s.uncertain_s, s.lost_s, s.min_likelihood_ratio);
+        s.uncertain_s, s.lost_s, s.min_likelihood_ratio,
+        static_cast<unsigned long long>(s.path_relocalizations), s.max_path_margin);
     EXPECT_EQ(s.collisions, 0u) << r.map << " " << r.overrides.back() << "\n" << toHuman(s);
     EXPECT_TRUE(s.goal_reached) << r.map << " " << r.overrides.back() << "\n" << toHuman(s);
     EXPECT_GT(s.odometry_drift_m, 0.5) << r.map << ": the drift was there to correct";

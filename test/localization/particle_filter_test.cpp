@@ -319,14 +319,16 @@ Displaced driveDisplaced(double offset, const McLParams& p, std::uint64_t seed) 
 }
 
 TEST(ParticleFilter, HealthIsLocalizedOnTrackAndFallsWhenTheReadingsStopFitting) {
-  const Displaced good = driveDisplaced(0.0, McLParams{}, 3);
+  McLParams no_check;  // the health on its own (the path check would find the robot again)
+  no_check.path_check = false;
+  const Displaced good = driveDisplaced(0.0, no_check, 3);
   EXPECT_FALSE(good.was_unsure);
   EXPECT_GT(good.min_ratio, 0.6);
   EXPECT_EQ(good.health.confidence, Confidence::kLocalized);
   EXPECT_GT(good.health.likelihood, 0.3);
   EXPECT_LT(good.final_error, 0.15);
   // Believed 2.5 m ahead, no recovery: the door recesses do not fit, the filter says so.
-  const Displaced bad = driveDisplaced(2.5, McLParams{}, 3);
+  const Displaced bad = driveDisplaced(2.5, no_check, 3);
   std::printf("on track: min ratio %.2f; 2.5 m off: min ratio %.2f, final error %.2f\n",
               good.min_ratio, bad.min_ratio, bad.final_error);
   EXPECT_TRUE(bad.was_unsure);
@@ -399,6 +401,60 @@ TEST(ParticleFilter, SweepKeepsAGoodBelief) {
     EXPECT_TRUE(w.found) << "seed " << seed << ": error " << w.error;
     EXPECT_LT(w.moved, 0.5) << "seed " << seed;
     EXPECT_EQ(w.health.confidence, Confidence::kLocalized) << "seed " << seed;
+  }
+}
+
+// The robot carried 4 m back along the door corridor while driving: the odometry does not see
+// it, the belief goes on from where it was. The path check finds it again within a few metres.
+struct Carried {
+  double final_error = 0.0;
+  double found_after_m = -1.0;  // driven after the carry until the estimate is within 0.3 m
+  Health health;
+};
+Carried driveCarried(double carry, const McLParams& p, std::uint64_t seed) {
+  const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
+  Drive drive(grid, Pose2{2.0, 1.9, 0.0}, fieldError(), seed);
+  ParticleFilter pf(grid, p, Pose2{2.0, 1.9, 0.0}, seed);
+  const auto feed = [&](const Pose2& odom, const SonarArray& s, double t) {
+    pf.update(odom, s, t);
+  };
+  drive.driveTo(10.0, 1.9, feed, [](const Pose2&) {});
+  drive.carry(Pose2{10.0 - carry, 1.9, 0.0});
+  Carried c;
+  const double from = drive.travelled();
+  drive.driveTo(19.0, 1.9, feed, [&](const Pose2& truth) {
+    if (c.found_after_m < 0.0 && geometry::distance(pf.estimate(), truth) < 0.3) {
+      c.found_after_m = drive.travelled() - from;
+    }
+  });
+  c.final_error = geometry::distance(pf.estimate(), drive.truth());
+  c.health = pf.health();
+  return c;
+}
+
+TEST(ParticleFilter, PathCheckFindsACarriedRobotAndKeepsAGoodBelief) {
+  McLParams on;
+  on.path_check = true;
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Carried c = driveCarried(4.0, on, seed);
+    std::printf(
+        "seed %llu: carried 4 m: found after %.1f m, final error %.2f m, %llu of %llu "
+        "checks relocalized\n",
+        static_cast<unsigned long long>(seed), c.found_after_m, c.final_error,
+        static_cast<unsigned long long>(c.health.path_relocalizations),
+        static_cast<unsigned long long>(c.health.path_checks));
+    found += c.final_error < 0.2 && c.health.path_relocalizations >= 1 ? 1 : 0;
+  }
+  EXPECT_GE(found, 9);
+  // Without the check the belief stays 4 m off; on track, no check throws the belief away.
+  EXPECT_GT(driveCarried(4.0, McLParams{}, 1).final_error, 1.0);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Carried c = driveCarried(0.0, on, seed);
+    EXPECT_GT(c.health.path_checks, 5u) << "seed " << seed;
+    EXPECT_EQ(c.health.path_relocalizations, 0u) << "seed " << seed;
+    EXPECT_LT(c.health.path_margin, 0.0) << "seed " << seed;
+    EXPECT_LT(c.final_error, 0.15) << "seed " << seed;
   }
 }
 

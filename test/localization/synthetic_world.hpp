@@ -165,6 +165,9 @@ class Drive {
     }
   }
 
+  /// The robot carried (kidnapped): the truth moves, the odometry does not see it.
+  void carry(const Pose2& to) { truth_ = to; }
+
   const Pose2& truth() const { return truth_; }
   const Pose2& odom() const { return odom_; }
   double time() const { return t_; }

@@ -79,6 +79,11 @@ struct RunSummary {
   std::uint64_t recovery_particles = 0;
   std::uint64_t localization_resets = 0;
   std::uint64_t relocalization_sweeps = 0;  ///< times the loop stopped and swept (lost)
+  /// Path checks (docs/localization.md, "Path check"), those that re-initialised the belief,
+  /// and the largest margin by which an alternative beat the belief (0 before the first).
+  std::uint64_t path_checks = 0;
+  std::uint64_t path_relocalizations = 0;
+  double max_path_margin = 0.0;
   std::string driver = "sim";
   std::uint64_t telemetry_dropped = 0;
   std::string record_error;  ///< why the --record log could not be written (empty: written)
@@ -126,7 +131,8 @@ class RunFigures {
   bool have_health_ = false;
   int confidence_ = 0;  // localization::Confidence of the last cycle
   double uncertain_s_ = 0.0, lost_s_ = 0.0, not_localized_m_ = 0.0, min_ratio_ = 1.0;
-  std::uint64_t recovery_particles_ = 0, resets_ = 0;
+  std::uint64_t recovery_particles_ = 0, resets_ = 0, path_checks_ = 0, path_relocalizations_ = 0;
+  double max_path_margin_ = -1e300;
   std::uint64_t sonar_level1_cycles_ = 0;
   std::uint64_t sonar_level2_cycles_ = 0;
   double ct_sq_ = 0.0, ct_max_ = 0.0;

@@ -49,6 +49,13 @@ struct Health {
   /// m: how far the last finished sweep moved the estimate (0 when it kept the belief).
   double sweep_moved = 0.0;
   int sweep_modes = 0;  ///< places the last finished sweep kept as hypotheses
+  /// Path checks done, and those that found the belief wrong and re-initialised it
+  /// (McLParams::path_check).
+  std::uint64_t path_checks = 0;
+  std::uint64_t path_relocalizations = 0;
+  /// Tempered log-likelihood by which the best alternative beat the belief at the last path
+  /// check (negative: the belief explained the window best).
+  double path_margin = 0.0;
 };
 
 /// Where the confidence levels start.

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "p3dx/geometry/pose2.hpp"
@@ -148,6 +149,27 @@ struct McLParams {
   double sweep_std_xy = 0.08;                            ///< m
   double sweep_std_theta = 3.0 * geometry::kPi / 180.0;  ///< rad
 
+  // Path check (docs/localization.md, "Path check"): a robot carried or pushed somewhere that
+  // looks like where the belief is (a corridor of repeated offices) still fits the readings of
+  // the moment, but not those of the last metres. Every path_check_every of odometry travel the
+  // readings of the last path_window (kept in the odometry frame) are scored with the sweep's
+  // search over the poses within path_radius of the estimate (the robot's centre on the path
+  // back must lie in free space); when the best pose 0.5 m or 20 deg away from the belief
+  // explains them path_margin (tempered log-likelihood) better than the belief, the belief is
+  // re-initialised on the hypotheses the search found, as after a sweep. Off by default: on the
+  // fifth-floor lap the margin reaches 5.4 without a kidnapping, and one check costs ~30 ms.
+  bool path_check = false;
+  double path_window = 8.0;       ///< m of odometry travel whose readings are kept
+  double path_min_window = 4.0;   ///< m: no check before the window holds this much travel
+  double path_check_every = 2.0;  ///< m of odometry travel between checks
+  double path_radius = 25.0;      ///< m around the estimate; <= 0: the whole map
+  int path_readings = 200;        ///< readings scored at most (evenly over the window)
+  int path_refine = 24;           ///< best distinct coarse candidates refined on the full model
+  double path_margin = 8.0;       ///< tempered log-likelihood the alternative must win by
+  /// m: the robot's centre at the path's past poses must be at least this far from a reflector
+  /// for a candidate pose to be scored (loose: the odometry drifts over the window).
+  double path_clearance = 0.1;
+
   // KLD-sampling (Fox 2003) of the particle count at each resampling (AMCL pf_err, pf_z).
   bool kld = false;
   int min_particles = 200;
@@ -246,10 +268,42 @@ class ParticleFilter final : public Localizer {
   geometry::Pose2 candidatePose();
   geometry::Pose2 recoveryPose();
   void computeEstimate();
+  // A reading kept in the odometry frame (sweep, path window).
+  struct KeptReading {
+    geometry::Pose2 sensor_odom;  // sensor pose in the odometry frame when it fired
+    double range = 0.0;
+    double travel = 0.0;  // m of odometry travel at the time (path window)
+  };
+  struct Candidate {
+    double score = 0.0;  // log-likelihood (tempered)
+    geometry::Pose2 pose;
+  };
   // The search at the end of a sweep; re-initialises the belief at what it finds.
   void finishSweep();
-  // The sweep's readings as ray points in the current robot frame (all, or the axis only).
-  void sweepPoints(bool cone, std::vector<RayPoint>& out) const;
+  // The path check (McLParams::path_check).
+  void keepPathReadings(const int* sonars, int n, const SonarArray& sonar);
+  void checkPath();
+  // Readings [begin, end) of `from` as ray points in the current robot frame (at most `keep`,
+  // evenly; all cone rays, or the axis only).
+  void readingPoints(const std::vector<KeptReading>& from, std::size_t begin, std::size_t keep,
+                     bool cone, std::vector<RayPoint>& out) const;
+  // The coarse search (docs/localization.md, "Relocalization sweep"): the best distinct poses
+  // (sweep_refine at most) for the axis end points `axis` at positions every `step` (m) within
+  // `radius` of `center` (<= 0: everywhere). A reading's hit Gaussian is widened by its lever arm
+  // times `heading_tolerance` (rad; the heading grid's error over a long window). A candidate whose
+  // robot would have stood within path_clearance of a reflector at one of `past` (robot poses
+  // relative to now) is not scored.
+  std::vector<Candidate> coarseSearch(const std::vector<RayPoint>& axis,
+                                      const geometry::Pose2& center, double radius, double step,
+                                      double heading_tolerance,
+                                      const std::vector<geometry::Pose2>& past) const;
+  // Refines the candidates and `belief` on the full model; sorted, best first. The belief's
+  // refined score in *belief_score.
+  std::vector<Candidate> rank(std::vector<Candidate> candidates, const geometry::Pose2& belief,
+                              const std::vector<RayPoint>& points, double* belief_score) const;
+  // Re-initialises the belief on the distinct hypotheses of `ranked` (sweep_modes, within
+  // sweep_min_weight of the best); returns how far the best is from `from` (m).
+  double adoptHypotheses(const std::vector<Candidate>& ranked, const geometry::Pose2& from);
   // Local search of the full model's log-likelihood from `pose` (returns the best).
   double refine(geometry::Pose2& pose, const std::vector<RayPoint>& points) const;
   // Weighted mean (x, y) and weight of the particles within cluster_radius of (cx, cy).
@@ -291,23 +345,38 @@ class ParticleFilter final : public Localizer {
   Spread spread_;
   Health health_;
   std::vector<std::int32_t> free_cells_;  // candidate cells of recovery and global particles
-  std::size_t capacity_ = 0;              // the most particles the set can hold
+  // The coarse search's view of the field, one byte per cell: the distance to the nearest
+  // reflector in kCodeFar steps up to max_dist (kCodeFar: beyond), kCodeUnknown set when that
+  // reflector is unknown space, kCodeInside deep inside an obstacle; and whether the robot's
+  // centre may stand there (free, path_clearance from a reflector).
+  static constexpr int kCodeFar = 126;
+  static constexpr int kCodeUnknown = 0x80;
+  static constexpr std::size_t kCodeInside = 0xFF;
+  std::vector<std::uint8_t> coarse_code_;
+  std::vector<std::uint8_t> coarse_drivable_;
+  std::size_t capacity_ = 0;  // the most particles the set can hold
   std::uint64_t filter_updates_ = 0;
   std::uint64_t resamplings_ = 0;
   std::size_t beam_cursor_ = 0;  // rotates the subsampled beams
 
   // Relocalization sweep.
-  struct SweepReading {
-    geometry::Pose2 sensor_odom;  // sensor pose in the odometry frame when it fired
-    double range = 0.0;
-  };
   static constexpr std::size_t kSweepCapacity = 1024;
   bool sweep_active_ = false;
   double sweep_turned_ = 0.0;      // rad of odometry rotation since the start
   double sweep_last_theta_ = 0.0;  // odometry heading at the last update()
   geometry::Pose2 sweep_center_;   // estimate when it started
-  std::vector<SweepReading> sweep_;
-  std::vector<RayPoint> sweep_points_;  // scratch of finishSweep()
+  std::vector<KeptReading> sweep_;
+  std::vector<RayPoint> sweep_points_;  // scratch of finishSweep() and checkPath()
+
+  // Path check: the window's readings from path_begin_ on (older ones are dropped in blocks,
+  // so that update() does not allocate), and the robot's odometry pose every metre.
+  static constexpr std::size_t kPathCapacity = 2048;
+  std::vector<KeptReading> path_;
+  std::size_t path_begin_ = 0;
+  std::vector<std::pair<geometry::Pose2, double>> path_poses_;  // (odometry pose, travel)
+  double travel_ = 0.0;             // m of odometry translation since the start
+  double last_check_travel_ = 0.0;  // travel_ at the last check
+  double window_start_ = 0.0;       // travel_ where the window's readings begin
 };
 
 }  // namespace p3dx::localization

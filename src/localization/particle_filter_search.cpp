@@ -1,0 +1,339 @@
+// The particle filter's searches over a wide region (docs/localization.md, "Relocalization
+// sweep" and "Path check"): readings kept in the odometry frame are scored for every pose of a
+// coarse grid, the best refined on the full sonar model, and the belief re-initialised on the
+// distinct hypotheses found. Part of ParticleFilter (particle_filter.hpp).
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "p3dx/localization/particle_filter.hpp"
+#include "p3dx/robot/p3dx_params.hpp"
+
+namespace p3dx::localization {
+
+using geometry::Pose2;
+using geometry::wrapAngle;
+
+namespace {
+
+// 0.5 m or 20 deg from every pose of `from`.
+template <typename C>
+bool distinct(const Pose2& a, const std::vector<C>& from) {
+  for (const C& m : from) {
+    if (std::hypot(a.x - m.pose.x, a.y - m.pose.y) <= 0.5 &&
+        std::abs(wrapAngle(a.theta - m.pose.theta)) <= 0.35) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ParticleFilter::startSweep() {
+  sweep_active_ = true;
+  sweep_turned_ = 0.0;
+  sweep_last_theta_ = odom_.theta;
+  sweep_center_ = estimate_at_update_;
+  sweep_.clear();
+  health_.sweeping = true;
+  return true;
+}
+
+void ParticleFilter::readingPoints(const std::vector<KeptReading>& from, std::size_t begin,
+                                   std::size_t keep, bool cone, std::vector<RayPoint>& out) const {
+  out.clear();
+  const std::size_t n = from.size() - std::min(begin, from.size());
+  keep = std::min(n, keep);
+  const Pose2 inv = geometry::inverse(odom_);
+  for (std::size_t j = 0; j < keep; ++j) {
+    const KeptReading& r = from[begin + j * n / keep];  // evenly over the readings
+    const Pose2 sensor = geometry::compose(inv, r.sensor_odom);
+    const double cs = std::cos(sensor.theta);
+    const double ss = std::sin(sensor.theta);
+    if (!cone) {
+      out.push_back({sensor.x + r.range * cs, sensor.y + r.range * ss, cs, ss, r.range});
+      continue;
+    }
+    for (std::size_t k = 0; k < cone_cos_.size(); ++k) {
+      const double ux = cs * cone_cos_[k] - ss * cone_sin_[k];
+      const double uy = ss * cone_cos_[k] + cs * cone_sin_[k];
+      out.push_back({sensor.x + r.range * ux, sensor.y + r.range * uy, ux, uy, r.range});
+    }
+  }
+}
+
+double ParticleFilter::refine(Pose2& pose, const std::vector<RayPoint>& points) const {
+  // Coordinate ascent with shrinking steps (from half the coarse grid's).
+  double best = pointsLogLikelihood(pose, points);
+  double step_xy = 0.5 * params_.sweep_step;
+  double step_theta = 0.5 * params_.sweep_heading_step;
+  for (int round = 0; round < 4; ++round) {
+    bool moved = true;
+    for (int iteration = 0; moved && iteration < 8; ++iteration) {
+      moved = false;
+      const Pose2 steps[6] = {{step_xy, 0.0, 0.0},    {-step_xy, 0.0, 0.0},
+                              {0.0, step_xy, 0.0},    {0.0, -step_xy, 0.0},
+                              {0.0, 0.0, step_theta}, {0.0, 0.0, -step_theta}};
+      for (const Pose2& d : steps) {
+        const Pose2 q{pose.x + d.x, pose.y + d.y, wrapAngle(pose.theta + d.theta)};
+        const double ll = pointsLogLikelihood(q, points);
+        if (ll > best) {
+          best = ll;
+          pose = q;
+          moved = true;
+        }
+      }
+    }
+    step_xy *= 0.5;
+    step_theta *= 0.5;
+  }
+  return best;
+}
+
+std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
+    const std::vector<RayPoint>& axis, const Pose2& center, double radius, double step,
+    double heading_tolerance, const std::vector<Pose2>& past) const {
+  // The axis end points on a field widened to sweep_sigma, over a grid of positions and
+  // headings, in grid coordinates (two additions per reading) on the one-byte cell codes
+  // (coarse_code_: small enough to stay in the cache), through one table per lever-arm band.
+  const double res = field_.resolution();
+  const double p_rand = params_.z_rand / params_.sonar_max_range;
+  constexpr int kBands = 6;      // lever-arm bands of the widened Gaussian
+  constexpr double kBand = 0.1;  // m of heading-grid error per band
+  std::array<std::array<double, 256>, kBands> table{};
+  const double max_dist = params_.field.max_dist;
+  const double log_outside = std::log(p_rand);
+  for (int b = 0; b < kBands; ++b) {
+    const double sigma = std::hypot(params_.sweep_sigma, kBand * b);
+    for (int q = 0; q <= kCodeFar; ++q) {
+      const double d = max_dist * q / kCodeFar;
+      const double h = q == kCodeFar ? 0.0 : std::exp(-0.5 * d * d / (sigma * sigma));
+      table[b][static_cast<std::size_t>(q)] = std::log(params_.z_hit * h + p_rand);
+      table[b][static_cast<std::size_t>(q | kCodeUnknown)] =
+          std::log(params_.z_hit * params_.field.unknown_weight * h + p_rand);
+    }
+    table[b][kCodeInside] = log_outside;
+  }
+  const double log_best = std::log(params_.z_hit + p_rand);  // no reading scores more
+  const int stride = std::max(1, static_cast<int>(std::lround(step / res)));
+  const int headings =
+      std::max(1, static_cast<int>(std::lround(2.0 * geometry::kPi / params_.sweep_heading_step)));
+  const double r2 = radius * radius;
+  // The best coarse poses (many: neighbours of one place crowd the top), then the distinct ones.
+  const std::size_t keep = 16 * static_cast<std::size_t>(params_.sweep_refine);
+  std::vector<Candidate> best;  // sorted, best first
+  best.reserve(keep + 1);
+  // The candidate positions: free cells on the coarse grid, within the radius.
+  struct Place {
+    double u, v, x, y;
+  };
+  std::vector<Place> places;
+  for (const std::int32_t cell : free_cells_) {
+    const int col = cell % field_.width(), row = cell / field_.width();
+    if (col % stride != 0 || row % stride != 0) continue;
+    double x = 0.0, y = 0.0;
+    field_.cellCenter(cell, x, y);
+    const double dx = x - center.x, dy = y - center.y;
+    if (radius > 0.0 && dx * dx + dy * dy > r2) continue;
+    places.push_back({col + 0.5, row + 0.5, x, y});
+  }
+  const std::size_t n_points = axis.size();
+  std::vector<double> pu(n_points), pv(n_points);
+  std::vector<const double*> row(n_points);  // each reading's table
+  for (std::size_t k = 0; k < n_points; ++k) {
+    const double lever = std::hypot(axis[k].x, axis[k].y);
+    const int band =
+        std::min(kBands - 1, static_cast<int>(std::lround(lever * heading_tolerance / kBand)));
+    row[k] = table[static_cast<std::size_t>(band)].data();
+  }
+  std::vector<double> qu(past.size()), qv(past.size());
+  for (int h = 0; h < headings; ++h) {
+    const double theta = wrapAngle(2.0 * geometry::kPi * h / headings);
+    // The end points relative to the candidate's cell centre, in cells.
+    const LikelihoodField::GridPose g = field_.gridPose(0.0, 0.0, std::cos(theta), std::sin(theta));
+    for (std::size_t k = 0; k < n_points; ++k) {
+      const RayPoint& q = axis[k];
+      pu[k] = g.uu_x * q.x + g.uu_y * q.y;
+      pv[k] = g.vv_x * q.x + g.vv_y * q.y;
+    }
+    for (std::size_t k = 0; k < past.size(); ++k) {
+      qu[k] = g.uu_x * past[k].x + g.uu_y * past[k].y;
+      qv[k] = g.vv_x * past[k].x + g.vv_y * past[k].y;
+    }
+    for (const Place& place : places) {
+      bool drivable = true;  // the robot drove through its past poses: free space
+      for (std::size_t k = 0; k < past.size() && drivable; ++k) {
+        const int idx = field_.indexAt(place.u + qu[k], place.v + qv[k]);
+        drivable = idx >= 0 && coarse_drivable_[static_cast<std::size_t>(idx)] != 0;
+      }
+      if (!drivable) continue;
+      double score = 0.0;
+      bool beaten = false;
+      for (std::size_t k = 0; k < n_points; ++k) {
+        // Branch and bound: once the rest cannot lift it into the kept poses, it is out.
+        if ((k & 15) == 0 && best.size() == keep &&
+            score + static_cast<double>(n_points - k) * log_best <= best.back().score) {
+          beaten = true;
+          break;
+        }
+        const int idx = field_.indexAt(place.u + pu[k], place.v + pv[k]);
+        score += idx < 0 ? log_outside : row[k][coarse_code_[static_cast<std::size_t>(idx)]];
+      }
+      if (beaten || (best.size() == keep && score <= best.back().score)) continue;
+      const Candidate cand{score, {place.x, place.y, theta}};
+      best.insert(std::upper_bound(
+                      best.begin(), best.end(), cand,
+                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; }),
+                  cand);
+      if (best.size() > keep) best.pop_back();
+    }
+  }
+  std::vector<Candidate> kept;
+  for (const Candidate& cand : best) {
+    if (kept.size() < static_cast<std::size_t>(params_.sweep_refine) && distinct(cand.pose, kept)) {
+      kept.push_back(cand);
+    }
+  }
+  return kept;
+}
+
+std::vector<ParticleFilter::Candidate> ParticleFilter::rank(std::vector<Candidate> candidates,
+                                                            const Pose2& belief,
+                                                            const std::vector<RayPoint>& points,
+                                                            double* belief_score) const {
+  // The full model (cone, specular, through-wall) from each, and from the belief.
+  for (Candidate& cand : candidates) cand.score = refine(cand.pose, points);
+  Candidate b{0.0, belief};
+  b.score = refine(b.pose, points);
+  if (belief_score != nullptr) *belief_score = b.score;
+  candidates.push_back(b);
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& c) { return a.score > c.score; });
+  return candidates;
+}
+
+double ParticleFilter::adoptHypotheses(const std::vector<Candidate>& ranked, const Pose2& from) {
+  // Distinct hypotheses (0.5 m or 20 deg from every better one) within sweep_min_weight of the
+  // best's tempered likelihood: a floor of regular offices, or a symmetric one, has several
+  // places that look the same from one spot, and driving on tells them apart. Each gets an
+  // equal share of the particles (global_particles when there are several), weighted by its
+  // likelihood.
+  std::vector<Candidate> modes;
+  for (const Candidate& cand : ranked) {
+    const double w = std::exp(params_.beam_exponent * (cand.score - ranked.front().score));
+    if (w >= params_.sweep_min_weight &&
+        modes.size() < static_cast<std::size_t>(params_.sweep_modes) &&
+        distinct(cand.pose, modes)) {
+      modes.push_back(cand);
+    }
+  }
+  const std::size_t n =
+      modes.size() == 1
+          ? static_cast<std::size_t>(params_.num_particles)
+          : std::min(capacity_, static_cast<std::size_t>(
+                                    std::max(params_.global_particles, params_.num_particles)));
+  particles_.resize(n);
+  std::normal_distribution<double> nx(0.0, std::max(params_.sweep_std_xy, 1e-12));
+  std::normal_distribution<double> nt(0.0, std::max(params_.sweep_std_theta, 1e-12));
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Candidate& m = modes[i * modes.size() / n];
+    particles_[i].pose = {m.pose.x + nx(rng_), m.pose.y + nx(rng_),
+                          wrapAngle(m.pose.theta + nt(rng_))};
+    particles_[i].weight = std::exp(params_.beam_exponent * (m.score - modes.front().score));
+    total += particles_[i].weight;
+  }
+  for (auto& q : particles_) q.weight /= total;
+  health_.sweep_modes = static_cast<int>(modes.size());
+  health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
+  health_.ratio = 1.0;
+  estimate_at_update_ = modes.front().pose;
+  computeEstimate();
+  odom_at_update_ = odom_;
+  correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_));
+  return std::hypot(modes.front().pose.x - from.x, modes.front().pose.y - from.y);
+}
+
+void ParticleFilter::finishSweep() {
+  sweep_active_ = false;
+  health_.sweeping = false;
+  ++health_.sweeps;
+  health_.sweep_moved = 0.0;
+  if (sweep_.empty() || free_cells_.empty()) return;  // heard nothing: keep the belief
+  readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), false, sweep_points_);
+  std::vector<Candidate> found =
+      coarseSearch(sweep_points_, sweep_center_, params_.sweep_radius, params_.sweep_step, 0.0, {});
+  if (found.empty()) return;
+  readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), true, sweep_points_);
+  const std::vector<Candidate> ranked =
+      rank(std::move(found), estimate_at_update_, sweep_points_, nullptr);
+  health_.sweep_moved = adoptHypotheses(ranked, sweep_center_);
+}
+
+void ParticleFilter::keepPathReadings(const int* sonars, int n, const SonarArray& sonar) {
+  if (!params_.path_check) return;
+  // Drop what fell out of the window; compact in blocks (no allocation: erase keeps capacity).
+  while (path_begin_ < path_.size() && path_[path_begin_].travel < travel_ - params_.path_window) {
+    ++path_begin_;
+  }
+  if (path_.size() + static_cast<std::size_t>(n) > kPathCapacity) {
+    path_begin_ = std::max(path_begin_, kPathCapacity / 2);  // full: the oldest half goes
+    path_.erase(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(path_begin_));
+    path_begin_ = 0;
+  }
+  for (int ci = 0; ci < n; ++ci) {
+    const auto i = static_cast<std::size_t>(sonars[ci]);
+    path_.push_back({geometry::compose(odomAt(sonar[i].stamp_s), robot::kFrontSonarMounts[i]),
+                     sonar[i].range_m, travel_});
+  }
+  if (path_poses_.empty() || travel_ - path_poses_.back().second >= 1.0) {
+    if (path_poses_.size() == path_poses_.capacity()) path_poses_.erase(path_poses_.begin());
+    path_poses_.emplace_back(odom_, travel_);
+  }
+}
+
+void ParticleFilter::checkPath() {
+  last_check_travel_ = travel_;
+  const std::size_t readings = path_.size() - path_begin_;
+  if (readings < 30 || free_cells_.empty()) return;
+  ++health_.path_checks;
+  // The robot's past poses within the window, relative to now.
+  std::vector<Pose2> past;
+  const Pose2 inv = geometry::inverse(odom_);
+  for (const auto& [pose, travel] : path_poses_) {
+    if (travel >= travel_ - params_.path_window && travel < travel_ - 0.5) {
+      past.push_back(geometry::compose(inv, pose));
+    }
+  }
+  const auto keep = static_cast<std::size_t>(params_.path_readings);
+  // The coarse search on half the readings, at twice the sweep's spacing (the past poses leave
+  // few headings per place; the readings of the window are many).
+  readingPoints(path_, path_begin_, keep / 2, false, sweep_points_);
+  std::vector<Candidate> found =
+      coarseSearch(sweep_points_, estimate_at_update_, params_.path_radius,
+                   2.0 * params_.sweep_step, 0.5 * params_.sweep_heading_step, past);
+  if (found.size() > static_cast<std::size_t>(params_.path_refine)) {
+    found.resize(static_cast<std::size_t>(params_.path_refine));
+  }
+  readingPoints(path_, path_begin_, keep, true, sweep_points_);
+  double belief_score = 0.0;
+  const Pose2 belief = estimate_at_update_;
+  const std::vector<Candidate> ranked =
+      rank(std::move(found), belief, sweep_points_, &belief_score);
+  // The best alternative: distinct from the (refined) belief.
+  const std::vector<Candidate> self{{belief_score, belief}};
+  double margin = -1e300;
+  for (const Candidate& cand : ranked) {
+    if (distinct(cand.pose, self)) {
+      margin = cand.score - belief_score;
+      break;
+    }
+  }
+  health_.path_margin = margin;
+  if (margin < params_.path_margin) return;
+  ++health_.path_relocalizations;
+  health_.sweep_moved = adoptHypotheses(ranked, belief);
+}
+
+}  // namespace p3dx::localization
