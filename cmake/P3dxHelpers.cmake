@@ -29,6 +29,12 @@ function(p3dx_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  # The timeouts catch hangs. The sanitizer tree (Debug, ASan + UBSan) runs the simulated laps
+  # 10 to 20 times slower: the public-map round trips took 521 s of the 600 on the shared 2-core
+  # machine, so there every timeout is tripled.
+  if(P3DX_SANITIZE)
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 3")
+  endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
