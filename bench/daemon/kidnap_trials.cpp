@@ -142,8 +142,7 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(s.relocalization_sweeps),
           static_cast<unsigned long long>(s.path_checks),
           static_cast<unsigned long long>(s.path_relocalizations), s.max_path_margin,
-          s.fault.empty() ? "" : ": ",
-          s.fault.c_str());
+          s.fault.empty() ? "" : ": ", s.fault.c_str());
       if (k.found_after_m >= 0.0) ++found;
       if (s.collisions > 0) ++collided;
     }
