@@ -248,18 +248,30 @@ void report(benchmark::State& state, const Floor& f, const std::vector<Run>& run
   state.counters["Mpx"] = static_cast<double>(f.pixels) / 1e6;
 }
 
-void BM_P3plan(benchmark::State& state, std::size_t index, const char* interp) {
-  const Floor& f = floors()[index];
-  std::vector<Run> runs;
+// Runs @p argv once per benchmark iteration, timing each by its wall clock; false (the
+// benchmark skipped with @p what's error) when a run fails.
+bool timedRuns(benchmark::State& state, const std::vector<std::string>& argv, const char* what,
+               std::vector<Run>& runs) {
   for (auto _ : state) {
-    Run r = runProcess(
-        {P3DX_P3PLAN, f.yaml, f.mission, "--interp", interp, "--timing", "-o", "/dev/null"});
+    Run r = runProcess(argv);
     if (!r.ok) {
-      state.SkipWithError(("p3plan failed: " + r.err).c_str());
-      return;
+      state.SkipWithError((std::string(what) + " failed: " + r.err).c_str());
+      return false;
     }
     state.SetIterationTime(r.wall_s);
     runs.push_back(r);
+  }
+  return true;
+}
+
+void BM_P3plan(benchmark::State& state, std::size_t index, const char* interp) {
+  const Floor& f = floors()[index];
+  std::vector<Run> runs;
+  if (!timedRuns(
+          state,
+          {P3DX_P3PLAN, f.yaml, f.mission, "--interp", interp, "--timing", "-o", "/dev/null"},
+          "p3plan", runs)) {
+    return;
   }
   report(state, f, runs);
   const std::string& e = runs.back().err;
@@ -280,15 +292,7 @@ void BM_P3plan(benchmark::State& state, std::size_t index, const char* interp) {
 void BM_GridBaseline(benchmark::State& state, std::size_t index) {
   const Floor& f = floors()[index];
   std::vector<Run> runs;
-  for (auto _ : state) {
-    Run r = runProcess({P3DX_GRID_PLAN, f.yaml, f.mission});
-    if (!r.ok) {
-      state.SkipWithError(("grid baseline failed: " + r.err).c_str());
-      return;
-    }
-    state.SetIterationTime(r.wall_s);
-    runs.push_back(r);
-  }
+  if (!timedRuns(state, {P3DX_GRID_PLAN, f.yaml, f.mission}, "grid baseline", runs)) return;
   report(state, f, runs);
   const std::string& e = runs.back().err;
   const double path = number(e, "path ([0-9.]+) m");

@@ -104,6 +104,32 @@ TEST(ConfigSpace, ClearanceAndFreeMaskAreExactOnRandomMaps) {
   }
 }
 
+// The free mask of a grid whose only obstacles are @p obstacles (cells) and the border, against
+// the brute-force distance to each: free when the clearance reaches 0.3 m (0.25 + 0.05).
+void expectFreeMaskOfFewObstacles(const OccupancyGrid& g,
+                                  const std::vector<Eigen::Vector2i>& obstacles) {
+  const int w = g.width();
+  const int h = g.height();
+  const ConfigSpace cs(g, {0.25, 0.05});
+  int free_cells = 0;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      long long d2 = std::min({c + 1, w - c, r + 1, h - r});
+      d2 *= d2;
+      for (const Eigen::Vector2i& o : obstacles) {
+        d2 = std::min<long long>(d2, static_cast<long long>(o.x() - c) * (o.x() - c) +
+                                         static_cast<long long>(o.y() - r) * (o.y() - r));
+      }
+      const double want =
+          std::max(0.0, (std::sqrt(static_cast<double>(d2)) - 0.5) * g.resolution());
+      const bool free = g.at(c, r) == CellState::kFree && want >= 0.3;
+      free_cells += free ? 1 : 0;
+      ASSERT_EQ(cs.isFree(c, r), free) << c << "," << r;
+    }
+  }
+  EXPECT_GT(free_cells, 0);
+}
+
 TEST(ConfigSpace, FreeMaskIsExactForAnInflationOfManyCells) {
   // 0.3 m at 2 mm a cell: 150 cells, past the 16-bit row filter (the sweep path). A few
   // obstacle cells, so the brute force is over them and the border only.
@@ -117,23 +143,7 @@ TEST(ConfigSpace, FreeMaskIsExactForAnInflationOfManyCells) {
     g.set(p.x(), p.y(), CellState::kOccupied);
     obstacles.push_back(p);
   }
-  const ConfigSpace cs(g, {0.25, 0.05});
-  int free_cells = 0;
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      long long d2 = std::min({c + 1, w - c, r + 1, h - r});
-      d2 *= d2;
-      for (const Eigen::Vector2i& o : obstacles) {
-        d2 = std::min<long long>(d2, static_cast<long long>(o.x() - c) * (o.x() - c) +
-                                         static_cast<long long>(o.y() - r) * (o.y() - r));
-      }
-      const double want = std::max(0.0, (std::sqrt(static_cast<double>(d2)) - 0.5) * 0.002);
-      const bool free = g.at(c, r) == CellState::kFree && want >= 0.3;
-      free_cells += free ? 1 : 0;
-      ASSERT_EQ(cs.isFree(c, r), free) << c << "," << r;
-    }
-  }
-  EXPECT_GT(free_cells, 0);
+  expectFreeMaskOfFewObstacles(g, obstacles);
 }
 
 TEST(ConfigSpace, ClearanceSaturatesFarFromWalls) {
@@ -157,21 +167,7 @@ TEST(ConfigSpace, FreeMaskIsExactForAnInflationPastTheSaturation) {
   OccupancyGrid g(w, h, 0.001, {0.0, 0.0, 0.0});
   const Eigen::Vector2i o(100, 100);
   g.set(o.x(), o.y(), CellState::kOccupied);
-  const ConfigSpace cs(g, {0.25, 0.05});
-  int free_cells = 0;
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      long long d2 = std::min({c + 1, w - c, r + 1, h - r});
-      d2 *= d2;
-      d2 = std::min<long long>(d2, static_cast<long long>(o.x() - c) * (o.x() - c) +
-                                       static_cast<long long>(o.y() - r) * (o.y() - r));
-      const double want = std::max(0.0, (std::sqrt(static_cast<double>(d2)) - 0.5) * 0.001);
-      const bool free = g.at(c, r) == CellState::kFree && want >= 0.3;
-      free_cells += free ? 1 : 0;
-      ASSERT_EQ(cs.isFree(c, r), free) << c << "," << r;
-    }
-  }
-  EXPECT_GT(free_cells, 0);
+  expectFreeMaskOfFewObstacles(g, {o});
 }
 
 TEST(ConfigSpace, RejectsNegativeRadius) {
