@@ -5,9 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <ostream>
 #include <sstream>
+
+#include "p3dx/io/files.hpp"
 
 namespace p3dx::trajectory {
 namespace {
@@ -57,8 +58,15 @@ void writeCsv(std::ostream& out, const Trajectory& trajectory) {
 }
 
 Trajectory readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw TrajectoryError(path + ": cannot open trajectory file");
+  // A regular file of bounded size, like every other input (docs/robustness.md): a FIFO or
+  // /dev/zero is refused without blocking and without reading it into memory.
+  std::string text;
+  try {
+    text = io::readFile(path, kMaxCsvBytes);
+  } catch (const io::FileError& e) {
+    throw TrajectoryError(std::string(e.what()) + " (cannot open the trajectory file)");
+  }
+  std::istringstream in(text);
   std::string line;
   int line_no = 0;
   if (!std::getline(in, line)) throw TrajectoryError(path + ":1: empty file, expected a header");

@@ -6,6 +6,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace p3dx::trajectory {
 namespace {
@@ -64,6 +66,30 @@ TEST(TrajectoryCsv, AcceptsTheSixRequiredColumnsOnly) {
   ASSERT_EQ(t.size(), 2u);
   EXPECT_NEAR(t[1].s, 0.5, 1e-12);
   EXPECT_NEAR(t[1].curvature, 0.5, 1e-12);
+}
+
+// readCsv once read whatever it was given: a FIFO without a writer blocked p3dxd's start-up
+// forever and /dev/zero grew a line until memory ran out (docs/robustness.md).
+TEST(TrajectoryCsv, RefusesWhatIsNotARegularFileWithoutBlocking) {
+  const std::string fifo = testing::TempDir() + "p3dx_traj_fifo.csv";
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string error;
+  try {
+    readCsv(fifo);
+  } catch (const TrajectoryError& e) {
+    error = e.what();
+  }
+  ::unlink(fifo.c_str());
+  EXPECT_NE(error.find("is a FIFO, not a regular file"), std::string::npos) << error;
+  try {
+    readCsv("/dev/zero");
+    ADD_FAILURE() << "/dev/zero was read";
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: is a character device"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(readCsv(testing::TempDir()), TrajectoryError);
 }
 
 TEST(TrajectoryCsv, ErrorsNameTheFileAndLine) {

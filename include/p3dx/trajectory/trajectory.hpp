@@ -2,6 +2,7 @@
 /// @file
 /// A time-stamped reference trajectory, the contract between planner and controller.
 
+#include <cstddef>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
@@ -34,9 +35,14 @@ void writeCsv(std::ostream& out, const Trajectory& trajectory);
 /// The same CSV as one string.
 std::string csvText(const Trajectory& trajectory);
 
+/// Largest trajectory CSV readCsv accepts, bytes: about 800 000 samples, 28 km of path at the
+/// planner's sample spacing.
+inline constexpr std::size_t kMaxCsvBytes = 64u << 20;
+
 /// Reads a CSV written by writeCsv (or any CSV whose first six columns are t,x,y,theta,v,omega).
 /// @throws TrajectoryError naming the file and line for malformed content, non-increasing t,
-/// or fewer than two samples.
+/// or fewer than two samples; naming the file when it is not a regular file (a FIFO, a device,
+/// a directory) or is larger than kMaxCsvBytes.
 Trajectory readCsv(const std::string& path);
 
 }  // namespace p3dx::trajectory
