@@ -370,8 +370,14 @@ TEST(ArcosDriver, ASecondClientOnTheSamePortIsRefusedAtOnce) {
   EXPECT_NE(err.find("in use"), std::string::npos) << err;
   EXPECT_NE(err.find(rig.port), std::string::npos) << err;
   EXPECT_EQ(second.activate(), Status::kError);  // not configured: nothing is sent
-  // The first session never noticed.
-  EXPECT_EQ(rig.drive({0.2, 0.0}, 0.5), 0);
+  // The first session never noticed: no reconnect, no link loss, SIPs still flowing. (Not "no
+  // read() error": on a loaded machine a SIP can come later than the 0.3 s sip_timeout_s.)
+  const std::size_t sips_before = rig.driver->diagnostics().sips;
+  rig.drive({0.2, 0.0}, 0.5);
+  const DriverDiagnostics after = rig.driver->diagnostics();
+  EXPECT_EQ(after.connects, 1);
+  EXPECT_EQ(after.link_losses, 0u);
+  EXPECT_GT(after.sips, sips_before);
   const EmulatorStatus st = rig.emu.status();
   EXPECT_EQ(st.syncs_completed, 1);
   EXPECT_EQ(st.closes, 0);
