@@ -21,16 +21,28 @@ Guard::Guard(const AvoidanceParams& params, const map::ConfigSpace* map)
   bump_places_.reserve(64);
 }
 
-bool Guard::rearClear(const geometry::Pose2& pose, double now_s) const {
-  // Points just behind the rear edge, across the width, for the back-off distance plus a margin.
+bool Guard::stripClear(const geometry::Pose2& pose, double now_s, int direction) const {
+  // Points just beyond the rear (direction -1) or front (+1) edge, across the width, for the
+  // back-off distance plus a margin: the map and the layer, and ahead the stop zone's returns.
   const auto& f = params_.monitor.footprint;
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
-  for (double x = -f.rear - 0.05; x >= -f.rear - params_.backoff_distance - 0.15; x -= 0.05) {
+  const double edge = direction > 0 ? f.front : f.rear;
+  for (double d = 0.05; d <= params_.backoff_distance + 0.15 + 1e-9; d += 0.05) {
+    const double x = direction > 0 ? edge + d : -edge - d;
     for (double y = -0.5 * f.width; y <= 0.5 * f.width + 1e-9; y += 0.5 * f.width) {
       const Eigen::Vector2d p(pose.x + c * x - s * y, pose.y + s * x + c * y);
       if (map_ != nullptr && map_->clearanceAt(p) <= 0.0) return false;
       if (layer_.occupied(p, now_s)) return false;
+    }
+  }
+  if (direction > 0) {
+    for (std::size_t i = 0; i < n_points_; ++i) {
+      if (control::travelToContact(robot_points_[i], 0.0, 1, f, params_.monitor.side_margin,
+                                   params_.backoff_distance + 0.15) <=
+          params_.backoff_distance + 0.1) {
+        return false;
+      }
     }
   }
   return true;
@@ -125,7 +137,11 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
       out.mode = GuardMode::kBumpFault;
       return out;
     }
-    if (!state.bump_rear && rearClear(pose, now_s)) {
+    // Away from what was touched, straight (a turn swings the other end and may press on
+    // against it): back off after a front bump, forward after a rear one (someone walking into
+    // the robot's tail, a tail swung into a wall's corner), when the way there is clear.
+    backoff_direction_ = state.bump_rear ? 1 : -1;
+    if (!(state.bump_front && state.bump_rear) && stripClear(pose, now_s, backoff_direction_)) {
       backing_off_ = true;
       backoff_start_ = state.odom;
     } else {
@@ -135,11 +151,11 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   was_bumped_ = bumped;
   if (backing_off_) {
     if (geometry::distance(state.odom, backoff_start_) >= params_.backoff_distance ||
-        state.bump_rear) {
+        (backoff_direction_ < 0 ? state.bump_rear : state.bump_front)) {
       backing_off_ = false;
       pause_until_ = now_s + kBumpPause;
     } else {
-      out.command = {-params_.backoff_speed, 0.0};
+      out.command = {backoff_direction_ * params_.backoff_speed, 0.0};
       out.mode = GuardMode::kBackingOff;
       return out;
     }

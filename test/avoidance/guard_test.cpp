@@ -93,6 +93,38 @@ TEST(Guard, ABumpBacksOffWhenTheRearIsClearThenGoesOnAndRepeatedBumpsAreAFault) 
   EXPECT_DOUBLE_EQ(out.command.v, 0.0);
 }
 
+// Something walking into the robot's tail: it moves forward, straight, away from it (a turn would
+// swing the tail on into it), unless a return ahead is in the way.
+TEST(Guard, ARearBumpMovesForwardStraightWhenTheFrontIsClear) {
+  const map::ConfigSpace map = openMap();
+  Guard guard({}, &map);
+  robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  s.bumped = s.bump_rear = true;
+  GuardOutput out = guard.step(kPose, s, 0.0, {0.3, 0.4});
+  EXPECT_EQ(out.mode, GuardMode::kBackingOff);
+  EXPECT_GT(out.command.v, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+  double t = 0.0, x = 0.0;
+  while (out.mode == GuardMode::kBackingOff && t < 10.0) {
+    t += 0.1;
+    x += 0.1 * out.command.v;
+    EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+    s = stateAt(t, robot::kSonarMaxRange);
+    s.bumped = s.bump_rear = t < 0.5;  // still pressed for a while
+    s.odom = {x, 0.0, 0.0};
+    out = guard.step(kPose, s, t, {0.3, 0.4});
+  }
+  EXPECT_NEAR(x, AvoidanceParams{}.backoff_distance, 0.02);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+  // A return 0.35 m ahead of the front sonars: no going forward, a pause instead.
+  Guard blocked({}, &map);
+  s = stateAt(0.0, 0.35);
+  s.bumped = s.bump_rear = true;
+  out = blocked.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_EQ(out.mode, GuardMode::kBackingOff);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+}
+
 TEST(Guard, NoBackingOffIntoAWallBehind) {
   // A wall 0.2 m behind the rear edge.
   map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);

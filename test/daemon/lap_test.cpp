@@ -70,6 +70,20 @@ TEST(Lap, PersonCrossingTheWayIsNotHit) {
   EXPECT_GT(runLab(blind).collisions, 0u) << "the person does not cross the robot's way";
 }
 
+// A blind person walking the north corridor towards the robot, 0.4 m off its middle
+// (config/scenarios/blind_head_on.yaml), on a seed where the robot's step aside came late and the
+// walker walked into its tail: the robot goes forward, away from the contact, lets them pass and
+// reaches the lab (before, both stood pressed together until the progress watchdog ended the run).
+TEST(Lap, ABlindWalkerComingHeadOnIsLetPastAndTheLabReached) {
+  const RunSummary s =
+      runLab({"sim.seed=2",
+              "sim.people=[{from: [7.0, 19.9], to: [34.0, 19.9], speed: 0.6, radius: 0.25, "
+              "start_delay: 170, behavior: blind, back_and_forth: false}]"});
+  EXPECT_TRUE(s.goal_reached) << toHuman(s);
+  EXPECT_LT(s.final_error_m, 0.15) << toHuman(s);
+  EXPECT_EQ(s.collisions_moving, 0u) << toHuman(s);
+}
+
 // SIMULATION TRUTH on P3DX_SIM_TRUTH, for viewers: the simulator's people where they are (the
 // one crossing the corridor stands at its start, then at its end) and its boxes as configured,
 // 5 times a second.

@@ -9,8 +9,10 @@
 ///    on the command;
 /// 3. counts the time the robot is held by the stop zone while the tracker wants to go on, and
 ///    asks for a new plan after `wait_timeout`;
-/// 4. handles a bump: stop, back off a little when the map and the layer say the rear is clear,
-///    mark the place in the layer, go on; `max_bumps` bumps within `bump_radius` end the run.
+/// 4. handles a bump: stop, move a little away from it, straight (back off after a front bump,
+///    forward after a rear one) when the map and the layer (and ahead the sonar returns) say the
+///    way is clear, mark the place in the layer, go on; `max_bumps` bumps within `bump_radius` end
+///    the run.
 ///
 /// Real-time safe after construction (no allocation in step()); a cycle costs tens of µs.
 
@@ -39,7 +41,7 @@ struct AvoidanceParams {
   double wait_timeout = 8.0;                ///< s held by the stop zone before replanning
   int max_replans = 4;                      ///< replans in a run before `blocked`
   double replan_memory = 120.0;    ///< s what was replanned round stays in the map (0: for ever)
-  double backoff_distance = 0.15;  ///< m backed off after a front bump
+  double backoff_distance = 0.15;  ///< m backed off after a front bump (forward after a rear one)
   double backoff_speed = 0.1;      ///< m/s
   int max_bumps = 3;               ///< bumps within bump_radius that end the run
   double bump_radius = 0.5;        ///< m
@@ -95,7 +97,8 @@ class Guard {
   std::uint64_t bumps() const { return bumps_; }
 
  private:
-  bool rearClear(const geometry::Pose2& pose, double now_s) const;
+  // The strip the robot would drive through backing off (-1) or going forward (+1) after a bump.
+  bool stripClear(const geometry::Pose2& pose, double now_s, int direction) const;
   bool unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const;
 
   AvoidanceParams params_;
@@ -115,6 +118,7 @@ class Guard {
   std::uint64_t bumps_ = 0;
   bool was_bumped_ = false;
   bool backing_off_ = false;
+  int backoff_direction_ = -1;  // -1 back (a front bump), +1 forward (a rear bump)
   geometry::Pose2 backoff_start_;
   double pause_until_ = -1.0;
   std::vector<Eigen::Vector2d> bump_places_;
