@@ -1,11 +1,12 @@
 // The kidnapped robot, as a trial (docs/localization.md, "Health and recovery"): the fifth-floor
-// lap (`field` odometry error, MCL) with the robot carried at 60 s (`sim.kidnap`, given as an
+// lap (`field` odometry error, MCL) with the robot carried (`sim.kidnap`, given as an
 // override); per seed, how far it drove from the kidnapping until the estimate was within
 // 0.3 m of the truth for 3 s (then the run is stopped), and the run's health figures.
-//   kidnap_trials SEEDS key=value...   e.g.
+// --finish: the run goes on to its end once found (the outcome says whether the mission was
+// completed from the new estimate).
+//   kidnap_trials [--finish] SEEDS key=value...   e.g.
 //   kidnap_trials 10 'sim.kidnap={at_s: 60, to: [18, 5.5, 0]}'
 //       localization.mcl.recovery_alpha_slow=0.001 localization.mcl.recovery_alpha_fast=0.1
-// (at_s must be 60: the figures count from there).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -24,25 +25,26 @@ namespace p3dx::daemon {
 namespace {
 
 const std::string kLab = std::string(P3DX_SOURCE_DIR) + "/config/lab.yaml";
-constexpr double kKidnapAt = 60.0;  // s after the start: in the south corridor, heading east
-constexpr double kFound = 0.3;      // m: found again = the estimate within this of the truth ...
-constexpr int kFoundFor = 30;       // ... for this many consecutive cycles (3 s)
-constexpr double kGiveUp = 60.0;    // m driven after the kidnapping without being found: stop
+constexpr double kCarried = 1.0;  // m in one cycle: the kidnapping (the robot drives 0.03 m)
+constexpr double kFound = 0.3;    // m: found again = the estimate within this of the truth ...
+constexpr int kFoundFor = 30;     // ... for this many consecutive cycles (3 s)
+constexpr double kGiveUp = 60.0;  // m driven after the kidnapping without being found: stop
 
 // Watches P3DX_STATE on the telemetry thread: the distance driven from the kidnapping until
 // the estimate is found again; stops the run once found (or given up).
 class Watcher final : public telemetry::Publisher {
  public:
+  explicit Watcher(bool finish) : finish_(finish) {}
+
   bool publish(const std::string& channel, const void* data, std::size_t size) override {
     if (channel != telemetry::kStateChannel) return true;
     const auto* bytes = static_cast<const std::uint8_t*>(data);
     p3dx::state_t s{};
     if (!telemetry::decode(std::vector<std::uint8_t>(bytes, bytes + size), s)) return true;
-    const double t = s.utime * 1e-6;
-    if (t0_ < 0.0) t0_ = t;
-    if (have_prev_ && !after_ && t - t0_ >= kKidnapAt) {
+    const double jump = std::hypot(s.true_x - prev_.true_x, s.true_y - prev_.true_y);
+    if (have_prev_ && !after_ && jump > kCarried) {
       after_ = true;
-      carried_m = std::hypot(s.true_x - prev_.true_x, s.true_y - prev_.true_y);
+      carried_m = jump;
     }
     if (have_prev_ && after_) {
       driven_ += std::hypot(s.odom_x - prev_.odom_x, s.odom_y - prev_.odom_y);
@@ -56,7 +58,9 @@ class Watcher final : public telemetry::Publisher {
           streak_ = 0;
         }
       }
-      if (found_after_m >= 0.0 || driven_ > kGiveUp) stop.store(true);
+      if ((found_after_m >= 0.0 && !finish_) || (found_after_m < 0.0 && driven_ > kGiveUp)) {
+        stop.store(true);
+      }
     }
     prev_ = s;
     have_prev_ = true;
@@ -69,9 +73,10 @@ class Watcher final : public telemetry::Publisher {
   int unsure_cycles = 0;        // cycles after the kidnapping not localized
 
  private:
+  bool finish_;
   p3dx::state_t prev_{};
   bool have_prev_ = false, after_ = false;
-  double t0_ = -1.0, driven_ = 0.0, streak_start_m_ = 0.0;
+  double driven_ = 0.0, streak_start_m_ = 0.0;
   int streak_ = 0;
 };
 
@@ -82,12 +87,12 @@ struct Kidnapped {
   int unsure_cycles = 0;
 };
 
-Kidnapped runKidnapped(int seed, const std::vector<std::string>& extra) {
+Kidnapped runKidnapped(int seed, const std::vector<std::string>& extra, bool finish) {
   std::vector<std::string> o = {"sim.odometry_error=field", "localization.mode=mcl",
                                 "sim.seed=" + std::to_string(seed), "telemetry.enabled=true",
                                 "telemetry.queue_size=100000"};
   o.insert(o.end(), extra.begin(), extra.end());
-  Watcher watcher;
+  Watcher watcher(finish);
   RunOptions options;
   options.fast = true;
   options.publisher = &watcher;
@@ -100,14 +105,14 @@ Kidnapped runKidnapped(int seed, const std::vector<std::string>& extra) {
   return k;
 }
 
-std::vector<Kidnapped> runSeeds(int n, const std::vector<std::string>& extra) {
+std::vector<Kidnapped> runSeeds(int n, const std::vector<std::string>& extra, bool finish) {
   std::vector<Kidnapped> runs(static_cast<std::size_t>(n));
   std::atomic<int> next{0};
   std::vector<std::thread> threads;
   for (unsigned t = 0; t < std::max(2u, std::thread::hardware_concurrency()); ++t) {
     threads.emplace_back([&] {
       for (int i = next++; i < n; i = next++) {
-        runs[static_cast<std::size_t>(i)] = runKidnapped(i + 1, extra);
+        runs[static_cast<std::size_t>(i)] = runKidnapped(i + 1, extra, finish);
       }
     });
   }
@@ -120,36 +125,40 @@ std::vector<Kidnapped> runSeeds(int n, const std::vector<std::string>& extra) {
 
 int main(int argc, char** argv) {
   using namespace p3dx::daemon;
-  if (argc < 2 || std::atoi(argv[1]) < 1) {
-    std::fprintf(stderr, "usage: kidnap_trials SEEDS [key=value ...]\n");
+  const bool finish = argc > 1 && std::string(argv[1]) == "--finish";
+  const int first = finish ? 2 : 1;
+  if (argc <= first || std::atoi(argv[first]) < 1) {
+    std::fprintf(stderr, "usage: kidnap_trials [--finish] SEEDS [key=value ...]\n");
     return 2;
   }
-  const int n = std::atoi(argv[1]);
-  const std::vector<std::string> extra(argv + 2, argv + argc);
-  int found = 0, collided = 0;
+  const int n = std::atoi(argv[first]);
+  const std::vector<std::string> extra(argv + first + 1, argv + argc);
+  int found = 0, collided = 0, completed = 0;
   try {
-    const std::vector<Kidnapped> runs = runSeeds(n, extra);
+    const std::vector<Kidnapped> runs = runSeeds(n, extra, finish);
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const Kidnapped& k = runs[i];
       const RunSummary& s = k.summary;
       std::printf(
           "seed %zu: carried %.2f m, found after %.1f m, %s, collisions %llu, uncertain "
           "%.1f s, lost %.1f s, recovery particles %llu, min ratio %.2f, sweeps %llu, path checks "
-          "%llu, path relocalizations %llu, max margin %.1f%s%s\n",
+          "%llu, path relocalizations %llu, max margin %.1f, final error %.2f m%s%s\n",
           i + 1, k.carried_m, k.found_after_m, outcomeName(s.outcome),
           static_cast<unsigned long long>(s.collisions), s.uncertain_s, s.lost_s,
           static_cast<unsigned long long>(s.recovery_particles), s.min_likelihood_ratio,
           static_cast<unsigned long long>(s.relocalization_sweeps),
           static_cast<unsigned long long>(s.path_checks),
           static_cast<unsigned long long>(s.path_relocalizations), s.max_path_margin,
-          s.fault.empty() ? "" : ": ", s.fault.c_str());
+          s.final_error_m, s.fault.empty() ? "" : ": ", s.fault.c_str());
       if (k.found_after_m >= 0.0) ++found;
       if (s.collisions > 0) ++collided;
+      if (s.outcome == RunOutcome::kGoalReached) ++completed;
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kidnap_trials: %s\n", e.what());
     return 1;
   }
   std::printf("found again in %d of %d seeds, %d with a collision\n", found, n, collided);
+  if (finish) std::printf("goal reached without a collision in %d of %d seeds\n", completed, n);
   return 0;
 }

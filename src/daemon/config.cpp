@@ -297,6 +297,7 @@ void readMcl(Section s, localization::McLParams& m) {
   s.integer("path_readings", m.path_readings, 2, 1024);
   s.integer("path_refine", m.path_refine, 1, 1000);
   s.number("path_margin", m.path_margin, 0.0, 1e6);
+  s.integer("path_confirm", m.path_confirm, 1, 100);
   s.number("path_clearance", m.path_clearance, 0.0, 0.99);
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);

@@ -126,6 +126,8 @@ void validate(const McLParams& p) {
           "must be in [1, 1000]");
   require(std::isfinite(p.path_margin) && p.path_margin >= 0.0, "path_margin", p.path_margin,
           "must be >= 0");
+  require(p.path_confirm >= 1 && p.path_confirm <= 100, "path_confirm", p.path_confirm,
+          "must be in [1, 100]");
   require(p.path_clearance >= 0.0 && p.path_clearance < p.field.max_dist, "path_clearance",
           p.path_clearance, "must be in [0, field.max_dist)");
   try {
@@ -211,6 +213,7 @@ void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y,
   }
   odom_at_update_ = odom_;
   window_start_ = travel_;  // a belief given from outside: no path check before new evidence
+  path_wins_ = 0;
   health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
   health_.ratio = 1.0;
   health_.injected_fraction = 0.0;

@@ -91,6 +91,11 @@ double ParticleFilter::refine(Pose2& pose, const std::vector<RayPoint>& points) 
   return best;
 }
 
+bool ParticleFilter::standable(const Pose2& pose) const {
+  const int idx = field_.cellIndex(pose.x, pose.y);
+  return idx >= 0 && coarse_drivable_[static_cast<std::size_t>(idx)] != 0;
+}
+
 std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
     const std::vector<RayPoint>& axis, const Pose2& center, double radius, double step,
     double heading_tolerance, const std::vector<Pose2>& past) const {
@@ -219,6 +224,7 @@ double ParticleFilter::adoptHypotheses(const std::vector<Candidate>& ranked, con
   // places that look the same from one spot, and driving on tells them apart. Each gets an
   // equal share of the particles (global_particles when there are several), weighted by its
   // likelihood.
+  path_wins_ = 0;  // a new belief: what was pending was measured against the old one
   std::vector<Candidate> modes;
   for (const Candidate& cand : ranked) {
     const double w = std::exp(params_.beam_exponent * (cand.score - ranked.front().score));
@@ -316,22 +322,41 @@ void ParticleFilter::checkPath() {
   if (found.size() > static_cast<std::size_t>(params_.path_refine)) {
     found.resize(static_cast<std::size_t>(params_.path_refine));
   }
+  // The alternative pending from the last check, carried on by the odometry, is scored too.
+  if (path_wins_ > 0) found.push_back({0.0, geometry::compose(path_pending_, odom_)});
   readingPoints(path_, path_begin_, keep, true, sweep_points_);
   double belief_score = 0.0;
   const Pose2 belief = estimate_at_update_;
-  const std::vector<Candidate> ranked =
-      rank(std::move(found), belief, sweep_points_, &belief_score);
-  // The best alternative: distinct from the (refined) belief.
+  std::vector<Candidate> ranked = rank(std::move(found), belief, sweep_points_, &belief_score);
+  // A pose where the robot cannot stand (refined into a wall) is no hypothesis: a replan from
+  // it has no start. The belief stays in, whatever it is.
   const std::vector<Candidate> self{{belief_score, belief}};
-  double margin = -1e300;
+  ranked.erase(std::remove_if(ranked.begin(), ranked.end(),
+                              [&](const Candidate& c) {
+                                return distinct(c.pose, self) && !standable(c.pose);
+                              }),
+               ranked.end());
+  // The best alternative: distinct from the belief.
+  const Candidate* alternative = nullptr;
   for (const Candidate& cand : ranked) {
     if (distinct(cand.pose, self)) {
-      margin = cand.score - belief_score;
+      alternative = &cand;
       break;
     }
   }
+  const double margin = alternative != nullptr ? alternative->score - belief_score : -1e300;
   health_.path_margin = margin;
-  if (margin < params_.path_margin) return;
+  if (margin < params_.path_margin) {
+    path_wins_ = 0;
+    return;
+  }
+  // Confirmed when the same alternative (within 0.5 m and 20 deg of where the odometry carried
+  // the last one) wins path_confirm checks in a row.
+  const std::vector<Candidate> pending{{0.0, geometry::compose(path_pending_, odom_)}};
+  path_wins_ = path_wins_ > 0 && !distinct(alternative->pose, pending) ? path_wins_ + 1 : 1;
+  path_pending_ = geometry::compose(alternative->pose, geometry::inverse(odom_));
+  if (path_wins_ < params_.path_confirm) return;
+  path_wins_ = 0;
   ++health_.path_relocalizations;
   health_.sweep_moved = adoptHypotheses(ranked, belief);
 }

@@ -110,7 +110,7 @@ TEST(Config, OverridesApplyBeforeValidation) {
   const DaemonConfig h = parse(
       "localization: {global_start: true, uncertain_speed_scale: 0.7, lost_speed_scale: 0.3,\n"
       "  mcl: {recovery_alpha_slow: 0.002, recovery_alpha_fast: 0.2, recovery_ratio: 0.7,\n"
-      "        recovery_candidates: 4, global_particles: 1500, lost_ratio: 0.2}}\n"
+      "        recovery_candidates: 4, global_particles: 1500, lost_ratio: 0.2, path_confirm: 3}}\n"
       "sim: {kidnap: {at_s: 30, to: [18, 5.5, 0.5]}}\n");
   EXPECT_TRUE(h.localization.global_start);
   EXPECT_DOUBLE_EQ(h.localization.speed_scales.uncertain, 0.7);
@@ -120,6 +120,7 @@ TEST(Config, OverridesApplyBeforeValidation) {
   EXPECT_EQ(h.localization.mcl.recovery_candidates, 4);
   EXPECT_EQ(h.localization.mcl.global_particles, 1500);
   EXPECT_DOUBLE_EQ(h.localization.mcl.confidence.lost_ratio, 0.2);
+  EXPECT_EQ(h.localization.mcl.path_confirm, 3);
   EXPECT_DOUBLE_EQ(h.sim.params.kidnap.at_s, 30.0);
   EXPECT_DOUBLE_EQ(h.sim.params.kidnap.to.theta, 0.5);
   EXPECT_LT(parse("").sim.params.kidnap.at_s, 0.0);  // no kidnapping by default
@@ -189,6 +190,8 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
        "localization.mcl.recovery_alpha_fast: 0.1 must exceed recovery_alpha_slow (0.2)"},
       {"localization: {mcl: {recovery_alpha_fast: 2}}\n",
        "localization.mcl.recovery_alpha_fast: 2 is out of range [0, 1]"},
+      {"localization: {mcl: {path_confirm: 0}}\n",
+       "localization.mcl.path_confirm: 0 is out of range [1, 100]"},
       {"localization: {mcl: {lost_ratio: 0.9}}\n",
        "localization.mcl.lost_ratio: 0.9 is out of range"},
       {"localization: {lost_speed_scale: 0.9}\n",

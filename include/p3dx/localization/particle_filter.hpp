@@ -166,6 +166,11 @@ struct McLParams {
   int path_readings = 200;        ///< readings scored at most (evenly over the window)
   int path_refine = 24;           ///< best distinct coarse candidates refined on the full model
   double path_margin = 8.0;       ///< tempered log-likelihood the alternative must win by
+  /// Checks in a row the same alternative (carried on by the odometry, within 0.5 m and 20 deg)
+  /// must win by path_margin before the belief is re-initialised (1: the first win): a window
+  /// that fits a wrong place once (a scan-built map's clutter, a corridor's twin) seldom fits it
+  /// again 2 m on, a real kidnapping's place does.
+  int path_confirm = 2;
   /// m: the robot's centre at the path's past poses must be at least this far from a reflector
   /// for a candidate pose to be scored (loose: the odometry drifts over the window).
   double path_clearance = 0.1;
@@ -283,6 +288,8 @@ class ParticleFilter final : public Localizer {
   // The path check (McLParams::path_check).
   void keepPathReadings(const int* sonars, int n, const SonarArray& sonar);
   void checkPath();
+  // The robot's centre may stand at `pose`: free, path_clearance from a reflector.
+  bool standable(const geometry::Pose2& pose) const;
   // Readings [begin, end) of `from` as ray points in the current robot frame (at most `keep`,
   // evenly; all cone rays, or the axis only).
   void readingPoints(const std::vector<KeptReading>& from, std::size_t begin, std::size_t keep,
@@ -374,7 +381,11 @@ class ParticleFilter final : public Localizer {
   std::vector<KeptReading> path_;
   std::size_t path_begin_ = 0;
   std::vector<std::pair<geometry::Pose2, double>> path_poses_;  // (odometry pose, travel)
-  double travel_ = 0.0;             // m of odometry translation since the start
+  double travel_ = 0.0;  // m of odometry translation since the start
+  // The alternative that won the last check(s), as a world <- odometry transform (the odometry
+  // carries it on to the next check), and how many checks in a row it won (0: none pending).
+  geometry::Pose2 path_pending_;
+  int path_wins_ = 0;
   double last_check_travel_ = 0.0;  // travel_ at the last check
   double window_start_ = 0.0;       // travel_ where the window's readings begin
 };
