@@ -1,6 +1,7 @@
 #include "p3dx/avoidance/guard.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace p3dx::avoidance {
@@ -11,6 +12,15 @@ namespace {
 constexpr double kWantsToMove = 0.02;  // m/s
 // After backing off, a short pause lets the sonars look again before going on.
 constexpr double kBumpPause = 1.0;  // s
+// Backing off (or forward) that has not got its distance in its time plus this is given up:
+// something the robot cannot see holds it.
+constexpr double kBackoffSlack = 1.0;  // s
+// The tail check: turns faster than this (rad/s) on arcs tighter than this radius (m), the rear
+// half's outline kept this far (m) from the map at the localization pose (which may be a few cm
+// off: 3 cm in the corner where a turn swung the tail into a wall's end).
+constexpr double kTailTurnRate = 0.2;
+constexpr double kTailArcRadius = 0.5;
+constexpr double kTailGap = 0.08;
 
 }  // namespace
 
@@ -46,6 +56,49 @@ bool Guard::stripClear(const geometry::Pose2& pose, double now_s, int direction)
     }
   }
   return true;
+}
+
+bool Guard::tailSweepsIntoMap(const geometry::Pose2& pose,
+                              const robot::VelocityCommand& command) const {
+  if (map_ == nullptr || std::abs(command.omega) < kTailTurnRate ||
+      std::abs(command.v) > kTailArcRadius * std::abs(command.omega)) {
+    return false;
+  }
+  // The rear half's outline (both sides behind the axle and the rear edge, every 5 cm) along
+  // the commanded arc over turn_lookahead: a point that comes within kTailGap of the map and
+  // closer than it is now.
+  const auto& f = params_.monitor.footprint;
+  const double half = 0.5 * f.width;
+  std::array<Eigen::Vector2d, 32> outline;
+  std::size_t n = 0;
+  for (double x = 0.0; x >= -f.rear - 1e-9 && n + 2 <= outline.size(); x -= 0.05) {
+    outline[n++] = {x, half};
+    outline[n++] = {x, -half};
+  }
+  for (double y = -half + 0.05; y < half - 1e-9 && n < outline.size(); y += 0.05) {
+    outline[n++] = {-f.rear, y};
+  }
+  const auto world = [](const geometry::Pose2& at, const Eigen::Vector2d& q) {
+    const double c = std::cos(at.theta);
+    const double s = std::sin(at.theta);
+    return Eigen::Vector2d(at.x + c * q.x() - s * q.y(), at.y + s * q.x() + c * q.y());
+  };
+  constexpr int kSteps = 5;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double now = map_->clearanceInterpolated(world(pose, outline[i]));
+    for (int k = 1; k <= kSteps; ++k) {
+      const double t = params_.monitor.turn_lookahead * k / kSteps;
+      const double th = command.omega * t;
+      geometry::Pose2 at = pose;
+      const double r = command.v / command.omega;
+      at.x += r * (std::sin(pose.theta + th) - std::sin(pose.theta));
+      at.y -= r * (std::cos(pose.theta + th) - std::cos(pose.theta));
+      at.theta += th;
+      const double gap = map_->clearanceInterpolated(world(at, outline[i]));
+      if (gap < kTailGap && gap < now - 1e-3) return true;
+    }
+  }
+  return false;
 }
 
 bool Guard::unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const {
@@ -144,6 +197,7 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
     if (!(state.bump_front && state.bump_rear) && stripClear(pose, now_s, backoff_direction_)) {
       backing_off_ = true;
       backoff_start_ = state.odom;
+      backoff_until_ = now_s + params_.backoff_distance / params_.backoff_speed + kBackoffSlack;
     } else {
       pause_until_ = now_s + kBumpPause;
     }
@@ -151,7 +205,7 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   was_bumped_ = bumped;
   if (backing_off_) {
     if (geometry::distance(state.odom, backoff_start_) >= params_.backoff_distance ||
-        (backoff_direction_ < 0 ? state.bump_rear : state.bump_front)) {
+        (backoff_direction_ < 0 ? state.bump_rear : state.bump_front) || now_s > backoff_until_) {
       backing_off_ = false;
       pause_until_ = now_s + kBumpPause;
     } else {
@@ -167,8 +221,23 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   }
 
   // The stop zone.
-  const control::MonitorResult m =
+  control::MonitorResult m =
       control::monitorCommand(desired, robot_points_.data(), n, params_.monitor);
+  // The tail: a turn on the spot or on a tight arc swings the rear corners out where the front
+  // ring does not look; the map has the walls there. Such a turn is dropped for a creep straight
+  // on when that is free, else the robot stops (and is held like any stop).
+  if (tailSweepsIntoMap(pose, m.command)) {
+    const robot::VelocityCommand straight{std::max(m.command.v, params_.monitor.v_creep), 0.0};
+    const control::MonitorResult ms =
+        control::monitorCommand(straight, robot_points_.data(), n, params_.monitor);
+    if (ms.state != control::MonitorState::kStop && !tailSweepsIntoMap(pose, ms.command)) {
+      m.command = ms.command;
+    } else {
+      m.command = {};
+      m.state = control::MonitorState::kStop;
+    }
+    out.tail_blocked = true;
+  }
   out.command = m.command;
   out.monitor = m.state;
   out.travel_to_contact = m.travel_to_contact;

@@ -125,6 +125,70 @@ TEST(Guard, ARearBumpMovesForwardStraightWhenTheFrontIsClear) {
   EXPECT_DOUBLE_EQ(out.command.v, 0.0);
 }
 
+// The end of a wall beside the robot's tail (x 4.0-4.9, y 5.35-5.6; the robot at (5, 5) facing
+// +x, its rear-left corner at (4.7, 5.21)): turning clockwise on the spot swings that corner into
+// it, where no front sonar looks. The turn is dropped for a creep straight on; the other way
+// round, or far from the wall, it is kept.
+TEST(Guard, ATurnThatSwingsTheTailIntoAWallIsDroppedForACreepStraightOn) {
+  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 0; c < g.width(); ++c) {
+      const Eigen::Vector2d q = g.cellCenter(c, r);
+      if (q.x() > 4.0 && q.x() < 4.9 && q.y() > 5.35 && q.y() < 5.6) {
+        g.set(c, r, map::CellState::kOccupied);
+      }
+    }
+  }
+  const map::ConfigSpace map(std::move(g), {});
+  const AvoidanceParams p;
+  const robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  Guard guard(p, &map);
+  GuardOutput out = guard.step(kPose, s, 0.0, {0.0, -1.2});
+  EXPECT_TRUE(out.tail_blocked);
+  EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.v, p.monitor.v_creep);
+  // A tight arc the same way too.
+  out = guard.step(kPose, s, 0.1, {0.1, -1.2});
+  EXPECT_TRUE(out.tail_blocked);
+  EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+  // The other way, the tail swings away from the wall.
+  out = guard.step(kPose, s, 0.2, {0.0, 1.2});
+  EXPECT_FALSE(out.tail_blocked);
+  EXPECT_DOUBLE_EQ(out.command.omega, 1.2);
+  // A metre on, the wall is out of reach.
+  out = guard.step({6.0, 5.0, 0.0}, s, 0.3, {0.0, -1.2});
+  EXPECT_FALSE(out.tail_blocked);
+  EXPECT_DOUBLE_EQ(out.command.omega, -1.2);
+  // With a return just ahead, no creep either: a stop.
+  Guard blocked(p, &map);
+  out = blocked.step(kPose, stateAt(0.0, 0.3), 0.0, {0.0, -1.2});
+  EXPECT_TRUE(out.tail_blocked);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+}
+
+// Moving away from a bump that gets nowhere (something the robot does not see holds it) is
+// given up after its time plus a second: the pause, then the tracker's command again.
+TEST(Guard, MovingAwayFromABumpThatGetsNowhereIsGivenUp) {
+  const map::ConfigSpace map = openMap();
+  AvoidanceParams p;
+  Guard guard(p, &map);
+  robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  s.bumped = s.bump_rear = true;
+  GuardOutput out = guard.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_EQ(out.mode, GuardMode::kBackingOff);
+  EXPECT_GT(out.command.v, 0.0);
+  double t = 0.0;
+  while (out.mode == GuardMode::kBackingOff && t < 10.0) {
+    t += 0.1;
+    s = stateAt(t, robot::kSonarMaxRange);  // the odometry never moves
+    out = guard.step(kPose, s, t, {0.3, 0.0});
+  }
+  const double limit = p.backoff_distance / p.backoff_speed + 1.0 + 1.0;  // and the pause
+  EXPECT_NEAR(t, limit, 0.15);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+}
+
 TEST(Guard, NoBackingOffIntoAWallBehind) {
   // A wall 0.2 m behind the rear edge.
   map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);

@@ -67,6 +67,8 @@ struct GuardOutput {
   /// than `layer.map_tolerance` from its obstacles): something in the way, not a wall the
   /// reference passes close to.
   bool unmapped_stop = false;
+  /// A tight turn was dropped: it would have swung the tail into a wall of the map.
+  bool tail_blocked = false;
 };
 
 /// The avoidance step. Not thread-safe (the loop thread owns it).
@@ -100,6 +102,8 @@ class Guard {
   // The strip the robot would drive through backing off (-1) or going forward (+1) after a bump.
   bool stripClear(const geometry::Pose2& pose, double now_s, int direction) const;
   bool unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const;
+  // A tight turn of `command` brings the rear half of the footprint into the map's walls.
+  bool tailSweepsIntoMap(const geometry::Pose2& pose, const robot::VelocityCommand& command) const;
 
   AvoidanceParams params_;
   const map::ConfigSpace* map_;
@@ -120,6 +124,7 @@ class Guard {
   bool backing_off_ = false;
   int backoff_direction_ = -1;  // -1 back (a front bump), +1 forward (a rear bump)
   geometry::Pose2 backoff_start_;
+  double backoff_until_ = -1.0;  // given up then
   double pause_until_ = -1.0;
   std::vector<Eigen::Vector2d> bump_places_;
 };
