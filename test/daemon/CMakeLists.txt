@@ -8,7 +8,8 @@ p3dx_add_test(daemon_stop_zone_test SOURCES stop_zone_test.cpp LIBS p3dx::daemon
 p3dx_add_test(daemon_avoidance_step_test SOURCES avoidance_step_test.cpp LIBS p3dx::daemon)
 p3dx_add_test(daemon_command_listener_test SOURCES command_listener_test.cpp
               LIBS p3dx::daemon p3dx_test_support)
-# The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo).
+# The 20-seed field lap runs on every core (about 16 s on 2 cores in RelWithDebInfo); the
+# kidnapped robot (3 seeds with the path check, one without) adds about 30 s on one.
 p3dx_add_test(daemon_localization_lap_test SOURCES localization_lap_test.cpp
               LIBS p3dx::daemon Threads::Threads)
 # Round trips on the public scan-built maps (not in the repository; skipped without them):

@@ -104,5 +104,64 @@ TEST(LocalizationLap, AnInitialOffsetConvergesWithinFiveMetres) {
   EXPECT_LT(worst_after, 0.3) << toHuman(s);
 }
 
+// The distance driven (odometry) from the kidnapping (the truth jumps more than 1 m in one
+// cycle) until the estimate is within 0.3 m of the truth for 3 s (30 cycles); -1: never.
+double foundAfter(const std::vector<p3dx::state_t>& states) {
+  std::size_t k = 1;
+  while (k < states.size() && std::hypot(states[k].true_x - states[k - 1].true_x,
+                                         states[k].true_y - states[k - 1].true_y) <= 1.0) {
+    ++k;
+  }
+  double driven = 0.0, streak_from = 0.0;
+  int streak = 0;
+  for (++k; k < states.size(); ++k) {
+    const p3dx::state_t& a = states[k - 1];
+    const p3dx::state_t& b = states[k];
+    driven += std::hypot(b.odom_x - a.odom_x, b.odom_y - a.odom_y);
+    if (std::hypot(b.pose_x - b.true_x, b.pose_y - b.true_y) >= 0.3) {
+      streak = 0;
+    } else if (streak++ == 0) {
+      streak_from = driven;
+    } else if (streak >= 30) {
+      return streak_from;
+    }
+  }
+  return -1.0;
+}
+
+// The kidnapped robot (docs/localization.md, "Path check"): at 60 s, in the south corridor
+// heading east, the robot is carried 5.4 m back and turned round; the odometry does not see it.
+// With the path check the filter finds it again within 20 m driven (7.6-16.2 m in 10 seeds of
+// kidnap_trials) and the mission goes on from there to the lab, without a contact; without it
+// the belief stays on the wrong side and the run never gets home.
+TEST(LocalizationLap, AKidnappedRobotIsFoundAgainAndCompletesTheLap) {
+  const std::vector<std::string> kidnapped = {"sim.odometry_error=field", "localization.mode=mcl",
+                                              "sim.kidnap={at_s: 60, to: [18, 5.5, 3.1416]}"};
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr int kKidnapSeeds = 1;
+#else
+  constexpr int kKidnapSeeds = 3;
+#endif
+  for (int seed = 1; seed <= kKidnapSeeds; ++seed) {
+    std::vector<std::string> o = kidnapped;
+    o.insert(o.end(), {"localization.mcl.path_check=true", "sim.seed=" + std::to_string(seed),
+                       "telemetry.queue_size=100000"});
+    telemetry::MemoryPublisher publisher;
+    RunOptions options;
+    options.fast = true;
+    options.publisher = &publisher;
+    const RunSummary s = runDaemon(loadConfig(kLab, o), options);
+    const double found = foundAfter(publisher.decoded<p3dx::state_t>(telemetry::kStateChannel));
+    std::printf("kidnapped, seed %d: found after %.1f m, %s\n", seed, found,
+                outcomeName(s.outcome));
+    EXPECT_GE(found, 0.0) << "seed " << seed << "\n" << toHuman(s);
+    EXPECT_LT(found, 20.0) << "seed " << seed << "\n" << toHuman(s);
+    EXPECT_TRUE(inTheLab(s)) << "seed " << seed << "\n" << toHuman(s);
+  }
+  const RunSummary off = runLab(kidnapped);
+  EXPECT_FALSE(inTheLab(off)) << toHuman(off);
+  EXPECT_EQ(off.collisions, 0u) << toHuman(off);
+}
+
 }  // namespace
 }  // namespace p3dx::daemon
