@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
   std::string planner_name = "quadtree";
   std::string interp_name = "pchip";
   bool raw = false;
+  bool centroids = false;
   int min_cell_px = 10;
   double min_cell_m = 0.0;
   double margin = 0.05;
@@ -128,6 +129,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(names(mission::interpNames())))
       ->capture_default_str();
   app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
+  app.add_flag("--centroids", centroids,
+               "quadtree: the centroid method (as p3dxd plans), not the search through the free "
+               "pixels of partly free cells");
   auto* cell_px = app.add_option("--min-cell", min_cell_px, "quadtree minimum cell side, pixels")
                       ->check(numberIn(0.0, false, 1000.0))
                       ->capture_default_str();
@@ -226,6 +230,7 @@ int main(int argc, char** argv) {
   opt.planner = lookup(planning::plannerNames(), planner_name);
   opt.interp = lookup(mission::interpNames(), interp_name);
   opt.shorten = !raw;
+  opt.pixel_passages = !centroids;
   if (min_cell_m > 0.0) {
     const long px = std::lround(min_cell_m / res_m);
     if (px < 1) {
@@ -298,8 +303,8 @@ int main(int argc, char** argv) {
       for (const auto& leg : result.refined_legs) {
         diag << buf;  // the line before, then this leg's
         std::snprintf(buf, sizeof buf,
-                      "planner quadtree: leg %d passes a passage narrower than the minimum cell "
-                      "with %d px cells\n",
+                      "planner quadtree: leg %d runs through %d px cells finer than the "
+                      "minimum (a narrow passage, a diagonal corridor or close along a wall)\n",
                       leg.leg, leg.min_cell_px);
       }
     } else {

@@ -218,7 +218,8 @@ MissionResult planMission(const map::ConfigSpace& cspace,
   double t_stage = now();
   std::unique_ptr<PathPlanner> planner;
   if (options.planner == PlannerKind::kQuadtree) {
-    planner = planning::makeQuadtreePlanner(cspace, options.min_cell_px);
+    planner =
+        planning::makeQuadtreePlanner(cspace, options.min_cell_px, true, options.pixel_passages);
     res.quadtree = planner->quadtree();
     res.quadtree_leaves = res.quadtree->leafCount();
     res.quadtree_free_leaves = res.quadtree->freeLeafCount();

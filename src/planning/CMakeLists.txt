@@ -1,6 +1,6 @@
 # Point-to-point planners over a configuration space (quadtree A*, OMPL) and path shortening.
 p3dx_add_library(planning
-  SOURCES planner_kind.cpp quadtree.cpp astar.cpp waypoint_check.cpp quadtree_planner.cpp
+  SOURCES planner_kind.cpp quadtree.cpp astar.cpp waypoint_check.cpp quadtree_planner.cpp mixed_cells.cpp
           shortening.cpp ompl_planner.cpp
   PUBLIC_DEPS p3dx::map
   PRIVATE_DEPS ${OMPL_LIBRARIES})

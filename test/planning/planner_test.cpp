@@ -1,7 +1,9 @@
 // Contract suite: every planner kind on the same small maps, plus the quadtree planner's error
 // paths and path shortening.
 
+#include <cmath>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -21,7 +23,7 @@ constexpr int kMinCell = 2;
 constexpr double kOmplTime = 0.3;  // s
 
 std::unique_ptr<PathPlanner> make(const map::ConfigSpace& cs, PlannerKind kind) {
-  if (kind == PlannerKind::kQuadtree) return makeQuadtreePlanner(cs, kMinCell);
+  if (kind == PlannerKind::kQuadtree) return makeQuadtreePlanner(cs, kMinCell, true, true);
   return makeOmplPlanner(cs, kind, kOmplTime, 42);
 }
 
@@ -116,18 +118,30 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
                                            PlannerKind::kPrm, PlannerKind::kBitStar),
                          [](const auto& param_info) { return plannerName(param_info.param); });
 
-TEST(QuadtreePlanner, PathRunsThroughLeafCentres) {
+TEST(QuadtreePlanner, PathRunsThroughLeafCentresAndFreePixelsOfMixedCells) {
   const map::ConfigSpace cs = test::lCorridorMap();
   const Quadtree qt(cs.freeMask(), cs.grid().width(), cs.grid().height(), kMinCell);
-  auto planner = makeQuadtreePlanner(cs, kMinCell);
-  const LegResult r = planner->plan({0.6, 0.6}, {5.4, 5.4});
-  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
-  for (std::size_t i = 1; i + 1 < r.points.size(); ++i) {
-    const Eigen::Vector2d uv = cs.grid().worldToGrid(r.points[i]);
-    const int leaf = qt.leafAt(static_cast<int>(uv.x()), static_cast<int>(uv.y()));
-    ASSERT_GE(leaf, 0);
-    EXPECT_TRUE(qt.leaves()[static_cast<std::size_t>(leaf)].free);
-    EXPECT_LT((qt.centerGrid(leaf) - uv).norm(), 1e-9);
+  for (const bool pixels : {false, true}) {
+    auto planner = makeQuadtreePlanner(cs, kMinCell, true, pixels);
+    const LegResult r = planner->plan({0.6, 0.6}, {5.4, 5.4});
+    ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+    for (std::size_t i = 1; i + 1 < r.points.size(); ++i) {
+      const Eigen::Vector2d uv = cs.grid().worldToGrid(r.points[i]);
+      const int c = static_cast<int>(uv.x());
+      const int row = static_cast<int>(uv.y());
+      const int leaf = qt.leafAt(c, row);
+      ASSERT_GE(leaf, 0);
+      const QuadLeaf& f = qt.leaves()[static_cast<std::size_t>(leaf)];
+      if (f.free) {
+        EXPECT_LT((qt.centerGrid(leaf) - uv).norm(), 1e-9);
+      } else {
+        // Only through the free pixels of a mixed minimum cell, at their centres.
+        EXPECT_TRUE(pixels);
+        EXPECT_EQ(f.size, kMinCell);
+        EXPECT_TRUE(cs.isFree(c, row));
+        EXPECT_LT((Eigen::Vector2d(c + 0.5, row + 0.5) - uv).norm(), 1e-9);
+      }
+    }
   }
 }
 
@@ -282,9 +296,112 @@ TEST(QuadtreeRefinement, NarrowDoorNeedsFinerCells) {
 
 TEST(QuadtreeRefinement, DisconnectedStaysNoPath) {
   const map::ConfigSpace cs = test::disconnectedMap();
-  const LegResult r = makeQuadtreePlanner(cs, 10, true)->plan({1.0, 1.0}, {5.0, 3.0});
+  const LegResult r = makeQuadtreePlanner(cs, 10, true, true)->plan({1.0, 1.0}, {5.0, 3.0});
   EXPECT_EQ(r.status, PlanStatus::kNoPath);
-  EXPECT_NE(r.message.find("down to 1 px"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("also through its free pixels"), std::string::npos) << r.message;
+  // The centroid method, and the pixels above MixedCells' largest cell: refined by halving.
+  for (const bool pixels : {false, true}) {
+    const LegResult big =
+        makeQuadtreePlanner(cs, pixels ? 20 : 10, true, pixels)->plan({1.0, 1.0}, {5.0, 3.0});
+    EXPECT_EQ(big.status, PlanStatus::kNoPath);
+    EXPECT_NE(big.message.find("down to 1 px"), std::string::npos) << big.message;
+  }
+}
+
+TEST(QuadtreeRefinement, LargeCellsAreHalvedForANarrowDoor) {
+  const map::ConfigSpace cs = narrowOffGridDoor();
+  const LegResult r = makeQuadtreePlanner(cs, 20, true, true)->plan({1.0, 1.0}, {5.0, 3.0});
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  EXPECT_GT(r.refined_min_cell_px, 0);
+  EXPECT_LT(r.refined_min_cell_px, 20);
+}
+
+// With the free pixels of the mixed minimum cells, the planner finds a path exactly when the
+// free mask joins the two points (4-connected pixels), whatever the cell size, and every
+// segment of it is free: random rooms with gaps of every width.
+TEST(QuadtreeMixedCells, PathExactlyWhenTheFreePixelsJoin) {
+  int planned = 0;
+  int apart = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    std::mt19937 rng(seed);
+    map::OccupancyGrid g = test::freeGrid(90 + static_cast<int>(seed) * 11, 70);
+    std::uniform_real_distribution<double> ux(0.0, g.width() * 0.05);
+    std::uniform_real_distribution<double> uy(0.0, g.height() * 0.05);
+    std::uniform_real_distribution<double> ext(0.1, 1.5);
+    for (int b = 0; b < 14; ++b) {
+      const double x = ux(rng);
+      const double y = uy(rng);
+      test::fillRect(g, x, y, x + ext(rng), y + ext(rng));
+    }
+    const map::ConfigSpace cs(std::move(g), map::ConfigSpaceParams{0.15, 0.0});
+    const int w = cs.grid().width();
+    const int h = cs.grid().height();
+    const std::vector<std::uint8_t>& mask = cs.freeMask();
+    // 4-connected components of the free pixels.
+    std::vector<int> comp(mask.size(), -1);
+    std::vector<int> free_px;
+    for (int s = 0; s < w * h; ++s) {
+      if (!mask[static_cast<std::size_t>(s)]) continue;
+      free_px.push_back(s);
+      if (comp[static_cast<std::size_t>(s)] >= 0) continue;
+      std::vector<int> stack{s};
+      comp[static_cast<std::size_t>(s)] = s;
+      while (!stack.empty()) {
+        const int u = stack.back();
+        stack.pop_back();
+        const int x = u % w;
+        const int y = u / w;
+        for (const int v : {x > 0 ? u - 1 : -1, x + 1 < w ? u + 1 : -1, y > 0 ? u - w : -1,
+                            y + 1 < h ? u + w : -1}) {
+          if (v < 0 || !mask[static_cast<std::size_t>(v)] || comp[static_cast<std::size_t>(v)] >= 0)
+            continue;
+          comp[static_cast<std::size_t>(v)] = s;
+          stack.push_back(v);
+        }
+      }
+    }
+    ASSERT_GT(free_px.size(), 100u);
+    std::uniform_int_distribution<std::size_t> pick(0, free_px.size() - 1);
+    for (const int cell : {3, 7, 10, 16}) {
+      auto planner = makeQuadtreePlanner(cs, cell, true, true);
+      for (int trial = 0; trial < 12; ++trial) {
+        const int a = free_px[pick(rng)];
+        const int b = free_px[pick(rng)];
+        const Eigen::Vector2d pa = cs.grid().cellCenter(a % w, a / w);
+        const Eigen::Vector2d pb = cs.grid().cellCenter(b % w, b / w);
+        const LegResult r = planner->plan(pa, pb);
+        if (comp[static_cast<std::size_t>(a)] != comp[static_cast<std::size_t>(b)]) {
+          EXPECT_EQ(r.status, PlanStatus::kNoPath) << "seed " << seed << " cell " << cell;
+          ++apart;
+          continue;
+        }
+        expectValidPath(cs, r, pa, pb);
+        ++planned;
+      }
+    }
+  }
+  EXPECT_GT(planned, 100);
+  EXPECT_GT(apart, 10);
+}
+
+// A corridor at 45 degrees whose free band holds 10-px cells that touch only at their corners:
+// the original method finds no way along it, the free pixels of the cells between do, and the
+// path found is nearly straight.
+TEST(QuadtreeMixedCells, DiagonalCorridorOfCellsTouchingAtCorners) {
+  map::OccupancyGrid g = test::freeGrid(200, 200);
+  for (int r = 0; r < 200; ++r) {
+    for (int c = 0; c < 200; ++c) {
+      if (std::abs(c - r) > 20) g.set(c, r, map::CellState::kOccupied);
+    }
+  }
+  const map::ConfigSpace cs(std::move(g), map::ConfigSpaceParams{});
+  const Eigen::Vector2d a = cs.grid().cellCenter(30, 30);
+  const Eigen::Vector2d b = cs.grid().cellCenter(170, 170);
+  EXPECT_EQ(makeQuadtreePlanner(cs, 10, false)->plan(a, b).status, PlanStatus::kNoPath);
+  const LegResult r = makeQuadtreePlanner(cs, 10, true, true)->plan(a, b);
+  expectValidPath(cs, r, a, b);
+  EXPECT_EQ(r.refined_min_cell_px, 1);
+  EXPECT_LT(length(shortenPathDense(cs, r.points)), 1.01 * (b - a).norm());
 }
 
 }  // namespace

@@ -31,8 +31,14 @@ const std::vector<std::pair<std::string, InterpKind>>& interpNames();
 struct MissionOptions {
   PlannerKind planner = PlannerKind::kQuadtree;
   InterpKind interp = InterpKind::kPchip;
-  int min_cell_px = 10;          ///< quadtree minimum cell side, pixels
-  bool shorten = true;           ///< false = the original centroid path (--raw)
+  int min_cell_px = 10;  ///< quadtree minimum cell side, pixels
+  bool shorten = true;   ///< false = the original centroid path (--raw)
+  /// Quadtree: search the free pixels of partly free minimum cells too, any angle
+  /// (makeQuadtreePlanner's pixel_passages): paths within about 1 % of the shortest on every
+  /// benchmark map, but taut, at the least clearance along walls. Off (the centroid method,
+  /// refined by halving) for the daemon: its stop zone holds the robot beside a wall it runs
+  /// along at the least clearance (docs/planning.md, "Mixed minimum cells").
+  bool pixel_passages = false;
   double ompl_time_limit = 1.0;  ///< s per leg for OMPL planners
   unsigned ompl_seed = 1;
   double speed = 0.3;      ///< cruise speed, m/s
@@ -63,8 +69,9 @@ struct MissionResult {
   double shorten_time_s = 0.0;
   double trajectory_time_s = 0.0;
   double path_length_m = 0.0;
-  /// Legs (numbered from 1) the quadtree planner could pass only with a finer minimum cell
-  /// (a door narrower than the configured cell), with the cell size used, px.
+  /// Legs (numbered from 1) whose quadtree path runs through cells finer than the configured
+  /// minimum (LegResult::refined_min_cell_px: 1 through the free pixels of partly free cells),
+  /// with that size, px.
   struct RefinedLeg {
     int leg = 0;
     int min_cell_px = 0;

@@ -4,6 +4,14 @@
 /// an edge is the Euclidean distance between its end nodes, the heuristic the Euclidean
 /// distance to the goal (admissible and consistent, so the result is optimal).
 
+#include <algorithm>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,10 +34,99 @@ struct AStarResult {
   double cost = 0.0;       ///< sum of edge lengths along `nodes` (graph position units)
   std::vector<int> nodes;  ///< start ... goal; empty when not found
   int expanded = 0;        ///< nodes taken off the open list (a measure of work)
+  /// lazyThetaStar only: per node of `nodes` (from the second), 1 when the step from the node
+  /// before was taken in line of sight (not necessarily along an edge), 0 along an edge.
+  std::vector<char> in_sight;
 };
 
 /// Shortest path from `start` to `goal` (node indices). Pure; O((V + E) log V).
 /// @throws std::out_of_range when start or goal is not a node.
 AStarResult aStar(const GeometricGraph& graph, int start, int goal);
+
+/// Any-angle A* (Lazy Theta*: Nash, Koenig and Tovey, "Lazy Theta*: Any-Angle Path Planning
+/// and Path Length Analysis in 3D", AAAI 2010) over the same graph: a node reached from u may
+/// take u's parent as its own when the two are at most `max_sight` apart (graph position
+/// units) and `visible(parent, node)` says the straight segment between their positions is
+/// clear, checked once, when the node is expanded (else the best expanded neighbour along an
+/// edge). Path costs are then those of taut paths rather than of node-to-node zigzags, so the
+/// route chosen is the shortest after shortening far more often; not optimal in general.
+/// `in_sight` tells which steps of the result were taken in sight.
+/// @throws std::out_of_range when start or goal is not a node.
+template <typename Visible>
+AStarResult lazyThetaStar(const GeometricGraph& graph, int start, int goal, Visible&& visible,
+                          double max_sight) {
+  const int n = graph.nodeCount();
+  if (start < 0 || start >= n)
+    throw std::out_of_range("lazyThetaStar: bad start node " + std::to_string(start));
+  if (goal < 0 || goal >= n)
+    throw std::out_of_range("lazyThetaStar: bad goal node " + std::to_string(goal));
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto at = [](auto& v, int i) -> auto& {
+    return v[static_cast<std::size_t>(i)];
+  };
+  const Eigen::Vector2d& p_goal = at(graph.position, goal);
+  std::vector<double> g(static_cast<std::size_t>(n), kInf);
+  std::vector<int> parent(static_cast<std::size_t>(n), -1);
+  std::vector<char> closed(static_cast<std::size_t>(n), 0);
+  std::vector<char> sight(static_cast<std::size_t>(n), 0);  // parent taken in line of sight
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  auto dist = [&](int a, int b) { return (at(graph.position, a) - at(graph.position, b)).norm(); };
+
+  AStarResult result;
+  at(g, start) = 0.0;
+  at(parent, start) = start;
+  open.emplace((at(graph.position, start) - p_goal).norm(), start);
+  while (!open.empty()) {
+    const int u = open.top().second;
+    open.pop();
+    if (at(closed, u)) continue;
+    at(closed, u) = 1;
+    ++result.expanded;
+    // The parent was assumed in sight when u was reached; if it is not, the best closed
+    // neighbour along an edge.
+    const int pu = at(parent, u);
+    if (at(sight, u) && !visible(pu, u)) {
+      at(sight, u) = 0;
+      at(g, u) = kInf;
+      for (int k = at(graph.offsets, u); k < at(graph.offsets, u + 1); ++k) {
+        const int v = at(graph.targets, k);
+        if (!at(closed, v) || v == u) continue;
+        const double gv = at(g, v) + dist(v, u);
+        if (gv < at(g, u)) {
+          at(g, u) = gv;
+          at(parent, u) = v;
+        }
+      }
+    }
+    if (u == goal) break;
+    const int from = at(parent, u);
+    for (int k = at(graph.offsets, u); k < at(graph.offsets, u + 1); ++k) {
+      const int v = at(graph.targets, k);
+      if (at(closed, v)) continue;
+      // Through u's parent (line of sight checked when v is expanded) unless u is the start.
+      const bool via = from != u && dist(from, v) <= max_sight;
+      const double gv = via ? at(g, from) + dist(from, v) : at(g, u) + dist(u, v);
+      if (gv < at(g, v)) {
+        at(g, v) = gv;
+        at(parent, v) = via ? from : u;
+        at(sight, v) = via ? 1 : 0;
+        open.emplace(gv + (at(graph.position, v) - p_goal).norm(), v);
+      }
+    }
+  }
+  if (!at(closed, goal)) return result;
+  result.found = true;
+  result.cost = at(g, goal);
+  for (int v = goal;; v = at(parent, v)) {
+    result.nodes.push_back(v);
+    result.in_sight.push_back(at(sight, v));
+    if (v == start) break;
+  }
+  std::reverse(result.nodes.begin(), result.nodes.end());
+  std::reverse(result.in_sight.begin(), result.in_sight.end());
+  result.in_sight.erase(result.in_sight.begin());  // the start's
+  return result;
+}
 
 }  // namespace p3dx::planning

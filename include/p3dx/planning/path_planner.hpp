@@ -24,8 +24,10 @@ struct LegResult {
   PlanStatus status = PlanStatus::kNoPath;
   std::vector<Eigen::Vector2d> points;
   std::string message;
-  /// 0 when the leg was planned at the configured minimum cell; else the finer minimum cell
-  /// (px) the quadtree planner had to use to pass a narrow passage.
+  /// 0 when the leg was planned on the free leaves at the configured minimum cell; else the
+  /// finer cell (px) it passes through: 1 when the quadtree planner's path runs through the
+  /// free pixels of partly free minimum cells (pixel_passages: a passage narrower than a cell, a
+  /// diagonal corridor, or close along a wall), or the halved cell it had to use.
   int refined_min_cell_px = 0;
 };
 
@@ -41,13 +43,19 @@ class PathPlanner {
   virtual std::shared_ptr<const Quadtree> quadtree() const { return nullptr; }
 };
 
-/// Quadtree decomposition + A* through free-leaf centroids (the original method). With
-/// refine_narrow, a leg that finds no path only because a passage is narrower than the minimum
-/// cell is retried with the cell halved, down to 1 px (see LegResult::refined_min_cell_px);
-/// without it, the original behaviour. Keeps a reference to cspace.
+/// Quadtree decomposition + A* through free-leaf centroids (the original method, with
+/// refine_narrow false). With refine_narrow, a leg that finds no path only because a passage is
+/// narrower than the minimum cell is retried with the cell halved, down to 1 px (see
+/// LegResult::refined_min_cell_px). With refine_narrow and pixel_passages and a minimum cell of
+/// 2-16 px instead, the search runs over the free leaves and the 4-connected free pixels inside
+/// the partly free minimum cells, any angle (Lazy Theta*): it finds a path exactly when the free
+/// mask joins the two points, and the route that is shortest once taut (docs/planning.md,
+/// "Mixed minimum cells"); its paths keep the required clearance and no more. Keeps a reference
+/// to cspace.
 /// @throws std::invalid_argument for min_cell_px < 1.
 std::unique_ptr<PathPlanner> makeQuadtreePlanner(const map::ConfigSpace& cspace, int min_cell_px,
-                                                 bool refine_narrow = true);
+                                                 bool refine_narrow = true,
+                                                 bool pixel_passages = false);
 
 /// An OMPL geometric planner (RRT*, PRM, BIT*) in the same configuration space, time-limited,
 /// seeded. The result is simplified by OMPL and checked against the configuration space.

@@ -1,0 +1,397 @@
+#include "mixed_cells.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace p3dx::planning {
+
+int MixedCells::labelCell(int col, int row, Labels& lab, std::vector<Eigen::Vector3d>* sums) const {
+  const int m = m_;
+  const int w = tree_.width();
+  const int cw = std::min(m, w - col);
+  const int ch = std::min(m, tree_.height() - row);
+  // Most blocked minimum cells are all blocked: a look first.
+  bool any = false;
+  for (int y = 0; y < ch && !any; ++y) {
+    const std::uint8_t* p = mask_.data() + static_cast<std::size_t>(row + y) * w + col;
+    std::uint8_t acc = 0;
+    for (int x = 0; x < cw; ++x) acc |= p[x];
+    any = acc != 0;
+  }
+  if (!any) return 0;
+  // 0xff marks a free pixel not labelled yet.
+  std::fill(lab.begin(), lab.begin() + static_cast<std::ptrdiff_t>(m * m), 0);
+  for (int y = 0; y < ch; ++y) {
+    const std::uint8_t* p = mask_.data() + static_cast<std::size_t>(row + y) * w + col;
+    std::uint8_t* o = lab.data() + static_cast<std::size_t>(y) * m;
+    for (int x = 0; x < cw; ++x) o[x] = p[x] != 0 ? 0xff : 0;
+  }
+  std::array<int, kMaxCellPx * kMaxCellPx> stack;  // not cleared: written before read
+  int count = 0;
+  for (int s = 0; s < m * m; ++s) {
+    if (lab[static_cast<std::size_t>(s)] != 0xff) continue;
+    ++count;
+    const auto l = static_cast<std::uint8_t>(count);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int top = 0;
+    stack[static_cast<std::size_t>(top++)] = s;
+    lab[static_cast<std::size_t>(s)] = l;
+    while (top > 0) {
+      const int u = stack[static_cast<std::size_t>(--top)];
+      const int ux = u % m;
+      const int uy = u / m;
+      sum += Eigen::Vector3d(ux, uy, 1.0);
+      auto visit = [&](int v) {
+        if (lab[static_cast<std::size_t>(v)] != 0xff) return;
+        lab[static_cast<std::size_t>(v)] = l;
+        stack[static_cast<std::size_t>(top++)] = v;
+      };
+      if (ux > 0) visit(u - 1);
+      if (ux + 1 < m) visit(u + 1);
+      if (uy > 0) visit(u - m);
+      if (uy + 1 < m) visit(u + m);
+    }
+    if (sums != nullptr) sums->push_back(sum);
+  }
+  return count;
+}
+
+MixedCells::MixedCells(const std::vector<std::uint8_t>& mask, const Quadtree& tree)
+    : mask_(mask), tree_(tree), m_(tree.minCellPx()), leaf_count_(tree.leafCount()) {
+  if (m_ > kMaxCellPx) {
+    throw std::invalid_argument("MixedCells: minimum cell " + std::to_string(m_) +
+                                " px is larger than " + std::to_string(kMaxCellPx));
+  }
+  const int m = m_;
+  const std::size_t cell_px = static_cast<std::size_t>(m) * m;
+  const int bw = (tree.width() + m - 1) / m;
+  const int bh = (tree.height() + m - 1) / m;
+  cell_of_leaf_.assign(static_cast<std::size_t>(leaf_count_), -1);
+  const GeometricGraph& leaf_graph = tree.graph();
+  graph_.position.reserve(leaf_graph.position.size() * 2);
+  graph_.position = leaf_graph.position;
+
+  // Minimum cells in raster order, so that the labels of the cells above and to the left are at
+  // hand (two rows of cells) for the edges between components of neighbouring cells; the
+  // labels are not kept (queries label a cell again).
+  std::vector<std::uint8_t> rows[2];
+  std::vector<int> first_of[2];  // first component node per cell of the row, -1 for none
+  for (int i = 0; i < 2; ++i) {
+    rows[i].resize(static_cast<std::size_t>(bw) * cell_px);
+    first_of[i].assign(static_cast<std::size_t>(bw), -1);
+  }
+  std::vector<std::pair<int, int>> extra;  // (from, to), both directions
+  extra.reserve(leaf_graph.targets.size());
+  std::vector<Eigen::Vector3d> sums;
+  std::vector<std::pair<int, int>> side_pairs;  // the edges found along one side
+  Labels lab{};
+  for (int by = 0; by < bh; ++by) {
+    std::vector<std::uint8_t>& here = rows[by & 1];
+    const std::vector<std::uint8_t>& above = rows[(by + 1) & 1];
+    std::vector<int>& first_here = first_of[by & 1];
+    const std::vector<int>& first_above = first_of[(by + 1) & 1];
+    std::fill(first_here.begin(), first_here.end(), -1);
+    for (int bx = 0; bx < bw; ++bx) {
+      const int col = bx * m;
+      const int row = by * m;
+      const int j = tree.leafAt(col, row);
+      const QuadLeaf& f = tree.leaves()[static_cast<std::size_t>(j)];
+      if (f.free || f.size != m) continue;
+      sums.clear();
+      const int count = labelCell(col, row, lab, &sums);
+      if (count == 0) continue;
+      const int first = leaf_count_ + static_cast<int>(comp_cell_.size());
+      const int k = static_cast<int>(cells_.size());
+      // Each component's node at the centre of its pixel nearest to its mean (a point of it).
+      std::array<double, kMaxCellPx * kMaxCellPx / 2 + 1> best;
+      std::array<int, kMaxCellPx * kMaxCellPx / 2 + 1> rep{};
+      std::fill(best.begin(), best.begin() + count + 1, std::numeric_limits<double>::infinity());
+      for (int y = 0; y < m; ++y) {
+        for (int x = 0; x < m; ++x) {
+          const int l = lab[static_cast<std::size_t>(y * m + x)];
+          if (l == 0) continue;
+          const Eigen::Vector3d& s = sums[static_cast<std::size_t>(l - 1)];
+          const double d2 = (Eigen::Vector2d(x, y) - s.head<2>() / s.z()).squaredNorm();
+          if (d2 < best[static_cast<std::size_t>(l)]) {
+            best[static_cast<std::size_t>(l)] = d2;
+            rep[static_cast<std::size_t>(l)] = y * m + x;
+          }
+        }
+      }
+      for (int l = 1; l <= count; ++l) {
+        comp_cell_.push_back(k);
+        const int r = rep[static_cast<std::size_t>(l)];
+        graph_.position.emplace_back(col + r % m + 0.5, row + r / m + 0.5);
+      }
+      cell_of_leaf_[static_cast<std::size_t>(j)] = k;
+      cells_.push_back({col, row, first});
+      first_here[static_cast<std::size_t>(bx)] = first;
+      std::copy(lab.begin(), lab.begin() + static_cast<std::ptrdiff_t>(cell_px),
+                here.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(bx) * cell_px));
+
+      // A side: the cell's pixels (x0 + t dx, y0 + t dy), t < m, in cell coordinates; the
+      // neighbour cell across it (nbx, nby); for a neighbour of mixed labels, its labels and
+      // the pixel across in its coordinates.
+      auto side = [&](int x0, int y0, int dx, int dy, int nbx, int nby, const std::uint8_t* nlab,
+                      int nfirst, int qx0, int qy0) {
+        if (nbx < 0 || nby < 0 || nbx >= bw || nby >= bh) return;
+        const int jn = tree.leafAt(nbx * m, nby * m);
+        const bool leaf = tree.leaves()[static_cast<std::size_t>(jn)].free;
+        if (!leaf && nlab == nullptr) return;
+        side_pairs.clear();
+        for (int t = 0; t < m; ++t) {
+          const int l = lab[static_cast<std::size_t>((y0 + t * dy) * m + x0 + t * dx)];
+          if (l == 0) continue;
+          int other = jn;
+          if (!leaf) {
+            const int l2 = nlab[static_cast<std::size_t>((qy0 + t * dy) * m + qx0 + t * dx)];
+            if (l2 == 0) continue;
+            other = nfirst + l2 - 1;
+          }
+          const std::pair<int, int> e{first + l - 1, other};
+          if (std::find(side_pairs.begin(), side_pairs.end(), e) != side_pairs.end()) continue;
+          side_pairs.push_back(e);
+          extra.push_back(e);
+          extra.emplace_back(e.second, e.first);
+        }
+      };
+      const int fa = by > 0 ? first_above[static_cast<std::size_t>(bx)] : -1;
+      const int fl = bx > 0 ? first_here[static_cast<std::size_t>(bx) - 1] : -1;
+      const std::uint8_t* la =
+          fa >= 0 ? above.data() + static_cast<std::size_t>(bx) * cell_px : nullptr;
+      const std::uint8_t* ll =
+          fl >= 0 ? here.data() + static_cast<std::size_t>(bx - 1) * cell_px : nullptr;
+      side(0, 0, 1, 0, bx, by - 1, la, fa, 0, m - 1);       // top
+      side(0, 0, 0, 1, bx - 1, by, ll, fl, m - 1, 0);       // left
+      side(0, m - 1, 1, 0, bx, by + 1, nullptr, -1, 0, 0);  // bottom: free leaves only
+      side(m - 1, 0, 0, 1, bx + 1, by, nullptr, -1, 0, 0);  // right: free leaves only
+    }
+  }
+
+  // Compressed rows: the leaves' own edges first, then the new ones.
+  GeometricGraph all;
+  const int nodes = static_cast<int>(graph_.position.size());
+  all.offsets.assign(static_cast<std::size_t>(nodes) + 1, 0);
+  for (int u = 0; u < leaf_count_; ++u) {
+    all.offsets[static_cast<std::size_t>(u) + 1] =
+        leaf_graph.offsets[static_cast<std::size_t>(u) + 1] -
+        leaf_graph.offsets[static_cast<std::size_t>(u)];
+  }
+  for (const auto& e : extra) ++all.offsets[static_cast<std::size_t>(e.first) + 1];
+  for (int u = 0; u < nodes; ++u) {
+    all.offsets[static_cast<std::size_t>(u) + 1] += all.offsets[static_cast<std::size_t>(u)];
+  }
+  all.targets.resize(static_cast<std::size_t>(all.offsets.back()));
+  {
+    std::vector<int> fill(all.offsets.begin(), all.offsets.end() - 1);
+    for (int u = 0; u < leaf_count_; ++u) {
+      const auto b = leaf_graph.targets.begin();
+      const int d = leaf_graph.offsets[static_cast<std::size_t>(u) + 1] -
+                    leaf_graph.offsets[static_cast<std::size_t>(u)];
+      std::copy(b + leaf_graph.offsets[static_cast<std::size_t>(u)],
+                b + leaf_graph.offsets[static_cast<std::size_t>(u)] + d,
+                all.targets.begin() + fill[static_cast<std::size_t>(u)]);
+      fill[static_cast<std::size_t>(u)] += d;
+    }
+    for (const auto& e : extra) {
+      all.targets[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.first)]++)] = e.second;
+    }
+  }
+  extra = {};
+
+  // Most components lie along a wall beside free leaves that already join whatever they join
+  // (a strip of them along a room's wall): they are left out of the search, each with the leaf
+  // beside it as its way in. Kept: a component with no free leaf beside it (inside a passage
+  // narrower than a cell), one beside two free leaves that are not neighbours (a diagonal
+  // corridor's cells touching at corners), one beside a component whose free leaf is neither its
+  // own nor a neighbour of it, and the components next to those.
+  auto span = [&](int u) {
+    return std::pair<const int*, const int*>(
+        all.targets.data() + all.offsets[static_cast<std::size_t>(u)],
+        all.targets.data() + all.offsets[static_cast<std::size_t>(u) + 1]);
+  };
+  auto leavesAdjacent = [&](int a, int b) {
+    if (a == b) return true;
+    const auto* t = leaf_graph.targets.data();
+    return std::find(t + leaf_graph.offsets[static_cast<std::size_t>(a)],
+                     t + leaf_graph.offsets[static_cast<std::size_t>(a) + 1],
+                     b) != t + leaf_graph.offsets[static_cast<std::size_t>(a) + 1];
+  };
+  const int comps = nodes - leaf_count_;
+  std::vector<char> needed(static_cast<std::size_t>(comps), 0);
+  for (int c = 0; c < comps; ++c) {
+    const auto [b, e] = span(leaf_count_ + c);
+    bool any_leaf = false;
+    bool need = false;
+    for (const int* p = b; p != e && !need; ++p) {
+      if (isComponent(*p)) {
+        const auto [b2, e2] = span(*p);
+        for (const int* q = b; q != e && !need; ++q) {
+          if (isComponent(*q)) continue;
+          for (const int* r = b2; r != e2 && !need; ++r) {
+            need = !isComponent(*r) && !leavesAdjacent(*q, *r);
+          }
+        }
+        continue;
+      }
+      any_leaf = true;
+      for (const int* q = p + 1; q != e && !need; ++q) {
+        need = !isComponent(*q) && !leavesAdjacent(*p, *q);
+      }
+    }
+    needed[static_cast<std::size_t>(c)] = need || !any_leaf ? 1 : 0;
+  }
+  anchor_.assign(static_cast<std::size_t>(comps), -1);
+  for (int c = 0; c < comps; ++c) {
+    if (needed[static_cast<std::size_t>(c)]) continue;
+    const auto [b, e] = span(leaf_count_ + c);
+    bool keep = false;
+    int leaf = -1;
+    for (const int* p = b; p != e; ++p) {
+      if (isComponent(*p)) {
+        keep = keep || needed[static_cast<std::size_t>(*p - leaf_count_)] != 0;
+      } else if (leaf < 0) {
+        leaf = *p;
+      }
+    }
+    if (!keep) anchor_[static_cast<std::size_t>(c)] = leaf;
+  }
+  auto inSearch = [&](int u) {
+    return !isComponent(u) || anchor_[static_cast<std::size_t>(u - leaf_count_)] < 0;
+  };
+  graph_.offsets.assign(static_cast<std::size_t>(nodes) + 1, 0);
+  graph_.targets.clear();
+  graph_.targets.reserve(all.targets.size());
+  for (int u = 0; u < nodes; ++u) {
+    if (inSearch(u)) {
+      const auto [b, e] = span(u);
+      for (const int* p = b; p != e; ++p) {
+        if (inSearch(*p)) graph_.targets.push_back(*p);
+      }
+    }
+    graph_.offsets[static_cast<std::size_t>(u) + 1] = static_cast<int>(graph_.targets.size());
+  }
+}
+
+void MixedCells::cellOf(int comp, int& k, int& l) const {
+  k = comp_cell_[static_cast<std::size_t>(comp - leaf_count_)];
+  l = comp - cells_[static_cast<std::size_t>(k)].first_node + 1;
+}
+
+int MixedCells::nodeAt(int col, int row) const {
+  const int j = tree_.leafAt(col, row);
+  if (j < 0) return -1;
+  if (tree_.leaves()[static_cast<std::size_t>(j)].free) return j;
+  const int k = cell_of_leaf_[static_cast<std::size_t>(j)];
+  if (k < 0) return -1;
+  const Cell& c = cells_[static_cast<std::size_t>(k)];
+  Labels lab{};
+  labelCell(c.col, c.row, lab, nullptr);
+  const int l = lab[static_cast<std::size_t>((row - c.row) * m_ + col - c.col)];
+  return l == 0 ? -1 : c.first_node + l - 1;
+}
+
+bool MixedCells::pixelNextTo(int comp, int other, const Eigen::Vector2d& toward,
+                             Eigen::Vector2i& out) const {
+  int k = 0;
+  int l = 0;
+  cellOf(comp, k, l);
+  const Cell& c = cells_[static_cast<std::size_t>(k)];
+  Labels lab{};
+  labelCell(c.col, c.row, lab, nullptr);
+  // The other node: a free leaf, or a component of a neighbouring cell (its labels).
+  const bool other_leaf = !isComponent(other);
+  Labels olab{};
+  int ol = 0;
+  const Cell* oc = nullptr;
+  if (!other_leaf) {
+    int ok = 0;
+    cellOf(other, ok, ol);
+    oc = &cells_[static_cast<std::size_t>(ok)];
+    labelCell(oc->col, oc->row, olab, nullptr);
+  }
+  auto isOther = [&](int x, int y) {
+    if (other_leaf) return tree_.leafAt(x, y) == other;
+    const int ox = x - oc->col;
+    const int oy = y - oc->row;
+    if (ox < 0 || oy < 0 || ox >= m_ || oy >= m_) return false;
+    return olab[static_cast<std::size_t>(oy * m_ + ox)] == ol;
+  };
+  double best = std::numeric_limits<double>::infinity();
+  const int last = m_ - 1;
+  for (int y = 0; y < m_; ++y) {
+    for (int x = 0; x < m_; ++x) {
+      if (x != 0 && x != last && y != 0 && y != last) continue;  // the border only
+      if (lab[static_cast<std::size_t>(y * m_ + x)] != l) continue;
+      const int nx[4] = {x - 1, x + 1, x, x};
+      const int ny[4] = {y, y, y - 1, y + 1};
+      for (int d = 0; d < 4; ++d) {
+        if (nx[d] >= 0 && nx[d] < m_ && ny[d] >= 0 && ny[d] < m_) continue;  // inside the cell
+        if (!isOther(c.col + nx[d], c.row + ny[d])) continue;
+        const double d2 =
+            (Eigen::Vector2d(c.col + x + 0.5, c.row + y + 0.5) - toward).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          out = {c.col + x, c.row + y};
+        }
+      }
+    }
+  }
+  return best < std::numeric_limits<double>::infinity();
+}
+
+std::vector<Eigen::Vector2i> MixedCells::chain(int comp, const Eigen::Vector2i& a,
+                                               const Eigen::Vector2i& b) const {
+  int k = 0;
+  int l = 0;
+  cellOf(comp, k, l);
+  const Cell& c = cells_[static_cast<std::size_t>(k)];
+  std::vector<Eigen::Vector2i> out;
+  const int ax = a.x() - c.col;
+  const int ay = a.y() - c.row;
+  const int bx = b.x() - c.col;
+  const int by = b.y() - c.row;
+  if (ax < 0 || ay < 0 || ax >= m_ || ay >= m_ || bx < 0 || by < 0 || bx >= m_ || by >= m_) {
+    return out;
+  }
+  Labels lab{};
+  labelCell(c.col, c.row, lab, nullptr);
+  const int target = ay * m_ + ax;
+  const int start = by * m_ + bx;
+  if (lab[static_cast<std::size_t>(target)] != l || lab[static_cast<std::size_t>(start)] != l) {
+    return out;
+  }
+  // Breadth first from b, so that following the parents from a runs a -> b.
+  std::array<int, kMaxCellPx * kMaxCellPx> parent;
+  parent.fill(-1);
+  std::array<int, kMaxCellPx * kMaxCellPx> queue;  // not cleared: written before read
+  int head = 0;
+  int tail = 0;
+  queue[static_cast<std::size_t>(tail++)] = start;
+  parent[static_cast<std::size_t>(start)] = start;
+  while (head < tail && parent[static_cast<std::size_t>(target)] < 0) {
+    const int u = queue[static_cast<std::size_t>(head++)];
+    const int ux = u % m_;
+    const int uy = u / m_;
+    auto visit = [&](int v) {
+      if (parent[static_cast<std::size_t>(v)] >= 0 || lab[static_cast<std::size_t>(v)] != l) return;
+      parent[static_cast<std::size_t>(v)] = u;
+      queue[static_cast<std::size_t>(tail++)] = v;
+    };
+    if (ux > 0) visit(u - 1);
+    if (ux + 1 < m_) visit(u + 1);
+    if (uy > 0) visit(u - m_);
+    if (uy + 1 < m_) visit(u + m_);
+  }
+  for (int u = target;; u = parent[static_cast<std::size_t>(u)]) {
+    out.emplace_back(c.col + u % m_, c.row + u / m_);
+    if (u == start) break;
+  }
+  return out;
+}
+
+}  // namespace p3dx::planning
