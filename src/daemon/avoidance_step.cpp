@@ -23,10 +23,18 @@ double cellRadius(const avoidance::LocalLayerParams& layer) {
   return 0.75 * layer.resolution;
 }
 
-// Something ahead comes closer faster than this beyond the robot's own speed, within this
-// travel, over the last window of cycles (AvoidanceStep::closing_): someone coming head-on.
-constexpr double kClosingSpeed = 0.4;  // m/s
-constexpr double kClosingRange = 3.0;  // m of travel
+// Something ahead comes closer faster than this beyond the robot's own speed, within this range
+// of a sonar, over one sonar's last readings (AvoidanceStep::closingIn): someone coming head-on.
+constexpr double kClosingSpeed = 0.4;      // m/s
+constexpr double kClosingRange = 4.5;      // m
+constexpr double kClosingMaxSpeed = 1.2;   // m/s: faster is not someone walking
+constexpr double kClosingTurnRate = 0.15;  // rad/s
+constexpr double kClosingWindow = 1.0;     // s between two readings of one sonar's track
+// Each reading of the track this much closer (m) beyond the distance driven.
+constexpr double kClosingStep = 0.03;
+// Beyond the footprint's half width, the lane ahead where someone walking is watched (m): a
+// person's radius.
+constexpr double kApproachLane = 0.25;
 // Early detours are tried at most this often.
 constexpr double kEarlyDetourPause = 3.0;  // s
 // A detour that got the robot nowhere (held again within this distance, m) is not tried again
@@ -62,6 +70,8 @@ constexpr double kHoldMoved = 0.5;
 // its side (m).
 constexpr double kAsideAhead = 1.0;
 constexpr double kAsideOffset = 0.45;
+// The layer's cells this far ahead (m) tell the freer side.
+constexpr double kAsideLook = 3.0;
 
 // A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
 // at most this long (m).
@@ -122,48 +132,102 @@ std::vector<Eigen::Vector2d> detourPart(const trajectory::Trajectory& path,
   return out;
 }
 
-bool AvoidanceStep::closingIn(const geometry::Pose2& pose, double now_s, double v) {
-  // Over the last kClosingWindow s: how much the travel left to the nearest return shrank
-  // beyond what the robot drove. The returns move only when a sonar fires again, so a
-  // cycle-to-cycle rate would be zero most cycles.
+bool AvoidanceStep::closingIn(const geometry::Pose2& pose, const robot::RobotState& state,
+                              double now_s) {
+  // Each front sonar's readings with a return in the lane ahead someone walking could come into
+  // (the footprint's half width and a person's radius each side) that the map does not explain
+  // (not a wall): someone coming head-on shortens the same sonar's range reading after reading
+  // by more than the robot drove. A box a cone sees better as the robot comes closer shortens it
+  // once (a nearer edge enters the cone), then by what the robot drives: every step of the
+  // track must close. The sonars see someone 4-5 m away in a corridor, long before the layer
+  // marks them (its cones' arcs touch the walls there: the map explains the echo).
   const double dt = last_closing_s_ < 0.0 ? 0.0 : now_s - last_closing_s_;
   last_closing_s_ = now_s;
-  driven_ += std::max(0.0, v) * dt;
-  const double travel = out_.guard.travel_to_contact;
-  if (travel > kClosingRange) {
-    closing_count_ = 0;
-    return false;
+  driven_ += std::max(0.0, state.v) * dt;
+  const auto& fp = params_.monitor.footprint;
+  const double lane = 0.5 * fp.width + kApproachLane;
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  const double off = 0.5 * params_.layer.half_angle;
+  bool closing = false;
+  for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+    const robot::SonarReading& r = state.sonar[i];
+    SonarTrack& track = tracks_[i];
+    if (r.stamp_s < 0.0 || r.stamp_s <= track.stamp_s) {
+      closing = closing || track.closing;
+      continue;
+    }
+    track.stamp_s = r.stamp_s;
+    track.closing = false;
+    const geometry::Pose2& mount = robot::kFrontSonarMounts[i];
+    bool in_lane = false;
+    double lateral = 0.0;
+    if (std::isfinite(r.range_m) && r.range_m > 0.0 && r.range_m < kClosingRange) {
+      for (const double a : {0.0, -off, off}) {
+        const Eigen::Vector2d q(mount.x + r.range_m * std::cos(mount.theta + a),
+                                mount.y + r.range_m * std::sin(mount.theta + a));
+        if (q.x() <= fp.front || std::abs(q.y()) > lane) continue;
+        const Eigen::Vector2d w(pose.x + c * q.x() - s * q.y(), pose.y + s * q.x() + c * q.y());
+        if (map_.clearanceAt(w) <= params_.layer.map_tolerance) continue;
+        in_lane = true;
+        lateral = q.y();
+        break;
+      }
+    }
+    // Turning sweeps the cone across walls and corners: only a robot going about straight on.
+    if (!in_lane || std::abs(state.omega) > kClosingTurnRate) {
+      track.n = 0;
+      continue;
+    }
+    const ClosingSample now{r.stamp_s, r.range_m, driven_};
+    if (track.n > 0) {
+      const ClosingSample& last = track.samples[track.n - 1];
+      const bool closer = (last.travel - now.travel) - (now.driven - last.driven) > kClosingStep;
+      if (!closer || now.t - last.t > kClosingWindow) track.n = 0;
+    }
+    if (track.n == track.samples.size()) {
+      std::rotate(track.samples.begin(), track.samples.begin() + 1, track.samples.end());
+      --track.n;
+    }
+    track.samples[track.n++] = now;
+    if (track.n < track.samples.size()) continue;
+    const ClosingSample& first = track.samples[0];
+    const double span = now.t - first.t;
+    if (span <= 0.0) continue;
+    const double rate = ((first.travel - now.travel) - (now.driven - first.driven)) / span;
+    // Someone walking closes at a steady rate, each reading about as much as the last; an echo
+    // jumping between surfaces of the cone (a wall seen at a grazing angle) does not.
+    bool steady = rate < kClosingMaxSpeed;
+    for (std::size_t k = 1; k < track.n && steady; ++k) {
+      const ClosingSample& a = track.samples[k - 1];
+      const ClosingSample& b = track.samples[k];
+      const double step = ((a.travel - b.travel) - (b.driven - a.driven)) / (b.t - a.t);
+      steady = step > 0.5 * rate && step < 1.5 * rate;
+    }
+    if (steady && rate > kClosingSpeed) {
+      track.closing = true;
+      approach_lateral_ = lateral;
+    }
+    closing = closing || track.closing;
   }
-  closing_[closing_next_] = {now_s, travel, driven_};
-  closing_next_ = (closing_next_ + 1) % closing_.size();
-  closing_count_ = std::min(closing_count_ + 1, closing_.size());
-  if (closing_count_ < closing_.size()) return false;
-  const ClosingSample& old = closing_[closing_next_];  // the oldest of the window
-  const double span = now_s - old.t;
-  if (span <= 0.0) return false;
-  const double closing = ((old.travel - travel) - (driven_ - old.driven)) / span;
-  return closing > kClosingSpeed && layerAhead(pose, now_s, travel + 0.5);
+  return closing && !staticAhead(pose, now_s, kClosingRange);
 }
 
-bool AvoidanceStep::layerAhead(const geometry::Pose2& pose, double now_s, double range) const {
-  // A wall coming into the arc as the robot turns also shortens the travel, and so does a box
-  // a sonar sees better as the robot comes closer: only cells the map does not explain and that
-  // were seen briefly (fresh: someone walking) count, and none may have stayed (static: a
-  // bench, a box) in the strip ahead.
+bool AvoidanceStep::staticAhead(const geometry::Pose2& pose, double now_s, double range) const {
+  // A box a sonar sees better as the robot comes closer also comes closer faster than the robot
+  // drives (a nearer edge of it enters a cone): a layer cell that stayed (static) in the strip
+  // ahead says the return is that, not someone walking.
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
   const double step = params_.layer.resolution;
   const double half = 0.5 * params_.monitor.footprint.width + 0.2;
-  bool fresh = false;
   for (double d = params_.monitor.footprint.front; d <= range; d += step) {
     for (double y = -half; y <= half + 1e-9; y += step) {
       const Eigen::Vector2d p(pose.x + c * d - s * y, pose.y + s * d + c * y);
-      if (!guard_.layer().occupied(p, now_s)) continue;
-      if (!guard_.layer().fresh(p, now_s)) return false;
-      fresh = true;
+      if (guard_.layer().occupied(p, now_s) && !guard_.layer().fresh(p, now_s)) return true;
     }
   }
-  return fresh;
+  return false;
 }
 
 AvoidanceStep::AvoidanceStep(const avoidance::AvoidanceParams& params,
@@ -256,13 +320,17 @@ AvoidanceStep::Job AvoidanceStep::makeStepAside(const geometry::Pose2& pose,
     return Eigen::Vector2d(track.ref.x + c * d - s * y, track.ref.y + s * d + c * y);
   };
   int left = 0, right = 0;
-  for (double d = 0.5; d <= kClosingRange; d += params_.layer.resolution) {
+  for (double d = 0.5; d <= kAsideLook; d += params_.layer.resolution) {
     for (double y = 0.05; y <= 0.6; y += params_.layer.resolution) {
       left += guard_.layer().occupied(ahead(d, y), now_s) ? 1 : 0;
       right += guard_.layer().occupied(ahead(d, -y), now_s) ? 1 : 0;
     }
   }
-  const double side = left > right ? -1.0 : 1.0;
+  // The freer side; with nothing in the layer yet (someone seen far off), away from the side
+  // they come on.
+  const double side = left != right             ? (left > right ? -1.0 : 1.0)
+                      : approach_lateral_ > 0.0 ? -1.0
+                                                : 1.0;
   job.request.waypoints.insert(job.request.waypoints.begin(),
                                ahead(kAsideAhead, side * kAsideOffset));
   return job;
@@ -420,7 +488,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     hold_unmapped_ = false;
   }
   const bool held = held_since_ >= 0.0;
-  const bool approaching = closingIn(pose, now_s, state.v);
+  const bool approaching = closingIn(pose, state, now_s);
   if (!held && !planning_now_ && !replan_requested_) {
     // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.
     if (!approaching || now_s < next_early_detour_) return out_;

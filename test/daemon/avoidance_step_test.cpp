@@ -1,10 +1,12 @@
-// The avoidance step's pure pieces: the part of a detour that leaves the plan it replaced.
+// The avoidance step's pure pieces: the part of a detour that leaves the plan it replaced; its
+// stepping aside for someone coming head-on.
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "p3dx/daemon/avoidance_step.hpp"
+#include "p3dx/robot/p3dx_params.hpp"
 
 namespace p3dx::daemon {
 namespace {
@@ -59,6 +61,46 @@ TEST(DetourPart, APathThatNeverLeavesHasNoDetourAndOneThatNeverRejoinsIsCut) {
   EXPECT_NEAR(part.front().x(), 1.0, 0.1);
   EXPECT_LE(rejoin_s, 5.0 + 1e-9);
   EXPECT_GT(rejoin_s, 4.8);
+}
+
+// The robot driving +x at 0.3 m/s along y = 5 of an open 20 x 10 m map for 2 s, its two front
+// sonars (each firing every 0.32 s) seeing something ahead, 4.5 m off at first, that walks
+// towards it at `speed`: whether the step plans a step aside.
+bool stepsAside(double speed) {
+  const map::OccupancyGrid grid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  trajectory::Trajectory reference = path(2.0, 18.0, [](double) { return 5.0; });
+  AvoidancePlanning planning;
+  planning.waypoints = {{2.0, 5.0}, {18.0, 5.0}};
+  planning.goal = {18.0, 5.0};
+  planning.threaded = false;
+  AvoidanceStep step({}, grid, planning, reference);
+  double x = 4.0, other = 4.0 + robot::kFrontOfAxle + 4.5;
+  for (double t = 0.0; t < 2.0; t += 0.1) {
+    robot::RobotState state;
+    state.stamp_s = t;
+    state.odom = {x - 4.0, 0.0, 0.0};
+    state.v = 0.3;
+    for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+      const bool front = i == 3 || i == 4;
+      state.sonar[i] = {front ? other - x - robot::kFrontSonarMounts[i].x : robot::kSonarMaxRange,
+                        std::floor(t / 0.32) * 0.32};
+    }
+    control::TrackOutput track;
+    track.command = {0.3, 0.0};
+    track.ref_index = static_cast<std::size_t>((x - 2.0) / 0.05);
+    track.ref = reference[track.ref_index];
+    const AvoidanceOutput& out = step.step({x, 5.0, 0.0}, state, t, track);
+    if (out.mode == AvoidanceMode::kNewPlan) return step.newPlan().aside;
+    x += 0.03;
+    other -= 0.1 * speed;
+  }
+  return false;
+}
+
+TEST(AvoidanceStep, SomeoneComingHeadOnIsSteppedAsideForAndSomethingStandingIsNot) {
+  EXPECT_TRUE(stepsAside(0.6));
+  EXPECT_FALSE(stepsAside(0.0));
+  EXPECT_FALSE(stepsAside(-0.3));  // walking away, slower than the robot
 }
 
 }  // namespace

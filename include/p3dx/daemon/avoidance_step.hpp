@@ -168,8 +168,8 @@ class AvoidanceStep {
   void workerLoop();
   void adopt(std::unique_ptr<AvoidancePlan> plan);
   Job makeStepAside(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
-  bool closingIn(const geometry::Pose2& pose, double now_s, double v);
-  bool layerAhead(const geometry::Pose2& pose, double now_s, double range) const;
+  bool closingIn(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
+  bool staticAhead(const geometry::Pose2& pose, double now_s, double range) const;
   Job makeJob(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s,
               bool detour);
 
@@ -193,13 +193,19 @@ class AvoidanceStep {
   double last_held_ = -1.0;
   Eigen::Vector2d hold_at_{0.0, 0.0};
   bool hold_unmapped_ = false;  // the hold met a return the map does not explain
-  // The stop zone's travel to contact and the distance driven, over the last cycles.
+  // Each front sonar's last readings with an unmapped return in the lane ahead, and the
+  // distance driven then (AvoidanceStep::closingIn).
   struct ClosingSample {
     double t = 0.0, travel = 0.0, driven = 0.0;
   };
-  std::array<ClosingSample, 8> closing_{};
-  std::size_t closing_next_ = 0;
-  std::size_t closing_count_ = 0;
+  struct SonarTrack {
+    std::array<ClosingSample, 4> samples{};
+    std::size_t n = 0;
+    double stamp_s = -1.0;
+    bool closing = false;
+  };
+  std::array<SonarTrack, robot::kNumFrontSonars> tracks_{};
+  double approach_lateral_ = 0.0;  // m, robot frame: where the one closing in was last seen
   double last_closing_s_ = -1.0;
   double driven_ = 0.0;
   double next_early_detour_ = -1.0;
