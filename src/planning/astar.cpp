@@ -11,12 +11,17 @@
 
 namespace p3dx::planning {
 
-AStarResult aStar(const GeometricGraph& graph, int start, int goal) {
+void checkEndpoints(const GeometricGraph& graph, int start, int goal, const char* who) {
   const int n = graph.nodeCount();
   if (start < 0 || start >= n)
-    throw std::out_of_range("aStar: bad start node " + std::to_string(start));
+    throw std::out_of_range(std::string(who) + ": bad start node " + std::to_string(start));
   if (goal < 0 || goal >= n)
-    throw std::out_of_range("aStar: bad goal node " + std::to_string(goal));
+    throw std::out_of_range(std::string(who) + ": bad goal node " + std::to_string(goal));
+}
+
+AStarResult aStar(const GeometricGraph& graph, int start, int goal) {
+  checkEndpoints(graph, start, goal, "aStar");
+  const int n = graph.nodeCount();
 
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Eigen::Vector2d& p_goal = graph.position[static_cast<std::size_t>(goal)];

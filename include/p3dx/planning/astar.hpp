@@ -43,6 +43,10 @@ struct AStarResult {
 /// @throws std::out_of_range when start or goal is not a node.
 AStarResult aStar(const GeometricGraph& graph, int start, int goal);
 
+/// Throws std::out_of_range "<who>: bad start node N" (or goal) when either is not a node of
+/// @p graph.
+void checkEndpoints(const GeometricGraph& graph, int start, int goal, const char* who);
+
 /// Any-angle A* (Lazy Theta*: Nash, Koenig and Tovey, "Lazy Theta*: Any-Angle Path Planning
 /// and Path Length Analysis in 3D", AAAI 2010) over the same graph: a node reached from u may
 /// take u's parent as its own when the two are at most `max_sight` apart (graph position
@@ -55,11 +59,8 @@ AStarResult aStar(const GeometricGraph& graph, int start, int goal);
 template <typename Visible>
 AStarResult lazyThetaStar(const GeometricGraph& graph, int start, int goal, Visible&& visible,
                           double max_sight) {
+  checkEndpoints(graph, start, goal, "lazyThetaStar");
   const int n = graph.nodeCount();
-  if (start < 0 || start >= n)
-    throw std::out_of_range("lazyThetaStar: bad start node " + std::to_string(start));
-  if (goal < 0 || goal >= n)
-    throw std::out_of_range("lazyThetaStar: bad goal node " + std::to_string(goal));
   constexpr double kInf = std::numeric_limits<double>::infinity();
   auto at = [](auto& v, int i) -> auto& {
     return v[static_cast<std::size_t>(i)];
