@@ -78,23 +78,31 @@ bool Guard::tailSweepsIntoMap(const geometry::Pose2& pose,
   for (double y = -half + 0.05; y < half - 1e-9 && n < outline.size(); y += 0.05) {
     outline[n++] = {-f.rear, y};
   }
-  const auto world = [](const geometry::Pose2& at, const Eigen::Vector2d& q) {
-    const double c = std::cos(at.theta);
-    const double s = std::sin(at.theta);
-    return Eigen::Vector2d(at.x + c * q.x() - s * q.y(), at.y + s * q.x() + c * q.y());
-  };
+  // The robot's pose now (0) and at kSteps points of the arc, each with its heading's cosine
+  // and sine: the same for every outline point.
   constexpr int kSteps = 5;
+  struct ArcPose {
+    double x, y, c, s;
+  };
+  std::array<ArcPose, kSteps + 1> arc;
+  const double r = command.v / command.omega;
+  for (int k = 0; k <= kSteps; ++k) {
+    const double t = params_.monitor.turn_lookahead * k / kSteps;
+    const double th = command.omega * t;
+    geometry::Pose2 at = pose;  // k = 0: the pose itself (th = 0 adds exactly nothing)
+    at.x += r * (std::sin(pose.theta + th) - std::sin(pose.theta));
+    at.y -= r * (std::cos(pose.theta + th) - std::cos(pose.theta));
+    at.theta += th;
+    arc[static_cast<std::size_t>(k)] = {at.x, at.y, std::cos(at.theta), std::sin(at.theta)};
+  }
+  const auto world = [](const ArcPose& at, const Eigen::Vector2d& q) {
+    return Eigen::Vector2d(at.x + at.c * q.x() - at.s * q.y(), at.y + at.s * q.x() + at.c * q.y());
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    const double now = map_->clearanceInterpolated(world(pose, outline[i]));
+    const double now = map_->clearanceInterpolated(world(arc[0], outline[i]));
     for (int k = 1; k <= kSteps; ++k) {
-      const double t = params_.monitor.turn_lookahead * k / kSteps;
-      const double th = command.omega * t;
-      geometry::Pose2 at = pose;
-      const double r = command.v / command.omega;
-      at.x += r * (std::sin(pose.theta + th) - std::sin(pose.theta));
-      at.y -= r * (std::cos(pose.theta + th) - std::cos(pose.theta));
-      at.theta += th;
-      const double gap = map_->clearanceInterpolated(world(at, outline[i]));
+      const double gap =
+          map_->clearanceInterpolated(world(arc[static_cast<std::size_t>(k)], outline[i]));
       if (gap < kTailGap && gap < now - 1e-3) return true;
     }
   }
