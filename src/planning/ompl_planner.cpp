@@ -1,7 +1,9 @@
 // OMPL adapters. OMPL headers stay in this file; the public header only names PlannerKind.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -29,6 +31,11 @@ namespace og = ompl::geometric;
 constexpr double kCheckResolutionCells = 0.5;
 // The simplified path is interpolated so that consecutive points are at most this far apart (m).
 constexpr double kMaxPointSpacing = 0.5;
+// Without a path at the time limit the search goes on, up to this many times the limit.
+constexpr double kGiveUpFactor = 10.0;
+// How often (s) a second thread evaluates the time budget, so that the planners' loops only
+// read a flag.
+constexpr double kBudgetCheckPeriodS = 0.005;
 
 std::vector<Eigen::Vector2d> toPoints(const og::PathGeometric& path) {
   std::vector<Eigen::Vector2d> out;
@@ -38,6 +45,48 @@ std::vector<Eigen::Vector2d> toPoints(const og::PathGeometric& path) {
     out.emplace_back(s->values[0], s->values[1]);
   }
   return out;
+}
+
+// True when the free cells holding @p a and @p b are joined by 8-connected free cells (both
+// must be free). Sampling planners cannot tell "no path" from "not found yet"; this answers
+// at once for waypoints in separate parts of the free space. 8-connected, so that it never
+// refuses a leg a planner could drive (a motion may cut between two diagonal cells).
+bool freeConnected(const map::ConfigSpace& cspace, const Eigen::Vector2d& a,
+                   const Eigen::Vector2d& b) {
+  const map::OccupancyGrid& grid = cspace.grid();
+  const int w = grid.width();
+  const int h = grid.height();
+  const std::vector<std::uint8_t>& free = cspace.freeMask();
+  int ca = 0, ra = 0, cb = 0, rb = 0;
+  if (!grid.worldToCell(a, ca, ra) || !grid.worldToCell(b, cb, rb)) return false;
+  const auto index = [w](int c, int r) {
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(w) + static_cast<std::size_t>(c);
+  };
+  const std::size_t from = index(ca, ra);
+  const std::size_t to = index(cb, rb);
+  if (free[from] == 0 || free[to] == 0) return false;
+  std::vector<std::uint8_t> seen(free.size(), 0);
+  std::vector<std::size_t> queue{from};
+  seen[from] = 1;
+  while (!queue.empty()) {
+    const std::size_t i = queue.back();
+    queue.pop_back();
+    if (i == to) return true;
+    const int c = static_cast<int>(i % static_cast<std::size_t>(w));
+    const int r = static_cast<int>(i / static_cast<std::size_t>(w));
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int nc = c + dc;
+        const int nr = r + dr;
+        if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
+        const std::size_t n = index(nc, nr);
+        if (free[n] == 0 || seen[n] != 0) continue;
+        seen[n] = 1;
+        queue.push_back(n);
+      }
+    }
+  }
+  return false;
 }
 
 // Sets OMPL's (process-wide) console level for a scope; OMPL's informational output would
@@ -117,6 +166,11 @@ class OmplPlanner final : public PathPlanner {
       return r;
     }
     const std::string leg = formatPoint(start) + " to " + formatPoint(goal);
+    if (!freeConnected(cspace_, start, goal)) {
+      r.status = PlanStatus::kNoPath;
+      r.message = "no path from " + leg + ": they lie in separate parts of the free space";
+      return r;
+    }
     const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
     setup_->clear();
     ob::ScopedState<> s(setup_->getStateSpace());
@@ -127,12 +181,26 @@ class OmplPlanner final : public PathPlanner {
     g[1] = goal.y();
     setup_->setStartAndGoalStates(s, g);
     // The planners poll the condition in their loops (every iteration), so a raised flag
-    // ends the search within one iteration.
+    // ends the search within one iteration. The time limit is the budget for improving a
+    // path (these planners are anytime); a search that has no path yet goes on up to
+    // kGiveUpFactor times the limit, so that a loaded machine (fewer iterations per second)
+    // still finds the path an idle one finds, only later.
     const std::atomic<bool>* cancel = cancel_;
+    const ob::ProblemDefinitionPtr& pdef = setup_->getProblemDefinition();
+    const double limit_s = time_limit_s_;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ob::PlannerTerminationCondition budget(
+        [pdef, limit_s, t0] {
+          const double elapsed_s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          if (elapsed_s < limit_s) return false;
+          return pdef->hasExactSolution() || elapsed_s >= kGiveUpFactor * limit_s;
+        },
+        kBudgetCheckPeriodS);
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-        ob::timedPlannerTerminationCondition(time_limit_s_),
-        ob::PlannerTerminationCondition(
-            [cancel] { return cancel != nullptr && cancel->load(std::memory_order_relaxed); }));
+        budget, ob::PlannerTerminationCondition([cancel] {
+          return cancel != nullptr && cancel->load(std::memory_order_relaxed);
+        }));
     const ob::PlannerStatus status = setup_->solve(ptc);
     if (cancel != nullptr && cancel->load()) {
       r.status = PlanStatus::kCancelled;
@@ -141,7 +209,7 @@ class OmplPlanner final : public PathPlanner {
     }
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       char buf[64];
-      std::snprintf(buf, sizeof buf, "%.2f s", time_limit_s_);
+      std::snprintf(buf, sizeof buf, "%.2f s", kGiveUpFactor * time_limit_s_);
       r.status =
           status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
               ? PlanStatus::kTimeout

@@ -107,8 +107,9 @@ TEST_P(PlannerContract, DisconnectedMapFails) {
   const map::ConfigSpace cs = test::disconnectedMap();
   auto planner = make(cs, GetParam());
   const LegResult r = planner->plan({1.0, 1.0}, {5.0, 3.0});
-  EXPECT_TRUE(r.status == PlanStatus::kNoPath || r.status == PlanStatus::kTimeout)
-      << static_cast<int>(r.status);
+  // Every planner says "no path", at once: the sampling planners too, which could only time
+  // out, since the start and the goal lie in separate parts of the free space.
+  EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
   EXPECT_TRUE(r.points.empty());
   EXPECT_FALSE(r.message.empty());
 }
