@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "p3dx/arcos/arcos_robot.hpp"
@@ -80,8 +81,22 @@ TEST(SimCoreWorld, DriverDrivesTheSimulatedRobotThroughTheEmulator) {
     driver.write({});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  // At rest the driver's odometry meets the emulator's truth once a fresh SIP is in. On a
+  // loaded machine a SIP can come late, so wait for one (bounded) rather than take the first.
+  EmulatorStatus st = emu.status();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (;;) {
+    const robot::Status read = driver.read(s);
+    st = emu.status();
+    if (read == robot::Status::kOk && st.v == 0.0 &&
+        std::abs(s.odom.x - (st.true_pose.x - 2.0)) < 0.01) {
+      break;
+    }
+    if (std::chrono::steady_clock::now() > deadline) break;
+    driver.write({});
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   ASSERT_EQ(driver.read(s), robot::Status::kOk);
-  const EmulatorStatus st = emu.status();
   EXPECT_GT(st.true_pose.x - 2.0, 0.3);
   EXPECT_NEAR(s.odom.x, st.true_pose.x - 2.0, 0.01);
   EXPECT_NEAR(st.true_pose.y, 2.0, 0.01);

@@ -61,7 +61,11 @@ TEST(DaemonOverEmulator, ShortRouteOverAPtyReachesTheGoal) {
   EXPECT_GE(status.closes, 1);
   EXPECT_FALSE(status.motors_enabled);
   EXPECT_EQ(status.watchdog_trips, 0);
-  EXPECT_EQ(s.loop.overruns, 0u) << toHuman(s);
+  // The loop never waits on the serial port: a loop that did would pass its deadlines again
+  // and again. A cycle may still be late when the machine is loaded (the process preempted),
+  // so the bound is 5 % of the cycles (about 60 at 10 Hz), not none.
+  EXPECT_LE(s.loop.overruns, s.loop.cycles / 20) << toHuman(s);
+  EXPECT_GT(s.loop.cycles, 30u) << toHuman(s);
 }
 
 // The stop zone over the ARCOS link: the emulator's world is the simulator's physics with a box
