@@ -77,5 +77,30 @@ void BM_LikelihoodFieldBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_LikelihoodFieldBuild)->Unit(benchmark::kMillisecond);
 
+// p3dxd's localization start-up on the fifth floor (docs/performance.md, "p3dxd start-up"):
+// the field alone, and the whole filter (field, free cells, coarse codes, particles).
+const map::OccupancyGrid& fifthFloor() {
+  static const map::OccupancyGrid grid = map::loadMap(P3DX_SOURCE_DIR "/maps/fifth_floor.yaml");
+  return grid;
+}
+
+void BM_FifthFloorFieldBuild(benchmark::State& state) {
+  const map::OccupancyGrid& grid = fifthFloor();
+  for (auto _ : state) {
+    LikelihoodField f(grid, LikelihoodFieldParams{});
+    benchmark::DoNotOptimize(f.distance(10, 10));
+  }
+}
+BENCHMARK(BM_FifthFloorFieldBuild)->Unit(benchmark::kMillisecond);
+
+void BM_FifthFloorFilterBuild(benchmark::State& state) {
+  const map::OccupancyGrid& grid = fifthFloor();
+  for (auto _ : state) {
+    ParticleFilter pf(grid, McLParams{}, Pose2{10.5, 9.0, -1.5708}, 1);
+    benchmark::DoNotOptimize(pf.estimate());
+  }
+}
+BENCHMARK(BM_FifthFloorFilterBuild)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace p3dx::localization

@@ -2,5 +2,4 @@ p3dx_add_library(localization
   SOURCES likelihood_field.cpp motion_model.cpp resampling.cpp particle_filter.cpp
           particle_filter_search.cpp
           odometry_only.cpp localization_runner.cpp health.cpp
-  PUBLIC_DEPS p3dx::map p3dx::robot p3dx::geometry Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS ${OpenCV_LIBS})
+  PUBLIC_DEPS p3dx::map p3dx::robot p3dx::geometry Eigen3::Eigen Threads::Threads)

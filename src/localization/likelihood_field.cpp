@@ -5,113 +5,51 @@
 #include <stdexcept>
 #include <string>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
+#include "p3dx/io/memory.hpp"
+#include "p3dx/map/distance_transform.hpp"
 
 namespace p3dx::localization {
 
 namespace {
 
-// Per cell, the world-frame normal of the nearest reflector surface ((0, 0) for corners and
-// specks) and its position. `mask` is 0 on reflector cells.
-void computeNormals(const map::OccupancyGrid& grid, const cv::Mat& mask,
-                    const LikelihoodFieldParams& params_, std::vector<float>& normal_x_,
-                    std::vector<float>& normal_y_, std::vector<float>& wall_x_,
-                    std::vector<float>& wall_y_) {
-  const int width_ = grid.width();
-  const int height_ = grid.height();
-  const double cos_ = std::cos(grid.origin().theta);
-  const double sin_ = std::sin(grid.origin().theta);
-  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  normal_x_.assign(n, 0.0f);
-  normal_y_.assign(n, 0.0f);
-  wall_x_.assign(n, 0.0f);
-  wall_y_.assign(n, 0.0f);
-  // Normal of every reflector cell from the principal axes of its occupied neighbourhood, in
-  // grid (col, row) axes first.
-  std::vector<float> occ_nx(n, 0.0f), occ_ny(n, 0.0f);
-  const int w = std::max(1, params_.normal_window);
-  // Surface cells: occupied with a 4-neighbour that is not; a wall's face is the set of its
-  // surface cells exposed on the same side (thick walls have two faces).
-  std::vector<std::uint8_t> surface(n, 0);
-  auto occupied = [&](int c, int r) {
-    return grid.inBounds(c, r) && mask.at<std::uint8_t>(r, c) == 0;
-  };
-  bool any = false;
-  for (int r = 0; r < height_; ++r) {
-    for (int c = 0; c < width_; ++c) {
-      if (!occupied(c, r)) continue;
-      any = true;
-      const bool inner =
-          occupied(c + 1, r) && occupied(c - 1, r) && occupied(c, r + 1) && occupied(c, r - 1);
-      surface[static_cast<std::size_t>(r) * width_ + c] = inner ? 0 : 1;
+// Cell marks of the construction (one byte a cell, reused by the three transforms).
+constexpr std::uint8_t kOpen = 0;     // not a reflector
+constexpr std::uint8_t kInner = 1;    // a reflector whose 4-neighbours all are
+constexpr std::uint8_t kSurface = 2;  // a reflector with an open 4-neighbour (or the map's edge)
+
+// The unit normal (grid coordinates: u along the columns, v down the rows) of the surface cell
+// (c, r) from the principal axes of the surface cells in the window around it, (0, 0) for
+// corners, clutter and specks (they echo from any direction).
+void surfaceNormal(const std::uint8_t* mark, int width, int height, int c, int r,
+                   const LikelihoodFieldParams& params, float& nu, float& nv) {
+  const int w = std::max(1, params.normal_window);
+  double sxx = 0.0, syy = 0.0, sxy = 0.0, sx = 0.0, sy = 0.0;
+  int cnt = 0;
+  for (int dr = std::max(-w, -r); dr <= std::min(w, height - 1 - r); ++dr) {
+    const std::uint8_t* row = mark + static_cast<std::size_t>(r + dr) * width;
+    for (int dc = std::max(-w, -c); dc <= std::min(w, width - 1 - c); ++dc) {
+      // Surface cells only: the two faces of a thick wall are not one line.
+      if (row[c + dc] != kSurface) continue;
+      sx += dc;
+      sy += dr;
+      sxx += dc * dc;
+      syy += dr * dr;
+      sxy += dc * dr;
+      ++cnt;
     }
   }
-  auto exposure = [&](int c, int r) {
-    return grid.inBounds(c, r) ? surface[static_cast<std::size_t>(r) * width_ + c] : 0;
-  };
-  for (int r = 0; r < height_; ++r) {
-    for (int c = 0; c < width_; ++c) {
-      const int own = exposure(c, r);
-      if (own == 0) continue;
-      double sxx = 0.0, syy = 0.0, sxy = 0.0, sx = 0.0, sy = 0.0;
-      int cnt = 0;
-      for (int dr = -w; dr <= w; ++dr) {
-        for (int dc = -w; dc <= w; ++dc) {
-          // The same face only: the two faces of a thick wall are not one line.
-          if ((exposure(c + dc, r + dr) & own) == 0) continue;
-          sx += dc;
-          sy += dr;
-          sxx += dc * dc;
-          syy += dr * dr;
-          sxy += dc * dr;
-          ++cnt;
-        }
-      }
-      if (cnt < 3) continue;  // an isolated speck: echoes from anywhere
-      const double mx = sx / cnt, my = sy / cnt;
-      const double a = sxx / cnt - mx * mx, b = sxy / cnt - mx * my, d = syy / cnt - my * my;
-      const double half_tr = 0.5 * (a + d);
-      const double disc = std::sqrt(std::max(0.0, 0.25 * (a - d) * (a - d) + b * b));
-      const double l_max = half_tr + disc, l_min = half_tr - disc;
-      if (!(l_max > 0.0) || l_min / l_max > params_.corner_ratio) continue;  // corner
-      // Wall direction: eigenvector of l_max; the normal is perpendicular to it.
-      const double ang = 0.5 * std::atan2(2.0 * b, a - d);
-      // Grid axes: col right (+x of the map frame), row down (-y): flip the row component.
-      const double gx = -std::sin(ang), gy = std::cos(ang);
-      const double mxn = gx, myn = -gy;  // map frame
-      const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
-      occ_nx[i] = static_cast<float>(cos_ * mxn - sin_ * myn);  // world frame
-      occ_ny[i] = static_cast<float>(sin_ * mxn + cos_ * myn);
-    }
-  }
-  if (!any) return;
-  // Every cell takes the normal of its nearest occupied cell (labels of the distance
-  // transform; labels number the zero pixels in raster order).
-  cv::Mat dist, labels;
-  cv::distanceTransform(mask, dist, labels, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
-  std::vector<std::size_t> label_cell(1, 0);
-  for (int r = 0; r < height_; ++r) {
-    const auto* row = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < width_; ++c) {
-      if (row[c] == 0) label_cell.push_back(static_cast<std::size_t>(r) * width_ + c);
-    }
-  }
-  for (int r = 0; r < height_; ++r) {
-    const int* lrow = labels.ptr<int>(r);
-    for (int c = 0; c < width_; ++c) {
-      const int label = lrow[c];
-      if (label <= 0 || static_cast<std::size_t>(label) >= label_cell.size()) continue;
-      const std::size_t src = label_cell[static_cast<std::size_t>(label)];
-      const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
-      normal_x_[i] = occ_nx[src];
-      normal_y_[i] = occ_ny[src];
-      const Eigen::Vector2d wp =
-          grid.cellCenter(static_cast<int>(src % width_), static_cast<int>(src / width_));
-      wall_x_[i] = static_cast<float>(wp.x());
-      wall_y_[i] = static_cast<float>(wp.y());
-    }
-  }
+  if (cnt < 3) return;  // an isolated speck
+  const double mx = sx / cnt, my = sy / cnt;
+  const double a = sxx / cnt - mx * mx, b = sxy / cnt - mx * my, d = syy / cnt - my * my;
+  const double half_tr = 0.5 * (a + d);
+  const double disc = std::sqrt(std::max(0.0, 0.25 * (a - d) * (a - d) + b * b));
+  const double l_max = half_tr + disc, l_min = half_tr - disc;
+  if (!(l_max > 0.0) || l_min / l_max > params.corner_ratio) return;  // a corner
+  // The wall runs along the eigenvector of l_max, (cos ang, sin ang) in (col, row) axes; the
+  // normal is perpendicular to it.
+  const double ang = 0.5 * std::atan2(2.0 * b, a - d);
+  nu = static_cast<float>(-std::sin(ang));
+  nv = static_cast<float>(std::cos(ang));
 }
 
 }  // namespace
@@ -142,48 +80,95 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     throw std::invalid_argument("LikelihoodField: unknown_weight must be in (0, 1], got " +
                                 std::to_string(params.unknown_weight));
   }
-  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  // distanceTransform measures the distance to the nearest zero pixel: reflector cells are 0.
-  cv::Mat mask(height_, width_, CV_8UC1);
-  // Built array by array, then packed into cells_.
-  std::vector<std::uint8_t> state(n, 0), nearest_unknown;
-  std::vector<float> dist_m, hit, normal_x, normal_y, wall_x, wall_y;
-  bool any_occupied = false;
-  for (int r = 0; r < height_; ++r) {
-    auto* row = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < width_; ++c) {
+  const int w = width_, h = height_;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  // Written straight into the records, with one mark and one index a cell besides, all on huge
+  // pages: on this project's virtual machines a fresh 4 KiB page costs microseconds to fault in,
+  // and a dozen full-map arrays made the first construction in a process five times slower
+  // than a repeated one (docs/performance.md, "p3dxd start-up").
+  io::reserveHuge(cells_, n);
+  cells_.resize(n);
+  std::vector<std::uint8_t, io::UninitializedAllocator<std::uint8_t>> mark;
+  io::reserveHuge(mark, n);
+  mark.resize(n);
+  std::vector<std::int32_t, io::UninitializedAllocator<std::int32_t>> nearest;
+  io::reserveHuge(nearest, n);
+  nearest.resize(n);
+  const float max_dist = static_cast<float>(params.max_dist);
+  bool any_reflector = false, any_open = false, any_wall = false;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + c;
       const map::CellState s = grid.at(c, r);
       const bool reflector = s == map::CellState::kOccupied ||
                              (s == map::CellState::kUnknown && params.unknown_reflects);
-      row[c] = reflector ? 0 : 255;
-      any_occupied = any_occupied || reflector;
-      state[static_cast<std::size_t>(r) * width_ + c] = s == map::CellState::kFree ? kFreeCell
-                                                        : s == map::CellState::kOccupied
-                                                            ? kOccupiedCell
-                                                            : kUnknownCell;
+      mark[i] = reflector ? kInner : kOpen;
+      any_reflector = any_reflector || reflector;
+      any_open = any_open || !reflector;
+      any_wall = any_wall || s == map::CellState::kOccupied;
+      FieldCell& k = cells_[i];
+      k.state = s == map::CellState::kFree       ? kFreeCell
+                : s == map::CellState::kOccupied ? kOccupiedCell
+                                                 : kUnknownCell;
+      k.dist = max_dist;
     }
   }
-  dist_m.assign(n, static_cast<float>(params.max_dist));
-  nearest_unknown.assign(n, 0);
-  if (any_occupied) {
-    // Outside the walls: the distance to the nearest occupied cell. Inside a thick wall: the
-    // depth below its surface (distance to the nearest non-occupied cell minus one cell), so
-    // that an end point deep inside a wall does not score as a hit on its surface (that made
-    // the filter prefer poses that push the end points into the walls: a bias towards them).
-    cv::Mat dist, depth;
-    cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    cv::Mat inverted;
-    cv::bitwise_not(mask, inverted);
-    cv::distanceTransform(inverted, depth, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    for (int r = 0; r < height_; ++r) {
-      const float* row = dist.ptr<float>(r);
-      const float* drow = depth.ptr<float>(r);
-      const auto* mrow = mask.ptr<std::uint8_t>(r);
-      for (int c = 0; c < width_; ++c) {
-        const double cells = mrow[c] == 0 ? std::max(0.0, static_cast<double>(drow[c]) - 1.0)
-                                          : static_cast<double>(row[c]);
-        const double d = std::min(cells * resolution_, params.max_dist);
-        dist_m[static_cast<std::size_t>(r) * width_ + c] = static_cast<float>(d);
+  if (any_reflector) {
+    // Surface cells: reflectors with a 4-neighbour that is not one; a wall's face is the set of
+    // its surface cells (thick walls have two faces).
+    auto open = [&](int c, int r) {
+      return c < 0 || r < 0 || c >= w || r >= h || mark[static_cast<std::size_t>(r) * w + c] == 0;
+    };
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const std::size_t i = static_cast<std::size_t>(r) * w + c;
+        if (mark[i] != kOpen &&
+            (open(c + 1, r) || open(c - 1, r) || open(c, r + 1) || open(c, r - 1))) {
+          mark[i] = kSurface;
+        }
+      }
+    }
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const std::size_t i = static_cast<std::size_t>(r) * w + c;
+        if (mark[i] == kSurface) {
+          surfaceNormal(mark.data(), w, h, c, r, params, cells_[i].normal_u, cells_[i].normal_v);
+        }
+      }
+    }
+    // Every cell: its nearest reflector, the distance to it, and (outside the reflectors) its
+    // normal. The nearest reflector of an open cell is a surface cell, whose normal is its own.
+    map::nearestSites(mark.data(), w, h, nearest.data());
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const std::size_t i = static_cast<std::size_t>(r) * w + c;
+        const auto src = static_cast<std::uint32_t>(nearest[i]);
+        const auto src_c = static_cast<int>(src % static_cast<std::uint32_t>(w));
+        const auto src_r = static_cast<int>(src / static_cast<std::uint32_t>(w));
+        FieldCell& k = cells_[i];
+        k.wall_u = static_cast<float>(src_c) + 0.5f;
+        k.wall_v = static_cast<float>(src_r) + 0.5f;
+        if (mark[i] != kOpen) continue;
+        const FieldCell& s = cells_[src];
+        k.normal_u = s.normal_u;
+        k.normal_v = s.normal_v;
+        const double d2 =
+            static_cast<double>((c - src_c) * (c - src_c) + (r - src_r) * (r - src_r));
+        const double cells = static_cast<float>(std::sqrt(d2));
+        k.dist = static_cast<float>(std::min(cells * resolution_, params.max_dist));
+      }
+    }
+    // Inside a reflector: the depth below its surface (distance to the nearest open cell minus
+    // one cell), so that an end point deep inside a wall does not score as a hit on its surface
+    // (that made the filter prefer poses that push the end points into the walls).
+    if (any_open) {
+      for (std::size_t i = 0; i < n; ++i) mark[i] = mark[i] == kOpen ? 1 : 0;
+      map::siteDistances2(mark.data(), w, h, nearest.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (mark[i] != 0) continue;
+        const double depth = static_cast<float>(std::sqrt(static_cast<double>(nearest[i])));
+        cells_[i].dist =
+            static_cast<float>(std::min(std::max(0.0, depth - 1.0) * resolution_, params.max_dist));
       }
     }
     // Which reflector explains a cell: a wall when an occupied cell is (about) as near as the
@@ -191,56 +176,27 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     // that the unknown band behind a thin wall (end points a little too long) counts as the
     // wall, and unknown weighting does not push end points in front of walls.
     if (params.unknown_reflects) {
-      cv::Mat occ_mask(height_, width_, CV_8UC1), occ_dist;
-      bool any_wall = false;
-      for (int r = 0; r < height_; ++r) {
-        auto* row = occ_mask.ptr<std::uint8_t>(r);
-        for (int c = 0; c < width_; ++c) {
-          const bool wall = grid.at(c, r) == map::CellState::kOccupied;
-          row[c] = wall ? 0 : 255;
-          any_wall = any_wall || wall;
-        }
-      }
       if (any_wall) {
-        cv::distanceTransform(occ_mask, occ_dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+        for (std::size_t i = 0; i < n; ++i) mark[i] = cells_[i].state == kOccupiedCell ? 1 : 0;
+        map::siteDistances2(mark.data(), w, h, nearest.data());
       }
-      for (int r = 0; r < height_; ++r) {
-        const float* orow = any_wall ? occ_dist.ptr<float>(r) : nullptr;
-        for (int c = 0; c < width_; ++c) {
-          const std::size_t i = static_cast<std::size_t>(r) * width_ + c;
-          const double to_wall = orow != nullptr ? orow[c] * resolution_ : 1e300;
-          nearest_unknown[i] = to_wall > dist_m[i] + 1.5 * resolution_ ? 1 : 0;
-        }
+      for (std::size_t i = 0; i < n; ++i) {
+        const double to_wall =
+            any_wall ? static_cast<float>(std::sqrt(static_cast<double>(nearest[i]))) * resolution_
+                     : 1e300;
+        cells_[i].nearest_unknown = to_wall > cells_[i].dist + 1.5 * resolution_ ? 1 : 0;
       }
     }
   }
-  computeNormals(grid, mask, params_, normal_x, normal_y, wall_x, wall_y);
-  hit.resize(n);
   const double inv_two_sigma2 = 1.0 / (2.0 * params.sigma_hit * params.sigma_hit);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = dist_m[i];
+  for (FieldCell& k : cells_) {
+    const double d = k.dist;
     // Far from every wall (clamped) means "no wall explains this echo": likelihood 0, the
     // random term of the mixture takes over.
-    const double scale = nearest_unknown[i] != 0 ? params.unknown_weight : 1.0;
-    hit[i] =
+    const double scale = k.nearest_unknown != 0 ? params.unknown_weight : 1.0;
+    k.hit =
         d >= params.max_dist ? 0.0f : static_cast<float>(scale * std::exp(-d * d * inv_two_sigma2));
-  }
-  cells_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    FieldCell& k = cells_[i];
-    k.hit = hit[i];
-    k.dist = dist_m[i];
-    if (!normal_x.empty()) {  // world frame -> grid coordinates (v runs down the rows)
-      const double nx = normal_x[i], ny = normal_y[i];
-      k.normal_u = static_cast<float>(cos_ * nx + sin_ * ny);
-      k.normal_v = static_cast<float>(-(-sin_ * nx + cos_ * ny));
-      const double dx = wall_x[i] - origin_x_, dy = wall_y[i] - origin_y_;
-      k.wall_u = static_cast<float>((cos_ * dx + sin_ * dy) * inv_res_);
-      k.wall_v = static_cast<float>(height_ - (-sin_ * dx + cos_ * dy) * inv_res_);
-    }
-    k.state = state[i];
-    k.nearest_unknown = nearest_unknown[i];
-    k.has_wall = dist_m[i] < params.max_dist ? 1 : 0;
+    k.has_wall = d < params.max_dist ? 1 : 0;
   }
 }
 

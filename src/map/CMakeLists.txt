@@ -1,4 +1,4 @@
-p3dx_add_library(map SOURCES occupancy_grid.cpp map_io.cpp config_space.cpp
+p3dx_add_library(map SOURCES occupancy_grid.cpp map_io.cpp config_space.cpp distance_transform.cpp
                  PUBLIC_DEPS p3dx::geometry p3dx::io Eigen3::Eigen
                  PRIVATE_DEPS p3dx::image yaml-cpp)
 # The configuration space's row loops are written for the vectorizer; -O2's "very cheap" cost

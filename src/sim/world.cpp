@@ -7,61 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "p3dx/io/memory.hpp"
+#include "p3dx/map/distance_transform.hpp"
+
 namespace p3dx::sim {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// 1-D nearest-site squared distances along a line of `n` values f (kInf where no site),
-// Felzenszwalb and Huttenlocher, "Distance Transforms of Sampled Functions" (2012), with the
-// argmin kept. d[q] = min_p (q - p)^2 + f[p], arg[q] = that p.
-void distanceTransform1d(const std::vector<double>& f, int n, std::vector<double>& d,
-                         std::vector<int>& arg, std::vector<int>& v, std::vector<double>& z) {
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (f[q] == kInf) continue;
-    if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -kInf;
-      z[1] = kInf;
-      continue;
-    }
-    double s = 0.0;
-    while (true) {
-      const int p = v[k];
-      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
-      if (s <= z[k] && k > 0) {
-        --k;
-      } else {
-        break;
-      }
-    }
-    if (s <= z[k]) {  // k == 0 and the new parabola dominates everywhere
-      v[0] = q;
-      z[0] = -kInf;
-      z[1] = kInf;
-      continue;
-    }
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = kInf;
-  }
-  if (k < 0) {
-    std::fill(d.begin(), d.begin() + n, kInf);
-    std::fill(arg.begin(), arg.begin() + n, -1);
-    return;
-  }
-  int j = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[j + 1] < q) ++j;
-    const int p = v[j];
-    d[q] = double(q - p) * (q - p) + f[p];
-    arg[q] = p;
-  }
-}
 
 // Distance (in cells) from point (u, v) to the unit square [c, c+1] x [r, r+1].
 inline double pointSquareDistance(double u, double v, int c, int r) {
@@ -315,30 +268,9 @@ World::World(map::OccupancyGrid grid, std::vector<BoxObstacle> boxes,
   }
 
   // Feature transform: nearest obstacle cell of every padded cell.
-  const int n_max = std::max(w, h);
-  std::vector<double> f(n_max), d(n_max), z(n_max + 1);
-  std::vector<int> arg(n_max), v(n_max);
-  std::vector<double> g(static_cast<std::size_t>(w) * h);  // squared column distances
-  std::vector<int> g_row(static_cast<std::size_t>(w) * h);
-  for (int c = 0; c < w; ++c) {
-    for (int r = 0; r < h; ++r) f[r] = blocked_[static_cast<std::size_t>(r) * w + c] ? 0.0 : kInf;
-    distanceTransform1d(f, h, d, arg, v, z);
-    for (int r = 0; r < h; ++r) {
-      g[static_cast<std::size_t>(r) * w + c] = d[r];
-      g_row[static_cast<std::size_t>(r) * w + c] = arg[r];
-    }
-  }
-  feature_.assign(static_cast<std::size_t>(w) * h, -1);
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) f[c] = g[static_cast<std::size_t>(r) * w + c];
-    distanceTransform1d(f, w, d, arg, v, z);
-    for (int c = 0; c < w; ++c) {
-      if (arg[c] < 0) continue;
-      const int fc = arg[c];
-      const int fr = g_row[static_cast<std::size_t>(r) * w + fc];
-      feature_[static_cast<std::size_t>(r) * w + c] = fr * w + fc;
-    }
-  }
+  io::reserveHuge(feature_, static_cast<std::size_t>(w) * h);
+  feature_.resize(static_cast<std::size_t>(w) * h);
+  map::nearestSites(blocked_.data(), w, h, feature_.data());
 }
 
 bool World::cellBlocked(int col, int row) const {

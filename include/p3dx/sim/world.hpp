@@ -142,7 +142,7 @@ class World {
   std::vector<PersonState> crowd_;
   bool unknown_is_obstacle_;
   std::vector<std::uint8_t> blocked_;  // padded by one border cell, row-major, 1 = obstacle
-  std::vector<int> feature_;           // padded row-major index of each padded cell's nearest
+  std::vector<std::int32_t> feature_;  // padded row-major index of each padded cell's nearest
                                        // obstacle cell (-1: none)
   double cos_yaw_ = 1.0;               // map origin yaw
   double sin_yaw_ = 0.0;
