@@ -179,6 +179,26 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
     const int q = std::min(kCodeFar, static_cast<int>(f.dist / params_.field.max_dist * kCodeFar));
     coarse_code_[i] = static_cast<std::uint8_t>(q | (f.nearest_unknown != 0 ? kCodeUnknown : 0));
   }
+  // The border: the farthest end point of a search's readings from the robot (a sweep's turn,
+  // or the path window behind it), and a cell.
+  coarse_pad_ = static_cast<int>(std::ceil((params_.max_usable_range + 0.5 +
+                                            (params_.path_check ? params_.path_window : 1.0)) /
+                                           field_.resolution())) +
+                1;
+  padded_width_ = field_.width() + 2 * coarse_pad_;
+  const std::size_t padded_cells =
+      static_cast<std::size_t>(padded_width_) * (field_.height() + 2 * coarse_pad_);
+  padded_code_.assign(padded_cells, static_cast<std::uint8_t>(kCodeInside));
+  padded_drivable_.assign(padded_cells, 0);
+  for (int row = 0; row < field_.height(); ++row) {
+    const std::size_t from = static_cast<std::size_t>(row) * field_.width();
+    const std::size_t to =
+        static_cast<std::size_t>(row + coarse_pad_) * padded_width_ + coarse_pad_;
+    std::copy_n(coarse_code_.begin() + static_cast<std::ptrdiff_t>(from), field_.width(),
+                padded_code_.begin() + static_cast<std::ptrdiff_t>(to));
+    std::copy_n(coarse_drivable_.begin() + static_cast<std::ptrdiff_t>(from), field_.width(),
+                padded_drivable_.begin() + static_cast<std::ptrdiff_t>(to));
+  }
   particles_.reserve(capacity);
   scratch_.reserve(capacity);
   weights_scratch_.reserve(capacity);

@@ -129,11 +129,15 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
   const std::size_t keep = 16 * static_cast<std::size_t>(params_.sweep_refine);
   std::vector<Candidate> best;  // sorted, best first
   best.reserve(keep + 1);
-  // The candidate positions: free cells on the coarse grid, within the radius.
+  // The candidate positions: free cells on the coarse grid, within the radius, as their index
+  // in the padded codes.
   struct Place {
-    double u, v, x, y;
+    std::ptrdiff_t index;
+    double x, y;
   };
   std::vector<Place> places;
+  const int pad = coarse_pad_;
+  const std::ptrdiff_t pw = padded_width_;
   for (const std::int32_t cell : free_cells_) {
     const int col = cell % field_.width(), row = cell / field_.width();
     if (col % stride != 0 || row % stride != 0) continue;
@@ -141,38 +145,55 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
     field_.cellCenter(cell, x, y);
     const double dx = x - center.x, dy = y - center.y;
     if (radius > 0.0 && dx * dx + dy * dy > r2) continue;
-    places.push_back({col + 0.5, row + 0.5, x, y});
+    places.push_back({(row + pad) * pw + col + pad, x, y});
   }
-  const std::size_t n_points = axis.size();
-  std::vector<double> pu(n_points), pv(n_points);
+  // The readings and past poses whose offset from the position stays within the border (all,
+  // by the border's construction: farther ones would be beyond the window).
+  const double reach = (pad - 1) * res;
+  std::vector<RayPoint> points;
+  points.reserve(axis.size());
+  for (const RayPoint& q : axis) {
+    if (std::hypot(q.x, q.y) <= reach) points.push_back(q);
+  }
+  std::vector<Pose2> behind;
+  for (const Pose2& q : past) {
+    if (std::hypot(q.x, q.y) <= reach) behind.push_back(q);
+  }
+  const std::size_t n_points = points.size();
+  std::vector<std::ptrdiff_t> offset(n_points), past_offset(behind.size());
   std::vector<const double*> row(n_points);  // each reading's table
   for (std::size_t k = 0; k < n_points; ++k) {
-    const double lever = std::hypot(axis[k].x, axis[k].y);
+    const double lever = std::hypot(points[k].x, points[k].y);
     const int band =
         std::min(kBands - 1, static_cast<int>(std::lround(lever * heading_tolerance / kBand)));
     row[k] = table[static_cast<std::size_t>(band)].data();
   }
-  std::vector<double> qu(past.size()), qv(past.size());
+  // The cell of a point at (x, y) cells from the position's cell centre: floor(0.5 + x) along.
+  const auto cell_offset = [&](double u, double v) {
+    return static_cast<std::ptrdiff_t>(std::floor(0.5 + v)) * pw +
+           static_cast<std::ptrdiff_t>(std::floor(0.5 + u));
+  };
+  const std::uint8_t* codes = padded_code_.data();
+  const std::uint8_t* drivable_at = padded_drivable_.data();
   for (int h = 0; h < headings; ++h) {
     const double theta = wrapAngle(2.0 * geometry::kPi * h / headings);
-    // The end points relative to the candidate's cell centre, in cells.
+    // The end points and past poses relative to the candidate's cell centre.
     const LikelihoodField::GridPose g = field_.gridPose(0.0, 0.0, std::cos(theta), std::sin(theta));
     for (std::size_t k = 0; k < n_points; ++k) {
-      const RayPoint& q = axis[k];
-      pu[k] = g.uu_x * q.x + g.uu_y * q.y;
-      pv[k] = g.vv_x * q.x + g.vv_y * q.y;
+      const RayPoint& q = points[k];
+      offset[k] = cell_offset(g.uu_x * q.x + g.uu_y * q.y, g.vv_x * q.x + g.vv_y * q.y);
     }
-    for (std::size_t k = 0; k < past.size(); ++k) {
-      qu[k] = g.uu_x * past[k].x + g.uu_y * past[k].y;
-      qv[k] = g.vv_x * past[k].x + g.vv_y * past[k].y;
+    for (std::size_t k = 0; k < behind.size(); ++k) {
+      const Pose2& q = behind[k];
+      past_offset[k] = cell_offset(g.uu_x * q.x + g.uu_y * q.y, g.vv_x * q.x + g.vv_y * q.y);
     }
     for (const Place& place : places) {
       bool drivable = true;  // the robot drove through its past poses: free space
-      for (std::size_t k = 0; k < past.size() && drivable; ++k) {
-        const int idx = field_.indexAt(place.u + qu[k], place.v + qv[k]);
-        drivable = idx >= 0 && coarse_drivable_[static_cast<std::size_t>(idx)] != 0;
+      for (std::size_t k = 0; k < behind.size() && drivable; ++k) {
+        drivable = drivable_at[place.index + past_offset[k]] != 0;
       }
       if (!drivable) continue;
+      const std::uint8_t* at = codes + place.index;
       double score = 0.0;
       bool beaten = false;
       for (std::size_t k = 0; k < n_points; ++k) {
@@ -182,8 +203,7 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
           beaten = true;
           break;
         }
-        const int idx = field_.indexAt(place.u + pu[k], place.v + pv[k]);
-        score += idx < 0 ? log_outside : row[k][coarse_code_[static_cast<std::size_t>(idx)]];
+        score += row[k][at[offset[k]]];
       }
       if (beaten || (best.size() == keep && score <= best.back().score)) continue;
       const Candidate cand{score, {place.x, place.y, theta}};

@@ -361,6 +361,13 @@ class ParticleFilter final : public Localizer {
   static constexpr std::size_t kCodeInside = 0xFF;
   std::vector<std::uint8_t> coarse_code_;
   std::vector<std::uint8_t> coarse_drivable_;
+  // The same two, with a border of coarse_pad_ cells on every side (codes kCodeInside: an end
+  // point beyond the map scores as one deep inside; not drivable), so that the coarse search's
+  // look-up of a reading is one addition to the position's index, with no bounds check.
+  std::vector<std::uint8_t> padded_code_;
+  std::vector<std::uint8_t> padded_drivable_;
+  int coarse_pad_ = 0;
+  int padded_width_ = 0;
   std::size_t capacity_ = 0;  // the most particles the set can hold
   std::uint64_t filter_updates_ = 0;
   std::uint64_t resamplings_ = 0;
