@@ -42,6 +42,7 @@ void decodeAll(const std::vector<std::uint8_t>& bytes) {
   roundTrip<p3dx::command_t>(bytes);
   roundTrip<p3dx::avoidance_t>(bytes);
   roundTrip<p3dx::sim_truth_t>(bytes);
+  roundTrip<p3dx::particles_t>(bytes);
   p3dx::telemetry::DecodedMessage fields;
   if (p3dx::telemetry::decodeFields(bytes.data(), bytes.size(), fields)) {
     check(!fields.type.empty());
@@ -55,7 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   std::vector<std::uint8_t> bytes;
   bytes.reserve(size + 8);
-  switch (data[0] % 8) {
+  switch (data[0] % 9) {
     case 0:
       putFingerprint(p3dx::state_t::getHash(), bytes);
       break;
@@ -76,6 +77,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 6:
       putFingerprint(p3dx::sim_truth_t::getHash(), bytes);
+      break;
+    case 7:
+      putFingerprint(p3dx::particles_t::getHash(), bytes);
       break;
     default:
       break;  // the bytes as they came

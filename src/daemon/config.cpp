@@ -331,6 +331,7 @@ void readLocalization(Section s, LocalizationConfig& c) {
   c.seed = static_cast<unsigned>(seed);
   s.flag("threaded", c.threaded);
   s.flag("global_start", c.global_start);
+  s.number("cloud_period", c.cloud_period_s, 0.0, 60.0);
   s.number("uncertain_speed_scale", c.speed_scales.uncertain, 0.0, 1.0);
   s.number("lost_speed_scale", c.speed_scales.lost, 0.0, c.speed_scales.uncertain);
   readMcl(s.child("mcl"), c.mcl);

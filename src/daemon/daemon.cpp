@@ -203,6 +203,9 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   const std::int64_t utime_offset_us = telemetry::wallClockUs() - toUtime(clock->now());
   const wiring::Telemetry telemetry =
       wiring::makeTelemetry(config, options, utime_offset_us, std::move(progress));
+  // The belief for viewers, from the filter's thread (the loop never builds it).
+  const wiring::ParticleFeed particles(loc.get(), telemetry.worker.get(),
+                                       config.localization.cloud_period_s);
   // The plan as published at start; its stamp is renewed in real time only (a ManualClock
   // belongs to the loop thread, so in fast mode a re-offered plan keeps the start stamp).
   const std::int64_t start_utime = toUtime(clock->now());

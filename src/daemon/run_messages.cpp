@@ -244,6 +244,25 @@ std::int8_t avoidanceKey(const AvoidanceStep& step) {
   return static_cast<std::int8_t>(avoidanceMode(step.output()) * 3 + detourKind(step));
 }
 
+p3dx::particles_t makeParticles(const localization::ParticleCloud& cloud) {
+  p3dx::particles_t m;
+  m.utime = toUtime(cloud.stamp_s);
+  m.total = cloud.total;
+  m.n = static_cast<std::int32_t>(cloud.count);
+  m.x.resize(cloud.count);
+  m.y.resize(cloud.count);
+  m.theta.resize(cloud.count);
+  m.weight.resize(cloud.count);
+  for (std::size_t i = 0; i < cloud.count; ++i) {
+    const localization::ParticleSample& p = cloud.samples[i];
+    m.x[i] = static_cast<float>(p.x);
+    m.y[i] = static_cast<float>(p.y);
+    m.theta[i] = static_cast<float>(p.theta);
+    m.weight[i] = static_cast<float>(p.weight);
+  }
+  return m;
+}
+
 void offerSimTruth(telemetry::TelemetryWorker& telemetry, const GroundTruth* truth, double now_s,
                    StatusSchedule& schedule) {
   if (truth == nullptr || !schedule.due(now_s, 0)) return;

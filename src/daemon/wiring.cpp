@@ -171,6 +171,19 @@ std::unique_ptr<localization::LocalizationRunner> makeLocalization(
   return runner;
 }
 
+ParticleFeed::ParticleFeed(localization::LocalizationRunner* runner,
+                           telemetry::TelemetryWorker* worker, double period_s) {
+  if (runner == nullptr || worker == nullptr || !(period_s > 0.0)) return;
+  runner_ = runner;
+  runner_->setCloudSink(
+      [worker](const localization::ParticleCloud& cloud) { worker->offer(makeParticles(cloud)); },
+      period_s);
+}
+
+ParticleFeed::~ParticleFeed() {
+  if (runner_ != nullptr) runner_->setCloudSink({}, 0.0);
+}
+
 std::unique_ptr<AvoidanceStep> makeAvoidance(const DaemonConfig& config,
                                              const map::OccupancyGrid& grid, const Mission& mission,
                                              bool simulated_time) {

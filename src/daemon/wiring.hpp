@@ -77,6 +77,21 @@ Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
                         std::int64_t utime_offset_us,
                         std::unique_ptr<telemetry::Publisher> extra = nullptr);
 
+/// While it lives, the filter's thinned belief goes to @p worker (P3DX_PARTICLES) every
+/// @p period_s, built and offered on the filter's own thread; it stops that before it goes, so
+/// declare it after the worker and the runner it joins (either may be null: nothing then).
+class ParticleFeed {
+ public:
+  ParticleFeed(localization::LocalizationRunner* runner, telemetry::TelemetryWorker* worker,
+               double period_s);
+  ~ParticleFeed();
+  ParticleFeed(const ParticleFeed&) = delete;
+  ParticleFeed& operator=(const ParticleFeed&) = delete;
+
+ private:
+  localization::LocalizationRunner* runner_ = nullptr;
+};
+
 /// Where P3DX_COMMAND is listened for: the caller's LCM instance, or one of our own on the
 /// telemetry URL; none when telemetry is disabled or a caller's publisher replaces LCM.
 struct CommandChannel {

@@ -43,6 +43,7 @@ void LocalizationRunner::push(const LocalizationInput& input) {
     applyReset();
     localizer_->update(input.odom, input.sonar, input.stamp_s);
     publish(input, 0);
+    offerCloud(input.stamp_s);
     return;
   }
   {
@@ -93,6 +94,25 @@ void LocalizationRunner::applyReset() {
   }
 }
 
+void LocalizationRunner::setCloudSink(CloudSink sink, double period_s) {
+  std::lock_guard<std::mutex> lock(cloud_mutex_);
+  cloud_sink_ = period_s > 0.0 ? std::move(sink) : CloudSink{};
+  cloud_period_s_ = period_s;
+  last_cloud_stamp_s_ = -1.0;
+}
+
+void LocalizationRunner::offerCloud(double stamp_s) {
+  std::lock_guard<std::mutex> lock(cloud_mutex_);
+  if (!cloud_sink_) return;
+  if (last_cloud_stamp_s_ >= 0.0 && stamp_s - last_cloud_stamp_s_ < cloud_period_s_) return;
+  cloud_.count = localizer_->sampleParticles(cloud_.samples.data(), ParticleCloud::kCapacity);
+  if (cloud_.count == 0) return;
+  last_cloud_stamp_s_ = stamp_s;
+  cloud_.total = localizer_->particleCount();
+  cloud_.stamp_s = stamp_s;
+  cloud_sink_(cloud_);
+}
+
 LocalizationSnapshot LocalizationRunner::latest() const {
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   return snapshot_;
@@ -131,6 +151,7 @@ void LocalizationRunner::run() {
     applyReset();
     localizer_->update(input.odom, input.sonar, input.stamp_s);
     publish(input, dropped);
+    offerCloud(input.stamp_s);
   }
 }
 

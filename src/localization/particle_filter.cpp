@@ -316,6 +316,17 @@ Pose2 ParticleFilter::recoveryPose() {
   return best;
 }
 
+std::size_t ParticleFilter::sampleParticles(ParticleSample* out, std::size_t capacity) const {
+  const std::size_t n = particles_.size();
+  const std::size_t m = std::min(n, capacity);
+  for (std::size_t i = 0; i < m; ++i) {
+    // Every k-th, spread over the whole set (k = n / m, not an integer in general).
+    const Particle& p = particles_[i * n / m];
+    out[i] = {p.pose.x, p.pose.y, p.pose.theta, p.weight};
+  }
+  return m;
+}
+
 void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, double now_s) {
   // Odometry history for the time compensation of the sequentially fired sonars.
   hist_t_[hist_head_] = now_s;

@@ -1,6 +1,6 @@
 # The LCM message types (lcmtypes/*.lcm) are generated here rather than in lcmtypes/, because the
 # top-level build adds lcmtypes/ after the src/ modules and this library needs the headers.
-set(P3DX_LCM_TYPES state_t sonar_t plan_t status_t command_t reply_t avoidance_t sim_truth_t)
+set(P3DX_LCM_TYPES state_t sonar_t plan_t status_t command_t reply_t avoidance_t sim_truth_t particles_t)
 set(P3DX_LCM_TYPES ${P3DX_LCM_TYPES} PARENT_SCOPE)  # the jar test checks each
 set(P3DX_LCM_DIR ${PROJECT_SOURCE_DIR}/lcmtypes)
 set(P3DX_LCM_GEN_DIR ${PROJECT_BINARY_DIR}/generated/lcmtypes)

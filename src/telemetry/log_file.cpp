@@ -48,7 +48,7 @@ bool p3dxMessage(const void* data, std::size_t size) {
   return fp == p3dx::state_t::getHash() || fp == p3dx::sonar_t::getHash() ||
          fp == p3dx::plan_t::getHash() || fp == p3dx::status_t::getHash() ||
          fp == p3dx::reply_t::getHash() || fp == p3dx::avoidance_t::getHash() ||
-         fp == p3dx::sim_truth_t::getHash();
+         fp == p3dx::sim_truth_t::getHash() || fp == p3dx::particles_t::getHash();
 }
 
 }  // namespace

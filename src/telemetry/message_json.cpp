@@ -39,6 +39,7 @@ class Fields {
     out_.push_back({name, std::move(s)});
   }
   void vec(const char* name, const std::vector<double>& v) { numArray(name, v.data(), v.size()); }
+  void vec(const char* name, const std::vector<float>& v) { numArray(name, v.data(), v.size()); }
 
  private:
   std::vector<DecodedField>& out_;
@@ -211,6 +212,16 @@ void fieldsOf(const p3dx::sim_truth_t& m, Fields& f) {
   f.vec("disc_radius", m.disc_radius);
 }
 
+void fieldsOf(const p3dx::particles_t& m, Fields& f) {
+  f.integer("utime", m.utime);
+  f.integer("total", m.total);
+  f.integer("n", m.n);
+  f.vec("x", m.x);
+  f.vec("y", m.y);
+  f.vec("theta", m.theta);
+  f.vec("weight", m.weight);
+}
+
 template <class Msg>
 bool decodeAs(const void* data, std::size_t size, DecodedMessage& out) {
   Msg msg{};
@@ -236,6 +247,7 @@ const char* p3dxTypeName(const void* data, std::size_t size) noexcept {
   if (fp == p3dx::reply_t::getHash()) return "p3dx.reply_t";
   if (fp == p3dx::avoidance_t::getHash()) return "p3dx.avoidance_t";
   if (fp == p3dx::sim_truth_t::getHash()) return "p3dx.sim_truth_t";
+  if (fp == p3dx::particles_t::getHash()) return "p3dx.particles_t";
   return nullptr;
 }
 
@@ -250,6 +262,7 @@ bool decodeFields(const void* data, std::size_t size, DecodedMessage& out) {
   if (fp == p3dx::reply_t::getHash()) return decodeAs<p3dx::reply_t>(data, size, out);
   if (fp == p3dx::avoidance_t::getHash()) return decodeAs<p3dx::avoidance_t>(data, size, out);
   if (fp == p3dx::sim_truth_t::getHash()) return decodeAs<p3dx::sim_truth_t>(data, size, out);
+  if (fp == p3dx::particles_t::getHash()) return decodeAs<p3dx::particles_t>(data, size, out);
   return false;
 }
 

@@ -20,7 +20,8 @@ const char* defaultChannel(const Message& message) noexcept {
                                [](const p3dx::status_t&) { return kStatusChannel; },
                                [](const p3dx::reply_t&) { return kReplyChannel; },
                                [](const p3dx::avoidance_t&) { return kAvoidanceChannel; },
-                               [](const p3dx::sim_truth_t&) { return kSimTruthChannel; }},
+                               [](const p3dx::sim_truth_t&) { return kSimTruthChannel; },
+                               [](const p3dx::particles_t&) { return kParticlesChannel; }},
                     message);
 }
 
@@ -184,6 +185,15 @@ bool plausibleLengths(const p3dx::sim_truth_t& /*tag*/, const void* data,
   c.skip(8).count(4, n_people).arrays(n_people, sizeof(double), 3);
   c.count(4, n_boxes).arrays(n_boxes, sizeof(double), 5);
   c.count(4, n_discs).arrays(n_discs, sizeof(double), 3);
+  return c.ok();
+}
+
+bool plausibleLengths(const p3dx::particles_t& /*tag*/, const void* data,
+                      std::size_t size) noexcept {
+  // lcmtypes/particles_t.lcm: utime, total; n, then four float arrays.
+  std::int64_t n = 0;
+  Cursor c(data, size);
+  c.skip(8 + 4).count(4, n).arrays(n, sizeof(float), 4);
   return c.ok();
 }
 

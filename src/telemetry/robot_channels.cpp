@@ -34,6 +34,7 @@ Channels robotChannels(const std::string& name) {
   c.reply = robotChannel(name, "REPLY");
   c.avoidance = robotChannel(name, "AVOIDANCE");
   c.sim_truth = robotChannel(name, "SIM_TRUTH");
+  c.particles = robotChannel(name, "PARTICLES");
   return c;
 }
 

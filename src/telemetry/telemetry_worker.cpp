@@ -99,8 +99,10 @@ const std::string& TelemetryWorker::channelOf(const Message& message) const noex
       return channels_.reply;
     case 5:
       return channels_.avoidance;
-    default:
+    case 6:
       return channels_.sim_truth;
+    default:
+      return channels_.particles;
   }
 }
 

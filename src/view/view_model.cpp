@@ -16,7 +16,7 @@ namespace {
 using nlohmann::json;
 
 // The kinds of a robot's channels the page draws.
-constexpr const char* kKinds = "STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH";
+constexpr const char* kKinds = "STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH|PARTICLES";
 
 // Millimetres and milliradians are all the page can show; rounding keeps frames short
 // (nlohmann prints the shortest decimal that round-trips).
@@ -137,6 +137,18 @@ json simJson(const std::string& robot, const p3dx::sim_truth_t& m) {
           {"discs", columnsJson({&m.disc_x, &m.disc_y, &m.disc_radius})}};
 }
 
+// The particle filter's thinned belief: [x, y, theta, ...] (flat), and the set's size.
+json particlesJson(const std::string& robot, const p3dx::particles_t& m) {
+  json a = json::array();
+  const std::size_t n = std::min({m.x.size(), m.y.size(), m.theta.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    a.push_back(r3(m.x[i]));
+    a.push_back(r3(m.y[i]));
+    a.push_back(r3(m.theta[i]));
+  }
+  return {{"type", "particles"}, {"robot", robot}, {"total", m.total}, {"poses", a}};
+}
+
 template <class Msg>
 bool decodeInto(const void* data, std::size_t size, std::optional<Msg>& slot) {
   Msg m{};
@@ -155,7 +167,8 @@ ViewModel::ViewModel(const std::string& robot, ViewModelOptions options)
       plan_throttle_(intervalUs(options.max_plan_hz, "max_plan_hz")),
       reply_throttle_(intervalUs(options.max_status_hz, "max_status_hz")),
       avoidance_throttle_(intervalUs(options.max_avoidance_hz, "max_avoidance_hz")),
-      sim_throttle_(intervalUs(options.max_sim_hz, "max_sim_hz")) {
+      sim_throttle_(intervalUs(options.max_sim_hz, "max_sim_hz")),
+      particles_throttle_(intervalUs(options.max_particles_hz, "max_particles_hz")) {
   if (const std::string why = telemetry::robotNameError(robot); !why.empty()) {
     throw std::invalid_argument("view: robot '" + robot + "': " + why);
   }
@@ -176,7 +189,9 @@ void ViewModel::reset() {
   reply_.reset();
   avoidance_.reset();
   sim_.reset();
+  particles_.reset();
   state_new_ = plan_new_ = status_new_ = reply_new_ = avoidance_new_ = sim_new_ = false;
+  particles_new_ = false;
   has_first_utime_ = false;
   for (Trace* t : {&odom_, &pose_, &truth_}) {
     t->xy.clear();
@@ -240,6 +255,9 @@ bool ViewModel::ingest(const std::string& channel, const void* data, std::size_t
   } else if (kind == "SIM_TRUTH") {
     ok = decodeInto(data, size, sim_);
     sim_new_ = sim_new_ || ok;
+  } else if (kind == "PARTICLES") {
+    ok = decodeInto(data, size, particles_);
+    particles_new_ = particles_new_ || ok;
   } else {
     return false;
   }
@@ -314,6 +332,10 @@ std::vector<std::string> ViewModel::due(std::int64_t now_us) {
     out.push_back(simJson(robot_, *sim_).dump());
     sim_new_ = false;
   }
+  if (particles_new_ && particles_ && particles_throttle_.allow(now_us)) {
+    out.push_back(particlesJson(robot_, *particles_).dump());
+    particles_new_ = false;
+  }
   if (state_new_ && state_throttle_.allow(now_us)) {
     out.push_back(stateJson());
     state_new_ = false;
@@ -346,6 +368,7 @@ std::vector<std::string> ViewModel::snapshot() const {
   if (status_) out.push_back(statusJson(robot_, *status_).dump());
   if (avoidance_) out.push_back(avoidanceJson(robot_, *avoidance_).dump());
   if (sim_) out.push_back(simJson(robot_, *sim_).dump());
+  if (particles_) out.push_back(particlesJson(robot_, *particles_).dump());
   out.push_back(traceJson());
   if (state_ || sonar_) out.push_back(stateJson());
   return out;

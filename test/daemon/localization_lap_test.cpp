@@ -1,6 +1,7 @@
 // Issue 6 end to end: the fifth-floor lap with the `field` odometry error over 20 seeds, with
 // map-based localization (mcl) and with dead reckoning; and a start whose believed pose is off.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -102,6 +103,37 @@ TEST(LocalizationLap, AnInitialOffsetConvergesWithinFiveMetres) {
     }
   }
   EXPECT_LT(worst_after, 0.3) << toHuman(s);
+
+  // The thinned belief on P3DX_PARTICLES, twice a second (localization.cloud_period): wide at
+  // the start (the initial 0.3 m), narrow once converged, and centred on the estimate.
+  const auto clouds = publisher.decoded<p3dx::particles_t>(telemetry::kParticlesChannel);
+  EXPECT_NEAR(static_cast<double>(clouds.size()), 2.0 * s.duration_s, 3.0);
+  ASSERT_GT(clouds.size(), 10u);
+  const auto spread = [](const p3dx::particles_t& c) {
+    double mx = 0.0, my = 0.0;
+    for (int i = 0; i < c.n; ++i) {
+      mx += c.x[i];
+      my += c.y[i];
+    }
+    mx /= c.n;
+    my /= c.n;
+    double var = 0.0;
+    for (int i = 0; i < c.n; ++i) var += std::pow(c.x[i] - mx, 2) + std::pow(c.y[i] - my, 2);
+    return std::array<double, 3>{mx, my, std::sqrt(var / c.n)};
+  };
+  std::size_t k = 0;  // the state of the cloud's cycle
+  for (const p3dx::particles_t& c : clouds) {
+    ASSERT_GT(c.n, 0);
+    ASSERT_LE(c.n, 400);
+    EXPECT_GE(c.total, c.n);
+    while (k + 1 < states.size() && states[k].utime < c.utime) ++k;
+    const auto [mx, my, sd] = spread(c);
+    if (&c != &clouds.front()) {
+      EXPECT_LT(std::hypot(mx - states[k].pose_x, my - states[k].pose_y), 0.1 + 2.0 * sd);
+    }
+  }
+  EXPECT_GT(spread(clouds.front())[2], 0.2);
+  EXPECT_LT(spread(clouds.back())[2], 0.5 * spread(clouds.front())[2]);
 }
 
 // The distance driven (odometry) from the kidnapping (the truth jumps more than 1 m in one

@@ -3,6 +3,7 @@
 #include <memory>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +111,64 @@ TEST(LocalizationRunner, ThreadedParticleFilterStopsCleanly) {
       [](const Pose2&) {});
   runner.stop();
   EXPECT_NEAR(runner.localizer().estimate().y, 1.9, 0.1);
+}
+
+// The thinned belief reaches the sink once per period of input time: every k-th hypothesis of
+// the set (its first and its spread kept), on the updating thread; an odometry-only localizer
+// has none, and a cleared sink is not called again.
+TEST(LocalizationRunner, TheCloudIsTheBeliefThinnedOncePerPeriod) {
+  const auto grid = testing::corridor(8.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  LocalizationRunner runner(std::make_unique<ParticleFilter>(grid, McLParams{}, start, 5),
+                            RunMode::kSynchronous);
+  const auto& filter = dynamic_cast<const ParticleFilter&>(runner.localizer());
+  std::vector<ParticleCloud> clouds;
+  std::vector<std::size_t> set_sizes;
+  bool thinned = false;
+  runner.setCloudSink(
+      [&](const ParticleCloud& c) {
+        clouds.push_back(c);
+        set_sizes.push_back(filter.particles().size());
+        thinned = thinned || filter.particles().size() > ParticleCloud::kCapacity;
+        ASSERT_GT(c.count, 0u);
+        const Particle& first = filter.particles().front();
+        EXPECT_EQ(c.samples[0].x, first.pose.x);
+        EXPECT_EQ(c.samples[0].theta, first.pose.theta);
+        EXPECT_EQ(c.samples[0].weight, first.weight);
+        const Particle& last =
+            filter.particles()[(c.count - 1) * filter.particles().size() / c.count];
+        EXPECT_EQ(c.samples[c.count - 1].y, last.pose.y);
+      },
+      1.0);
+  testing::Drive drive(grid, start, testing::OdometryError{}, 2);
+  drive.driveTo(
+      6.0, 1.9,
+      [&](const Pose2& odom, const SonarArray& s, double t) {
+        runner.push(LocalizationInput{odom, s, t});
+      },
+      [](const Pose2&) {});
+  const double driven_s = drive.time();
+  ASSERT_GT(driven_s, 4.0);
+  EXPECT_NEAR(static_cast<double>(clouds.size()), driven_s, 1.5);
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    const ParticleCloud& c = clouds[i];
+    EXPECT_EQ(c.total, static_cast<int>(set_sizes[i]));
+    EXPECT_EQ(c.count, std::min(set_sizes[i], ParticleCloud::kCapacity));
+    if (i > 0) {
+      EXPECT_GE(c.stamp_s - clouds[i - 1].stamp_s, 1.0 - 1e-9);
+    }
+  }
+  EXPECT_TRUE(thinned) << "the set never had more than kCapacity particles";
+  const std::size_t before = clouds.size();
+  runner.setCloudSink({}, 1.0);
+  runner.push(LocalizationInput{drive.odom(), SonarArray{}, driven_s + 10.0});
+  EXPECT_EQ(clouds.size(), before);
+
+  LocalizationRunner odometry(std::make_unique<OdometryOnly>(start), RunMode::kSynchronous);
+  int calls = 0;
+  odometry.setCloudSink([&calls](const ParticleCloud&) { ++calls; }, 0.1);
+  for (int k = 1; k <= 20; ++k) odometry.push(LocalizationInput{Pose2{}, SonarArray{}, 0.1 * k});
+  EXPECT_EQ(calls, 0);
 }
 
 TEST(LocalizationRunner, RejectsANullLocalizer) {

@@ -102,6 +102,7 @@ TEST(HostileMessages, RandomBytesAfterAValidFingerprintNeverThrow) {
   fuzzAfterFingerprint<p3dx::sonar_t>(rng);
   fuzzAfterFingerprint<p3dx::avoidance_t>(rng);
   fuzzAfterFingerprint<p3dx::sim_truth_t>(rng);
+  fuzzAfterFingerprint<p3dx::particles_t>(rng);
 }
 
 TEST(HostileMessages, AThrowingHandlerLosesOneMessageNotTheProcess) {

@@ -305,6 +305,36 @@ TEST(Messages, SimTruthRoundTripsAndRefusesImplausibleCounts) {
   EXPECT_STREQ(defaultChannel(Message(in)), "P3DX_SIM_TRUTH");
 }
 
+TEST(Messages, ParticlesRoundTripAndRefuseImplausibleCounts) {
+  p3dx::particles_t in{};
+  in.utime = 91;
+  in.total = 1500;
+  in.n = 2;
+  in.x = {1.5f, 2.5f};
+  in.y = {3.5f, 4.5f};
+  in.theta = {0.25f, -3.0f};
+  in.weight = {0.001f, 0.0005f};
+  const std::vector<std::uint8_t> good = encode(in);
+  p3dx::particles_t out{};
+  ASSERT_TRUE(decode(good, out));
+  EXPECT_EQ(out.total, 1500);
+  EXPECT_EQ(out.y, in.y);
+  EXPECT_EQ(out.theta, in.theta);
+  EXPECT_EQ(out.weight, in.weight);
+  const std::size_t n_at = 8 + 8 + 4;
+  for (const std::int32_t n : {-1, 3, 1000, INT32_MAX}) {
+    std::vector<std::uint8_t> bad = good;
+    const auto u = static_cast<std::uint32_t>(n);
+    for (int k = 0; k < 4; ++k) bad[n_at + k] = static_cast<std::uint8_t>(u >> (24 - 8 * k));
+    p3dx::particles_t ignored{};
+    EXPECT_FALSE(decode(bad, ignored)) << "n = " << n;
+  }
+  DecodedMessage fields;
+  ASSERT_TRUE(decodeFields(good.data(), good.size(), fields));
+  EXPECT_EQ(fields.type, "p3dx.particles_t");
+  EXPECT_STREQ(defaultChannel(Message(in)), "P3DX_PARTICLES");
+}
+
 TEST(Messages, DecodeRejectsAnotherTypeAndTruncatedBytes) {
   const std::vector<std::uint8_t> bytes = encode(makeState());
   p3dx::sonar_t sonar{};

@@ -110,7 +110,8 @@ TEST(ViewModel, PlanAtMost2HzAndStatusPassesWhenNew) {
 
 TEST(ViewModel, OtherRobotsAndBadBytesIgnored) {
   ViewModel m("alpha");
-  EXPECT_EQ(m.channelRegex(), "ALPHA_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH)");
+  EXPECT_EQ(m.channelRegex(),
+            "ALPHA_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH|PARTICLES)");
   EXPECT_FALSE(feed(m, "P3DX_STATE", state(1, 5.0)));
   EXPECT_FALSE(feed(m, "ALPHA_COMMAND", state(1, 5.0)));
   const char junk[3] = {1, 2, 3};
@@ -157,7 +158,8 @@ TEST(ViewModel, SnapshotHasHelloMapPlanTraceAndState) {
 // robot, a new page gets one hello and then each robot's frames.
 TEST(ViewFleet, RoutesEachRobotsChannelsAndTagsItsFrames) {
   ViewFleet f({"alpha", "bravo"});
-  EXPECT_EQ(f.channelRegex(), "(ALPHA|BRAVO)_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH)");
+  EXPECT_EQ(f.channelRegex(),
+            "(ALPHA|BRAVO)_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH|PARTICLES)");
   EXPECT_TRUE(f.has("bravo"));
   EXPECT_FALSE(f.has("p3dx"));
   EXPECT_TRUE(feed(f, "ALPHA_STATE", state(1, 1.0)));
@@ -190,7 +192,7 @@ TEST(ViewFleet, RoutesEachRobotsChannelsAndTagsItsFrames) {
   EXPECT_EQ(f.snapshot(h).size(), 3u);  // hello and two empty traces
 
   EXPECT_EQ(ViewFleet({"p3dx"}).channelRegex(),
-            "P3DX_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH)");
+            "P3DX_(STATE|SONAR|PLAN|STATUS|REPLY|AVOIDANCE|SIM_TRUTH|PARTICLES)");
   EXPECT_THROW(ViewFleet({}), std::invalid_argument);
   EXPECT_THROW(ViewFleet({"alpha", "alpha"}), std::invalid_argument);
   EXPECT_THROW(ViewFleet({"alpha", "Bad Name"}), std::invalid_argument);
@@ -259,6 +261,33 @@ TEST(ViewModel, AvoidanceAndSimulationTruthFrames) {
   EXPECT_EQ(typed(snap, "sim").size(), 1u);
   m.reset();
   EXPECT_TRUE(typed(m.snapshot(), "sim").empty());
+}
+
+// The particle filter's thinned belief goes to the page as flat [x, y, theta, ...] with the
+// set's size, at most twice a second, and in a new page's snapshot.
+TEST(ViewModel, ParticleFrames) {
+  ViewModel m("p3dx");
+  p3dx::particles_t c{};
+  c.total = 900;
+  c.n = 2;
+  c.x = {1.25f, 2.5f};
+  c.y = {3.0f, 4.0f};
+  c.theta = {0.5f, -1.5f};
+  c.weight = {0.001f, 0.001f};
+  int frames = 0;
+  for (int i = 0; i < 100; ++i) {  // 1 s at 100 Hz
+    ASSERT_TRUE(feed(m, "P3DX_PARTICLES", c));
+    for (const json& j : typed(m.due(i * 10000), "particles")) {
+      ++frames;
+      EXPECT_EQ(j["robot"], "p3dx");
+      EXPECT_EQ(j["total"], 900);
+      EXPECT_EQ(j["poses"], json::array({1.25, 3.0, 0.5, 2.5, 4.0, -1.5}));
+    }
+  }
+  EXPECT_EQ(frames, 2);
+  EXPECT_EQ(typed(m.snapshot(), "particles").size(), 1u);
+  m.reset();
+  EXPECT_TRUE(typed(m.snapshot(), "particles").empty());
 }
 
 std::string writeLog(const std::string& name) {

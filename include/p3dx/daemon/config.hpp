@@ -77,6 +77,9 @@ struct LocalizationConfig {
   /// `global_start`: without an initial_pose, start with global localization (the belief
   /// spread over the map's free space) instead of a belief at the first waypoint. Opt-in.
   bool global_start = false;
+  /// `cloud_period`: the thinned particle set on P3DX_PARTICLES every this many seconds (of
+  /// the filter's input), from the filter's thread; 0: never (MCL only).
+  double cloud_period_s = 0.5;
   /// `uncertain_speed_scale`, `lost_speed_scale`: the command's factor while the estimate is
   /// uncertain or lost.
   localization::SpeedScales speed_scales;

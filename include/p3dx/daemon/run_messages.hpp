@@ -19,7 +19,8 @@
 
 namespace p3dx::localization {
 struct LocalizationSnapshot;
-}
+struct ParticleCloud;
+}  // namespace p3dx::localization
 
 namespace p3dx::daemon {
 
@@ -94,6 +95,9 @@ class StatusSchedule {
 };
 
 class GroundTruth;
+
+/// The thinned belief as published on P3DX_PARTICLES (utime on the loop's clock, as the state).
+p3dx::particles_t makeParticles(const localization::ParticleCloud& cloud);
 
 /// Offers P3DX_SIM_TRUTH (GroundTruth::simTruth) to @p telemetry when @p schedule says it is
 /// due; nothing without a @p truth. Allocates when due: a low rate.

@@ -9,8 +9,11 @@
 /// holds for longer than that copy (never during a filter update), allocate nothing and never
 /// wait for the filter. start()/stop() and the destructor are for the owning (main) thread.
 
+#include <array>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -43,6 +46,18 @@ struct LocalizationSnapshot {
   std::uint64_t filter_updates = 0;
   std::uint64_t dropped = 0;  ///< inputs overwritten in the mailbox before the worker took them
 };
+
+/// A thinned copy of the belief (Localizer::sampleParticles), for viewers.
+struct ParticleCloud {
+  static constexpr std::size_t kCapacity = 400;  ///< hypotheses at most
+  std::array<ParticleSample, kCapacity> samples{};
+  std::size_t count = 0;  ///< valid samples
+  int total = 0;          ///< hypotheses in the belief
+  double stamp_s = -1.0;  ///< stamp of the input of the update the belief is from
+};
+
+/// Receives a ParticleCloud (LocalizationRunner::setCloudSink).
+using CloudSink = std::function<void(const ParticleCloud&)>;
 
 /// Owns a localizer and runs it.
 class LocalizationRunner {
@@ -79,6 +94,14 @@ class LocalizationRunner {
   /// compose(latest().correction, odom): the world pose for a newer odometry pose.
   geometry::Pose2 worldPose(const geometry::Pose2& odom) const;
 
+  /// From now on, after an update whose input is at least @p period_s (input stamps) after the
+  /// last cloud's, calls @p sink with a thinned copy of the belief, on the thread that updates
+  /// the localizer (threaded: the worker; synchronous: push()'s caller), so that the control
+  /// loop never builds it. An empty sink or a period <= 0 stops it. Once this returns, a sink
+  /// it replaced is not called again (the caller may destroy what the sink refers to). The sink
+  /// must not block. No cloud from a localizer without particles.
+  void setCloudSink(CloudSink sink, double period_s);
+
   RunMode mode() const { return mode_; }
   /// The localizer. Only safe to touch when no worker runs (synchronous mode, or stopped).
   const Localizer& localizer() const { return *localizer_; }
@@ -92,6 +115,8 @@ class LocalizationRunner {
   };
   void run();
   void publish(const LocalizationInput& input, std::uint64_t dropped);
+  // Hands a cloud to the sink when one is due (on the thread that updates the localizer).
+  void offerCloud(double stamp_s);
   // Applies a pending reset (on the thread that updates the localizer).
   void applyReset();
 
@@ -109,6 +134,14 @@ class LocalizationRunner {
   ResetRequest reset_;            // guarded by mailbox_mutex_
   bool sweep_requested_ = false;  // guarded by mailbox_mutex_
   std::uint64_t dropped_ = 0;
+
+  // Held while a cloud is sampled and handed over, so that setCloudSink() waits for a call of
+  // the sink it replaces to end.
+  std::mutex cloud_mutex_;
+  CloudSink cloud_sink_;            // guarded by cloud_mutex_
+  double cloud_period_s_ = 0.0;     // guarded by cloud_mutex_
+  double last_cloud_stamp_s_ = -1;  // guarded by cloud_mutex_
+  ParticleCloud cloud_;             // guarded by cloud_mutex_; reused
 
   std::thread worker_;
 };

@@ -5,6 +5,7 @@
 /// correction. Implementations: OdometryOnly (dead reckoning) and ParticleFilter (MCL).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -30,6 +31,12 @@ struct Spread {
   double position_radius = 0.0;
   int particles = 0;   ///< particle count (0 for OdometryOnly)
   double n_eff = 0.0;  ///< effective sample size after the last update
+};
+
+/// One hypothesis of a belief, for viewers (Localizer::sampleParticles).
+struct ParticleSample {
+  double x = 0.0, y = 0.0, theta = 0.0;  ///< world pose, m and rad
+  double weight = 0.0;                   ///< normalised over the whole set
 };
 
 /// A localizer. Not thread-safe: one thread calls update(), or wrap it in LocalizationRunner.
@@ -62,6 +69,14 @@ class Localizer {
   /// once; health().sweeping while gathering, health().sweeps counts the finished ones. False
   /// when the localizer cannot (OdometryOnly).
   virtual bool startSweep() { return false; }
+  /// A thinned copy of the belief for viewers: up to @p capacity hypotheses, every k-th of the
+  /// set so that the copy keeps the set's shape, written to @p out; returns how many (0 for a
+  /// localizer without particles: OdometryOnly). Bounded time, allocates nothing.
+  virtual std::size_t sampleParticles(ParticleSample* /*out*/, std::size_t /*capacity*/) const {
+    return 0;
+  }
+  /// Number of hypotheses in the belief (0 for OdometryOnly).
+  virtual int particleCount() const { return 0; }
   /// Number of measurement updates done (0 for OdometryOnly).
   virtual std::uint64_t filterUpdates() const = 0;
   /// "odometry" or "mcl".

@@ -12,6 +12,7 @@
 
 #include "p3dx/avoidance_t.hpp"  // generated from lcmtypes/avoidance_t.lcm
 #include "p3dx/command_t.hpp"    // generated from lcmtypes/command_t.lcm (received, not published)
+#include "p3dx/particles_t.hpp"  // generated from lcmtypes/particles_t.lcm
 #include "p3dx/plan_t.hpp"       // generated at build time from lcmtypes/plan_t.lcm
 #include "p3dx/reply_t.hpp"      // generated from lcmtypes/reply_t.lcm
 #include "p3dx/sim_truth_t.hpp"  // generated from lcmtypes/sim_truth_t.lcm (simulation only)
@@ -38,6 +39,8 @@ inline constexpr const char* kAvoidanceChannel = "P3DX_AVOIDANCE";
 /// Channel of p3dx::sim_truth_t: SIMULATION TRUTH, the simulator's people and obstacles
 /// (driver sim only; a real robot never publishes it).
 inline constexpr const char* kSimTruthChannel = "P3DX_SIM_TRUTH";
+/// Channel of p3dx::particles_t: the particle filter's belief, thinned (low rate).
+inline constexpr const char* kParticlesChannel = "P3DX_PARTICLES";
 // These are the channels of the robot named "p3dx" (the default); robot_channels.hpp names
 // those of any robot.
 
@@ -45,8 +48,9 @@ inline constexpr const char* kSimTruthChannel = "P3DX_SIM_TRUTH";
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 /// Any telemetry message: the snapshot the control loop hands to the TelemetryWorker.
-using Message = std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t,
-                             p3dx::reply_t, p3dx::avoidance_t, p3dx::sim_truth_t>;
+using Message =
+    std::variant<p3dx::state_t, p3dx::sonar_t, p3dx::plan_t, p3dx::status_t, p3dx::reply_t,
+                 p3dx::avoidance_t, p3dx::sim_truth_t, p3dx::particles_t>;
 
 /// The default channel of the message held by @p message (kStateChannel for a state_t, ...).
 const char* defaultChannel(const Message& message) noexcept;
@@ -91,6 +95,9 @@ bool plausibleLengths(const p3dx::avoidance_t& /*tag*/, const void* data,
                       std::size_t size) noexcept;
 /// The same for the arrays of a sim_truth_t.
 bool plausibleLengths(const p3dx::sim_truth_t& /*tag*/, const void* data,
+                      std::size_t size) noexcept;
+/// The same for the arrays of a particles_t.
+bool plausibleLengths(const p3dx::particles_t& /*tag*/, const void* data,
                       std::size_t size) noexcept;
 template <class Msg>
 bool plausibleLengths(const Msg& /*tag*/, const void* /*data*/, std::size_t /*size*/) noexcept {

@@ -26,6 +26,7 @@ struct Channels {
   std::string reply = kReplyChannel;          ///< for p3dx::reply_t
   std::string avoidance = kAvoidanceChannel;  ///< for p3dx::avoidance_t
   std::string sim_truth = kSimTruthChannel;   ///< for p3dx::sim_truth_t (simulation only)
+  std::string particles = kParticlesChannel;  ///< for p3dx::particles_t
 };
 
 /// Options of a TelemetryWorker.

@@ -49,6 +49,7 @@ struct ViewModelOptions {
   double max_plan_hz = 2.0;             ///< a plan can be hundreds of kB: at most this often
   double max_avoidance_hz = 5.0;        ///< the avoidance step's layer, zone and detour
   double max_sim_hz = 10.0;             ///< the simulator's people and obstacles
+  double max_particles_hz = 2.0;        ///< the particle filter's thinned belief
   std::size_t max_trace_points = 4000;  ///< per trace; when full, every other point is dropped
   double trace_spacing = 0.02;          ///< m: a trace point only when moved this far
 };
@@ -81,8 +82,8 @@ class ViewModel {
   std::vector<std::string> due(std::int64_t now_us);
 
   /// Everything a newly connected page needs of this robot, in order: plan, status,
-  /// avoidance, sim, trace, state (each kind only once received; the trace always). Every frame of
-  /// the model names its robot (`"robot"`).
+  /// avoidance, sim, particles, trace, state (each kind only once received; the trace always).
+  /// Every frame of the model names its robot (`"robot"`).
   std::vector<std::string> snapshot() const;
 
   /// The robot's name.
@@ -114,10 +115,11 @@ class ViewModel {
   std::optional<p3dx::reply_t> reply_;
   std::optional<p3dx::avoidance_t> avoidance_;
   std::optional<p3dx::sim_truth_t> sim_;
+  std::optional<p3dx::particles_t> particles_;
   bool state_new_ = false, plan_new_ = false, status_new_ = false, reply_new_ = false,
-       avoidance_new_ = false, sim_new_ = false;
+       avoidance_new_ = false, sim_new_ = false, particles_new_ = false;
   Throttle state_throttle_, status_throttle_, plan_throttle_, reply_throttle_, avoidance_throttle_,
-      sim_throttle_;
+      sim_throttle_, particles_throttle_;
   Trace odom_, pose_, truth_;
   bool has_first_utime_ = false;  // the first state's utime since reset(): "elapsed"
   std::int64_t first_utime_ = 0;
