@@ -4,6 +4,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
@@ -67,6 +69,45 @@ BENCHMARK(BM_FilterUpdate)
     ->Args({2000, 8})
     ->Args({1000, 3})
     ->Unit(benchmark::kMicrosecond);
+
+// The same updates spread over filters of eight seeds, one update of one filter an iteration:
+// the corridor's fixed readings leave a filter in a state (spread, how often it resamples) that
+// depends on its random stream, so that one seed's figure moves when the stream changes while
+// the work per update does not.
+void BM_FilterUpdateSeeds(benchmark::State& state) {
+  static const map::OccupancyGrid grid = floorGrid();
+  McLParams p;
+  p.num_particles = static_cast<int>(state.range(0));
+  p.max_beams = static_cast<int>(state.range(1));
+  constexpr int kSeeds = 8;
+  std::vector<ParticleFilter> filters;
+  filters.reserve(kSeeds);
+  for (int s = 0; s < kSeeds; ++s) filters.emplace_back(grid, p, Pose2{5.0, 1.9, 0.0}, s + 1);
+  SonarArray sonar{};
+  const double ranges[8] = {0.85, 1.2, 1.8, 2.5, 2.5, 1.8, 1.2, 0.85};
+  double t = 0.0;
+  double x = 0.0;
+  int k = 0;
+  for (auto _ : state) {
+    if (k == 0) {
+      t += 0.1;
+      x += 0.06;
+      for (int i = 0; i < 8; ++i) sonar[static_cast<std::size_t>(i)] = {ranges[i], t};
+    }
+    filters[static_cast<std::size_t>(k)].update(Pose2{x, 0.0, 0.0}, sonar, t);
+    k = (k + 1) % kSeeds;
+    if (k == 0 && x > 40.0) {
+      state.PauseTiming();
+      for (auto& f : filters) f.reset(Pose2{5.0, 1.9, 0.0}, 0.1, 0.1, 0.05);
+      x = 0.0;
+      state.ResumeTiming();
+    }
+  }
+  double resamplings = 0.0;
+  for (const auto& f : filters) resamplings += static_cast<double>(f.resamplings());
+  state.counters["resamplings"] = resamplings;
+}
+BENCHMARK(BM_FilterUpdateSeeds)->Args({1000, 8})->Unit(benchmark::kMicrosecond);
 
 void BM_LikelihoodFieldBuild(benchmark::State& state) {
   static const map::OccupancyGrid grid = floorGrid();

@@ -148,7 +148,10 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
         FieldCell& k = cells_[i];
         k.wall_u = static_cast<float>(src_c) + 0.5f;
         k.wall_v = static_cast<float>(src_r) + 0.5f;
-        if (mark[i] != kOpen) continue;
+        if (mark[i] != kOpen) {
+          k.reflector = 1;
+          continue;
+        }
         const FieldCell& s = cells_[src];
         k.normal_u = s.normal_u;
         k.normal_v = s.normal_v;
@@ -197,6 +200,7 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     k.hit =
         d >= params.max_dist ? 0.0f : static_cast<float>(scale * std::exp(-d * d * inv_two_sigma2));
     k.has_wall = d < params.max_dist ? 1 : 0;
+    k.has_normal = k.normal_u != 0.0f || k.normal_v != 0.0f ? 1 : 0;
   }
 }
 

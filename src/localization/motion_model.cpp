@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "p3dx/geometry/sincos.hpp"
+
 namespace p3dx::localization {
 
 using geometry::kPi;
@@ -46,9 +48,9 @@ Pose2 applyMotion(const Pose2& pose, const OdometryDelta& delta, const MotionStd
   const double rot1 = delta.rot1 - std.rot1 * n1;
   const double trans = delta.trans - std.trans * n2;
   const double rot2 = delta.rot2 - std.rot2 * n3;
-  const double heading = pose.theta + rot1;
-  return {pose.x + trans * std::cos(heading), pose.y + trans * std::sin(heading),
-          wrapAngle(pose.theta + rot1 + rot2)};
+  double s = 0.0, c = 1.0;
+  geometry::sinCos(pose.theta + rot1, s, c);
+  return {pose.x + trans * c, pose.y + trans * s, wrapAngle(pose.theta + rot1 + rot2)};
 }
 
 Pose2 sampleMotionOdometry(const Pose2& pose, const OdometryDelta& delta, const MotionNoise& noise,

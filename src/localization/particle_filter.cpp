@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "p3dx/geometry/sincos.hpp"
 #include "p3dx/localization/resampling.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
 
@@ -461,8 +462,9 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
                                               std::uint8_t* explained) const {
   // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
   // transform per particle, one record per end point.
-  const LikelihoodField::GridPose g =
-      field_.gridPose(pose.x, pose.y, std::cos(pose.theta), std::sin(pose.theta));
+  double sin_theta = 0.0, cos_theta = 1.0;
+  geometry::sinCos(pose.theta, sin_theta, cos_theta);
+  const LikelihoodField::GridPose g = field_.gridPose(pose.x, pose.y, cos_theta, sin_theta);
   const double inv_res = 1.0 / field_.resolution();
   const std::size_t rays = cone_cos_.size();
   const double p_rand = params_.z_rand / params_.sonar_max_range;
@@ -471,6 +473,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
   const double margin = params_.through_margin;        // m
   const double margin_cells = margin * inv_res;        // cells
   const double margin2 = margin_cells * margin_cells;  // cells^2
+  const bool self_short = margin2 > 0.5;               // beyond a cell's half diagonal
   // A ray direction below has length inv_res (cells per metre).
   const double min_cos = cos_max_incidence_ * inv_res;
   const double explained_min = explained_hit_ * params_.field.unknown_weight;
@@ -478,9 +481,10 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
   for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
     double best = 0.0;
     bool through_wall = false;
-    // The end points' cells first (no branch; the look-ups below then overlap).
-    std::array<double, kMaxConeRays> eus{}, evs{};
-    std::array<int, kMaxConeRays> idxs{};
+    // The end points' cells first (no branch; the look-ups below then overlap). Written for
+    // j < rays before being read.
+    std::array<double, kMaxConeRays> eus, evs;
+    std::array<int, kMaxConeRays> idxs;
     for (std::size_t j = 0; j < rays; ++j) {
       const RayPoint& q = points[b + j];
       eus[j] = g.u0 + g.uu_x * q.x + g.uu_y * q.y;
@@ -488,8 +492,6 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
       idxs[j] = field_.indexAt(eus[j], evs[j]);
     }
     for (std::size_t j = 0; j < rays; ++j) {
-      const RayPoint& q = points[b + j];
-      const double eu = eus[j], ev = evs[j];
       const int idx = idxs[j];
       if (idx < 0) continue;
       const FieldCell& cell = field_.cell(idx);
@@ -504,26 +506,34 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
         best = std::max(best, h);
         continue;
       }
-      const double nu = cell.normal_u, nv = cell.normal_v;
-      const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
-      const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
-      if (nu == 0.0 && nv == 0.0) {  // a corner or clutter: echoes from anywhere
+      // The side tests below measure from the nearest reflector cell's centre: in a reflector
+      // cell, itself, less than half a diagonal away, so that they fail when the margin exceeds
+      // that (through_margin 0.1 m = 2 cells): not computed.
+      const bool side_test =
+          through && !through_wall && cell.has_wall != 0 && (cell.reflector == 0 || !self_short);
+      const RayPoint& q = points[b + j];
+      if (cell.has_normal == 0) {  // a corner or clutter: echoes from anywhere
         best = std::max(best, h);
-        if (through && !through_wall && cell.has_wall != 0) {
+        if (side_test) {
           // Behind it as seen from the sensor: the ray went past (through) it.
-          const double eu_w = eu - cell.wall_u, ev_w = ev - cell.wall_v;
+          const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
+          const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
+          const double eu_w = eus[j] - cell.wall_u, ev_w = evs[j] - cell.wall_v;
           const double su_w = eu_w - du * q.range, sv_w = ev_w - dv * q.range;
           through_wall = eu_w * su_w + ev_w * sv_w < 0.0 && eu_w * eu_w + ev_w * ev_w > margin2;
         }
         continue;
       }
+      const double nu = cell.normal_u, nv = cell.normal_v;
+      const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
+      const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
       const double incidence = nu * du + nv * dv;
       const bool echoes = std::abs(incidence) >= min_cos;
       if (specular && !echoes) h *= params_.specular_weight;
       best = std::max(best, h);
-      if (through && echoes && !through_wall && cell.has_wall != 0) {
+      if (side_test && echoes) {
         // The sensor and the end point on opposite sides of an echoing wall.
-        const double side_end = nu * (eu - cell.wall_u) + nv * (ev - cell.wall_v);
+        const double side_end = nu * (eus[j] - cell.wall_u) + nv * (evs[j] - cell.wall_v);
         const double side_sensor = side_end - q.range * incidence;
         through_wall = side_end * side_sensor < 0.0 && std::abs(side_end) > margin_cells;
       }
@@ -641,16 +651,36 @@ void ParticleFilter::weigh() {
     beams_skipped_ += n_skip;
   }
   beams_used_ += beams;
-  double max_lw = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double prior = particles_[i].weight > 0.0 ? std::log(particles_[i].weight) : -1e300;
-    log_w_[i] = prior + combine(particles_[i].pose, &beam_p_[i * beams], beams, skip_.data());
-    max_lw = std::max(max_lw, log_w_[i]);
-  }
   double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    particles_[i].weight = std::exp(log_w_[i] - max_lw);
-    total += particles_[i].weight;
+  if (params_.beam_exponent == 0.5 || params_.beam_exponent == 1.0) {
+    // The posterior weight as a product, without a logarithm and an exponential per particle
+    // (two thirds of weigh()'s time besides the beams): a sonar ring's at most 8 beam
+    // probabilities, each >= z_rand / sonar_max_range, cannot underflow, and the weights were
+    // normalised at the last update. Tempered by the square root at the default exponent.
+    const bool root = params_.beam_exponent == 0.5;
+    const double non_free = root ? std::sqrt(params_.non_free_weight) : params_.non_free_weight;
+    for (std::size_t i = 0; i < n; ++i) {
+      double product = 1.0;
+      for (std::size_t b = 0; b < beams; ++b) {
+        if (skip_[b] == 0) product *= beam_p_[i * beams + b];
+      }
+      const Pose2& pose = particles_[i].pose;
+      double w = particles_[i].weight * (root ? std::sqrt(product) : product);
+      if (!field_.isFreeAt(pose.x, pose.y)) w *= non_free;
+      particles_[i].weight = w;
+      total += w;
+    }
+  } else {
+    double max_lw = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double prior = particles_[i].weight > 0.0 ? std::log(particles_[i].weight) : -1e300;
+      log_w_[i] = prior + combine(particles_[i].pose, &beam_p_[i * beams], beams, skip_.data());
+      max_lw = std::max(max_lw, log_w_[i]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      particles_[i].weight = std::exp(log_w_[i] - max_lw);
+      total += particles_[i].weight;
+    }
   }
   double sum_sq = 0.0;
   for (auto& p : particles_) {
@@ -792,8 +822,10 @@ void ParticleFilter::computeEstimate() {
     if (!inside(p)) continue;
     sx += p.weight * p.pose.x;
     sy += p.weight * p.pose.y;
-    sc += p.weight * std::cos(p.pose.theta);
-    ss += p.weight * std::sin(p.pose.theta);
+    double sin_theta = 0.0, cos_theta = 1.0;
+    geometry::sinCos(p.pose.theta, sin_theta, cos_theta);
+    sc += p.weight * cos_theta;
+    ss += p.weight * sin_theta;
     sw += p.weight;
   }
   if (!(sw > 0.0)) return;

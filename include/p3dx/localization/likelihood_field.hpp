@@ -52,7 +52,9 @@ struct FieldCell {
   std::uint8_t state = 0;            ///< LikelihoodField::kUnknownCell, kFreeCell, kOccupiedCell
   std::uint8_t nearest_unknown = 0;  ///< 1: the nearest reflector is unknown space
   std::uint8_t has_wall = 0;         ///< 1: a reflector lies within max_dist (wall_x/y valid)
-  std::uint8_t pad[5] = {};
+  std::uint8_t reflector = 0;        ///< 1: the cell is a reflector (its own nearest one)
+  std::uint8_t has_normal = 0;       ///< 1: normal_u, normal_v are not (0, 0)
+  std::uint8_t pad[3] = {};
 };
 static_assert(sizeof(FieldCell) == 32, "FieldCell: one half cache line");
 

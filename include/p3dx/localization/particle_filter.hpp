@@ -17,6 +17,7 @@
 #include "p3dx/localization/likelihood_field.hpp"
 #include "p3dx/localization/localizer.hpp"
 #include "p3dx/localization/motion_model.hpp"
+#include "p3dx/localization/ziggurat.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::localization {
@@ -321,7 +322,7 @@ class ParticleFilter final : public Localizer {
   McLParams params_;
   LikelihoodField field_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};  // the motion model's draws
+  ZigguratNormal normal_;  // the motion model's draws
   std::vector<Particle> particles_;
   std::vector<Particle> scratch_;
   std::vector<double> weights_scratch_;
