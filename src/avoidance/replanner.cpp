@@ -202,10 +202,13 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
     const double turn = geometry::wrapAngle(out.reference.front().theta - req.start.theta);
     bool long_way = false;
     if (std::abs(turn) >= req.min_turn) {
+      static const std::vector<Eigen::Vector2d> kNone;
+      const map::ConfigSpace& judged = req.turn_map != nullptr ? *req.turn_map : cspace;
+      const std::vector<Eigen::Vector2d>& points = req.turn_map != nullptr ? kNone : req.obstacles;
       const double gap =
-          turnGap(cspace, req.obstacles, req.obstacle_radius, req.start, turn, req.footprint);
+          turnGap(judged, points, req.obstacle_radius, req.start, turn, req.footprint);
       long_way = gap < kTurnGap &&
-                 turnGap(cspace, req.obstacles, req.obstacle_radius, req.start,
+                 turnGap(judged, points, req.obstacle_radius, req.start,
                          turn - std::copysign(2.0 * geometry::kPi, turn), req.footprint) > gap;
     }
     prependTurn(out.reference, req.start.theta, options_.max_omega, options_.dt, req.min_turn,

@@ -1,10 +1,13 @@
 #include "p3dx/daemon/avoidance_step.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <utility>
 
+#include "p3dx/avoidance/give_way.hpp"
 #include "p3dx/daemon/run_messages.hpp"
 
 namespace p3dx::daemon {
@@ -72,6 +75,43 @@ constexpr double kAsideAhead = 1.0;
 constexpr double kAsideOffset = 0.45;
 // The layer's cells this far ahead (m) tell the freer side.
 constexpr double kAsideLook = 3.0;
+
+// Giving way: only to someone seen closing in at most this long (s) before the hold began (a
+// box or a bench never comes towards the robot); the lane someone walking the way goes is the
+// references within the pocket range plus this (m) of the robot; the pocket is reached within
+// this of it (m) and this of its arc length on the plan (m).
+constexpr double kGiveWayMemory = 20.0;
+constexpr double kLaneBehind = 2.0;
+constexpr double kPocketReached = 0.25;
+constexpr double kPocketOn = 0.1;
+// In the pocket the robot turns to face the way out (within this, rad) and watches the returns
+// within this of it (m) before it goes on, at most this long (s).
+constexpr double kFacingOut = 0.2;
+constexpr double kWatchRange = 3.0;
+// Someone walking the way comes within this (m) of the mission's reference (a person's radius
+// and 5 cm): an echo farther off (an oblique wall's, short of it) is not them.
+constexpr double kWatchLane = 0.3;
+constexpr double kGiveWayMaxWait = 60.0;
+// The pocket keeps this beyond the footprint's farthest corner from the map (m): room to turn.
+constexpr double kPocketTurnGap = 0.1;
+// The pocket is entered from the mission's reference where it passes within the pocket's
+// offset plus this (m).
+constexpr double kEntryReach = 0.5;
+// The way out of a pocket rejoins the mission's reference this far on (m).
+constexpr double kEntryAhead = 1.0;
+
+// Someone closing in this far off (m, the sonar's range) or more, less this margin (m, where
+// they will have come by then), is given way to at once in a pocket beside or ahead (at most
+// this far behind the axle, m) short of that.
+constexpr double kEarlyGiveWayMin = 1.0;
+constexpr double kEarlyGiveWayMargin = 2.0;
+constexpr double kEarlyGiveWayBehind = 1.5;
+// Only where the room beside them (m) is less than the robot's width and this each side (m):
+// elsewhere (the open, someone walking off the middle) a step aside lets them pass.
+constexpr double kPassMargin = 0.3;
+
+// A give-way's turns keep this more than avoidance::kTurnGap from the map (m).
+constexpr double kGiveWayTurnGap = 0.05;
 
 // A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
 // at most this long (m).
@@ -207,6 +247,7 @@ bool AvoidanceStep::closingIn(const geometry::Pose2& pose, const robot::RobotSta
     if (steady && rate > kClosingSpeed) {
       track.closing = true;
       approach_lateral_ = lateral;
+      approach_range_ = now.travel;
     }
     closing = closing || track.closing;
   }
@@ -242,11 +283,13 @@ AvoidanceStep::AvoidanceStep(const avoidance::AvoidanceParams& params,
                       params.replan_memory),
       detour_planner_(grid, {planning_.cspace.robot_radius, 0.0}, fine(planning_.planner)),
       reference_(&reference),
+      mission_reference_(&reference),
       waypoints_(planning_.waypoints.empty() ? std::vector<Eigen::Vector2d>{planning_.goal}
                                              : planning_.waypoints),
       waypoint_samples_(avoidance::waypointSamples(reference, waypoints_)) {
   plans_.reserve(static_cast<std::size_t>(2 * params.max_replans + 64));
   cells_.reserve(4096);
+  watch_.reserve(4 * robot::kNumFrontSonars);
   if (planning_.threaded) worker_ = std::thread([this] { workerLoop(); });
 }
 
@@ -336,10 +379,176 @@ AvoidanceStep::Job AvoidanceStep::makeStepAside(const geometry::Pose2& pose,
   return job;
 }
 
+AvoidanceStep::Job AvoidanceStep::makeGiveWay(const geometry::Pose2& pose,
+                                              const control::TrackOutput& track, double now_s) {
+  // What holds the robot (someone standing facing it) and the walls close the way on: back to
+  // a pocket, round what the layer and the stop zone hold (for this plan only).
+  Job job = makeJob(pose, track, now_s, true);
+  job.give_way = true;
+  // Where someone walking the way goes: the plan followed now and the mission's (a detour or
+  // a step aside may have left the corridor's middle) round the robot.
+  const double reach = params_.give_way_range + kLaneBehind;
+  const Eigen::Vector2d at(pose.x, pose.y);
+  for (const trajectory::Trajectory* ref : {reference_, mission_reference_}) {
+    for (const trajectory::Sample& q : *ref) {
+      if ((Eigen::Vector2d(q.x, q.y) - at).norm() <= reach) job.lane.emplace_back(q.x, q.y);
+    }
+  }
+  job.entry_from.clear();
+  for (const trajectory::Sample& q : *mission_reference_) {
+    if ((Eigen::Vector2d(q.x, q.y) - at).norm() <= reach) job.entry_from.push_back(q);
+  }
+  return job;
+}
+
+void AvoidanceStep::turnAway(trajectory::Trajectory& reference,
+                             const avoidance::ReplanRequest& request,
+                             const control::MonitorFootprint& body) const {
+  // The way of the first turn on the spot: the map's walls kept the guard's tail gap (the grown
+  // footprint of `request`) and the points (someone standing close, their echoes' surface)
+  // kept off the body itself; the way that keeps more when the shorter one does not.
+  std::size_t k = 0;
+  while (k + 1 < reference.size() && reference[k + 1].x == reference[0].x &&
+         reference[k + 1].y == reference[0].y && reference[k + 1].s == reference[0].s) {
+    ++k;
+  }
+  const double shift = reference[k].t - reference[0].t;
+  reference.erase(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(k));
+  for (trajectory::Sample& q : reference) q.t -= shift;
+  static const std::vector<Eigen::Vector2d> kNone;
+  const double turn = geometry::wrapAngle(reference.front().theta - request.start.theta);
+  bool long_way = false;
+  if (std::abs(turn) >= request.min_turn) {
+    const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+    const auto walls = [&](double t) {
+      return avoidance::turnGap(map_, kNone, 0.0, request.start, t, request.footprint);
+    };
+    const auto points = [&](double t) {
+      return avoidance::turnGap(map_, request.obstacles, 0.0, request.start, t, body);
+    };
+    const double walls_short = walls(turn), walls_long = walls(other);
+    const bool short_ok = walls_short >= avoidance::kTurnGap;
+    const bool long_ok = walls_long >= avoidance::kTurnGap;
+    long_way = short_ok && long_ok   ? points(other) > points(turn) + 0.02
+               : short_ok || long_ok ? long_ok
+                                     : walls_long > walls_short;
+  }
+  avoidance::prependTurn(reference, request.start.theta, planning_.planner.max_omega,
+                         planning_.planner.dt, request.min_turn, long_way);
+}
+
+AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
+  Result r;
+  r.detour = true;  // refused: wait on, the replan comes at wait_timeout
+  const auto t0 = std::chrono::steady_clock::now();
+  const control::MonitorFootprint& fp = params_.monitor.footprint;
+  avoidance::PocketParams pp;
+  pp.range = std::min(params_.give_way_range, job.range);
+  pp.offset = params_.give_way_offset;
+  pp.clearance = std::hypot(std::max(fp.front, fp.rear), 0.5 * fp.width) + kPocketTurnGap;
+  pp.obstacle_radius = planning_.cspace.robot_radius + job.request.obstacle_radius;
+  pp.ahead = job.ahead;
+  pp.behind = job.behind;
+  Eigen::Vector2d pocket;
+  if (!avoidance::findPocket(map_, job.request.start, job.lane, job.request.obstacles, pp,
+                             pocket)) {
+    r.result.error = "no pocket to give way in";
+    return r;
+  }
+  // Its turns on the spot (back, and on out of the pocket) keep the guard's tail gap (8 cm,
+  // docs/safety.md "The tail"), not the replanner's 5 cm: a turn the guard drops leaves the
+  // robot standing in the way.
+  avoidance::ReplanRequest there = job.request;
+  there.footprint.front += kGiveWayTurnGap;
+  there.footprint.rear += kGiveWayTurnGap;
+  there.footprint.width += 2.0 * kGiveWayTurnGap;
+  there.turn_map = &map_;
+  // Through the way's middle beside the pocket, there and back: the reference's line, where
+  // the walls do not slow the robot (the sonar reactions of table 1).
+  there.waypoints = {pocket};
+  // The way on joins the mission's reference kEntryAhead past the pocket (a smooth turn out of
+  // it, not a corner turned on the spot), and the way there passes that point when the robot
+  // comes from farther on.
+  bool through = false;
+  Eigen::Vector2d entry = pocket;
+  bool approach = false;
+  if (!job.entry_from.empty()) {
+    const auto nearest = [&](const Eigen::Vector2d& p) {
+      return *std::min_element(job.entry_from.begin(), job.entry_from.end(),
+                               [&](const trajectory::Sample& a, const trajectory::Sample& b) {
+                                 return std::hypot(a.x - p.x(), a.y - p.y()) <
+                                        std::hypot(b.x - p.x(), b.y - p.y());
+                               });
+    };
+    const trajectory::Sample beside = nearest(pocket);
+    r.pocket_way_theta = beside.theta;
+    const double s_out = beside.s + kEntryAhead;
+    for (const trajectory::Sample& q : job.entry_from) {
+      if (q.s >= s_out && q.s <= s_out + kEntryReach) {
+        entry = {q.x, q.y};
+        through =
+            map_.isFreeAt(entry) && std::hypot(beside.x - pocket.x(), beside.y - pocket.y()) <=
+                                        params_.give_way_offset + kEntryReach;
+        break;
+      }
+    }
+    const Eigen::Vector2d from(job.request.start.x, job.request.start.y);
+    approach = through && nearest(from).s > s_out + kEntryReach;
+  }
+  if (approach) there.waypoints.insert(there.waypoints.begin(), entry);
+  avoidance::ReplanResult a = detour_planner_.plan(there);
+  if (a.ok) turnAway(a.reference, there, job.request.footprint);
+  if (!a.ok) {
+    r.result = std::move(a);
+    return r;
+  }
+  // On from the pocket to the rest of the mission: who stood in the way will have passed.
+  avoidance::ReplanRequest on = there;
+  on.waypoints = job.request.waypoints;
+  if (through) on.waypoints.insert(on.waypoints.begin(), entry);
+  const trajectory::Sample last = a.reference.back();
+  on.start = {last.x, last.y, last.theta};
+  on.obstacles.clear();
+  avoidance::ReplanResult b = detour_planner_.plan(on);
+  if (!b.ok) {
+    r.result = std::move(b);
+    return r;
+  }
+  r.result = std::move(a);
+  r.pocket = {last.x, last.y};
+  r.pocket_s = last.s;
+  // The heading out of the pocket: where its turn on the spot ends.
+  r.pocket_out_theta = b.reference.back().theta;
+  for (const trajectory::Sample& q : b.reference) {
+    if (q.s > b.reference.front().s + 1e-3) {
+      r.pocket_out_theta = q.theta;
+      break;
+    }
+  }
+  const double ds = last.s - b.reference.front().s;
+  const double dt = last.t + planning_.period_s - b.reference.front().t;
+  for (trajectory::Sample q : b.reference) {
+    q.s += ds;
+    q.t += dt;
+    r.result.reference.push_back(q);
+  }
+  // The mission's waypoints (the pocket is not one: later plans go to the mission's).
+  r.result.waypoints.assign(1, Eigen::Vector2d(job.request.start.x, job.request.start.y));
+  r.result.waypoints.insert(r.result.waypoints.end(), b.waypoints.begin() + (through ? 2 : 1),
+                            b.waypoints.end());
+  r.result.dropped = b.dropped;
+  r.result.plan_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   Result r;
   r.detour = job.detour;
-  if (job.detour) {
+  if (job.give_way) {
+    r = giveWay(job);
+    if (!r.result.ok && job.fallback != nullptr) return work(*job.fallback);
+  } else if (job.detour) {
     r.result = detour_planner_.plan(job.request);
   } else {
     // Where an obstacle narrows the way (a bench half across a corridor) the planner's margin
@@ -364,7 +573,7 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
     r.result.error = "no room to step aside";
     return r;
   }
-  if (job.detour && length > job.max_length) {
+  if (job.detour && !job.give_way && length > job.max_length) {
     r.result.ok = false;
     r.result.error = "no local detour (the way round is " + std::to_string(length) + " m)";
     return r;
@@ -377,6 +586,17 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
   plan->waypoint_samples = avoidance::waypointSamples(plan->reference, plan->waypoints);
   plan->detour = job.detour;
   plan->aside = job.aside;
+  plan->give_way = job.give_way;
+  plan->pocket = r.pocket;
+  plan->pocket_s = r.pocket_s;
+  plan->pocket_out_theta = r.pocket_out_theta;
+  plan->pocket_way_theta = r.pocket_way_theta;
+  if (job.give_way) {
+    for (const trajectory::Sample& q : job.entry_from) {
+      const Eigen::Vector2d l(q.x, q.y);
+      if ((l - plan->pocket).norm() <= kWatchRange + kWatchLane) plan->watch_lane.push_back(l);
+    }
+  }
   if (job.detour && job.old != nullptr) {
     plan->detour_path = detourPart(plan->reference, *job.old, job.old_index, kDetourSpacing,
                                    kDetourOn, kDetourMaxLength, plan->rejoin_s);
@@ -438,12 +658,71 @@ void AvoidanceStep::adopt(std::unique_ptr<AvoidancePlan> plan) {
   waypoint_samples_ = p.waypoint_samples;
   (p.detour ? detours_ : replans_) += 1;
   if (p.detour) last_detour_at_ = {p.reference.front().x, p.reference.front().y};
+  giving_way_ = p.give_way ? &p : nullptr;
+  give_way_phase_ = GiveWayPhase::kGoing;
+  give_ways_ += p.give_way ? 1 : 0;
   active_detour_ = p.detour && !p.detour_path.empty() ? &p : nullptr;
   guard_.resetWait();
   held_since_ = -1.0;
   detour_tried_ = false;
+  give_way_tried_ = false;
   hold_unmapped_ = false;
   out_.mode = AvoidanceMode::kNewPlan;
+}
+
+bool AvoidanceStep::givingWay(const geometry::Pose2& pose, const control::TrackOutput& track,
+                              double now_s) {
+  if (giving_way_ == nullptr) return false;
+  const AvoidancePlan& p = *giving_way_;
+  if (give_way_phase_ == GiveWayPhase::kGoing) {
+    const bool there = track.ref.s >= p.pocket_s - kPocketOn &&
+                       std::hypot(pose.x - p.pocket.x(), pose.y - p.pocket.y()) < kPocketReached;
+    if (!there) return false;
+    // In the pocket, out of their line: whoever stood facing the robot walks on. The plan turns
+    // the robot on the spot to face the way out, where its sonars see the way.
+    give_way_phase_ = GiveWayPhase::kTurning;
+    guard_.resetWait();
+    held_since_ = -1.0;
+    hold_unmapped_ = false;
+  }
+  if (give_way_phase_ == GiveWayPhase::kTurning) {
+    if (std::abs(geometry::wrapAngle(pose.theta - p.pocket_out_theta)) > kFacingOut) return false;
+    give_way_phase_ = GiveWayPhase::kWatching;
+    give_way_since_ = now_s;
+    give_way_seen_ = now_s;
+    give_way_side_ = 0;
+  }
+  // Watching the way out: someone on the way near (a return the map does not explain) is ahead
+  // of the pocket (along the mission's way on) or behind it. Out once the last one seen was
+  // behind (they have passed, or walk the robot's way behind it: it leaves ahead of them), or
+  // after give_way_wait with nobody seen; someone seen ahead who walked on out of sight will
+  // come back (the corridor's far end): wait for them to pass, at most kGiveWayMaxWait.
+  watch_.clear();
+  guard_.recentReturns(pose, watch_);
+  const auto onLane = [&](const Eigen::Vector2d& q) {
+    return std::any_of(p.watch_lane.begin(), p.watch_lane.end(), [&](const Eigen::Vector2d& l) {
+      return (q - l).squaredNorm() <= kWatchLane * kWatchLane;
+    });
+  };
+  const Eigen::Vector2d way(std::cos(p.pocket_way_theta), std::sin(p.pocket_way_theta));
+  for (const Eigen::Vector2d& q : watch_) {
+    if ((q - Eigen::Vector2d(pose.x, pose.y)).norm() <= kWatchRange &&
+        map_.clearanceAt(q) > params_.layer.map_tolerance && onLane(q)) {
+      give_way_seen_ = now_s;
+      give_way_side_ = (q - p.pocket).dot(way) >= 0.0 ? 1 : -1;
+      break;
+    }
+  }
+  const bool passed = give_way_side_ < 0;
+  const bool nobody = give_way_side_ == 0 && now_s - give_way_since_ >= params_.give_way_wait;
+  if (passed || nobody || now_s - give_way_since_ >= kGiveWayMaxWait) {
+    giving_way_ = nullptr;
+    give_way_phase_ = GiveWayPhase::kGoing;
+    return false;
+  }
+  out_.command = {};
+  out_.mode = AvoidanceMode::kGivingWay;
+  return true;
 }
 
 const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
@@ -464,6 +743,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     out_.mode = AvoidanceMode::kBumpFault;
     return out_;
   }
+  if (g != avoidance::GuardMode::kBackingOff && givingWay(pose, track, now_s)) return out_;
   // A hold lasts through short releases: the stop zone lets the robot creep on at v_creep
   // and stops it again a few centimetres on (someone in the way, a bench beside the way), so
   // the time held counts from the first stop until the robot has been free for kHoldGap or has
@@ -485,21 +765,43 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
               std::hypot(pose.x - hold_at_.x(), pose.y - hold_at_.y()) > kHoldMoved)) {
     held_since_ = -1.0;
     detour_tried_ = false;
+    give_way_tried_ = false;
     hold_unmapped_ = false;
   }
   const bool held = held_since_ >= 0.0;
   const bool approaching = closingIn(pose, state, now_s);
+  if (approaching) last_approach_s_ = now_s;
   if (!held && !planning_now_ && !replan_requested_) {
     // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.
     if (!approaching || now_s < next_early_detour_) return out_;
     next_early_detour_ = now_s + kEarlyDetourPause;
-    submit(makeStepAside(pose, track, now_s));
+    Job aside = makeStepAside(pose, track, now_s);
+    // Room beside them: from the robot's line out to the walls (the map's clearance at the
+    // robot) on the side away from them, past their body.
+    const double room =
+        map_.clearanceAt({pose.x, pose.y}) + std::abs(approach_lateral_) - kApproachLane;
+    const bool narrow = room < params_.monitor.footprint.width + 2.0 * kPassMargin;
+    if (params_.give_way && narrow && approach_range_ - kEarlyGiveWayMargin > kEarlyGiveWayMin) {
+      // A pocket beside or ahead, short of where they will be met: go there now (it is the
+      // way round someone walking a corridor too narrow for both); else step aside.
+      Job early = makeGiveWay(pose, track, now_s);
+      early.ahead = approach_range_ - kEarlyGiveWayMargin;
+      early.behind = kEarlyGiveWayBehind;
+      early.range = early.ahead + params_.give_way_offset + kEarlyGiveWayBehind;
+      early.fallback = std::make_shared<Job>(std::move(aside));
+      submit(std::move(early));
+    } else {
+      submit(std::move(aside));
+    }
   }
   if (!planning_now_ && replan_requested_) {
     replan_requested_ = false;
     submit(makeJob(pose, track, now_s, false));
   } else if (held && !planning_now_) {
     const double held_for = now_s - held_since_;
+    const bool give_way_due = params_.give_way && !give_way_tried_ && hold_unmapped_ &&
+                              last_approach_s_ >= 0.0 &&
+                              held_since_ - last_approach_s_ < kGiveWayMemory;
     if (held_now && (g == avoidance::GuardMode::kReplanDue || held_for >= params_.wait_timeout)) {
       if (static_cast<int>(replans_) >= params_.max_replans) {
         blocked_ = "blocked at " + where(pose.x, pose.y) + ": still shut after " +
@@ -509,7 +811,12 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
         return out_;
       }
       submit(makeJob(pose, track, now_s, false));
-    } else if (!detour_tried_ && held_for >= params_.detour_after &&
+    } else if (give_way_due && held_for >= params_.give_way_after) {
+      // Someone came towards the robot and stands facing it: a detour round them is planned
+      // through where they will walk (it led the robot on beside them, both standing).
+      give_way_tried_ = true;
+      submit(makeGiveWay(pose, track, now_s));
+    } else if (!give_way_due && !detour_tried_ && held_for >= params_.detour_after &&
                std::hypot(pose.x - last_detour_at_.x(), pose.y - last_detour_at_.y()) >
                    kDetourAgain) {
       detour_tried_ = true;

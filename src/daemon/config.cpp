@@ -215,6 +215,11 @@ void readAvoidance(Section s, AvoidanceConfig& a) {
   s.number("backoff_speed", a.backoff_speed, 0.01, 0.5);
   s.integer("max_bumps", a.max_bumps, 1, 100);
   s.number("bump_radius", a.bump_radius, 0.01, 10.0);
+  s.flag("give_way", a.give_way);
+  s.number("give_way_after", a.give_way_after, 0.0, 600.0);
+  s.number("give_way_wait", a.give_way_wait, 0.0, 600.0);
+  s.number("give_way_range", a.give_way_range, 0.5, 50.0);
+  s.number("give_way_offset", a.give_way_offset, 0.3, 5.0);
   readLayer(s.child("layer"), a.layer);
   s.finish();
   if (m.horizon <= m.stop_distance) {

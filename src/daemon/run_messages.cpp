@@ -145,6 +145,8 @@ std::int8_t avoidanceMode(const AvoidanceOutput& out) {
       return p3dx::avoidance_t::MODE_BLOCKED;
     case AvoidanceMode::kBumpFault:
       return p3dx::avoidance_t::MODE_BUMP_FAULT;
+    case AvoidanceMode::kGivingWay:  // held in a pocket: waiting, where p3report draws it
+      return p3dx::avoidance_t::MODE_WAITING;
     case AvoidanceMode::kGuard:
     case AvoidanceMode::kNewPlan:
       break;

@@ -182,6 +182,7 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
       {"avoidance: {stop_distance: 1.5, horizon: 1}\n",
        "avoidance.horizon: 1 m must exceed stop_distance (1.5 m)"},
       {"avoidance: {max_bumps: 0}\n", "avoidance.max_bumps: 0 is out of range [1, 100]"},
+      {"avoidance: {give_way_offset: 0.1}\n", "avoidance.give_way_offset: 0.1 is out of range"},
       {"avoidance: {stop_zone: 1}\n", "avoidance.stop_zone: unknown key"},
       {"avoidance: {layer: {resolution: 0.5, size: 3}}\n",
        "avoidance.layer.resolution: 0.5 m is too coarse for size 3 m"},
@@ -236,6 +237,11 @@ TEST(Config, AvoidanceIsOnByDefaultAndEveryKeyIsRead) {
       "  backoff_speed: 0.08\n"
       "  max_bumps: 4\n"
       "  bump_radius: 0.6\n"
+      "  give_way: false\n"
+      "  give_way_after: 5\n"
+      "  give_way_wait: 2\n"
+      "  give_way_range: 6\n"
+      "  give_way_offset: 1.2\n"
       "  layer: {size: 8, resolution: 0.05, fade_time: 3, static_time: 4, clear_range: 2,\n"
       "          map_tolerance: 0.15, max_range: 3.5}\n");
   const AvoidanceConfig& a = c.avoidance;
@@ -254,6 +260,11 @@ TEST(Config, AvoidanceIsOnByDefaultAndEveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(a.backoff_speed, 0.08);
   EXPECT_EQ(a.max_bumps, 4);
   EXPECT_DOUBLE_EQ(a.bump_radius, 0.6);
+  EXPECT_FALSE(a.give_way);
+  EXPECT_DOUBLE_EQ(a.give_way_after, 5.0);
+  EXPECT_DOUBLE_EQ(a.give_way_wait, 2.0);
+  EXPECT_DOUBLE_EQ(a.give_way_range, 6.0);
+  EXPECT_DOUBLE_EQ(a.give_way_offset, 1.2);
   EXPECT_DOUBLE_EQ(a.layer.size, 8.0);
   EXPECT_DOUBLE_EQ(a.layer.resolution, 0.05);
   EXPECT_DOUBLE_EQ(a.layer.fade_time, 3.0);

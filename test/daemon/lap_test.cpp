@@ -84,6 +84,38 @@ TEST(Lap, ABlindWalkerComingHeadOnIsLetPastAndTheLabReached) {
   EXPECT_EQ(s.collisions_moving, 0u) << toHuman(s);
 }
 
+// A yielding person walking the middle of the 1.7 m south corridor back and forth
+// (config/scenarios/yielding_back_and_forth.yaml): both cannot pass, and the person only stops
+// while the robot stands in their line. The robot gives way: it backs off to a pocket off the
+// way (the open office door behind it, the lift lobby), waits there until they have passed and
+// goes on to the lab; without giving way both stand until the run ends (no progress, blocked).
+TEST(Lap, AYieldingPersonInANarrowCorridorIsGivenWayToInAPocket) {
+  const std::vector<std::string> person = {
+      "sim.people=[{from: [30.0, 5.5], to: [12.0, 5.5], speed: 0.8, radius: 0.25, "
+      "start_delay: 20, back_and_forth: true}]"};
+  telemetry::MemoryPublisher publisher;
+  std::vector<std::string> on = person;
+  on.push_back("telemetry.queue_size=100000");
+  const RunSummary s = runLab(on, &publisher);
+  EXPECT_TRUE(s.goal_reached) << toHuman(s);
+  EXPECT_LT(s.final_error_m, 0.15) << toHuman(s);
+  EXPECT_EQ(s.collisions_moving, 0u) << toHuman(s);
+  // It waited in a pocket, out of the person's line (1.1 m off the corridor's middle).
+  const auto avoidance = publisher.decoded<p3dx::avoidance_t>(telemetry::kAvoidanceChannel);
+  int in_pocket = 0;
+  for (const auto& a : avoidance) {
+    const bool south_corridor = a.pose_x > 11.5 && a.pose_x < 31.0 && a.pose_y < 8.5;
+    if (a.mode == p3dx::avoidance_t::MODE_WAITING && south_corridor &&
+        std::abs(a.pose_y - 5.5) > 1.0) {
+      ++in_pocket;
+    }
+  }
+  EXPECT_GT(in_pocket, 0);
+  std::vector<std::string> off = person;
+  off.push_back("avoidance.give_way=false");
+  EXPECT_FALSE(runLab(off).goal_reached) << "the robot and the person pass without giving way";
+}
+
 // SIMULATION TRUTH on P3DX_SIM_TRUTH, for viewers: the simulator's people where they are (the
 // one crossing the corridor stands at its start, then at its end) and its boxes as configured,
 // 5 times a second.

@@ -45,6 +45,13 @@ struct AvoidanceParams {
   double backoff_speed = 0.1;      ///< m/s
   int max_bumps = 3;               ///< bumps within bump_radius that end the run
   double bump_radius = 0.5;        ///< m
+  /// Giving way (docs/safety.md): held by someone who came towards the robot where no detour
+  /// passes them, back off to the nearest pocket off the way, wait there, go on.
+  bool give_way = true;
+  double give_way_after = 3.0;   ///< s held before giving way (instead of a detour)
+  double give_way_wait = 4.0;    ///< s waited in the pocket
+  double give_way_range = 8.0;   ///< m at most of way to the pocket
+  double give_way_offset = 1.1;  ///< m the pocket keeps from the reference
 };
 
 /// What the guard is doing.

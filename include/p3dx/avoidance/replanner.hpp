@@ -39,6 +39,10 @@ struct ReplanRequest {
   /// The robot's outline, for the turn on the spot: the shorter way is taken unless its tail or
   /// nose would come within kTurnGap of the map or of `obstacles` and the longer way keeps more.
   control::MonitorFootprint footprint;
+  /// Non-null: the turn's way is judged on this map alone (not the obstacles), as the guard's
+  /// tail check judges it: someone standing close to the robot (giving way) is in every way
+  /// round, and the stop zone's turn check has the last word on them. Must outlive plan().
+  const map::ConfigSpace* turn_map = nullptr;
 };
 
 /// A turn on the spot keeps at least this gap (m) from what is known, or goes the way that keeps

@@ -16,6 +16,12 @@
 ///   floor's other way round when a corridor is shut), at most `max_replans` times; planned
 ///   with the planner's margin and with the robot's half width plus 5 cm, the second taken when
 ///   it is much shorter (a way narrowed by a bench);
+/// - held for `give_way_after` by someone who came towards the robot (the head-on track saw
+///   them closing in) where no detour passes them (a yielding person stands facing the robot
+///   in a corridor too narrow for both): give way, a plan back to the nearest pocket off the
+///   way (avoidance::findPocket: an office door's recess, an alcove, a junction) and on from
+///   there to the rest of the mission; the robot waits `give_way_wait` in the pocket, out of
+///   their line, while they pass, then goes on;
 /// - no way at all: `blocked`, naming where.
 ///
 /// Planning (the configuration space's distance transform, the quadtree planner: tens to
@@ -71,6 +77,12 @@ struct AvoidancePlan {
   p3dx::plan_t message;                       ///< the P3DX_PLAN of it
   bool detour = false;                        ///< a local detour (else a replan)
   bool aside = false;                         ///< stepping aside for someone coming head-on
+  bool give_way = false;                      ///< giving way: to a pocket, wait, go on
+  Eigen::Vector2d pocket{0.0, 0.0};           ///< give_way: where it waits
+  double pocket_s = 0.0;                      ///< give_way: the arc length there on `reference`
+  double pocket_out_theta = 0.0;              ///< give_way: heading out of it (after its turn)
+  std::vector<Eigen::Vector2d> watch_lane;    ///< give_way: the mission's reference near it
+  double pocket_way_theta = 0.0;              ///< give_way: the mission's heading beside it
   /// A detour's path from where it leaves the plan it replaced to where it rejoins it (about
   /// every 0.1 m), and the arc length on `reference` where it rejoins; empty for a replan.
   std::vector<Eigen::Vector2d> detour_path;
@@ -93,6 +105,7 @@ enum class AvoidanceMode : std::int8_t {
   kNewPlan,    ///< a new plan this cycle: follow newPlan()
   kBlocked,    ///< no way: the run ends `blocked` (why: blockedReason())
   kBumpFault,  ///< too many bumps at one place
+  kGivingWay,  ///< waiting in a pocket off the way while someone passes
 };
 
 /// One cycle's decision.
@@ -132,6 +145,8 @@ class AvoidanceStep {
   std::uint64_t bumps() const { return guard_.bumps(); }
   std::uint64_t replans() const { return replans_; }
   std::uint64_t detours() const { return detours_; }
+  /// Times the robot gave way (backed off to a pocket; counted in detours() too).
+  std::uint64_t giveWays() const { return give_ways_; }
   /// Wall time of the longest plan so far, s.
   double maxPlanSeconds() const { return max_plan_s_; }
   const avoidance::Guard& guard() const { return guard_; }
@@ -151,8 +166,15 @@ class AvoidanceStep {
   struct Job {
     avoidance::ReplanRequest request;
     bool detour = false;
-    bool aside = false;       // stepping aside for someone coming head-on
-    double max_length = 0.0;  // m: a longer detour is refused
+    bool aside = false;                 // stepping aside for someone coming head-on
+    bool give_way = false;              // to a pocket, then on (AvoidanceStep::giveWay)
+    std::vector<Eigen::Vector2d> lane;  // give_way: the reference round the robot
+    trajectory::Trajectory entry_from;  // give_way: the mission's reference round it
+    double ahead = 0.3;                 // give_way: the pocket's way at most this far ahead (m)
+    double behind = 1e9;                // give_way: the pocket at most this far behind (m)
+    double range = 1e9;                 // give_way: the way there at most this long (m)
+    std::shared_ptr<Job> fallback;      // give_way: planned instead when there is no pocket
+    double max_length = 0.0;            // m: a longer detour is refused
     std::int64_t utime = 0;
     const trajectory::Trajectory* old = nullptr;  // the plan followed when it was asked
     std::size_t old_index = 0;                    // the nearest sample on it then
@@ -161,6 +183,10 @@ class AvoidanceStep {
     avoidance::ReplanResult result;
     std::unique_ptr<AvoidancePlan> plan;  // null when refused or failed
     bool detour = false;
+    Eigen::Vector2d pocket{0.0, 0.0};  // a give-way's
+    double pocket_s = 0.0;
+    double pocket_out_theta = 0.0;
+    double pocket_way_theta = 0.0;
   };
   void submit(Job job);
   Result work(const Job& job);
@@ -168,6 +194,11 @@ class AvoidanceStep {
   void workerLoop();
   void adopt(std::unique_ptr<AvoidancePlan> plan);
   Job makeStepAside(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
+  Job makeGiveWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
+  Result giveWay(const Job& job);
+  void turnAway(trajectory::Trajectory& reference, const avoidance::ReplanRequest& request,
+                const control::MonitorFootprint& body) const;
+  bool givingWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   bool closingIn(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
   bool staticAhead(const geometry::Pose2& pose, double now_s, double range) const;
   Job makeJob(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s,
@@ -185,6 +216,7 @@ class AvoidanceStep {
   AvoidanceOutput out_;
   // The plan followed now: the mission's, or the last of plans_.
   const trajectory::Trajectory* reference_;
+  const trajectory::Trajectory* mission_reference_;  // the mission's (the corridors' middles)
   std::vector<Eigen::Vector2d> waypoints_;
   std::vector<std::size_t> waypoint_samples_;
   std::vector<std::unique_ptr<AvoidancePlan>> plans_;
@@ -206,15 +238,26 @@ class AvoidanceStep {
   };
   std::array<SonarTrack, robot::kNumFrontSonars> tracks_{};
   double approach_lateral_ = 0.0;  // m, robot frame: where the one closing in was last seen
+  double approach_range_ = 0.0;    // m: the sonar's range to them then
   double last_closing_s_ = -1.0;
   double driven_ = 0.0;
   double next_early_detour_ = -1.0;
-  Eigen::Vector2d last_detour_at_{1e9, 1e9};  // where the last detour started
-  bool detour_tried_ = false;                 // in this hold
+  Eigen::Vector2d last_detour_at_{1e9, 1e9};   // where the last detour started
+  bool detour_tried_ = false;                  // in this hold
+  bool give_way_tried_ = false;                // in this hold
+  double last_approach_s_ = -1.0;              // someone was last seen closing in then
+  const AvoidancePlan* giving_way_ = nullptr;  // the give-way plan followed now
+  enum class GiveWayPhase : std::int8_t { kGoing, kTurning, kWatching };
+  GiveWayPhase give_way_phase_ = GiveWayPhase::kGoing;
+  double give_way_since_ = -1.0;        // watching the way out since
+  double give_way_seen_ = -1.0;         // someone last seen there
+  int give_way_side_ = 0;               // ... ahead of the pocket (+1) or behind it (-1); 0: nobody
+  std::vector<Eigen::Vector2d> watch_;  // scratch: the stop zone's returns
   bool planning_now_ = false;
   bool replan_requested_ = false;
   std::uint64_t replans_ = 0;
   std::uint64_t detours_ = 0;
+  std::uint64_t give_ways_ = 0;
   double max_plan_s_ = 0.0;
   std::string blocked_;
   geometry::Pose2 pose_;  // the last step's
