@@ -1,7 +1,8 @@
-// One path check (docs/localization.md, "Path check"): the filter update that runs the search
-// over the readings of the last 8 m, on the fifth floor after 14 m along the south corridor
-// (the test-only sonar caster, `field`-like odometry drift), against the same update with the
-// check off.
+// One path check (docs/localization.md, "Path check"): the filter update that runs a check on
+// the readings of the last 8 m, on the fifth floor after 14 m along the south corridor (the
+// test-only sonar caster, `field`-like odometry drift): /1 a check that searches, /2 one that
+// only scores the belief (as the defaults do while it fits the window as before), /0 the same
+// update with the check off.
 //   build-<you>/bench/localization/localization_bench --benchmark_filter=PathCheck
 
 #include <benchmark/benchmark.h>
@@ -43,9 +44,7 @@ const Recorded& recorded() {
           out.feeds.push_back({odom, s, t});
         },
         [](const Pose2&) {});
-    McLParams p;
-    p.path_check = true;
-    ParticleFilter pf(out.grid, p, start, 1);
+    ParticleFilter pf(out.grid, McLParams{}, start, 1);
     std::uint64_t checks = 0;
     for (std::size_t i = 0; i < out.feeds.size(); ++i) {
       pf.update(out.feeds[i].odom, out.feeds[i].sonar, out.feeds[i].t);
@@ -63,23 +62,35 @@ void BM_PathCheck(benchmark::State& state) {
   const Recorded& r = recorded();
   McLParams p;
   p.path_check = state.range(0) != 0;
+  if (state.range(0) == 1) p.path_search_every = p.path_check_every;  // every check searches
+  if (state.range(0) == 2) {  // the belief scored, no search (its history is full by then)
+    p.path_drop = 1e6;
+    p.path_search_every = 100.0;
+  }
   ParticleFilter before(r.grid, p, Pose2{10.5, 5.5, 0.0}, 1);
   for (std::size_t i = 0; i < r.check_at; ++i) {
     before.update(r.feeds[i].odom, r.feeds[i].sonar, r.feeds[i].t);
   }
   const Feed& f = r.feeds[r.check_at];
-  std::uint64_t checks = 0;
+  std::uint64_t checks = 0, searches = 0;
   for (auto _ : state) {
     state.PauseTiming();
     ParticleFilter pf = before;
     state.ResumeTiming();
     pf.update(f.odom, f.sonar, f.t);
     checks += pf.health().path_checks - before.health().path_checks;
+    searches += pf.health().path_searches - before.health().path_searches;
     benchmark::DoNotOptimize(pf.estimate());
   }
-  state.counters["checks"] = static_cast<double>(checks) / static_cast<double>(state.iterations());
+  const auto per = [&](std::uint64_t n) {
+    return static_cast<double>(n) / static_cast<double>(state.iterations());
+  };
+  state.counters["checks"] = per(checks);
+  state.counters["searches"] = per(searches);
+  state.counters["searches_before"] = static_cast<double>(before.health().path_searches);
+  state.counters["checks_before"] = static_cast<double>(before.health().path_checks);
 }
-BENCHMARK(BM_PathCheck)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathCheck)->Arg(1)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace p3dx::localization

@@ -298,6 +298,9 @@ void readMcl(Section s, localization::McLParams& m) {
   s.number("path_window", m.path_window, 0.5, 50.0);
   s.number("path_min_window", m.path_min_window, 0.0, 50.0);
   s.number("path_check_every", m.path_check_every, 0.05, 100.0);
+  s.number("path_search_every", m.path_search_every, 0.05, 100.0);
+  s.number("path_drop", m.path_drop, 0.0, 1e6);
+  s.integer("path_drop_checks", m.path_drop_checks, 1, 100);
   s.number("path_radius", m.path_radius, -1.0, 10000.0);
   s.integer("path_readings", m.path_readings, 2, 1024);
   s.integer("path_refine", m.path_refine, 1, 1000);

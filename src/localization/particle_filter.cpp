@@ -120,6 +120,11 @@ void validate(const McLParams& p) {
   require(p.path_min_window >= 0.0 && p.path_min_window <= p.path_window, "path_min_window",
           p.path_min_window, "must be in [0, path_window]");
   require(p.path_check_every > 0.0, "path_check_every", p.path_check_every, "must be > 0");
+  require(p.path_search_every >= p.path_check_every, "path_search_every", p.path_search_every,
+          "must be >= path_check_every");
+  require(p.path_drop >= 0.0, "path_drop", p.path_drop, "must be >= 0");
+  require(p.path_drop_checks >= 1 && p.path_drop_checks <= 100, "path_drop_checks",
+          p.path_drop_checks, "must be in [1, 100]");
   require(std::isfinite(p.path_radius), "path_radius", p.path_radius, "must be finite");
   require(p.path_readings >= 2 && p.path_readings <= 1024, "path_readings", p.path_readings,
           "must be in [2, 1024]");
@@ -211,6 +216,7 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
   sweep_.reserve(kSweepCapacity);
   path_.reserve(kPathCapacity);
+  path_scores_.reserve(static_cast<std::size_t>(params_.path_drop_checks));
   path_poses_.reserve(static_cast<std::size_t>(std::ceil(params_.path_window)) + 4);
   last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
   correction_ = initial_world;
@@ -235,6 +241,8 @@ void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y,
   odom_at_update_ = odom_;
   window_start_ = travel_;  // a belief given from outside: no path check before new evidence
   path_wins_ = 0;
+  last_search_travel_ = -1e300;  // the first check on the new window searches
+  path_scores_.clear();
   health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
   health_.ratio = 1.0;
   health_.injected_fraction = 0.0;

@@ -223,16 +223,12 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
   return kept;
 }
 
-std::vector<ParticleFilter::Candidate> ParticleFilter::rank(std::vector<Candidate> candidates,
-                                                            const Pose2& belief,
-                                                            const std::vector<RayPoint>& points,
-                                                            double* belief_score) const {
-  // The full model (cone, specular, through-wall) from each, and from the belief.
+std::vector<ParticleFilter::Candidate> ParticleFilter::rank(
+    std::vector<Candidate> candidates, const Candidate& belief,
+    const std::vector<RayPoint>& points) const {
+  // The full model (cone, specular, through-wall) from each.
   for (Candidate& cand : candidates) cand.score = refine(cand.pose, points);
-  Candidate b{0.0, belief};
-  b.score = refine(b.pose, points);
-  if (belief_score != nullptr) *belief_score = b.score;
-  candidates.push_back(b);
+  candidates.push_back(belief);
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& c) { return a.score > c.score; });
   return candidates;
@@ -245,6 +241,7 @@ double ParticleFilter::adoptHypotheses(const std::vector<Candidate>& ranked, con
   // equal share of the particles (global_particles when there are several), weighted by its
   // likelihood.
   path_wins_ = 0;  // a new belief: what was pending was measured against the old one
+  path_scores_.clear();
   std::vector<Candidate> modes;
   for (const Candidate& cand : ranked) {
     const double w = std::exp(params_.beam_exponent * (cand.score - ranked.front().score));
@@ -292,8 +289,9 @@ void ParticleFilter::finishSweep() {
       coarseSearch(sweep_points_, sweep_center_, params_.sweep_radius, params_.sweep_step, 0.0, {});
   if (found.empty()) return;
   readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), true, sweep_points_);
-  const std::vector<Candidate> ranked =
-      rank(std::move(found), estimate_at_update_, sweep_points_, nullptr);
+  Candidate belief{0.0, estimate_at_update_};
+  belief.score = refine(belief.pose, sweep_points_);
+  const std::vector<Candidate> ranked = rank(std::move(found), belief, sweep_points_);
   health_.sweep_moved = adoptHypotheses(ranked, sweep_center_);
 }
 
@@ -324,30 +322,55 @@ void ParticleFilter::checkPath() {
   const std::size_t readings = path_.size() - path_begin_;
   if (readings < 30 || free_cells_.empty()) return;
   ++health_.path_checks;
-  // The robot's past poses within the window, relative to now.
-  std::vector<Pose2> past;
-  const Pose2 inv = geometry::inverse(odom_);
-  for (const auto& [pose, travel] : path_poses_) {
-    if (travel >= travel_ - params_.path_window && travel < travel_ - 0.5) {
-      past.push_back(geometry::compose(inv, pose));
-    }
-  }
   const auto keep = static_cast<std::size_t>(params_.path_readings);
-  // The coarse search on half the readings, at twice the sweep's spacing (the past poses leave
-  // few headings per place; the readings of the window are many).
-  readingPoints(path_, path_begin_, keep / 2, false, sweep_points_);
-  std::vector<Candidate> found =
-      coarseSearch(sweep_points_, estimate_at_update_, params_.path_radius,
-                   2.0 * params_.sweep_step, 0.5 * params_.sweep_heading_step, past);
+  // The belief on the window (the full model: cone, specular, through-wall), refined.
+  readingPoints(path_, path_begin_, keep, true, sweep_points_);
+  const Pose2 belief = estimate_at_update_;
+  Candidate refined{0.0, belief};
+  refined.score = refine(refined.pose, sweep_points_);
+  const double belief_score = refined.score;
+  // Does it fit the window worse than it did (than its best of the last checks)? Per
+  // path_readings readings (a short window). A new belief (the start, a reset, a
+  // relocalization) has no history to compare with, and one that an alternative beat at the
+  // last check is in question: both are searched against.
+  const double n = static_cast<double>(sweep_points_.size() / cone_cos_.size());
+  const double scaled = belief_score * static_cast<double>(keep) / std::max(1.0, n);
+  const bool dropped =
+      path_scores_.size() < static_cast<std::size_t>(params_.path_drop_checks) ||
+      scaled < *std::max_element(path_scores_.begin(), path_scores_.end()) - params_.path_drop;
+  if (path_scores_.size() == static_cast<std::size_t>(params_.path_drop_checks)) {
+    path_scores_.erase(path_scores_.begin());
+  }
+  path_scores_.push_back(scaled);
+  // A small tolerance: the checks come at updates, a little more than path_check_every apart.
+  const bool search =
+      dropped || path_wins_ > 0 ||
+      travel_ - last_search_travel_ >= params_.path_search_every - 0.5 * params_.path_check_every;
+  if (!search) return;  // it fits as it did: nothing to weigh it against
+  std::vector<Candidate> found;
+  {  // the search
+    ++health_.path_searches;
+    last_search_travel_ = travel_;
+    // The robot's past poses within the window, relative to now.
+    std::vector<Pose2> past;
+    const Pose2 inv = geometry::inverse(odom_);
+    for (const auto& [pose, travel] : path_poses_) {
+      if (travel >= travel_ - params_.path_window && travel < travel_ - 0.5) {
+        past.push_back(geometry::compose(inv, pose));
+      }
+    }
+    // The coarse search on half the readings (axis end points), at twice the sweep's spacing
+    // (the past poses leave few headings per place; the readings of the window are many).
+    readingPoints(path_, path_begin_, keep / 2, false, path_axis_);
+    found = coarseSearch(path_axis_, estimate_at_update_, params_.path_radius,
+                         2.0 * params_.sweep_step, 0.5 * params_.sweep_heading_step, past);
+  }
   if (found.size() > static_cast<std::size_t>(params_.path_refine)) {
     found.resize(static_cast<std::size_t>(params_.path_refine));
   }
   // The alternative pending from the last check, carried on by the odometry, is scored too.
   if (path_wins_ > 0) found.push_back({0.0, geometry::compose(path_pending_, odom_)});
-  readingPoints(path_, path_begin_, keep, true, sweep_points_);
-  double belief_score = 0.0;
-  const Pose2 belief = estimate_at_update_;
-  std::vector<Candidate> ranked = rank(std::move(found), belief, sweep_points_, &belief_score);
+  std::vector<Candidate> ranked = rank(std::move(found), refined, sweep_points_);
   // A pose where the robot cannot stand (refined into a wall) is no hypothesis: a replan from
   // it has no start. The belief stays in, whatever it is.
   const std::vector<Candidate> self{{belief_score, belief}};

@@ -190,7 +190,9 @@ TEST(LocalizationLap, AKidnappedRobotIsFoundAgainAndCompletesTheLap) {
     EXPECT_LT(found, 20.0) << "seed " << seed << "\n" << toHuman(s);
     EXPECT_TRUE(inTheLab(s)) << "seed " << seed << "\n" << toHuman(s);
   }
-  const RunSummary off = runLab(kidnapped);
+  std::vector<std::string> unchecked = kidnapped;
+  unchecked.push_back("localization.mcl.path_check=false");
+  const RunSummary off = runLab(unchecked);
   EXPECT_FALSE(inTheLab(off)) << toHuman(off);
   EXPECT_EQ(off.collisions, 0u) << toHuman(off);
 }

@@ -448,7 +448,9 @@ TEST(ParticleFilter, PathCheckFindsACarriedRobotAndKeepsAGoodBelief) {
   }
   EXPECT_GE(found, 9);
   // Without the check the belief stays 4 m off; on track, no check throws the belief away.
-  EXPECT_GT(driveCarried(4.0, McLParams{}, 1).final_error, 1.0);
+  McLParams off;
+  off.path_check = false;
+  EXPECT_GT(driveCarried(4.0, off, 1).final_error, 1.0);
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const Carried c = driveCarried(0.0, on, seed);
     EXPECT_GT(c.health.path_checks, 5u) << "seed " << seed;

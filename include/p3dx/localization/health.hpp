@@ -53,6 +53,7 @@ struct Health {
   /// (McLParams::path_check).
   std::uint64_t path_checks = 0;
   std::uint64_t path_relocalizations = 0;
+  std::uint64_t path_searches = 0;  ///< path checks that searched (the others scored the belief)
   /// Tempered log-likelihood by which the best alternative beat the belief at the last path
   /// check (negative: the belief explained the window best).
   double path_margin = 0.0;

@@ -157,16 +157,28 @@ struct McLParams {
   // search over the poses within path_radius of the estimate (the robot's centre on the path
   // back must lie in free space); when the best pose 0.5 m or 20 deg away from the belief
   // explains them path_margin (tempered log-likelihood) better than the belief, the belief is
-  // re-initialised on the hypotheses the search found, as after a sweep. Off by default: on the
-  // fifth-floor lap the margin reaches 5.4 without a kidnapping, and one check costs ~30 ms.
+  // re-initialised on the hypotheses the search found, as after a sweep. The belief is scored at
+  // every check, the search runs only when it fits the window worse than it did (path_drop) or
+  // every path_search_every. Off by default: on, unmapped obstacles closing a corridor
+  // relocalize the robot wrongly (docs/localization.md, "Path check").
   bool path_check = false;
   double path_window = 8.0;       ///< m of odometry travel whose readings are kept
   double path_min_window = 4.0;   ///< m: no check before the window holds this much travel
   double path_check_every = 2.0;  ///< m of odometry travel between checks
-  double path_radius = 25.0;      ///< m around the estimate; <= 0: the whole map
-  int path_readings = 200;        ///< readings scored at most (evenly over the window)
-  int path_refine = 24;           ///< best distinct coarse candidates refined on the full model
-  double path_margin = 8.0;       ///< tempered log-likelihood the alternative must win by
+  /// Every check scores the belief on the window; the search (most of a check's cost) runs only
+  /// when the belief's score fell path_drop (tempered log-likelihood of path_readings readings)
+  /// below its best of the last path_drop_checks checks (the window fits the belief worse than
+  /// it did: a kidnapping shows so at the first check after it, even when the readings of the
+  /// moment fit), while the belief is new (fewer scores than that) or an alternative beat it at
+  /// the last check, and at least every path_search_every (m of odometry travel, >=
+  /// path_check_every).
+  double path_search_every = 8.0;
+  double path_drop = 10.0;
+  int path_drop_checks = 4;
+  double path_radius = 25.0;  ///< m around the estimate; <= 0: the whole map
+  int path_readings = 200;    ///< readings scored at most (evenly over the window)
+  int path_refine = 24;       ///< best distinct coarse candidates refined on the full model
+  double path_margin = 8.0;   ///< tempered log-likelihood the alternative must win by
   /// Checks in a row the same alternative (carried on by the odometry, within 0.5 m and 20 deg)
   /// must win by path_margin before the belief is re-initialised (1: the first win): a window
   /// that fits a wrong place once (a scan-built map's clutter, a corridor's twin) seldom fits it
@@ -307,10 +319,10 @@ class ParticleFilter final : public Localizer {
                                       const geometry::Pose2& center, double radius, double step,
                                       double heading_tolerance,
                                       const std::vector<geometry::Pose2>& past) const;
-  // Refines the candidates and `belief` on the full model; sorted, best first. The belief's
-  // refined score in *belief_score.
-  std::vector<Candidate> rank(std::vector<Candidate> candidates, const geometry::Pose2& belief,
-                              const std::vector<RayPoint>& points, double* belief_score) const;
+  // Refines the candidates on the full model; with `belief` (refined already), sorted, best
+  // first.
+  std::vector<Candidate> rank(std::vector<Candidate> candidates, const Candidate& belief,
+                              const std::vector<RayPoint>& points) const;
   // Re-initialises the belief on the distinct hypotheses of `ranked` (sweep_modes, within
   // sweep_min_weight of the best); returns how far the best is from `from` (m).
   double adoptHypotheses(const std::vector<Candidate>& ranked, const geometry::Pose2& from);
@@ -384,6 +396,7 @@ class ParticleFilter final : public Localizer {
   geometry::Pose2 sweep_center_;   // estimate when it started
   std::vector<KeptReading> sweep_;
   std::vector<RayPoint> sweep_points_;  // scratch of finishSweep() and checkPath()
+  std::vector<RayPoint> path_axis_;     // scratch of checkPath(): the coarse search's points
 
   // Path check: the window's readings from path_begin_ on (older ones are dropped in blocks,
   // so that update() does not allocate), and the robot's odometry pose every metre.
@@ -396,8 +409,11 @@ class ParticleFilter final : public Localizer {
   // carries it on to the next check), and how many checks in a row it won (0: none pending).
   geometry::Pose2 path_pending_;
   int path_wins_ = 0;
-  double last_check_travel_ = 0.0;  // travel_ at the last check
-  double window_start_ = 0.0;       // travel_ where the window's readings begin
+  double last_check_travel_ = 0.0;      // travel_ at the last check
+  double last_search_travel_ = -1e300;  // travel_ at the last check that searched
+  // The belief's scores at the last checks (per path_readings readings), newest last.
+  std::vector<double> path_scores_;
+  double window_start_ = 0.0;  // travel_ where the window's readings begin
 };
 
 }  // namespace p3dx::localization
