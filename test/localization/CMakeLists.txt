@@ -1,4 +1,4 @@
-p3dx_add_test(localization_motion_model_test SOURCES motion_model_test.cpp ziggurat_test.cpp
+p3dx_add_test(localization_motion_model_test SOURCES motion_model_test.cpp
               LIBS p3dx::localization)
 p3dx_add_test(localization_likelihood_field_test SOURCES likelihood_field_test.cpp
               LIBS p3dx::localization)

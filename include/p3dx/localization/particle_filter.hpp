@@ -13,11 +13,12 @@
 #include <utility>
 #include <vector>
 
+#include <boost/random/normal_distribution.hpp>
+
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/localization/likelihood_field.hpp"
 #include "p3dx/localization/localizer.hpp"
 #include "p3dx/localization/motion_model.hpp"
-#include "p3dx/localization/ziggurat.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::localization {
@@ -334,7 +335,10 @@ class ParticleFilter final : public Localizer {
   McLParams params_;
   LikelihoodField field_;
   std::mt19937_64 rng_;
-  ZigguratNormal normal_;  // the motion model's draws
+  // The motion model's draws: Boost.Random's normal is a ziggurat (Marsaglia and Tsang 2000),
+  // one 64-bit output and a comparison for most draws, where std::normal_distribution's polar
+  // method costs a logarithm and a square root.
+  boost::random::normal_distribution<double> normal_{0.0, 1.0};
   std::vector<Particle> particles_;
   std::vector<Particle> scratch_;
   std::vector<double> weights_scratch_;
