@@ -108,7 +108,7 @@ void LocalizationRunner::offerCloud(double stamp_s) {
   cloud_.count = localizer_->sampleParticles(cloud_.samples.data(), ParticleCloud::kCapacity);
   if (cloud_.count == 0) return;
   last_cloud_stamp_s_ = stamp_s;
-  cloud_.total = localizer_->particleCount();
+  cloud_.total = localizer_->spread().particles;
   cloud_.stamp_s = stamp_s;
   cloud_sink_(cloud_);
 }

@@ -84,7 +84,8 @@ const char* avoidanceModeName(std::int8_t mode) {
 
 // Columns of equal length as one flat array, row after row: [x0, y0, x1, y1, ...] (the
 // shortest column bounds the rows).
-json columnsJson(std::initializer_list<const std::vector<double>*> columns) {
+template <class T>
+json columnsJson(std::initializer_list<const std::vector<T>*> columns) {
   json a = json::array();
   std::size_t n = SIZE_MAX;
   for (const auto* c : columns) n = std::min(n, c->size());
@@ -139,13 +140,7 @@ json simJson(const std::string& robot, const p3dx::sim_truth_t& m) {
 
 // The particle filter's thinned belief: [x, y, theta, ...] (flat), and the set's size.
 json particlesJson(const std::string& robot, const p3dx::particles_t& m) {
-  json a = json::array();
-  const std::size_t n = std::min({m.x.size(), m.y.size(), m.theta.size()});
-  for (std::size_t i = 0; i < n; ++i) {
-    a.push_back(r3(m.x[i]));
-    a.push_back(r3(m.y[i]));
-    a.push_back(r3(m.theta[i]));
-  }
+  const json a = columnsJson({&m.x, &m.y, &m.theta});
   return {{"type", "particles"}, {"robot", robot}, {"total", m.total}, {"poses", a}};
 }
 

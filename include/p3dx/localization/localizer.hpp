@@ -75,8 +75,6 @@ class Localizer {
   virtual std::size_t sampleParticles(ParticleSample* /*out*/, std::size_t /*capacity*/) const {
     return 0;
   }
-  /// Number of hypotheses in the belief (0 for OdometryOnly).
-  virtual int particleCount() const { return 0; }
   /// Number of measurement updates done (0 for OdometryOnly).
   virtual std::uint64_t filterUpdates() const = 0;
   /// "odometry" or "mcl".

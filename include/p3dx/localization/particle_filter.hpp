@@ -236,7 +236,6 @@ class ParticleFilter final : public Localizer {
   std::uint64_t filterUpdates() const override { return filter_updates_; }
   std::string name() const override { return "mcl"; }
   std::size_t sampleParticles(ParticleSample* out, std::size_t capacity) const override;
-  int particleCount() const override { return static_cast<int>(particles_.size()); }
 
   /// Re-initialises the particles around a world pose of the robot (at the current odometry
   /// pose) with the given standard deviations.
