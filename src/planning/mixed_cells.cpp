@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -9,53 +10,133 @@
 
 namespace p3dx::planning {
 
-int MixedCells::labelCell(int col, int row, Labels& lab, std::vector<Eigen::Vector3d>* sums) const {
+namespace {
+
+// Bit x set where p[x] != 0, for x < n <= 32: eight bytes at a time (the high bit of each
+// non-zero byte, gathered into one byte by a multiplication).
+std::uint32_t nonzeroBits(const std::uint8_t* p, int n) {
+  std::uint32_t bits = 0;
+  int x = 0;
+  for (; x + 8 <= n; x += 8) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, p + x, sizeof v);
+    constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7fULL;
+    const std::uint64_t high = (((v & kLow7) + kLow7) | v) & ~kLow7;
+    bits |= static_cast<std::uint32_t>(((high >> 7) * 0x0102040810204080ULL) >> 56) << x;
+  }
+  for (; x < n; ++x) bits |= static_cast<std::uint32_t>(p[x] != 0) << x;
+  return bits;
+}
+
+// The runs of row `r` (bits) that hold a bit of `s` (s within r): Kogge-Stone fills towards
+// the high and the low bits, four steps each for rows of up to 16 bits.
+std::uint32_t fillRuns(std::uint32_t r, std::uint32_t s) {
+  std::uint32_t up = s;
+  std::uint32_t p = r;
+  up |= p & (up << 1);
+  p &= p << 1;
+  up |= p & (up << 2);
+  p &= p << 2;
+  up |= p & (up << 4);
+  p &= p << 4;
+  up |= p & (up << 8);
+  std::uint32_t down = s;
+  p = r;
+  down |= p & (down >> 1);
+  p &= p >> 1;
+  down |= p & (down >> 2);
+  p &= p >> 2;
+  down |= p & (down >> 4);
+  p &= p >> 4;
+  down |= p & (down >> 8);
+  return up | down;
+}
+
+}  // namespace
+
+int MixedCells::labelCell(int col, int row, Labels& lab, Reps* reps) const {
+  static_assert(kMaxCellPx <= 16, "fillRuns fills rows of up to 16 bits");
   const int m = m_;
   const int w = tree_.width();
   const int cw = std::min(m, w - col);
   const int ch = std::min(m, tree_.height() - row);
-  // Most blocked minimum cells are all blocked: a look first.
-  bool any = false;
-  for (int y = 0; y < ch && !any; ++y) {
-    const std::uint8_t* p = mask_.data() + static_cast<std::size_t>(row + y) * w + col;
-    std::uint8_t acc = 0;
-    for (int x = 0; x < cw; ++x) acc |= p[x];
-    any = acc != 0;
-  }
-  if (!any) return 0;
-  // 0xff marks a free pixel not labelled yet.
-  std::fill(lab.begin(), lab.begin() + static_cast<std::ptrdiff_t>(m * m), 0);
+  // The cell's free pixels as bit rows (bit x of rest[y]: pixel (col + x, row + y)); most
+  // blocked minimum cells are all blocked: nothing more to do for them.
+  std::array<std::uint32_t, kMaxCellPx> rest{};
+  std::uint32_t any = 0;
   for (int y = 0; y < ch; ++y) {
-    const std::uint8_t* p = mask_.data() + static_cast<std::size_t>(row + y) * w + col;
-    std::uint8_t* o = lab.data() + static_cast<std::size_t>(y) * m;
-    for (int x = 0; x < cw; ++x) o[x] = p[x] != 0 ? 0xff : 0;
+    rest[static_cast<std::size_t>(y)] =
+        nonzeroBits(mask_.data() + static_cast<std::size_t>(row + y) * w + col, cw);
+    any |= rest[static_cast<std::size_t>(y)];
   }
-  std::array<int, kMaxCellPx * kMaxCellPx> stack;  // not cleared: written before read
+  if (any == 0) return 0;
+  std::fill(lab.begin(), lab.begin() + static_cast<std::ptrdiff_t>(m * m), 0);
+  // One 4-connected component at a time from the first free pixel left in raster order (so the
+  // labels number the components by their first pixel): whole runs of a row at once, sweeps
+  // down and up until one changes nothing.
   int count = 0;
-  for (int s = 0; s < m * m; ++s) {
-    if (lab[static_cast<std::size_t>(s)] != 0xff) continue;
+  int y0 = 0;
+  for (;;) {
+    while (y0 < ch && rest[static_cast<std::size_t>(y0)] == 0) ++y0;
+    if (y0 == ch) break;
     ++count;
-    const auto l = static_cast<std::uint8_t>(count);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int top = 0;
-    stack[static_cast<std::size_t>(top++)] = s;
-    lab[static_cast<std::size_t>(s)] = l;
-    while (top > 0) {
-      const int u = stack[static_cast<std::size_t>(--top)];
-      const int ux = u % m;
-      const int uy = u / m;
-      sum += Eigen::Vector3d(ux, uy, 1.0);
-      auto visit = [&](int v) {
-        if (lab[static_cast<std::size_t>(v)] != 0xff) return;
-        lab[static_cast<std::size_t>(v)] = l;
-        stack[static_cast<std::size_t>(top++)] = v;
+    std::array<std::uint32_t, kMaxCellPx> comp{};
+    const std::uint32_t first = rest[static_cast<std::size_t>(y0)];
+    comp[static_cast<std::size_t>(y0)] = fillRuns(first, first & (0U - first));
+    for (bool down = true;; down = !down) {
+      bool changed = false;
+      auto grow = [&](int y, int from) {
+        const std::size_t i = static_cast<std::size_t>(y);
+        const std::uint32_t seed = comp[static_cast<std::size_t>(from)] & rest[i] & ~comp[i];
+        if (seed == 0) return;
+        comp[i] = fillRuns(rest[i], comp[i] | seed);
+        changed = true;
       };
-      if (ux > 0) visit(u - 1);
-      if (ux + 1 < m) visit(u + 1);
-      if (uy > 0) visit(u - m);
-      if (uy + 1 < m) visit(u + m);
+      if (down) {
+        for (int y = y0 + 1; y < ch; ++y) grow(y, y - 1);
+      } else {
+        for (int y = ch - 2; y >= y0; --y) grow(y, y + 1);
+      }
+      // Closed in both directions: this sweep's, and the one before's (for the first sweep
+      // down, the rows above y0 have no free pixels left).
+      if (!changed) break;
     }
-    if (sums != nullptr) sums->push_back(sum);
+    const auto l = static_cast<std::uint8_t>(count);
+    long long sx = 0;
+    long long sy = 0;
+    long long n = 0;
+    for (int y = y0; y < ch; ++y) {
+      std::uint32_t b = comp[static_cast<std::size_t>(y)];
+      rest[static_cast<std::size_t>(y)] &= ~b;
+      std::uint8_t* o = lab.data() + static_cast<std::size_t>(y) * m;
+      for (; b != 0; b &= b - 1) {
+        const int x = __builtin_ctz(b);
+        o[x] = l;
+        sx += x;
+        sy += y;
+        ++n;
+      }
+    }
+    if (reps == nullptr) continue;
+    // The component's node at its pixel nearest to the mean of its pixels (the first in raster
+    // order of the nearest).
+    const double mx = static_cast<double>(sx) / static_cast<double>(n);
+    const double my = static_cast<double>(sy) / static_cast<double>(n);
+    double best = std::numeric_limits<double>::infinity();
+    int rep = 0;
+    for (int y = y0; y < ch; ++y) {
+      for (std::uint32_t b = comp[static_cast<std::size_t>(y)]; b != 0; b &= b - 1) {
+        const int x = __builtin_ctz(b);
+        const double dx = x - mx;
+        const double dy = y - my;
+        const double d2 = dx * dx + dy * dy;
+        if (d2 < best) {
+          best = d2;
+          rep = y * m + x;
+        }
+      }
+    }
+    (*reps)[static_cast<std::size_t>(count)] = rep;
   }
   return count;
 }
@@ -86,9 +167,9 @@ MixedCells::MixedCells(const std::vector<std::uint8_t>& mask, const Quadtree& tr
   }
   std::vector<std::pair<int, int>> extra;  // (from, to), both directions
   extra.reserve(leaf_graph.targets.size());
-  std::vector<Eigen::Vector3d> sums;
   std::vector<std::pair<int, int>> side_pairs;  // the edges found along one side
   Labels lab{};
+  Reps rep{};
   for (int by = 0; by < bh; ++by) {
     std::vector<std::uint8_t>& here = rows[by & 1];
     const std::vector<std::uint8_t>& above = rows[(by + 1) & 1];
@@ -101,27 +182,10 @@ MixedCells::MixedCells(const std::vector<std::uint8_t>& mask, const Quadtree& tr
       const int j = tree.leafAt(col, row);
       const QuadLeaf& f = tree.leaves()[static_cast<std::size_t>(j)];
       if (f.free || f.size != m) continue;
-      sums.clear();
-      const int count = labelCell(col, row, lab, &sums);
+      const int count = labelCell(col, row, lab, &rep);
       if (count == 0) continue;
       const int first = leaf_count_ + static_cast<int>(comp_cell_.size());
       const int k = static_cast<int>(cells_.size());
-      // Each component's node at the centre of its pixel nearest to its mean (a point of it).
-      std::array<double, kMaxCellPx * kMaxCellPx / 2 + 1> best;
-      std::array<int, kMaxCellPx * kMaxCellPx / 2 + 1> rep{};
-      std::fill(best.begin(), best.begin() + count + 1, std::numeric_limits<double>::infinity());
-      for (int y = 0; y < m; ++y) {
-        for (int x = 0; x < m; ++x) {
-          const int l = lab[static_cast<std::size_t>(y * m + x)];
-          if (l == 0) continue;
-          const Eigen::Vector3d& s = sums[static_cast<std::size_t>(l - 1)];
-          const double d2 = (Eigen::Vector2d(x, y) - s.head<2>() / s.z()).squaredNorm();
-          if (d2 < best[static_cast<std::size_t>(l)]) {
-            best[static_cast<std::size_t>(l)] = d2;
-            rep[static_cast<std::size_t>(l)] = y * m + x;
-          }
-        }
-      }
       for (int l = 1; l <= count; ++l) {
         comp_cell_.push_back(k);
         const int r = rep[static_cast<std::size_t>(l)];

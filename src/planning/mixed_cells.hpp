@@ -65,10 +65,12 @@ class MixedCells {
     int first_node;  // node of label 1
   };
   using Labels = std::array<std::uint8_t, kMaxCellPx * kMaxCellPx>;
+  using Reps = std::array<int, kMaxCellPx * kMaxCellPx / 2 + 1>;
   // Labels (1.., 0 for blocked pixels and those outside the map; m x m, row-major) of the
-  // 4-connected free components of the minimum cell at (col, row); returns their count and,
-  // with `sums`, adds per component (sum of x, sum of y, pixels) in cell pixels.
-  int labelCell(int col, int row, Labels& lab, std::vector<Eigen::Vector3d>* sums) const;
+  // 4-connected free components of the minimum cell at (col, row), numbered in raster order of
+  // their first pixel; returns their count (lab untouched for 0) and, with `reps`, sets
+  // (*reps)[l] to the pixel (y * m + x) of component l nearest to the mean of its pixels.
+  int labelCell(int col, int row, Labels& lab, Reps* reps) const;
   // Cell index and label of component `comp`.
   void cellOf(int comp, int& k, int& l) const;
 
