@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "p3dx/io/memory.hpp"
 
@@ -65,11 +66,70 @@ void columnDistances(const CellState* cells, int w, int h, T* column, FreeRow&& 
   }
 }
 
-// A row's free cells: far enough (acc, the squared distance up to need) and free themselves.
-template <typename T>
-void freeCells(const std::int16_t* __restrict acc, const T* __restrict dy,
-               std::uint8_t* __restrict out, int w, std::int16_t need) {
-  for (int x = 0; x < w; ++x) out[x] = static_cast<std::uint8_t>((acc[x] >= need) & (dy[x] != 0));
+// A row's cells whose own column distance is at least `least` (and not 0: free themselves).
+inline void freeCells(const std::uint8_t* __restrict dy, std::uint8_t* __restrict out, int w,
+                      std::uint8_t least) {
+  for (int x = 0; x < w; ++x) out[x] = static_cast<std::uint8_t>((dy[x] >= least) & (dy[x] != 0));
+}
+
+// Keeps free the cells whose columns on both sides at one offset (left[x], right[x]) have a
+// column distance of at least `least`.
+inline void lettingFree(const std::uint8_t* __restrict left, const std::uint8_t* __restrict right,
+                        std::uint8_t* __restrict out, int w, std::uint8_t least) {
+  for (int x = 0; x < w; ++x) {
+    out[x] = static_cast<std::uint8_t>(out[x] & (std::min(left[x], right[x]) >= least));
+  }
+}
+
+// 1 when min(p[-k], p[k]) >= least[k] for k = 1 .. sizeof...(I), unrolled (one expression)
+// so that the loop over a row around it vectorizes.
+template <std::size_t... I>
+inline int bothSidesLet(const std::uint8_t* p, const std::uint8_t* least,
+                        std::index_sequence<I...> /*offsets - 1*/) {
+  constexpr int kAll = 1;
+  return (
+      kAll & ... &
+      static_cast<int>(std::min(p[-static_cast<std::ptrdiff_t>(I + 1)], p[I + 1]) >= least[I + 1]));
+}
+
+// The free cells of a row of width w from its column distances dy: a cell is free
+// when dy[x] >= least[0] (and not 0) and every column at offset 1 <= k <= K has a column
+// distance of at least least[k], the columns beyond the row counting as 0. The columns in
+// [K, w - K) need no bounds: there the compiler vectorizes the loop with all K offsets in one
+// pass over the row.
+template <int K>
+void freeSpan(const std::uint8_t* __restrict dy, std::uint8_t* __restrict out, int w,
+              const std::uint8_t* least_in) {
+  std::uint8_t least[K + 1];
+  std::copy(least_in, least_in + K + 1, least);
+  auto at = [&](int x) { return x >= 0 && x < w ? dy[x] : std::uint8_t{0}; };
+  auto edge = [&](int x) {
+    bool ok = dy[x] >= least[0] && dy[x] != 0;
+    for (int k = 1; k <= K; ++k) ok = ok && std::min(at(x - k), at(x + k)) >= least[k];
+    out[x] = ok ? 1 : 0;
+  };
+  const int lo = std::min(K, w);
+  const int hi = std::max(lo, w - K);
+  for (int x = 0; x < lo; ++x) edge(x);
+  for (int x = lo; x < hi; ++x) {
+    out[x] = static_cast<std::uint8_t>((dy[x] >= least[0]) & (dy[x] != 0) &
+                                       bothSidesLet(dy + x, least, std::make_index_sequence<K>()));
+  }
+  for (int x = hi; x < w; ++x) edge(x);
+}
+
+// freeSpan<K> for K = taps when it is small (the usual inflations at the usual resolutions),
+// false otherwise.
+template <int K = 0>
+bool freeRowFixed(int taps, const std::uint8_t* dy, std::uint8_t* out, int w,
+                  const std::uint8_t* least) {
+  if constexpr (K > 16) {
+    return false;
+  } else {
+    if (taps != K) return freeRowFixed<K + 1>(taps, dy, out, w, least);
+    freeSpan<K>(dy, out, w, least);
+    return true;
+  }
 }
 
 }  // namespace
@@ -108,33 +168,32 @@ ConfigSpace::ConfigSpace(OccupancyGrid grid, const ConfigSpaceParams& params)
   }
   const int taps = reach[0];  // the widest reach, of a non-free cell
   const int pad = std::max(taps, 0);
-  std::vector<std::int16_t> sq(static_cast<std::size_t>(w + 2 * pad), 0);  // pads: non-free
-  std::vector<std::int16_t> acc(static_cast<std::size_t>(w));
+  // The usual case (inflation up to 127 cells): the column at distance k blocks a cell unless
+  // its column distance is at least least[k], the smallest t with t^2 + k^2 >= need2 (at most
+  // big); a cell is free when it is and every column within taps lets it be.
+  std::vector<std::uint8_t> least(static_cast<std::size_t>(pad) + 1, 0);
+  for (int k = 0; k <= taps; ++k) {
+    int t = 0;
+    while (static_cast<long long>(t) * t + static_cast<long long>(k) * k < need2) ++t;
+    least[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(t);
+  }
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(w + 2 * pad), 0);  // pads: non-free
   auto reachOf = [&](int dy) { return reach[std::min(dy, big)]; };
   // The free cells of one row from its final column distances.
   auto freeRow = [&](int r, const auto* dy) {
     std::uint8_t* out = free_.data() + static_cast<std::size_t>(r) * w;
-    if (big <= 127) {
-      // The usual case (inflation up to 127 cells): the smallest k^2 + min(dy, big)^2 over the
-      // 2 * taps + 1 columns around each cell, in 16-bit lanes the compiler vectorizes.
-      std::int16_t* s = sq.data() + pad;
-      for (int x = 0; x < w; ++x) {
-        const int d = std::min<int>(dy[x], big);
-        s[x] = static_cast<std::int16_t>(d * d);
-      }
-      std::copy(s, s + w, acc.begin());
-      for (int k = 1; k <= taps; ++k) {
-        const auto k2 = static_cast<std::int16_t>(k * k);
-        const std::int16_t* left = s - k;
-        const std::int16_t* right = s + k;
-        std::int16_t* a = acc.data();
-        for (int x = 0; x < w; ++x) {
-          const auto m = static_cast<std::int16_t>(std::min(left[x], right[x]) + k2);
-          a[x] = std::min(a[x], m);
+    if constexpr (sizeof(*dy) == 1) {
+      if (taps >= 0 && freeRowFixed(taps, dy, out, w, least.data())) return;
+      if (big <= 127) {
+        // One pass a column offset over bytes, which the compiler vectorizes.
+        std::uint8_t* row = padded.data() + pad;
+        std::copy(dy, dy + w, row);
+        freeCells(row, out, w, least[0]);
+        for (int k = 1; k <= taps; ++k) {
+          lettingFree(row - k, row + k, out, w, least[static_cast<std::size_t>(k)]);
         }
+        return;
       }
-      freeCells(acc.data(), dy, out, w, static_cast<std::int16_t>(need2));
-      return;
     }
     // A large inflation in cells: constant work a cell whatever the reach, one sweep left to
     // right (columns blocking to their right), one right to left.
