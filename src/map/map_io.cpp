@@ -332,6 +332,39 @@ CellState classify(const MapMeta& m, std::uint8_t v, std::uint8_t alpha) {
   return CellState::kUnknown;
 }
 
+// out[i] = cell_of[raw[i]] for i < n. The usual table (thresholds on a grey level) is at most
+// three runs of equal cells: then two comparisons a byte, which the compiler vectorizes,
+// instead of a look-up.
+void classifyBytes(const std::uint8_t* __restrict raw, std::size_t n, const CellState* cell_of,
+                   CellState* __restrict out) {
+  int runs = 1;
+  int bound[2] = {256, 256};  // first value of the second and third runs
+  for (int v = 1; v < 256; ++v) {
+    if (cell_of[v] == cell_of[v - 1]) continue;
+    if (runs == 3) {
+      runs = 4;
+      break;
+    }
+    bound[runs - 1] = v;
+    ++runs;
+  }
+  if (runs > 3) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = cell_of[raw[i]];
+    return;
+  }
+  const auto c0 = static_cast<std::uint8_t>(cell_of[0]);
+  const auto c1 = static_cast<std::uint8_t>(cell_of[std::min(bound[0], 255)]);
+  const auto c2 = static_cast<std::uint8_t>(cell_of[255]);
+  // v < bound as v <= bound - 1, in bytes (16 a vector).
+  const auto last0 = static_cast<std::uint8_t>(bound[0] - 1);
+  const auto last1 = static_cast<std::uint8_t>(bound[1] - 1);
+  auto* o = reinterpret_cast<std::uint8_t*>(out);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t v = raw[i];
+    o[i] = v <= last0 ? c0 : (v <= last1 ? c1 : c2);
+  }
+}
+
 }  // namespace
 
 OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
@@ -370,10 +403,7 @@ OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
     CellState cell_of[256];
     for (int v = 0; v < 256; ++v) cell_of[v] = opaque[img.raw_grey[v]];
     const auto* raw = reinterpret_cast<const std::uint8_t*>(img.file_bytes.data()) + img.raw_offset;
-    for (int r = 0; r < img.height; ++r) {
-      const std::uint8_t* px = raw + static_cast<std::size_t>(r) * img.width;
-      for (int c = 0; c < img.width; ++c) grid.set(c, r, cell_of[px[c]]);
-    }
+    classifyBytes(raw, static_cast<std::size_t>(img.width) * img.height, cell_of, grid.cellData());
     return grid;
   }
   const std::uint8_t* grey = img.grey.data();

@@ -1,9 +1,12 @@
 #include "p3dx/trajectory/trajectory.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -26,6 +29,37 @@ std::string readError(const std::string& name, const std::string& content) {
     return e.what();
   }
   return "";
+}
+
+// The numbers are printf's "%.6f" of each value (the exact binary value rounded half to even):
+// ties at the sixth decimal, negative values that round to zero, values near a carry, the
+// largest a trajectory holds and beyond, and a spread of random ones.
+TEST(TrajectoryCsv, NumbersArePrintfsSixDecimals) {
+  std::vector<double> values = {0.0,          -0.0,         1.0 / 128, -3.0 / 128, 5.0 / 1024,
+                                -1e-9,        4.9e-324,     0.9999995, -0.9999995, 999999.9999996,
+                                8589934591.5, 8589934592.0, 1e15,      -1e300,     0.1,
+                                -2.675,       1234.5678905};
+  std::uint64_t state = 7;
+  for (int i = 0; i < 20000; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double unit = static_cast<double>(state >> 11) / 9007199254740992.0;  // [0, 1)
+    values.push_back((unit - 0.5) * std::pow(10.0, i % 14 - 6));
+    values.push_back(std::round(unit * 4096.0) / 128.0);  // ties every 1/128
+  }
+  for (std::size_t i = 0; i < values.size(); i += 8) {
+    Trajectory traj(1);
+    Sample& s = traj[0];
+    double* fields[8] = {&s.t, &s.x, &s.y, &s.theta, &s.v, &s.omega, &s.curvature, &s.s};
+    std::string expected;
+    for (std::size_t k = 0; k < 8; ++k) {
+      *fields[k] = values[(i + k) % values.size()];
+      char buf[400];
+      std::snprintf(buf, sizeof buf, "%.6f%c", *fields[k], k == 7 ? '\n' : ',');
+      expected += buf;
+    }
+    const std::string text = csvText(traj);
+    ASSERT_EQ(text.substr(text.find('\n') + 1), expected);
+  }
 }
 
 TEST(TrajectoryCsv, RoundTrips) {

@@ -54,6 +54,8 @@ class OccupancyGrid {
   }
   /// Row-major cells, row 0 at the top.
   const std::vector<CellState>& cells() const { return cells_; }
+  /// The same cells for writing many at once (width() * height() of them; map loaders).
+  CellState* cellData() { return cells_.data(); }
 
   /// World position of the centre of a cell.
   Eigen::Vector2d cellCenter(int col, int row) const;
