@@ -106,9 +106,17 @@ constexpr double kEntryAhead = 1.0;
 constexpr double kEarlyGiveWayMin = 1.0;
 constexpr double kEarlyGiveWayMargin = 2.0;
 constexpr double kEarlyGiveWayBehind = 1.5;
-// Only where the room beside them (m) is less than the robot's width and this each side (m):
-// elsewhere (the open, someone walking off the middle) a step aside lets them pass.
-constexpr double kPassMargin = 0.3;
+// Only where the room beside them (m, AvoidanceStep::roomBeside) is less than the robot's width
+// and this each side (m): elsewhere (the open, someone walking off the middle) a step aside lets
+// them pass.
+constexpr double kPassMargin = 0.1;
+// roomBeside: where someone's echo could be, on the arc of the sonar that tracks them, every
+// this (rad); another sonar whose last two readings are longer than the distance there by more
+// than this (m) saw no one there (its cone is free up to its range); the walls beside them are
+// looked for out to this (m).
+constexpr double kRoomArcStep = geometry::kPi / 180.0;
+constexpr double kRoomSeenTol = 0.5;
+constexpr double kRoomReach = 3.0;
 
 // A give-way's turns keep this more than avoidance::kTurnGap from the map (m).
 constexpr double kGiveWayTurnGap = 0.05;
@@ -199,6 +207,8 @@ bool AvoidanceStep::closingIn(const geometry::Pose2& pose, const robot::RobotSta
     }
     track.stamp_s = r.stamp_s;
     track.closing = false;
+    track.prev_range_m = track.range_m;
+    track.range_m = r.range_m;
     const geometry::Pose2& mount = robot::kFrontSonarMounts[i];
     bool in_lane = false;
     double lateral = 0.0;
@@ -248,10 +258,60 @@ bool AvoidanceStep::closingIn(const geometry::Pose2& pose, const robot::RobotSta
       track.closing = true;
       approach_lateral_ = lateral;
       approach_range_ = now.travel;
+      approach_sonar_ = i;
     }
     closing = closing || track.closing;
   }
   return closing && !staticAhead(pose, now_s, kClosingRange);
+}
+
+double AvoidanceStep::roomBeside(const geometry::Pose2& pose) const {
+  // Where the echo of whoever closes in can be: on the arc of the sonar that tracks them at its
+  // range, off the map's walls (the track left out what the map explains), and not where
+  // another cone saw farther than that (the free space a cone's longer reading shows: Moravec
+  // and Elfes 1985). One sonar's cone is 1.5 m wide 3.5 m off, so its own reading cannot tell
+  // someone on the corridor's middle from someone 0.4 m off it; the neighbouring cone that sees
+  // nobody (or sees them too) can.
+  const auto& fp = params_.monitor.footprint;
+  const double h = params_.layer.half_angle;
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  const auto world = [&](const Eigen::Vector2d& q) {
+    return Eigen::Vector2d(pose.x + c * q.x() - s * q.y(), pose.y + s * q.x() + c * q.y());
+  };
+  const geometry::Pose2& mount = robot::kFrontSonarMounts[approach_sonar_];
+  double lo = 1e9, hi = -1e9, x_sum = 0.0;
+  int n = 0;
+  for (double a = -h; a <= h + 1e-9; a += kRoomArcStep) {
+    const Eigen::Vector2d q(mount.x + approach_range_ * std::cos(mount.theta + a),
+                            mount.y + approach_range_ * std::sin(mount.theta + a));
+    if (q.x() <= fp.front || map_.clearanceAt(world(q)) <= params_.layer.map_tolerance) continue;
+    bool seen_free = false;
+    for (int j = 0; j < robot::kNumFrontSonars && !seen_free; ++j) {
+      if (j == approach_sonar_) continue;
+      const geometry::Pose2& m = robot::kFrontSonarMounts[j];
+      const Eigen::Vector2d v = q - Eigen::Vector2d(m.x, m.y);
+      const double bearing = geometry::wrapAngle(std::atan2(v.y(), v.x()) - m.theta);
+      const double d = v.norm() + kRoomSeenTol;
+      seen_free = std::abs(bearing) <= h && tracks_[j].range_m > d && tracks_[j].prev_range_m > d;
+    }
+    if (seen_free) continue;
+    lo = std::min(lo, q.y());
+    hi = std::max(hi, q.y());
+    x_sum += q.x();
+    ++n;
+  }
+  if (n == 0) return 0.0;  // the readings disagree: assume no room
+  // Their body reaches a person's radius beyond where the echo can be; the room on each side
+  // is from there out to the map's wall, across the robot's heading.
+  const double x = x_sum / n;
+  const double step = map_.grid().resolution();
+  const auto freeFrom = [&](double y0, double dir) {
+    double y = y0;
+    while (std::abs(y - y0) < kRoomReach && map_.clearanceAt(world({x, y})) > 0.0) y += dir * step;
+    return std::abs(y - y0);
+  };
+  return std::max(freeFrom(hi + kApproachLane, 1.0), freeFrom(lo - kApproachLane, -1.0));
 }
 
 bool AvoidanceStep::staticAhead(const geometry::Pose2& pose, double now_s, double range) const {
@@ -776,11 +836,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     if (!approaching || now_s < next_early_detour_) return out_;
     next_early_detour_ = now_s + kEarlyDetourPause;
     Job aside = makeStepAside(pose, track, now_s);
-    // Room beside them: from the robot's line out to the walls (the map's clearance at the
-    // robot) on the side away from them, past their body.
-    const double room =
-        map_.clearanceAt({pose.x, pose.y}) + std::abs(approach_lateral_) - kApproachLane;
-    const bool narrow = room < params_.monitor.footprint.width + 2.0 * kPassMargin;
+    const bool narrow = roomBeside(pose) < params_.monitor.footprint.width + 2.0 * kPassMargin;
     if (params_.give_way && narrow && approach_range_ - kEarlyGiveWayMargin > kEarlyGiveWayMin) {
       // A pocket beside or ahead, short of where they will be met: go there now (it is the
       // way round someone walking a corridor too narrow for both); else step aside.

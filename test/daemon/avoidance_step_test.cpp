@@ -1,5 +1,6 @@
 // The avoidance step's pure pieces: the part of a detour that leaves the plan it replaced; its
-// stepping aside for someone coming head-on.
+// stepping aside for someone coming head-on, or giving way to them in a corridor.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -63,11 +64,13 @@ TEST(DetourPart, APathThatNeverLeavesHasNoDetourAndOneThatNeverRejoinsIsCut) {
   EXPECT_GT(rejoin_s, 4.8);
 }
 
-// The robot driving +x at 0.3 m/s along y = 5 of an open 20 x 10 m map for 2 s, its two front
-// sonars (each firing every 0.32 s) seeing something ahead, 4.5 m off at first, that walks
-// towards it at `speed`: whether the step plans a step aside.
-bool stepsAside(double speed) {
-  const map::OccupancyGrid grid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+// What the step plans for someone coming head-on (AvoidanceStep::closingIn).
+enum class Reaction { kNone, kAside, kGiveWay };
+
+// The robot driving +x at 0.3 m/s along y = 5 of `grid` for 2 s, the front sonars `seeing`
+// (each firing every 0.32 s; the others see nothing) seeing something ahead, 4.5 m off at
+// first, that walks towards it at `speed`: what the step plans.
+Reaction reaction(const map::OccupancyGrid& grid, double speed, const std::vector<int>& seeing) {
   trajectory::Trajectory reference = path(2.0, 18.0, [](double) { return 5.0; });
   AvoidancePlanning planning;
   planning.waypoints = {{2.0, 5.0}, {18.0, 5.0}};
@@ -81,8 +84,8 @@ bool stepsAside(double speed) {
     state.odom = {x - 4.0, 0.0, 0.0};
     state.v = 0.3;
     for (int i = 0; i < robot::kNumFrontSonars; ++i) {
-      const bool front = i == 3 || i == 4;
-      state.sonar[i] = {front ? other - x - robot::kFrontSonarMounts[i].x : robot::kSonarMaxRange,
+      const bool sees = std::find(seeing.begin(), seeing.end(), i) != seeing.end();
+      state.sonar[i] = {sees ? other - x - robot::kFrontSonarMounts[i].x : robot::kSonarMaxRange,
                         std::floor(t / 0.32) * 0.32};
     }
     control::TrackOutput track;
@@ -90,17 +93,53 @@ bool stepsAside(double speed) {
     track.ref_index = static_cast<std::size_t>((x - 2.0) / 0.05);
     track.ref = reference[track.ref_index];
     const AvoidanceOutput& out = step.step({x, 5.0, 0.0}, state, t, track);
-    if (out.mode == AvoidanceMode::kNewPlan) return step.newPlan().aside;
+    if (out.mode == AvoidanceMode::kNewPlan) {
+      return step.newPlan().give_way ? Reaction::kGiveWay
+             : step.newPlan().aside  ? Reaction::kAside
+                                     : Reaction::kNone;
+    }
     x += 0.03;
     other -= 0.1 * speed;
   }
-  return false;
+  return Reaction::kNone;
+}
+
+// An open 20 x 10 m map.
+map::OccupancyGrid open() {
+  return map::OccupancyGrid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+}
+
+// A 1.8 m corridor along y = 5 (walls at y = 4.1 and 5.9) with an office door's recess on its
+// left, 1.5 m wide and 1.7 m deep, just ahead of the robot.
+map::OccupancyGrid corridor() {
+  map::OccupancyGrid grid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kOccupied);
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      const Eigen::Vector2d p = grid.cellCenter(c, r);
+      const bool way = p.x() > 0.5 && p.x() < 19.5 && p.y() > 4.1 && p.y() < 5.9;
+      const bool recess = p.x() > 4.0 && p.x() < 5.5 && p.y() >= 5.9 && p.y() < 7.6;
+      if (way || recess) grid.set(c, r, map::CellState::kFree);
+    }
+  }
+  return grid;
 }
 
 TEST(AvoidanceStep, SomeoneComingHeadOnIsSteppedAsideForAndSomethingStandingIsNot) {
-  EXPECT_TRUE(stepsAside(0.6));
-  EXPECT_FALSE(stepsAside(0.0));
-  EXPECT_FALSE(stepsAside(-0.3));  // walking away, slower than the robot
+  EXPECT_EQ(reaction(open(), 0.6, {3, 4}), Reaction::kAside);
+  EXPECT_EQ(reaction(open(), 0.0, {3, 4}), Reaction::kNone);
+  EXPECT_EQ(reaction(open(), -0.3, {3, 4}), Reaction::kNone);  // walking away, slower
+}
+
+TEST(AvoidanceStep, InACorridorSomeoneOnItsMiddleIsGivenWayToAndSomeoneOffItSteppedAsideFor) {
+  // Both sonars either side of the heading (+-10 deg) see them: they walk the middle, the 1.8 m
+  // corridor leaves no room beside them; give way in the recess.
+  EXPECT_EQ(reaction(corridor(), 0.6, {3, 4}), Reaction::kGiveWay);
+  // Only the right one sees them, the left one sees nobody as far: they walk right of the
+  // middle, and there is room on the left (a turn to the recess would put the robot in their
+  // way: the blind walker walked into it). Before, one sonar's reading put them 0.25 m off
+  // the robot's line wherever they walked and the robot gave way to both.
+  EXPECT_EQ(reaction(corridor(), 0.6, {4}), Reaction::kAside);
+  EXPECT_EQ(reaction(corridor(), 0.6, {3}), Reaction::kAside);
 }
 
 }  // namespace

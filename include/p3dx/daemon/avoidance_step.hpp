@@ -201,6 +201,11 @@ class AvoidanceStep {
   bool givingWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   bool closingIn(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
   bool staticAhead(const geometry::Pose2& pose, double now_s, double range) const;
+  /// The free width (m) beside whoever the head-on track follows, across the robot's heading,
+  /// on the side with more: from where their body can be (the tracking sonar's arc at its
+  /// range, less where other cones saw farther) out to the map's walls; 0 when the cones
+  /// disagree.
+  double roomBeside(const geometry::Pose2& pose) const;
   Job makeJob(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s,
               bool detour);
 
@@ -235,10 +240,13 @@ class AvoidanceStep {
     std::size_t n = 0;
     double stamp_s = -1.0;
     bool closing = false;
+    double range_m = 0.0;       // the sonar's last reading, whatever it saw
+    double prev_range_m = 0.0;  // the one before
   };
   std::array<SonarTrack, robot::kNumFrontSonars> tracks_{};
   double approach_lateral_ = 0.0;  // m, robot frame: where the one closing in was last seen
   double approach_range_ = 0.0;    // m: the sonar's range to them then
+  int approach_sonar_ = 0;         // the front sonar that saw them
   double last_closing_s_ = -1.0;
   double driven_ = 0.0;
   double next_early_detour_ = -1.0;
