@@ -97,9 +97,11 @@ inline int bothSidesLet(const std::uint8_t* p, const std::uint8_t* least,
 // distance of at least least[k], the columns beyond the row counting as 0. The columns in
 // [K, w - K) need no bounds: there the compiler vectorizes the loop with all K offsets in one
 // pass over the row.
+// (Kept out of line: inlined into its caller, GCC 12 vectorizes it with a third more
+// instructions.)
 template <int K>
-void freeSpan(const std::uint8_t* __restrict dy, std::uint8_t* __restrict out, int w,
-              const std::uint8_t* least_in) {
+[[gnu::noinline]] void freeSpan(const std::uint8_t* __restrict dy, std::uint8_t* __restrict out,
+                                int w, const std::uint8_t* least_in) {
   std::uint8_t least[K + 1];
   std::copy(least_in, least_in + K + 1, least);
   auto at = [&](int x) { return x >= 0 && x < w ? dy[x] : std::uint8_t{0}; };
@@ -309,10 +311,17 @@ bool ConfigSpace::segmentFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b
   const Eigen::Vector2d d = grid_.worldToGrid(b) - ua;
   const int w = grid_.width();
   const int h = grid_.height();
+  // Both ends a pixel or more inside the map: every sample is inside (its rounding is far below
+  // a pixel), no bounds to check.
+  const Eigen::Vector2d ub = ua + d;
+  const bool inner = std::min(ua.x(), ub.x()) >= 1.0 && std::min(ua.y(), ub.y()) >= 1.0 &&
+                     std::max(ua.x(), ub.x()) <= w - 1.0 && std::max(ua.y(), ub.y()) <= h - 1.0;
   auto freeSample = [&](int i) {
     const Eigen::Vector2d uv = ua + d * (static_cast<double>(i) / n);
-    if (!(uv.x() >= 0.0 && uv.y() >= 0.0 && uv.x() < w && uv.y() < h)) return false;
-    return free_[static_cast<std::size_t>(uv.y()) * w + static_cast<std::size_t>(uv.x())] != 0;
+    if (!inner && !(uv.x() >= 0.0 && uv.y() >= 0.0 && uv.x() < w && uv.y() < h)) return false;
+    // Through int: non-negative and in the map, the same truncation, cheaper than to size_t.
+    return free_[static_cast<std::size_t>(static_cast<int>(uv.y())) * w +
+                 static_cast<std::size_t>(static_cast<int>(uv.x()))] != 0;
   };
   constexpr int kStride = 8;
   for (int i = 0; i <= n; i += kStride) {
