@@ -32,6 +32,11 @@ sonar:
 
 localization:
   mode: mcl
+  mcl:
+    # The readings of the last 8 m against the map: a robot carried or lost is found again
+    # while it drives; what the map cannot explain is left out (docs/localization.md, "Path check").
+    path_check: true
+    path_unmapped: true
 
 sim:
   realtime: true

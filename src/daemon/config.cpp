@@ -295,6 +295,7 @@ void readMcl(Section s, localization::McLParams& m) {
   s.integer("sweep_modes", m.sweep_modes, 1, 100);
   s.number("sweep_min_weight", m.sweep_min_weight, 1e-12, 1.0);
   s.flag("path_check", m.path_check);
+  s.flag("path_unmapped", m.path_unmapped);
   s.number("path_window", m.path_window, 0.5, 50.0);
   s.number("path_min_window", m.path_min_window, 0.0, 50.0);
   s.number("path_check_every", m.path_check_every, 0.05, 100.0);

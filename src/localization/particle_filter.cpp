@@ -216,6 +216,12 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
   sweep_.reserve(kSweepCapacity);
   path_.reserve(kPathCapacity);
+  if (params_.path_check) {
+    path_mapped_.reserve(kPathCapacity);
+    path_p_.reserve(kPathCapacity);
+    path_ok_.reserve(kPathCapacity);
+    path_through_.reserve(kPathCapacity);
+  }
   path_scores_.reserve(static_cast<std::size_t>(params_.path_drop_checks));
   path_poses_.reserve(static_cast<std::size_t>(std::ceil(params_.path_window)) + 4);
   last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
@@ -467,7 +473,8 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
 
 std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
                                               const std::vector<RayPoint>& points, double* out_p,
-                                              std::uint8_t* explained) const {
+                                              std::uint8_t* explained,
+                                              std::uint8_t* went_through) const {
   // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
   // transform per particle, one record per end point.
   double sin_theta = 0.0, cos_theta = 1.0;
@@ -551,6 +558,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
     out_p[n_beams] = p + p_rand;
     // An unknown reflector scores unknown_weight at best: the threshold scales with it.
     explained[n_beams] = !through_wall && best >= explained_min;
+    if (went_through != nullptr) went_through[n_beams] = through_wall ? 1 : 0;
     ++n_beams;
   }
   return n_beams;

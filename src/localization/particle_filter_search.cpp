@@ -317,15 +317,38 @@ void ParticleFilter::keepPathReadings(const int* sonars, int n, const SonarArray
   }
 }
 
+void ParticleFilter::mappedWindow(const Pose2& belief) {
+  path_mapped_.assign(path_.begin() + static_cast<std::ptrdiff_t>(path_begin_), path_.end());
+  if (!params_.path_unmapped || path_mapped_.empty()) return;
+  // Every reading of the window at the belief (the full model), then those it cannot explain
+  // that do not go through a wall there left out, in place. Within the reserved capacity: no
+  // allocation.
+  readingPoints(path_mapped_, 0, path_mapped_.size(), true, sweep_points_);
+  const std::size_t n = path_mapped_.size();
+  path_p_.resize(n);
+  path_ok_.resize(n);
+  path_through_.resize(n);
+  beamProbabilities(belief, sweep_points_, path_p_.data(), path_ok_.data(), path_through_.data());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (path_ok_[i] != 0 || path_through_[i] != 0) path_mapped_[kept++] = path_mapped_[i];
+  }
+  health_.path_unmapped = static_cast<double>(n - kept) / static_cast<double>(n);
+  path_mapped_.resize(kept);
+}
+
 void ParticleFilter::checkPath() {
   last_check_travel_ = travel_;
-  const std::size_t readings = path_.size() - path_begin_;
-  if (readings < 30 || free_cells_.empty()) return;
+  if (path_.size() - path_begin_ < 30 || free_cells_.empty()) return;
+  const Pose2 belief = estimate_at_update_;
+  // What the check scores: the window's readings but those an unmapped obstacle would give at
+  // the belief (McLParams::path_unmapped).
+  mappedWindow(belief);
+  if (path_mapped_.size() < 30) return;
   ++health_.path_checks;
   const auto keep = static_cast<std::size_t>(params_.path_readings);
   // The belief on the window (the full model: cone, specular, through-wall), refined.
-  readingPoints(path_, path_begin_, keep, true, sweep_points_);
-  const Pose2 belief = estimate_at_update_;
+  readingPoints(path_mapped_, 0, keep, true, sweep_points_);
   Candidate refined{0.0, belief};
   refined.score = refine(refined.pose, sweep_points_);
   const double belief_score = refined.score;
@@ -361,7 +384,7 @@ void ParticleFilter::checkPath() {
     }
     // The coarse search on half the readings (axis end points), at twice the sweep's spacing
     // (the past poses leave few headings per place; the readings of the window are many).
-    readingPoints(path_, path_begin_, keep / 2, false, path_axis_);
+    readingPoints(path_mapped_, 0, keep / 2, false, path_axis_);
     found = coarseSearch(path_axis_, estimate_at_update_, params_.path_radius,
                          2.0 * params_.sweep_step, 0.5 * params_.sweep_heading_step, past);
   }

@@ -121,6 +121,11 @@ TEST(Config, OverridesApplyBeforeValidation) {
   EXPECT_EQ(h.localization.mcl.global_particles, 1500);
   EXPECT_DOUBLE_EQ(h.localization.mcl.confidence.lost_ratio, 0.2);
   EXPECT_EQ(h.localization.mcl.path_confirm, 3);
+  // The path check is on by default, and leaves out what an unmapped obstacle gives.
+  EXPECT_TRUE(parse("").localization.mcl.path_check);
+  EXPECT_TRUE(parse("").localization.mcl.path_unmapped);
+  EXPECT_FALSE(parse("localization: {mcl: {path_check: false, path_unmapped: off}}\n")
+                   .localization.mcl.path_unmapped);
   EXPECT_DOUBLE_EQ(h.sim.params.kidnap.at_s, 30.0);
   EXPECT_DOUBLE_EQ(h.sim.params.kidnap.to.theta, 0.5);
   EXPECT_LT(parse("").sim.params.kidnap.at_s, 0.0);  // no kidnapping by default
@@ -193,6 +198,8 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
        "localization.mcl.recovery_alpha_fast: 2 is out of range [0, 1]"},
       {"localization: {mcl: {path_confirm: 0}}\n",
        "localization.mcl.path_confirm: 0 is out of range [1, 100]"},
+      {"localization: {mcl: {path_unmapped: sometimes}}\n",
+       "localization.mcl.path_unmapped: 'sometimes' is not a boolean"},
       {"localization: {mcl: {lost_ratio: 0.9}}\n",
        "localization.mcl.lost_ratio: 0.9 is out of range"},
       {"localization: {lost_speed_scale: 0.9}\n",

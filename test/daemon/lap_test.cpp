@@ -163,6 +163,11 @@ TEST(Lap, AClosedNorthCorridorIsReplannedRoundAndThePlanPublished) {
   EXPECT_GE(s.replans, 1u) << toHuman(s);
   EXPECT_GT(s.wait_s, 5.0) << toHuman(s);
   EXPECT_GT(s.distance_m, 120.0) << "the way round is longer than the lap";
+  // The path check (on by default) weighed the window at the box and kept the belief: the box's
+  // readings are left out (localization.mcl.path_unmapped; ClosedNorthCorridor below).
+  EXPECT_GT(s.path_checks, 20u) << toHuman(s);
+  EXPECT_EQ(s.path_relocalizations, 0u) << toHuman(s);
+  EXPECT_LT(s.estimate_max_m, 0.5) << toHuman(s);
   const auto plans = publisher.decoded<p3dx::plan_t>(telemetry::kPlanChannel);
   ASSERT_EQ(plans.size(), 1u + s.replans + s.detours);
   // The new plan starts where the robot was held, east of the box, and never passes it: nothing
@@ -202,6 +207,17 @@ TEST(Lap, AClosedNorthCorridorIsReplannedRoundAndThePlanPublished) {
   EXPECT_GT(held_s, 5.0);
   EXPECT_EQ(avoid.back().replans, static_cast<std::int32_t>(s.replans));
   EXPECT_NEAR(avoid.back().wait_s, s.wait_s, 0.5);
+}
+
+// Why the path check leaves out the readings an unmapped obstacle gives: with them, the box
+// closing the north corridor, seen while the robot is held and turns for the way round, fits
+// another place of the map better than the true one (the corridor's end there), twice in a
+// row, and the check throws a good belief away (docs/localization.md, "Path check").
+TEST(Lap, AClosedNorthCorridorRelocalizesTheRobotWronglyWhenTheBoxCounts) {
+  const RunSummary s = runLab({"sim.obstacles=[{at: [20, 19.5], length: 0.4, width: 1.9, yaw: 0}]",
+                               "localization.mcl.path_unmapped=false"});
+  EXPECT_GE(s.path_relocalizations, 1u) << toHuman(s);
+  EXPECT_GT(s.estimate_max_m, 2.0) << toHuman(s);
 }
 
 // The suite's bench (config/scenarios/bench.yaml): 0.9 m of the 1.8 m north corridor, its

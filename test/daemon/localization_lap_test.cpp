@@ -66,6 +66,9 @@ TEST(LocalizationLap, FieldOdometryTwentySeedsMclSucceedsDeadReckoningFails) {
     EXPECT_GT(odo[i].odometry_drift_m, 0.5) << "seed " << i + 1 << ": the field profile drifts";
     EXPECT_LT(mcl[i].estimate_rms_m, 0.10) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     EXPECT_LT(mcl[i].estimate_max_m, 0.30) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
+    // The path check (on by default) weighs every 2 m and never throws the belief away here.
+    EXPECT_GT(mcl[i].path_checks, 20u) << "seed " << i + 1;
+    EXPECT_EQ(mcl[i].path_relocalizations, 0u) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     if (!inTheLab(mcl[i])) ADD_FAILURE() << "mcl seed " << i + 1 << "\n" << toHuman(mcl[i]);
   }
   std::printf("field lap, %d seeds: mcl %d in the lab, odometry %d\n", kSeeds, mcl_ok, odo_ok);
@@ -176,8 +179,7 @@ TEST(LocalizationLap, AKidnappedRobotIsFoundAgainAndCompletesTheLap) {
 #endif
   for (int seed = 1; seed <= kKidnapSeeds; ++seed) {
     std::vector<std::string> o = kidnapped;
-    o.insert(o.end(), {"localization.mcl.path_check=true", "sim.seed=" + std::to_string(seed),
-                       "telemetry.queue_size=100000"});
+    o.insert(o.end(), {"sim.seed=" + std::to_string(seed), "telemetry.queue_size=100000"});
     telemetry::MemoryPublisher publisher;
     RunOptions options;
     options.fast = true;

@@ -57,6 +57,9 @@ struct Health {
   /// Tempered log-likelihood by which the best alternative beat the belief at the last path
   /// check (negative: the belief explained the window best).
   double path_margin = 0.0;
+  /// Share of the window's readings the last path check left out as an unmapped obstacle's
+  /// (McLParams::path_unmapped).
+  double path_unmapped = 0.0;
 };
 
 /// Where the confidence levels start.

@@ -160,9 +160,9 @@ struct McLParams {
   // explains them path_margin (tempered log-likelihood) better than the belief, the belief is
   // re-initialised on the hypotheses the search found, as after a sweep. The belief is scored at
   // every check, the search runs only when it fits the window worse than it did (path_drop) or
-  // every path_search_every. Off by default: on, unmapped obstacles closing a corridor
-  // relocalize the robot wrongly (docs/localization.md, "Path check").
-  bool path_check = false;
+  // every path_search_every. Readings an unmapped obstacle would give are left out
+  // (path_unmapped).
+  bool path_check = true;
   double path_window = 8.0;       ///< m of odometry travel whose readings are kept
   double path_min_window = 4.0;   ///< m: no check before the window holds this much travel
   double path_check_every = 2.0;  ///< m of odometry travel between checks
@@ -188,6 +188,14 @@ struct McLParams {
   /// m: the robot's centre at the path's past poses must be at least this far from a reflector
   /// for a candidate pose to be scored (loose: the odometry drifts over the window).
   double path_clearance = 0.1;
+  /// Leave out of the path check the window's readings that end in free space, away from every
+  /// reflector, at the belief (no cone ray within beam_skip_distance of one, none through a
+  /// wall): what an unmapped obstacle (a box, a bench, a person) gives, an echo short of the
+  /// map (the beam model's "unexpected object" term, Thrun, Burgard, Fox, Probabilistic
+  /// Robotics, 6.3). Such an echo cannot lengthen a reading: readings through a wall at the
+  /// belief stay, and they are a wrong belief's evidence. Without this a box closing a corridor
+  /// fits a corridor's end elsewhere better than the true place (docs/localization.md).
+  bool path_unmapped = true;
 
   // KLD-sampling (Fox 2003) of the particle count at each resampling (AMCL pf_err, pf_z).
   bool kld = false;
@@ -271,10 +279,12 @@ class ParticleFilter final : public Localizer {
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
   // Per beam of `points` (cone_rays consecutive points each), the mixture probability
-  // z_hit * hit + z_rand / max_range into `p`, and whether the particle explains it into
-  // `explained`. Returns the number of beams.
+  // z_hit * hit + z_rand / max_range into `p`, whether the particle explains it into
+  // `explained` and, when `went_through` is not null, whether it went through a wall there
+  // into `went_through`. Returns the number of beams.
   std::size_t beamProbabilities(const geometry::Pose2& pose, const std::vector<RayPoint>& points,
-                                double* p, std::uint8_t* explained) const;
+                                double* p, std::uint8_t* explained,
+                                std::uint8_t* went_through = nullptr) const;
   // Log-likelihood of a pose from its beam probabilities, skipping the beams `skip` marks.
   double combine(const geometry::Pose2& pose, const double* p, std::size_t n_beams,
                  const std::uint8_t* skip) const;
@@ -303,6 +313,9 @@ class ParticleFilter final : public Localizer {
   // The path check (McLParams::path_check).
   void keepPathReadings(const int* sonars, int n, const SonarArray& sonar);
   void checkPath();
+  // The window's readings into path_mapped_, without those that end in free space away from
+  // every reflector at `belief` (McLParams::path_unmapped).
+  void mappedWindow(const geometry::Pose2& belief);
   // The robot's centre may stand at `pose`: free, path_clearance from a reflector.
   bool standable(const geometry::Pose2& pose) const;
   // Readings [begin, end) of `from` as ray points in the current robot frame (at most `keep`,
@@ -406,6 +419,9 @@ class ParticleFilter final : public Localizer {
   static constexpr std::size_t kPathCapacity = 2048;
   std::vector<KeptReading> path_;
   std::size_t path_begin_ = 0;
+  std::vector<KeptReading> path_mapped_;  // scratch of checkPath(): the readings it scores
+  std::vector<double> path_p_;            // scratch of mappedWindow()
+  std::vector<std::uint8_t> path_ok_, path_through_;
   std::vector<std::pair<geometry::Pose2, double>> path_poses_;  // (odometry pose, travel)
   double travel_ = 0.0;  // m of odometry translation since the start
   // The alternative that won the last check(s), as a world <- odometry transform (the odometry
