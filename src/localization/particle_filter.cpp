@@ -1,5 +1,9 @@
 #include "p3dx/localization/particle_filter.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -214,6 +218,8 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   beam_p_.reserve(capacity * robot::kNumFrontSonars);
   beam_ok_.reserve(capacity * robot::kNumFrontSonars);
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
+  ray_x_.reserve(ray_points_.capacity());
+  ray_y_.reserve(ray_points_.capacity());
   sweep_.reserve(kSweepCapacity);
   path_.reserve(kPathCapacity);
   if (params_.path_check) {
@@ -471,8 +477,56 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
   }
 }
 
+void ParticleFilter::endPointColumns(const std::vector<RayPoint>& points, double* xs, double* ys) {
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    xs[k] = points[k].x;
+    ys[k] = points[k].y;
+  }
+}
+
+void ParticleFilter::endPointCells(const LikelihoodField::GridPose& g, const double* xs,
+                                   const double* ys, std::size_t n, double* eus, double* evs,
+                                   int* idxs) const {
+  const double width = field_.width();
+  const double height = field_.height();
+  std::size_t k = 0;
+#if defined(__SSE2__)
+  const __m128d u0 = _mm_set1_pd(g.u0), v0 = _mm_set1_pd(g.v0);
+  const __m128d uu_x = _mm_set1_pd(g.uu_x), uu_y = _mm_set1_pd(g.uu_y);
+  const __m128d vv_x = _mm_set1_pd(g.vv_x), vv_y = _mm_set1_pd(g.vv_y);
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d w = _mm_set1_pd(width), h = _mm_set1_pd(height);
+  const __m128d w_last = _mm_set1_pd(width - 1.0), h_last = _mm_set1_pd(height - 1.0);
+  const __m128i all = _mm_set1_epi32(-1);
+  for (; k + 2 <= n; k += 2) {
+    const __m128d x = _mm_loadu_pd(xs + k), y = _mm_loadu_pd(ys + k);
+    // (u0 + uu_x x) + uu_y y, as indexAt's callers evaluate it: the same bits.
+    const __m128d u = _mm_add_pd(_mm_add_pd(u0, _mm_mul_pd(uu_x, x)), _mm_mul_pd(uu_y, y));
+    const __m128d v = _mm_add_pd(_mm_add_pd(v0, _mm_mul_pd(vv_x, x)), _mm_mul_pd(vv_y, y));
+    _mm_storeu_pd(eus + k, u);
+    _mm_storeu_pd(evs + k, v);
+    const __m128d inside = _mm_and_pd(_mm_and_pd(_mm_cmpge_pd(u, zero), _mm_cmpge_pd(v, zero)),
+                                      _mm_and_pd(_mm_cmplt_pd(u, w), _mm_cmplt_pd(v, h)));
+    // Truncated (clamped into the map first: NaN and far points convert to something), then
+    // row * width + column in doubles (exact below 2^53) and back to ints.
+    const __m128d col = _mm_cvtepi32_pd(_mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(u, zero), w_last)));
+    const __m128d row = _mm_cvtepi32_pd(_mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(v, zero), h_last)));
+    const __m128i idx = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(row, w), col));
+    const __m128i in32 = _mm_shuffle_epi32(_mm_castpd_si128(inside), _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128i out = _mm_or_si128(_mm_and_si128(in32, idx), _mm_andnot_si128(in32, all));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(idxs + k), out);
+  }
+#endif
+  for (; k < n; ++k) {
+    eus[k] = g.u0 + g.uu_x * xs[k] + g.uu_y * ys[k];
+    evs[k] = g.v0 + g.vv_x * xs[k] + g.vv_y * ys[k];
+    idxs[k] = field_.indexAt(eus[k], evs[k]);
+  }
+}
+
 std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
-                                              const std::vector<RayPoint>& points, double* out_p,
+                                              const std::vector<RayPoint>& points, const double* xs,
+                                              const double* ys, double* out_p,
                                               std::uint8_t* explained,
                                               std::uint8_t* went_through) const {
   // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
@@ -493,21 +547,36 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
   const double min_cos = cos_max_incidence_ * inv_res;
   const double explained_min = explained_hit_ * params_.field.unknown_weight;
   std::size_t n_beams = 0;
+  // The end points' grid positions and cells for a chunk of whole beams at a time, two a vector
+  // (SSE2, the same arithmetic as LikelihoodField::indexAt, so the same cells), without
+  // branches; the look-ups below then overlap. Outside the map: -1.
+  constexpr std::size_t kChunk = robot::kNumFrontSonars * kMaxConeRays;
+  std::array<double, kChunk> eus, evs;  // written for k < chunk before being read
+  std::array<int, kChunk> idxs;
+  std::size_t chunk = 0;
+  std::size_t chunk_start = 0;
   for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
+    if (b >= chunk_start + chunk) {
+      chunk_start = b;
+      chunk = std::min((points.size() - b) / rays, kChunk / rays) * rays;
+      const double* cx = xs != nullptr ? xs + b : nullptr;
+      const double* cy = ys != nullptr ? ys + b : nullptr;
+      std::array<double, kChunk> x_here, y_here;  // without columns: this chunk's, written first
+      if (cx == nullptr || cy == nullptr) {
+        for (std::size_t k = 0; k < chunk; ++k) {
+          x_here[k] = points[b + k].x;
+          y_here[k] = points[b + k].y;
+        }
+        cx = x_here.data();
+        cy = y_here.data();
+      }
+      endPointCells(g, cx, cy, chunk, eus.data(), evs.data(), idxs.data());
+    }
+    const std::size_t at = b - chunk_start;
     double best = 0.0;
     bool through_wall = false;
-    // The end points' cells first (no branch; the look-ups below then overlap). Written for
-    // j < rays before being read.
-    std::array<double, kMaxConeRays> eus, evs;
-    std::array<int, kMaxConeRays> idxs;
     for (std::size_t j = 0; j < rays; ++j) {
-      const RayPoint& q = points[b + j];
-      eus[j] = g.u0 + g.uu_x * q.x + g.uu_y * q.y;
-      evs[j] = g.v0 + g.vv_x * q.x + g.vv_y * q.y;
-      idxs[j] = field_.indexAt(eus[j], evs[j]);
-    }
-    for (std::size_t j = 0; j < rays; ++j) {
-      const int idx = idxs[j];
+      const int idx = idxs[at + j];
       if (idx < 0) continue;
       const FieldCell& cell = field_.cell(idx);
       double h = cell.hit;
@@ -533,7 +602,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
           // Behind it as seen from the sensor: the ray went past (through) it.
           const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
           const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
-          const double eu_w = eus[j] - cell.wall_u, ev_w = evs[j] - cell.wall_v;
+          const double eu_w = eus[at + j] - cell.wall_u, ev_w = evs[at + j] - cell.wall_v;
           const double su_w = eu_w - du * q.range, sv_w = ev_w - dv * q.range;
           through_wall = eu_w * su_w + ev_w * sv_w < 0.0 && eu_w * eu_w + ev_w * ev_w > margin2;
         }
@@ -548,7 +617,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
       best = std::max(best, h);
       if (side_test && echoes) {
         // The sensor and the end point on opposite sides of an echoing wall.
-        const double side_end = nu * (eus[j] - cell.wall_u) + nv * (evs[j] - cell.wall_v);
+        const double side_end = nu * (eus[at + j] - cell.wall_u) + nv * (evs[at + j] - cell.wall_v);
         const double side_sensor = side_end - q.range * incidence;
         through_wall = side_end * side_sensor < 0.0 && std::abs(side_end) > margin_cells;
       }
@@ -601,7 +670,7 @@ double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
     pp = pv.data();
     po = okv.data();
   }
-  const std::size_t n = beamProbabilities(pose, points, pp, po);
+  const std::size_t n = beamProbabilities(pose, points, nullptr, nullptr, pp, po);
   return combine(pose, pp, n, nullptr);
 }
 
@@ -627,8 +696,12 @@ void ParticleFilter::weigh() {
   log_w_.resize(n);
   beam_p_.resize(n * beams);
   beam_ok_.resize(n * beams);
+  ray_x_.resize(ray_points_.size());
+  ray_y_.resize(ray_points_.size());
+  endPointColumns(ray_points_, ray_x_.data(), ray_y_.data());
   for (std::size_t i = 0; i < n; ++i) {
-    beamProbabilities(particles_[i].pose, ray_points_, &beam_p_[i * beams], &beam_ok_[i * beams]);
+    beamProbabilities(particles_[i].pose, ray_points_, ray_x_.data(), ray_y_.data(),
+                      &beam_p_[i * beams], &beam_ok_[i * beams]);
   }
   // Health: the prior-weighted mean beam likelihood, every beam.
   {

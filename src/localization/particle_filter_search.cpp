@@ -328,7 +328,8 @@ void ParticleFilter::mappedWindow(const Pose2& belief) {
   path_p_.resize(n);
   path_ok_.resize(n);
   path_through_.resize(n);
-  beamProbabilities(belief, sweep_points_, path_p_.data(), path_ok_.data(), path_through_.data());
+  beamProbabilities(belief, sweep_points_, nullptr, nullptr, path_p_.data(), path_ok_.data(),
+                    path_through_.data());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (path_ok_[i] != 0 || path_through_[i] != 0) path_mapped_[kept++] = path_mapped_[i];

@@ -278,12 +278,21 @@ class ParticleFilter final : public Localizer {
   };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
-  // Per beam of `points` (cone_rays consecutive points each), the mixture probability
-  // z_hit * hit + z_rand / max_range into `p`, whether the particle explains it into
-  // `explained` and, when `went_through` is not null, whether it went through a wall there
-  // into `went_through`. Returns the number of beams.
+  // The end points' x and y (robot frame, m), points.size() of each: the columns
+  // beamProbabilities transforms, two a vector.
+  static void endPointColumns(const std::vector<RayPoint>& points, double* xs, double* ys);
+  // The grid positions (eus, evs) and cell indices (LikelihoodField::indexAt, -1 outside) of n
+  // end points xs, ys at grid pose g.
+  void endPointCells(const LikelihoodField::GridPose& g, const double* xs, const double* ys,
+                     std::size_t n, double* eus, double* evs, int* idxs) const;
+  // Per beam of `points` (cone_rays consecutive points each; xs, ys their endPointColumns, or
+  // null to take them from the points), the mixture probability z_hit * hit + z_rand /
+  // max_range into `p`, whether the particle explains it into `explained` and, when
+  // `went_through` is not null, whether it went through a wall there into `went_through`.
+  // Returns the number of beams.
   std::size_t beamProbabilities(const geometry::Pose2& pose, const std::vector<RayPoint>& points,
-                                double* p, std::uint8_t* explained,
+                                const double* xs, const double* ys, double* p,
+                                std::uint8_t* explained,
                                 std::uint8_t* went_through = nullptr) const;
   // Log-likelihood of a pose from its beam probabilities, skipping the beams `skip` marks.
   double combine(const geometry::Pose2& pose, const double* p, std::size_t n_beams,
@@ -356,7 +365,8 @@ class ParticleFilter final : public Localizer {
   std::vector<double> weights_scratch_;
   std::vector<double> log_w_;
   std::vector<std::size_t> indices_;
-  std::vector<RayPoint> ray_points_;  // cone_rays consecutive points per beam
+  std::vector<RayPoint> ray_points_;   // cone_rays consecutive points per beam
+  std::vector<double> ray_x_, ray_y_;  // their endPointColumns, for weigh()
   std::vector<std::uint64_t> kld_bins_;
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;
