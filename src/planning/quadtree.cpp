@@ -52,25 +52,34 @@ Quadtree::Quadtree(const std::vector<std::uint8_t>& mask, int width, int height,
   pyramid[0].assign(static_cast<std::size_t>(nb) * nb, kBlocked);
   {
     // Per row of minimum cells: free pixels per column summed over its rows (whole rows, which
-    // the compiler vectorizes), then per cell over its columns.
+    // the compiler vectorizes), then per cell over its columns. Counts in 16 bits (eight a
+    // vector rather than four) unless a cell's column can hold more pixels.
     const long long full = static_cast<long long>(m) * m;
-    std::vector<std::uint32_t> column(static_cast<std::size_t>(width));
-    for (int br = 0; br < blocks_h_; ++br) {
-      std::fill(column.begin(), column.end(), 0u);
-      const int r1 = std::min(height, (br + 1) * m);
-      for (int r = br * m; r < r1; ++r) {
-        const std::uint8_t* p = mask.data() + static_cast<std::size_t>(r) * width;
-        std::uint32_t* col = column.data();
-        for (int x = 0; x < width; ++x) col[x] += p[x] != 0 ? 1u : 0u;
+    auto states = [&](auto zero) {
+      using Count = decltype(zero);
+      std::vector<Count> column(static_cast<std::size_t>(width));
+      for (int br = 0; br < blocks_h_; ++br) {
+        std::fill(column.begin(), column.end(), zero);
+        const int r1 = std::min(height, (br + 1) * m);
+        for (int r = br * m; r < r1; ++r) {
+          const std::uint8_t* p = mask.data() + static_cast<std::size_t>(r) * width;
+          Count* col = column.data();
+          for (int x = 0; x < width; ++x) col[x] = static_cast<Count>(col[x] + (p[x] != 0));
+        }
+        std::uint8_t* out = pyramid[0].data() + static_cast<std::size_t>(br) * nb;
+        for (int bc = 0; bc < blocks_w_; ++bc) {
+          const int x0 = bc * m;
+          const int x1 = std::min(width, x0 + m);
+          long long c = 0;
+          for (int x = x0; x < x1; ++x) c += column[static_cast<std::size_t>(x)];
+          out[bc] = c == full ? kFree : (c == 0 ? kBlocked : kMixed);
+        }
       }
-      std::uint8_t* out = pyramid[0].data() + static_cast<std::size_t>(br) * nb;
-      for (int bc = 0; bc < blocks_w_; ++bc) {
-        const int x0 = bc * m;
-        const int x1 = std::min(width, x0 + m);
-        long long c = 0;
-        for (int x = x0; x < x1; ++x) c += column[static_cast<std::size_t>(x)];
-        out[bc] = c == full ? kFree : (c == 0 ? kBlocked : kMixed);
-      }
+    };
+    if (m <= 65535) {
+      states(std::uint16_t{0});
+    } else {
+      states(std::uint32_t{0});
     }
   }
   // Upper levels: a parent is uniform when its four children are uniform and equal.
