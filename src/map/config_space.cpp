@@ -8,6 +8,10 @@
 
 #include "p3dx/io/memory.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace p3dx::map {
 namespace {
 
@@ -328,6 +332,37 @@ bool ConfigSpace::segmentFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b
     if (!freeSample(i)) return false;
   }
   if (!freeSample(n)) return false;
+#if defined(__SSE2__)
+  if (inner && static_cast<long long>(w) * h < (1LL << 31)) {
+    // The rest two samples at a time, with freeSample's arithmetic (the same cells; the 8th
+    // samples again, which changes nothing).
+    const __m128d ax = _mm_set1_pd(ua.x()), ay = _mm_set1_pd(ua.y());
+    const __m128d dx = _mm_set1_pd(d.x()), dy = _mm_set1_pd(d.y());
+    const __m128d count = _mm_set1_pd(static_cast<double>(n));
+    const __m128d width = _mm_set1_pd(static_cast<double>(w));
+    const __m128d two = _mm_set1_pd(2.0);
+    __m128d ii = _mm_set_pd(2.0, 1.0);
+    const std::uint8_t* mask = free_.data();
+    int i = 1;
+    for (; i + 1 < n; i += 2) {
+      const __m128d t = _mm_div_pd(ii, count);
+      const __m128d x = _mm_add_pd(ax, _mm_mul_pd(dx, t));
+      const __m128d y = _mm_add_pd(ay, _mm_mul_pd(dy, t));
+      // row * w + column, exact in doubles, then ints (below 2^31).
+      const __m128d col = _mm_cvtepi32_pd(_mm_cvttpd_epi32(x));
+      const __m128d row = _mm_cvtepi32_pd(_mm_cvttpd_epi32(y));
+      const __m128i idx = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(row, width), col));
+      const int i0 = _mm_cvtsi128_si32(idx);
+      const int i1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 1));
+      if (mask[i0] == 0 || mask[i1] == 0) return false;
+      ii = _mm_add_pd(ii, two);
+    }
+    for (; i < n; ++i) {
+      if (!freeSample(i)) return false;
+    }
+    return true;
+  }
+#endif
   for (int i = 1; i < n; ++i) {
     if (i % kStride != 0 && !freeSample(i)) return false;
   }
