@@ -398,24 +398,43 @@ void ParticleFilter::checkPath() {
   // A pose where the robot cannot stand (refined into a wall) is no hypothesis: a replan from
   // it has no start. The belief stays in, whatever it is.
   const std::vector<Candidate> self{{belief_score, belief}};
-  ranked.erase(std::remove_if(ranked.begin(), ranked.end(),
+  const auto drop_unstandable = [&](std::vector<Candidate>& list) {
+    list.erase(std::remove_if(list.begin(), list.end(),
                               [&](const Candidate& c) {
                                 return distinct(c.pose, self) && !standable(c.pose);
                               }),
-               ranked.end());
+               list.end());
+  };
   // The best alternative: distinct from the belief.
-  const Candidate* alternative = nullptr;
-  for (const Candidate& cand : ranked) {
-    if (distinct(cand.pose, self)) {
-      alternative = &cand;
-      break;
+  const auto best_alternative = [&](const std::vector<Candidate>& list) -> const Candidate* {
+    for (const Candidate& cand : list) {
+      if (distinct(cand.pose, self)) return &cand;
     }
-  }
+    return nullptr;
+  };
+  drop_unstandable(ranked);
+  const Candidate* alternative = best_alternative(ranked);
   const double margin = alternative != nullptr ? alternative->score - belief_score : -1e300;
   health_.path_margin = margin;
   if (margin < params_.path_margin) {
     path_wins_ = 0;
     return;
+  }
+  if (path_mapped_.size() < path_.size() - path_begin_) {
+    // The belief is clearly worse on the readings an unmapped obstacle cannot have given: it is
+    // in question. Which place it is instead is asked of everything heard: the short readings
+    // were left out for the belief's sake (something unmapped may stand there), and between the
+    // other places they are evidence like any other (a wall where the belief has a door).
+    readingPoints(path_, path_begin_, keep, true, sweep_points_);
+    for (Candidate& cand : ranked) cand.score = refine(cand.pose, sweep_points_);
+    std::sort(ranked.begin(), ranked.end(),
+              [](const Candidate& a, const Candidate& c) { return a.score > c.score; });
+    drop_unstandable(ranked);
+    alternative = best_alternative(ranked);
+    if (alternative == nullptr || alternative != &ranked.front()) {
+      path_wins_ = 0;  // on everything heard, the belief is still the best place
+      return;
+    }
   }
   // Confirmed when the same alternative (within 0.5 m and 20 deg of where the odometry carried
   // the last one) wins path_confirm checks in a row.
