@@ -306,6 +306,7 @@ class LoopRun {
       s.bumps = w_.avoidance->bumps();
       s.replans = w_.avoidance->replans();
       s.detours = w_.avoidance->detours();
+      s.give_ways = w_.avoidance->giveWays();
     }
     s.loop = stats_.figures();
     if (w_.telemetry != nullptr) {

@@ -145,8 +145,8 @@ std::int8_t avoidanceMode(const AvoidanceOutput& out) {
       return p3dx::avoidance_t::MODE_BLOCKED;
     case AvoidanceMode::kBumpFault:
       return p3dx::avoidance_t::MODE_BUMP_FAULT;
-    case AvoidanceMode::kGivingWay:  // held in a pocket: waiting, where p3report draws it
-      return p3dx::avoidance_t::MODE_WAITING;
+    case AvoidanceMode::kGivingWay:
+      return p3dx::avoidance_t::MODE_GIVING_WAY;
     case AvoidanceMode::kGuard:
     case AvoidanceMode::kNewPlan:
       break;
@@ -181,6 +181,7 @@ std::int8_t zoneOf(control::MonitorState state) {
 std::int8_t detourKind(const AvoidanceStep& step) {
   const AvoidancePlan* d = step.activeDetour();
   if (d == nullptr) return p3dx::avoidance_t::DETOUR_NONE;
+  if (d->give_way) return p3dx::avoidance_t::DETOUR_GIVE_WAY;
   return d->aside ? p3dx::avoidance_t::DETOUR_ASIDE : p3dx::avoidance_t::DETOUR_ROUND;
 }
 

@@ -71,6 +71,7 @@ std::string toJson(const RunSummary& s) {
     << "  \"collisions_moving\": " << s.collisions_moving << ",\n"
     << "  \"replans\": " << s.replans << ",\n"
     << "  \"detours\": " << s.detours << ",\n"
+    << "  \"give_ways\": " << s.give_ways << ",\n"
     << "  \"wait_s\": " << num(s.wait_s) << ",\n"
     << "  \"bumps\": " << s.bumps << ",\n"
     << "  \"min_clearance_m\": " << num(s.min_clearance_m) << ",\n"

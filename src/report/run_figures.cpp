@@ -71,7 +71,9 @@ void drawAvoidance(const RunRecord& run, Panel& p) {
       cx.push_back(a.cell_x[i]);
       cy.push_back(a.cell_y[i]);
     }
-    if (a.mode == p3dx::avoidance_t::MODE_WAITING && !near(wx, wy, a.pose_x, a.pose_y, 0.3)) {
+    const bool waiting =
+        a.mode == p3dx::avoidance_t::MODE_WAITING || a.mode == p3dx::avoidance_t::MODE_GIVING_WAY;
+    if (waiting && !near(wx, wy, a.pose_x, a.pose_y, 0.3)) {
       wx.push_back(a.pose_x);
       wy.push_back(a.pose_y);
     }

@@ -78,8 +78,9 @@ json replyJson(const std::string& robot, const p3dx::reply_t& r) {
 // The avoidance step's codes as the page names them (lcmtypes/avoidance_t.lcm).
 const char* avoidanceModeName(std::int8_t mode) {
   static const char* const kNames[] = {"clear",    "waiting", "replan due", "backing off",
-                                       "planning", "blocked", "bump fault"};
-  return mode >= 0 && mode < 7 ? kNames[mode] : "unknown";
+                                       "planning", "blocked", "bump fault", "giving way"};
+  constexpr int kCount = static_cast<int>(sizeof kNames / sizeof kNames[0]);
+  return mode >= 0 && mode < kCount ? kNames[mode] : "unknown";
 }
 
 // Columns of equal length as one flat array, row after row: [x0, y0, x1, y1, ...] (the
@@ -101,7 +102,7 @@ json xyJson(const std::vector<double>& x, const std::vector<double>& y) {
 
 json avoidanceJson(const std::string& robot, const p3dx::avoidance_t& a) {
   static const char* const kZones[] = {"free", "slow", "stop"};
-  static const char* const kDetours[] = {"none", "round", "aside"};
+  static const char* const kDetours[] = {"none", "round", "aside", "give way"};
   json statics = json::array();
   for (std::int8_t c : a.cell_static) statics.push_back(c != 0 ? 1 : 0);
   return {{"type", "avoidance"},
@@ -124,7 +125,7 @@ json avoidanceJson(const std::string& robot, const p3dx::avoidance_t& a) {
           {"cell_size", r3(a.cell_size)},
           {"cells", xyJson(a.cell_x, a.cell_y)},
           {"static", statics},
-          {"detour", a.detour >= 0 && a.detour < 3 ? kDetours[a.detour] : "unknown"},
+          {"detour", a.detour >= 0 && a.detour < 4 ? kDetours[a.detour] : "unknown"},
           {"detour_xy", xyJson(a.detour_x, a.detour_y)}};
 }
 

@@ -8,6 +8,7 @@
 
 #include "p3dx/daemon/config.hpp"
 #include "p3dx/daemon/daemon.hpp"
+#include "p3dx/daemon/run_summary.hpp"
 #include "p3dx/telemetry/memory_publisher.hpp"
 
 namespace p3dx::daemon {
@@ -100,17 +101,24 @@ TEST(Lap, AYieldingPersonInANarrowCorridorIsGivenWayToInAPocket) {
   EXPECT_TRUE(s.goal_reached) << toHuman(s);
   EXPECT_LT(s.final_error_m, 0.15) << toHuman(s);
   EXPECT_EQ(s.collisions_moving, 0u) << toHuman(s);
-  // It waited in a pocket, out of the person's line (1.1 m off the corridor's middle).
+  // It waited in a pocket, out of the person's line (1.1 m off the corridor's middle): every
+  // MODE_GIVING_WAY message is there, and there are some; the way there and on is a detour of
+  // its own kind, counted in the summary (and in its detours).
   const auto avoidance = publisher.decoded<p3dx::avoidance_t>(telemetry::kAvoidanceChannel);
-  int in_pocket = 0;
+  int in_pocket = 0, give_way_detours = 0;
   for (const auto& a : avoidance) {
     const bool south_corridor = a.pose_x > 11.5 && a.pose_x < 31.0 && a.pose_y < 8.5;
-    if (a.mode == p3dx::avoidance_t::MODE_WAITING && south_corridor &&
-        std::abs(a.pose_y - 5.5) > 1.0) {
+    if (a.mode == p3dx::avoidance_t::MODE_GIVING_WAY) {
+      EXPECT_TRUE(south_corridor && std::abs(a.pose_y - 5.5) > 1.0) << a.pose_x << ", " << a.pose_y;
       ++in_pocket;
     }
+    give_way_detours += a.detour == p3dx::avoidance_t::DETOUR_GIVE_WAY ? 1 : 0;
   }
   EXPECT_GT(in_pocket, 0);
+  EXPECT_GT(give_way_detours, 0);
+  EXPECT_GT(s.give_ways, 0u) << toHuman(s);
+  EXPECT_LE(s.give_ways, s.detours);
+  EXPECT_NE(toJson(s).find("\"give_ways\": " + std::to_string(s.give_ways)), std::string::npos);
   std::vector<std::string> off = person;
   off.push_back("avoidance.give_way=false");
   EXPECT_FALSE(runLab(off).goal_reached) << "the robot and the person pass without giving way";

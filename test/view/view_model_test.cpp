@@ -259,6 +259,14 @@ TEST(ViewModel, AvoidanceAndSimulationTruthFrames) {
   const std::vector<std::string> snap = m.snapshot();
   EXPECT_EQ(typed(snap, "avoidance").size(), 1u);
   EXPECT_EQ(typed(snap, "sim").size(), 1u);
+  // Giving way has a mode and a detour name of its own.
+  a.mode = p3dx::avoidance_t::MODE_GIVING_WAY;
+  a.detour = p3dx::avoidance_t::DETOUR_GIVE_WAY;
+  ASSERT_TRUE(feed(m, "P3DX_AVOIDANCE", a));
+  const auto giving = typed(m.snapshot(), "avoidance");
+  ASSERT_EQ(giving.size(), 1u);
+  EXPECT_EQ(giving[0]["mode"], "giving way");
+  EXPECT_EQ(giving[0]["detour"], "give way");
   m.reset();
   EXPECT_TRUE(typed(m.snapshot(), "sim").empty());
 }

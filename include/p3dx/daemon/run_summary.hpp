@@ -50,6 +50,7 @@ struct RunSummary {
   std::uint64_t collisions_moving = 0;  ///< contacts with the robot moving into them (its fault)
   std::uint64_t replans = 0;            ///< new plans around a blocked way
   std::uint64_t detours = 0;            ///< local detours driven
+  std::uint64_t give_ways = 0;          ///< of which give-ways (to a pocket, waited, on)
   double wait_s = 0.0;                  ///< time stopped waiting for the way to clear, s
   std::uint64_t bumps = 0;              ///< bumper events handled
   double min_clearance_m = -1.0;
