@@ -44,13 +44,15 @@ for _ in $(seq 100); do
 done
 [ -n "$url" ] || { echo "FAIL: p3view printed no URL"; cat "$work/p3view.err"; exit 1; }
 
-browse() {  # browse FLAG...: chromium on the page with a 3 s budget of virtual time
+budget=3000
+browse() {  # browse FLAG...: chromium on the page with $budget ms of virtual time
   timeout 90 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run \
-    --user-data-dir="$work/profile" --window-size=900,700 --virtual-time-budget=3000 "$@" "$url"
+    --user-data-dir="$work/profile" --window-size=900,700 --virtual-time-budget=$budget "$@" "$url"
 }
 # Virtual time runs while the page waits on nothing it knows of, so on a loaded machine the
-# budget can end before the WebSocket's first frame: then the page is loaded again (3 tries).
-for _ in 1 2 3; do
+# budget can end before the WebSocket's first frame: then the page is loaded again with a
+# longer budget (5 tries, 3 s to 30 s; the live publisher runs for 120 s).
+for budget in 3000 6000 10000 20000 30000; do
   browse --dump-dom >"$out/p3view_${mode}_dom.html" 2>"$work/chromium.err"
   grep -Eq 'id="pose">-?[0-9]' "$out/p3view_${mode}_dom.html" && break
 done
