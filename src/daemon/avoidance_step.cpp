@@ -302,16 +302,23 @@ double AvoidanceStep::roomBeside(const geometry::Pose2& pose) const {
     ++n;
   }
   if (n == 0) return 0.0;  // the readings disagree: assume no room
-  // Their body reaches a person's radius beyond where the echo can be; the room on each side
-  // is from there out to the map's wall, across the robot's heading.
-  const double x = x_sum / n;
+  // Their body reaches a person's radius beyond where the echo can be, on their way along the
+  // robot's heading; they are met somewhere between the nose and where they are now: the room
+  // on each side is the least, over that stretch, from their body out to the map's wall (a door
+  // or a lobby beside them where they are now is no room where they will be met).
+  const double x_far = x_sum / n;
   const double step = map_.grid().resolution();
-  const auto freeFrom = [&](double y0, double dir) {
+  const auto freeFrom = [&](double x, double y0, double dir) {
     double y = y0;
     while (std::abs(y - y0) < kRoomReach && map_.clearanceAt(world({x, y})) > 0.0) y += dir * step;
     return std::abs(y - y0);
   };
-  return std::max(freeFrom(hi + kApproachLane, 1.0), freeFrom(lo - kApproachLane, -1.0));
+  double left = kRoomReach, right = kRoomReach;
+  for (double x = fp.front; x <= x_far + 1e-9; x += step) {
+    left = std::min(left, freeFrom(x, hi + kApproachLane, 1.0));
+    right = std::min(right, freeFrom(x, lo - kApproachLane, -1.0));
+  }
+  return std::max(left, right);
 }
 
 bool AvoidanceStep::staticAhead(const geometry::Pose2& pose, double now_s, double range) const {

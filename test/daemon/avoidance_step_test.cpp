@@ -110,15 +110,17 @@ map::OccupancyGrid open() {
 }
 
 // A 1.8 m corridor along y = 5 (walls at y = 4.1 and 5.9) with an office door's recess on its
-// left, 1.5 m wide and 1.7 m deep, just ahead of the robot.
-map::OccupancyGrid corridor() {
+// left, 1.5 m wide and 1.7 m deep, just ahead of the robot; with `lobby`, a 2 m wide opening on
+// its right, 2.5 m deep, about where someone seen 3.3 m ahead walks.
+map::OccupancyGrid corridor(bool lobby = false) {
   map::OccupancyGrid grid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kOccupied);
   for (int r = 0; r < grid.height(); ++r) {
     for (int c = 0; c < grid.width(); ++c) {
       const Eigen::Vector2d p = grid.cellCenter(c, r);
       const bool way = p.x() > 0.5 && p.x() < 19.5 && p.y() > 4.1 && p.y() < 5.9;
       const bool recess = p.x() > 4.0 && p.x() < 5.5 && p.y() >= 5.9 && p.y() < 7.6;
-      if (way || recess) grid.set(c, r, map::CellState::kFree);
+      const bool opening = lobby && p.x() > 7.0 && p.x() < 9.0 && p.y() > 1.6 && p.y() <= 4.1;
+      if (way || recess || opening) grid.set(c, r, map::CellState::kFree);
     }
   }
   return grid;
@@ -140,6 +142,8 @@ TEST(AvoidanceStep, InACorridorSomeoneOnItsMiddleIsGivenWayToAndSomeoneOffItStep
   // the robot's line wherever they walked and the robot gave way to both.
   EXPECT_EQ(reaction(corridor(), 0.6, {4}), Reaction::kAside);
   EXPECT_EQ(reaction(corridor(), 0.6, {3}), Reaction::kAside);
+  // Someone on the middle beside an opening: they are met short of it, where there is no room.
+  EXPECT_EQ(reaction(corridor(true), 0.6, {3, 4}), Reaction::kGiveWay);
 }
 
 }  // namespace
