@@ -155,6 +155,10 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
   try {
     const Eigen::Vector2d start(req.start.x, req.start.y);
     // The map with what is remembered (expired obstacles forgotten), then this request's.
+    if (req.forget_kept && !kept_.empty()) {
+      kept_.clear();
+      grid_ = base_;
+    }
     if (memory_s_ > 0.0) {
       const auto expired = [&](const Kept& k) { return req.stamp_s - k.stamp_s > memory_s_; };
       if (std::any_of(kept_.begin(), kept_.end(), expired)) {

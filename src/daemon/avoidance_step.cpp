@@ -378,6 +378,10 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
   job.utime = toUtime(now_s);
   job.request.start = pose;
   job.request.keep_obstacles = !detour;
+  if (!detour && forget_kept_) {
+    job.request.forget_kept = true;
+    forget_kept_ = false;
+  }
   job.request.stamp_s = now_s;
   // A turn the tracker would drive through is not a turn on the spot (it would stop on it).
   job.request.min_turn = 1.5 * planning_.tracker.pivot_min_angle + 0.01;
@@ -792,6 +796,15 @@ bool AvoidanceStep::givingWay(const geometry::Pose2& pose, const control::TrackO
   return true;
 }
 
+void AvoidanceStep::estimateJumped(double now_s) {
+  guard_.layer().clear();
+  forget_kept_ = true;
+  jumped_at_ = now_s;
+  jump_retries_ = 0;
+  retry_at_ = -1.0;
+  replan_requested_ = true;
+}
+
 const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
                                            const robot::RobotState& state, double now_s,
                                            const control::TrackOutput& track) {
@@ -838,6 +851,16 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   const bool held = held_since_ >= 0.0;
   const bool approaching = closingIn(pose, state, now_s);
   if (approaching) last_approach_s_ = now_s;
+  if (retry_at_ >= 0.0 && !planning_now_) {
+    // A replan after a jump found no way: stand (never move without a plan) until the retry.
+    if (now_s < retry_at_) {
+      out_.mode = AvoidanceMode::kPlanning;
+      out_.command = {};
+      return out_;
+    }
+    retry_at_ = -1.0;
+    replan_requested_ = true;
+  }
   if (!held && !planning_now_ && !replan_requested_) {
     // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.
     if (!approaching || now_s < next_early_detour_) return out_;
@@ -894,6 +917,10 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
       max_plan_s_ = std::max(max_plan_s_, r.result.plan_time_s);
       if (r.plan != nullptr) {
         adopt(std::move(r.plan));
+      } else if (!r.detour && jump_retries_ < kJumpRetries &&
+                 (jump_retries_ > 0 || now_s - jumped_at_ <= kJumpSettle)) {
+        ++jump_retries_;
+        retry_at_ = now_s + kJumpRetryWait;
       } else if (!r.detour) {
         blocked_ = "blocked at " + where(pose.x, pose.y) + ": " + r.result.error;
         out_.mode = AvoidanceMode::kBlocked;

@@ -155,7 +155,7 @@ class LoopRun {
     if (!jumped_) return;
     jumped_ = false;
     if (w_.avoidance != nullptr) {
-      w_.avoidance->requestReplan();
+      w_.avoidance->estimateJumped(wake);
     } else {
       tracker_->rejoin(pose_);
     }

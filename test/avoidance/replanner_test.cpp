@@ -91,6 +91,37 @@ TEST(Replanner, DetourObstaclesAreNotKeptAndKeptOnesExpire) {
   for (const auto& smp : r.reference) ASSERT_LT(smp.x, 21.5) << "went east at t = " << smp.t;
 }
 
+// After a relocalization the obstacles kept so far stand where the old belief put them (kidnap
+// seed 12, docs/localization.md "Known gaps"): kept across the south corridor at x = 18 and the
+// north corridor at x = 31.3, they leave no way from (28.1, 19.5) to the east corridor's south
+// end; a request that forgets them plans, and they are gone from the map.
+TEST(Replanner, ARequestThatForgetsTheKeptObstaclesPlansThroughWhereTheyWere) {
+  map::ConfigSpaceParams cs;
+  cs.margin = 0.1;
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options(), 120.0);
+  ReplanRequest old;
+  old.start = {15.0, 5.5, 0.0};
+  old.waypoints = {{5.5, 5.5}};
+  for (double y = 4.6; y <= 6.41; y += 0.1) old.obstacles.emplace_back(18.0, y);
+  for (double y = 18.6; y <= 20.41; y += 0.1) old.obstacles.emplace_back(31.3, y);
+  old.stamp_s = 94.0;
+  ASSERT_TRUE(replanner.plan(old).ok);
+  ReplanRequest req;
+  req.start = {28.1, 19.5, 0.0};
+  req.waypoints = {{34.5, 5.5}, {10.5, 5.5}};
+  req.stamp_s = 100.0;
+  const ReplanResult shut = replanner.plan(req);
+  EXPECT_FALSE(shut.ok) << "the kept obstacles should shut both ways round";
+  req.forget_kept = true;
+  const ReplanResult r = replanner.plan(req);
+  ASSERT_TRUE(r.ok) << r.error;
+  int c, row;
+  ASSERT_TRUE(replanner.grid().worldToCell({18.0, 5.5}, c, row));
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kFree);
+  ASSERT_TRUE(replanner.grid().worldToCell({31.3, 19.5}, c, row));
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kFree);
+}
+
 TEST(Replanner, NoWayAtAllIsAnErrorNamingThePlace) {
   Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), {}, options());
   ReplanRequest req;

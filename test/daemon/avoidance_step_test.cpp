@@ -146,5 +146,78 @@ TEST(AvoidanceStep, InACorridorSomeoneOnItsMiddleIsGivenWayToAndSomeoneOffItStep
   EXPECT_EQ(reaction(corridor(true), 0.6, {3, 4}), Reaction::kGiveWay);
 }
 
+// The open map split by a wall at x = 10: nothing on its east side leads west.
+map::OccupancyGrid split() {
+  map::OccupancyGrid grid = open();
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      if (std::abs(grid.cellCenter(c, r).x() - 10.0) < 0.15)
+        grid.set(c, r, map::CellState::kOccupied);
+    }
+  }
+  return grid;
+}
+
+// The step driven standing (the sonars see nothing) at `at(t)` every 0.1 s from t0 to t1;
+// returns the first mode other than kGuard and kPlanning (kGuard if none), and whether the
+// command was ever not zero while planning or waiting to plan.
+AvoidanceMode drive(AvoidanceStep& step, const trajectory::Trajectory& reference, double t0,
+                    double t1, const geometry::Pose2& at, bool& moved) {
+  for (double t = t0; t < t1; t += 0.1) {
+    robot::RobotState state;
+    state.stamp_s = t;
+    for (int i = 0; i < robot::kNumFrontSonars; ++i) state.sonar[i] = {robot::kSonarMaxRange, t};
+    control::TrackOutput track;
+    track.command = {0.3, 0.0};
+    track.ref = reference.front();
+    const AvoidanceOutput& out = step.step(at, state, t, track);
+    if (out.mode == AvoidanceMode::kPlanning) {
+      moved = moved || out.command.v != 0.0 || out.command.omega != 0.0;
+    } else if (out.mode != AvoidanceMode::kGuard) {
+      return out.mode;
+    }
+  }
+  return AvoidanceMode::kGuard;
+}
+
+// A replan that finds no way just after the estimate jumped (docs/localization.md, "Known
+// gaps": the belief may be corrected by the filter's next check) holds the robot and is tried
+// again every kJumpRetryWait s, kJumpRetries times, before the run is blocked; once the
+// estimate is where a way is, the retry plans. Without a jump, no way is blocked at once.
+TEST(AvoidanceStep, AReplanThatFailsAfterAJumpIsRetriedBeforeTheRunIsBlocked) {
+  const trajectory::Trajectory reference = path(2.0, 8.0, [](double) { return 5.0; });
+  AvoidancePlanning planning;
+  planning.waypoints = {{2.0, 5.0}, {8.0, 5.0}};
+  planning.goal = {8.0, 5.0};
+  planning.threaded = false;
+  const geometry::Pose2 east{15.0, 5.0, 0.0}, west{3.0, 5.0, 0.0};
+  const double wait = AvoidanceStep::kJumpRetryWait;
+  const int retries = AvoidanceStep::kJumpRetries;
+  {
+    AvoidanceStep step({}, split(), planning, reference);
+    step.requestReplan();
+    bool moved = false;
+    EXPECT_EQ(drive(step, reference, 0.0, 1.0, east, moved), AvoidanceMode::kBlocked);
+  }
+  {
+    AvoidanceStep step({}, split(), planning, reference);
+    step.estimateJumped(0.0);
+    bool moved = false;
+    EXPECT_EQ(drive(step, reference, 0.0, retries * wait - 0.5, east, moved),
+              AvoidanceMode::kGuard);
+    EXPECT_EQ(drive(step, reference, retries * wait - 0.5, retries * wait + 1.0, east, moved),
+              AvoidanceMode::kBlocked);
+    EXPECT_FALSE(moved) << "the robot was sent moving without a plan";
+  }
+  {
+    AvoidanceStep step({}, split(), planning, reference);
+    step.estimateJumped(0.0);
+    bool moved = false;
+    EXPECT_EQ(drive(step, reference, 0.0, 2.0, east, moved), AvoidanceMode::kGuard);
+    EXPECT_EQ(drive(step, reference, 2.0, 2.0 + wait, west, moved), AvoidanceMode::kNewPlan);
+    EXPECT_FALSE(moved);
+  }
+}
+
 }  // namespace
 }  // namespace p3dx::daemon

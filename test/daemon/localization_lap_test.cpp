@@ -175,7 +175,10 @@ TEST(LocalizationLap, AKidnappedRobotIsFoundAgainAndCompletesTheLap) {
 #if defined(__SANITIZE_ADDRESS__)
   constexpr int kKidnapSeeds = 1;
 #else
-  constexpr int kKidnapSeeds = 3;
+  // Seed 4: found, then the estimate moves to the north corridor's twin; the replan from there
+  // found no way while the obstacles marked under the old belief were kept (docs/localization.md,
+  // "Known gaps"): the jump forgets them.
+  constexpr int kKidnapSeeds = 4;
 #endif
   for (int seed = 1; seed <= kKidnapSeeds; ++seed) {
     std::vector<std::string> o = kidnapped;

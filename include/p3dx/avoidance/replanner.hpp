@@ -34,6 +34,10 @@ struct ReplanRequest {
   /// true: the obstacles stay in the planner's map for every later plan (a shut corridor stays
   /// shut); false: they count for this plan only (a detour round what may move).
   bool keep_obstacles = true;
+  /// true: the obstacles kept so far are forgotten first. They are world points through the
+  /// estimate of their time; once it jumped (a relocalization), they stand where the old belief
+  /// put them, not where they are: kept, they shut corridors the robot never saw shut.
+  bool forget_kept = false;
   double stamp_s = 0.0;    ///< when (s, the loop clock): kept obstacles expire after `memory_s`
   double min_turn = 0.05;  ///< rad: a smaller turn from start.theta is not prepended
   /// The robot's outline, for the turn on the spot: the shorter way is taken unless its tail or

@@ -135,6 +135,16 @@ class AvoidanceStep {
   /// Asks for a replan from the robot's pose at the next step() (the localization found the
   /// robot elsewhere: the way on to the waypoints still ahead is planned from where it is).
   void requestReplan() { replan_requested_ = true; }
+  /// The estimate jumped (a relocalization): what the layer and the replanners keep was put in
+  /// the world through the old estimate and is forgotten; then a replan as requestReplan(). A
+  /// replan that finds no way within kJumpSettle s of a jump does not end the run: the robot
+  /// stands and it is tried again every kJumpRetryWait s, kJumpRetries times (the filter's next
+  /// check may correct the belief, the layer sees what is really there), then `blocked`.
+  void estimateJumped(double now_s);
+
+  static constexpr double kJumpSettle = 10.0;    // s
+  static constexpr double kJumpRetryWait = 3.0;  // s
+  static constexpr int kJumpRetries = 3;
 
   /// The plan of a kNewPlan cycle (owned by the step for the rest of the run).
   const AvoidancePlan& newPlan() const { return *plans_.back(); }
@@ -263,6 +273,10 @@ class AvoidanceStep {
   std::vector<Eigen::Vector2d> watch_;  // scratch: the stop zone's returns
   bool planning_now_ = false;
   bool replan_requested_ = false;
+  bool forget_kept_ = false;  // the next replan forgets the replanners' kept obstacles
+  double jumped_at_ = -1e9;   // the estimate last jumped then (s)
+  int jump_retries_ = 0;      // replans retried since then
+  double retry_at_ = -1.0;    // a failed replan after a jump is tried again then (s; < 0: none)
   std::uint64_t replans_ = 0;
   std::uint64_t detours_ = 0;
   std::uint64_t give_ways_ = 0;
