@@ -65,9 +65,12 @@ void prependTurn(trajectory::Trajectory& reference, double heading, double omega
   reference = std::move(out);
 }
 
-double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
-               double radius, const geometry::Pose2& at, double turn,
-               const control::MonitorFootprint& footprint) {
+namespace {
+
+// turnGap, with the map's check left out when `cspace` is null.
+double sweptGap(const map::ConfigSpace* cspace, const std::vector<Eigen::Vector2d>& points,
+                double radius, const geometry::Pose2& at, double turn,
+                const control::MonitorFootprint& footprint) {
   constexpr double kAngleStep = 0.05;    // rad
   constexpr double kOutlineStep = 0.05;  // m
   const double front = footprint.front;
@@ -98,7 +101,7 @@ double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d
     for (const Eigen::Vector2d& q : outline) {
       const Eigen::Vector2d w =
           c + Eigen::Vector2d(ca * q.x() - sa * q.y(), sa * q.x() + ca * q.y());
-      gap = std::min(gap, cspace.clearanceInterpolated(w));
+      if (cspace != nullptr) gap = std::min(gap, cspace->clearanceInterpolated(w));
     }
     for (const Eigen::Vector2d& p : near) {
       // The point in the turned robot frame, its signed distance to the rectangle.
@@ -112,6 +115,54 @@ double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d
     }
   }
   return gap;
+}
+
+}  // namespace
+
+double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
+               double radius, const geometry::Pose2& at, double turn,
+               const control::MonitorFootprint& footprint) {
+  return sweptGap(&cspace, points, radius, at, turn, footprint);
+}
+
+TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
+                   const geometry::Pose2& at, double turn, const control::MonitorFootprint& walls,
+                   const control::MonitorFootprint& body, double point_gap) {
+  static const std::vector<Eigen::Vector2d> kNone;
+  const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+  const bool short_ok = turnGap(cspace, kNone, 0.0, at, turn, walls) >= kTurnGap;
+  const bool long_ok = turnGap(cspace, kNone, 0.0, at, other, walls) >= kTurnGap;
+  // What the sonars see (someone standing beside the tail): a way that sweeps the body within
+  // point_gap of it is never taken, whatever the map allows.
+  // (A way that only keeps what the body keeps now is no closer: as the guard's tail check.)
+  const double now = sweptGap(nullptr, points, 0.0, at, 0.0, body);
+  const auto clear = [&](double t) {
+    const double gap = sweptGap(nullptr, points, 0.0, at, t, body);
+    return gap >= point_gap || gap >= now - 1e-3;
+  };
+  const bool clear_short = clear(turn);
+  const bool clear_long = clear(other);
+  if (!clear_short && !clear_long) return TurnWay::kRefused;
+  if (clear_short != clear_long) {
+    // The free way, unless the map allows only the other one (the free way swings into a wall).
+    const bool map_free_way = clear_short ? short_ok : long_ok;
+    const bool map_other_way = clear_short ? long_ok : short_ok;
+    if (!map_free_way && map_other_way) return TurnWay::kRefused;
+    return clear_short ? TurnWay::kShort : TurnWay::kLong;
+  }
+  // Both clear of the points: the way the map allows; of two, the one that keeps the body
+  // farther from the map and the points.
+  if (short_ok && long_ok) {
+    return turnGap(cspace, points, 0.0, at, other, body) >
+                   turnGap(cspace, points, 0.0, at, turn, body) + 0.02
+               ? TurnWay::kLong
+               : TurnWay::kShort;
+  }
+  if (short_ok || long_ok) return long_ok ? TurnWay::kLong : TurnWay::kShort;
+  return turnGap(cspace, kNone, 0.0, at, other, walls) >
+                 turnGap(cspace, kNone, 0.0, at, turn, walls)
+             ? TurnWay::kLong
+             : TurnWay::kShort;
 }
 
 Replanner::Replanner(map::OccupancyGrid grid, const map::ConfigSpaceParams& cspace,

@@ -120,6 +120,12 @@ constexpr double kRoomReach = 3.0;
 
 // A give-way's turns keep this more than avoidance::kTurnGap from the map (m).
 constexpr double kGiveWayTurnGap = 0.05;
+// ... and the body this far (m, the guard's tail gap) from what the sonars see: someone standing
+// beside the tail (yielding_back_and_forth seeds 50, 54: 0.14 m off the side). A turn refused
+// leaves the robot standing (a standing robot touched is no moving contact); the give-way is
+// asked again this often (s) as they move.
+constexpr double kGiveWayPointGap = 0.08;
+constexpr double kGiveWayRetry = 0.5;
 
 // A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
 // at most this long (m).
@@ -472,12 +478,13 @@ AvoidanceStep::Job AvoidanceStep::makeGiveWay(const geometry::Pose2& pose,
   return job;
 }
 
-void AvoidanceStep::turnAway(trajectory::Trajectory& reference,
+bool AvoidanceStep::turnAway(trajectory::Trajectory& reference,
                              const avoidance::ReplanRequest& request,
                              const control::MonitorFootprint& body) const {
   // The way of the first turn on the spot: the map's walls kept the guard's tail gap (the grown
   // footprint of `request`) and the points (someone standing close, their echoes' surface)
-  // kept off the body itself; the way that keeps more when the shorter one does not.
+  // kept off the body itself; the way that keeps more when the shorter one does not. A way that
+  // sweeps the body within the tail gap of a point is refused (false: no turn, the robot stands).
   std::size_t k = 0;
   while (k + 1 < reference.size() && reference[k + 1].x == reference[0].x &&
          reference[k + 1].y == reference[0].y && reference[k + 1].s == reference[0].s) {
@@ -486,26 +493,17 @@ void AvoidanceStep::turnAway(trajectory::Trajectory& reference,
   const double shift = reference[k].t - reference[0].t;
   reference.erase(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(k));
   for (trajectory::Sample& q : reference) q.t -= shift;
-  static const std::vector<Eigen::Vector2d> kNone;
   const double turn = geometry::wrapAngle(reference.front().theta - request.start.theta);
   bool long_way = false;
   if (std::abs(turn) >= request.min_turn) {
-    const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
-    const auto walls = [&](double t) {
-      return avoidance::turnGap(map_, kNone, 0.0, request.start, t, request.footprint);
-    };
-    const auto points = [&](double t) {
-      return avoidance::turnGap(map_, request.obstacles, 0.0, request.start, t, body);
-    };
-    const double walls_short = walls(turn), walls_long = walls(other);
-    const bool short_ok = walls_short >= avoidance::kTurnGap;
-    const bool long_ok = walls_long >= avoidance::kTurnGap;
-    long_way = short_ok && long_ok   ? points(other) > points(turn) + 0.02
-               : short_ok || long_ok ? long_ok
-                                     : walls_long > walls_short;
+    const avoidance::TurnWay way = avoidance::chooseTurn(
+        map_, request.obstacles, request.start, turn, request.footprint, body, kGiveWayPointGap);
+    if (way == avoidance::TurnWay::kRefused) return false;
+    long_way = way == avoidance::TurnWay::kLong;
   }
   avoidance::prependTurn(reference, request.start.theta, planning_.planner.max_omega,
                          planning_.planner.dt, request.min_turn, long_way);
+  return true;
 }
 
 AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
@@ -568,7 +566,11 @@ AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
   }
   if (approach) there.waypoints.insert(there.waypoints.begin(), entry);
   avoidance::ReplanResult a = detour_planner_.plan(there);
-  if (a.ok) turnAway(a.reference, there, job.request.footprint);
+  if (a.ok && !turnAway(a.reference, there, job.request.footprint)) {
+    r.result.error = "the turn to give way would sweep someone beside the robot";
+    r.turn_refused = true;
+    return r;
+  }
   if (!a.ok) {
     r.result = std::move(a);
     return r;
@@ -847,8 +849,11 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     detour_tried_ = false;
     give_way_tried_ = false;
     hold_unmapped_ = false;
+    turn_refused_s_ = -1.0;
   }
   const bool held = held_since_ >= 0.0;
+  // A give-way's turn refused (someone beside the tail): the robot stands still, no turn either.
+  if (held && turn_refused_s_ >= 0.0) out_.command = {};
   const bool approaching = closingIn(pose, state, now_s);
   if (approaching) last_approach_s_ = now_s;
   if (retry_at_ >= 0.0 && !planning_now_) {
@@ -886,6 +891,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   } else if (held && !planning_now_) {
     const double held_for = now_s - held_since_;
     const bool give_way_due = params_.give_way && !give_way_tried_ && hold_unmapped_ &&
+                              (turn_refused_s_ < 0.0 || now_s - turn_refused_s_ >= kGiveWayRetry) &&
                               last_approach_s_ >= 0.0 &&
                               held_since_ - last_approach_s_ < kGiveWayMemory;
     if (held_now && (g == avoidance::GuardMode::kReplanDue || held_for >= params_.wait_timeout)) {
@@ -916,7 +922,12 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     if (poll(r)) {
       max_plan_s_ = std::max(max_plan_s_, r.result.plan_time_s);
       if (r.plan != nullptr) {
+        turn_refused_s_ = -1.0;
         adopt(std::move(r.plan));
+      } else if (r.turn_refused) {
+        // Stand and ask again as they move: never turn into them.
+        turn_refused_s_ = now_s;
+        give_way_tried_ = false;
       } else if (!r.detour && jump_retries_ < kJumpRetries &&
                  (jump_retries_ > 0 || now_s - jumped_at_ <= kJumpSettle)) {
         ++jump_retries_;

@@ -209,5 +209,42 @@ TEST(Replanner, TurnGapSeesTheTailAndThePoints) {
   EXPECT_LT(turnGap(cspace, behind, 0.1, mid, geometry::kPi / 2, fp), 0.0);
 }
 
+// A give-way's turn back on the spot (yielding_back_and_forth seeds 50 and 54): someone stands
+// 0.14 m off the robot's side beside its tail. Either way round sweeps the body (the tail's
+// corner, 0.37 m from the axle, one way; the nose's, 0.30 m, the other) within the guard's 8 cm
+// of them: no turn. The map alone (as before) allows the shorter way; 0.3 m off, a way that
+// keeps 8 cm is taken.
+TEST(Replanner, AGiveWayTurnNeverSweepsSomeoneStandingBesideTheTail) {
+  map::ConfigSpaceParams cs;
+  const map::ConfigSpace cspace(map::loadMap("maps/fifth_floor.yaml"), cs);
+  control::MonitorFootprint body;
+  control::MonitorFootprint walls = body;  // the give-way's turns: 5 cm more off the map
+  walls.front += 0.05;
+  walls.rear += 0.05;
+  walls.width += 0.1;
+  const geometry::Pose2 mid{20.0, 19.5, 0.0};         // the north corridor's middle, heading east
+  const double back = geometry::kPi - 0.1;            // the pocket is behind: turn back west
+  const auto person = [&](double side, double off) {  // their echoes beside the tail
+    std::vector<Eigen::Vector2d> pts;
+    for (double x = -body.rear; x <= 1e-9; x += 0.05) {
+      pts.emplace_back(mid.x + x, mid.y + side * (0.5 * body.width + off));
+    }
+    return pts;
+  };
+  EXPECT_EQ(chooseTurn(cspace, {}, mid, back, walls, body, 0.08), TurnWay::kShort);
+  for (const double side : {1.0, -1.0}) {
+    const std::vector<Eigen::Vector2d> close = person(side, 0.14);
+    EXPECT_LT(turnGap(cspace, close, 0.0, mid, back, body), 0.08);
+    EXPECT_LT(turnGap(cspace, close, 0.0, mid, back - 2.0 * geometry::kPi, body), 0.08);
+    EXPECT_EQ(chooseTurn(cspace, close, mid, back, walls, body, 0.08), TurnWay::kRefused);
+    EXPECT_EQ(chooseTurn(cspace, close, mid, -back, walls, body, 0.08), TurnWay::kRefused);
+    const std::vector<Eigen::Vector2d> off = person(side, 0.3);
+    const TurnWay way = chooseTurn(cspace, off, mid, back, walls, body, 0.08);
+    ASSERT_NE(way, TurnWay::kRefused);
+    const double t = way == TurnWay::kShort ? back : back - 2.0 * geometry::kPi;
+    EXPECT_GE(turnGap(cspace, off, 0.0, mid, t, body), 0.08);
+  }
+}
+
 }  // namespace
 }  // namespace p3dx::avoidance

@@ -86,6 +86,19 @@ double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d
                double radius, const geometry::Pose2& at, double turn,
                const control::MonitorFootprint& footprint);
 
+/// The way of a give-way's first turn on the spot, or none.
+enum class TurnWay { kShort, kLong, kRefused };
+
+/// The way to turn on the spot at `at` by `turn` rad (the shorter way) or the other: the way
+/// whose `walls` footprint keeps kTurnGap from the map; of two, the one whose `body` keeps
+/// farther from the map and the `points` (the stop zone's returns, the local layer's cells).
+/// A way whose `body` comes within `point_gap` of a point is never taken (someone standing beside
+/// the tail: docs/safety.md "Giving way"): kRefused when neither way is clear of them, or when
+/// the only way clear of them swings into the map the other way keeps off.
+TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
+                   const geometry::Pose2& at, double turn, const control::MonitorFootprint& walls,
+                   const control::MonitorFootprint& body, double point_gap);
+
 /// The planner with its own copy of the map.
 class Replanner {
  public:

@@ -197,6 +197,7 @@ class AvoidanceStep {
     double pocket_s = 0.0;
     double pocket_out_theta = 0.0;
     double pocket_way_theta = 0.0;
+    bool turn_refused = false;  // a give-way whose first turn would sweep someone beside
   };
   void submit(Job job);
   Result work(const Job& job);
@@ -206,7 +207,7 @@ class AvoidanceStep {
   Job makeStepAside(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   Job makeGiveWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   Result giveWay(const Job& job);
-  void turnAway(trajectory::Trajectory& reference, const avoidance::ReplanRequest& request,
+  bool turnAway(trajectory::Trajectory& reference, const avoidance::ReplanRequest& request,
                 const control::MonitorFootprint& body) const;
   bool givingWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   bool closingIn(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
@@ -260,10 +261,11 @@ class AvoidanceStep {
   double last_closing_s_ = -1.0;
   double driven_ = 0.0;
   double next_early_detour_ = -1.0;
-  Eigen::Vector2d last_detour_at_{1e9, 1e9};   // where the last detour started
-  bool detour_tried_ = false;                  // in this hold
-  bool give_way_tried_ = false;                // in this hold
-  double last_approach_s_ = -1.0;              // someone was last seen closing in then
+  Eigen::Vector2d last_detour_at_{1e9, 1e9};  // where the last detour started
+  bool detour_tried_ = false;                 // in this hold
+  bool give_way_tried_ = false;               // in this hold
+  double turn_refused_s_ = -1.0;   // a give-way's turn refused then (s): standing, retried
+  double last_approach_s_ = -1.0;  // someone was last seen closing in then
   const AvoidancePlan* giving_way_ = nullptr;  // the give-way plan followed now
   enum class GiveWayPhase : std::int8_t { kGoing, kTurning, kWatching };
   GiveWayPhase give_way_phase_ = GiveWayPhase::kGoing;
