@@ -120,11 +120,13 @@ constexpr double kRoomReach = 3.0;
 
 // A give-way's turns keep this more than avoidance::kTurnGap from the map (m).
 constexpr double kGiveWayTurnGap = 0.05;
-// ... and the body this far (m, the guard's tail gap) from what the sonars see: someone standing
-// beside the tail (yielding_back_and_forth seeds 50, 54: 0.14 m off the side). A turn refused
-// leaves the robot standing (a standing robot touched is no moving contact); the give-way is
-// asked again this often (s) as they move.
-constexpr double kGiveWayPointGap = 0.08;
+// ... and never sweep the body through what the sonars see (an echo is someone's surface:
+// yielding_back_and_forth seeds 50 and 54, someone 0.14 m off the side beside the tail, the turn
+// back swung the tail's corner into them). Not more: every give-way's turn passes the nose's
+// corners a few cm off the one it gives way to (0.045-0.07 m), and they stand while the robot
+// stands in their line, so a wider gap never clears (seeds 46-60: 8 cm 1 of 15, 5 cm 6 of 15).
+// A turn refused leaves the robot standing (no moving contact); asked again this often (s).
+constexpr double kGiveWayPointGap = 0.0;
 constexpr double kGiveWayRetry = 0.5;
 
 // A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
@@ -908,7 +910,8 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
       // through where they will walk (it led the robot on beside them, both standing).
       give_way_tried_ = true;
       submit(makeGiveWay(pose, track, now_s));
-    } else if (!give_way_due && !detour_tried_ && held_for >= params_.detour_after &&
+    } else if (!give_way_due && turn_refused_s_ < 0.0 && !detour_tried_ &&
+               held_for >= params_.detour_after &&
                std::hypot(pose.x - last_detour_at_.x(), pose.y - last_detour_at_.y()) >
                    kDetourAgain) {
       detour_tried_ = true;

@@ -210,10 +210,9 @@ TEST(Replanner, TurnGapSeesTheTailAndThePoints) {
 }
 
 // A give-way's turn back on the spot (yielding_back_and_forth seeds 50 and 54): someone stands
-// 0.14 m off the robot's side beside its tail. Either way round sweeps the body (the tail's
-// corner, 0.37 m from the axle, one way; the nose's, 0.30 m, the other) within the guard's 8 cm
-// of them: no turn. The map alone (as before) allows the shorter way; 0.3 m off, a way that
-// keeps 8 cm is taken.
+// beside the tail. 0.14 m off the side, the shorter way (the map's choice before) swings the
+// tail's corner (0.37 m from the axle) into them: the other way is taken, its nose's corners
+// (0.30 m) pass them. 0.06 m off, both ways touch them: no turn at all.
 TEST(Replanner, AGiveWayTurnNeverSweepsSomeoneStandingBesideTheTail) {
   map::ConfigSpaceParams cs;
   const map::ConfigSpace cspace(map::loadMap("maps/fifth_floor.yaml"), cs);
@@ -223,7 +222,6 @@ TEST(Replanner, AGiveWayTurnNeverSweepsSomeoneStandingBesideTheTail) {
   walls.rear += 0.05;
   walls.width += 0.1;
   const geometry::Pose2 mid{20.0, 19.5, 0.0};         // the north corridor's middle, heading east
-  const double back = geometry::kPi - 0.1;            // the pocket is behind: turn back west
   const auto person = [&](double side, double off) {  // their echoes beside the tail
     std::vector<Eigen::Vector2d> pts;
     for (double x = -body.rear; x <= 1e-9; x += 0.05) {
@@ -231,18 +229,18 @@ TEST(Replanner, AGiveWayTurnNeverSweepsSomeoneStandingBesideTheTail) {
     }
     return pts;
   };
-  EXPECT_EQ(chooseTurn(cspace, {}, mid, back, walls, body, 0.08), TurnWay::kShort);
   for (const double side : {1.0, -1.0}) {
-    const std::vector<Eigen::Vector2d> close = person(side, 0.14);
-    EXPECT_LT(turnGap(cspace, close, 0.0, mid, back, body), 0.08);
-    EXPECT_LT(turnGap(cspace, close, 0.0, mid, back - 2.0 * geometry::kPi, body), 0.08);
-    EXPECT_EQ(chooseTurn(cspace, close, mid, back, walls, body, 0.08), TurnWay::kRefused);
-    EXPECT_EQ(chooseTurn(cspace, close, mid, -back, walls, body, 0.08), TurnWay::kRefused);
-    const std::vector<Eigen::Vector2d> off = person(side, 0.3);
-    const TurnWay way = chooseTurn(cspace, off, mid, back, walls, body, 0.08);
-    ASSERT_NE(way, TurnWay::kRefused);
-    const double t = way == TurnWay::kShort ? back : back - 2.0 * geometry::kPi;
-    EXPECT_GE(turnGap(cspace, off, 0.0, mid, t, body), 0.08);
+    // The pocket behind: the turn back west, the shorter way swinging the tail towards them.
+    const double back = -side * (geometry::kPi - 0.1);
+    const double other = back + side * 2.0 * geometry::kPi;
+    EXPECT_EQ(chooseTurn(cspace, {}, mid, back, walls, body, 0.0), TurnWay::kShort);
+    const std::vector<Eigen::Vector2d> beside = person(side, 0.14);
+    EXPECT_LT(turnGap(cspace, beside, 0.0, mid, back, body), 0.0);
+    EXPECT_GT(turnGap(cspace, beside, 0.0, mid, other, body), 0.03);
+    EXPECT_EQ(chooseTurn(cspace, beside, mid, back, walls, body, 0.0), TurnWay::kLong);
+    const std::vector<Eigen::Vector2d> close = person(side, 0.06);
+    EXPECT_EQ(chooseTurn(cspace, close, mid, back, walls, body, 0.0), TurnWay::kRefused);
+    EXPECT_EQ(chooseTurn(cspace, close, mid, other, walls, body, 0.0), TurnWay::kRefused);
   }
 }
 
