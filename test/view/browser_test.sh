@@ -50,11 +50,13 @@ browse() {  # browse FLAG...: chromium on the page with $budget ms of virtual ti
     --user-data-dir="$work/profile" --window-size=900,700 --virtual-time-budget=$budget "$@" "$url"
 }
 # Virtual time runs while the page waits on nothing it knows of, so on a loaded machine the
-# budget can end before the WebSocket's first frame: then the page is loaded again with a
-# longer budget (5 tries, 3 s to 30 s; the live publisher runs for 120 s).
+# budget can end before the WebSocket's first frames (live, the status comes once a second of
+# real time): then the page is loaded again with a longer budget, until it shows both the pose
+# and the mode (5 tries, 3 s to 30 s; the live publisher runs for 120 s).
 for budget in 3000 6000 10000 20000 30000; do
   browse --dump-dom >"$out/p3view_${mode}_dom.html" 2>"$work/chromium.err"
-  grep -Eq 'id="pose">-?[0-9]' "$out/p3view_${mode}_dom.html" && break
+  grep -Eq 'id="pose">-?[0-9]' "$out/p3view_${mode}_dom.html" &&
+    grep -Eq 'id="mode" class="mode-[a-z]' "$out/p3view_${mode}_dom.html" && break
 done
 browse --screenshot="$out/p3view_$mode.png" >/dev/null 2>>"$work/chromium.err"
 
