@@ -486,7 +486,8 @@ bool AvoidanceStep::turnAway(trajectory::Trajectory& reference,
   // The way of the first turn on the spot: the map's walls kept the guard's tail gap (the grown
   // footprint of `request`) and the points (someone standing close, their echoes' surface)
   // kept off the body itself; the way that keeps more when the shorter one does not. A way that
-  // sweeps the body within the tail gap of a point is refused (false: no turn, the robot stands).
+  // sweeps the body through a point (kGiveWayPointGap) is refused (false: no turn, the robot
+  // stands).
   std::size_t k = 0;
   while (k + 1 < reference.size() && reference[k + 1].x == reference[0].x &&
          reference[k + 1].y == reference[0].y && reference[k + 1].s == reference[0].s) {
