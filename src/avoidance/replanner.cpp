@@ -130,8 +130,10 @@ TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vect
                    const control::MonitorFootprint& body, double point_gap) {
   static const std::vector<Eigen::Vector2d> kNone;
   const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
-  const bool short_ok = turnGap(cspace, kNone, 0.0, at, turn, walls) >= kTurnGap;
-  const bool long_ok = turnGap(cspace, kNone, 0.0, at, other, walls) >= kTurnGap;
+  const double walls_short = turnGap(cspace, kNone, 0.0, at, turn, walls);
+  const double walls_long = turnGap(cspace, kNone, 0.0, at, other, walls);
+  const bool short_ok = walls_short >= kTurnGap;
+  const bool long_ok = walls_long >= kTurnGap;
   // What the sonars see (someone standing beside the tail): a way that sweeps the body within
   // point_gap of it is never taken, whatever the map allows.
   // (A way that only keeps what the body keeps now is no closer: as the guard's tail check.)
@@ -159,10 +161,7 @@ TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vect
                : TurnWay::kShort;
   }
   if (short_ok || long_ok) return long_ok ? TurnWay::kLong : TurnWay::kShort;
-  return turnGap(cspace, kNone, 0.0, at, other, walls) >
-                 turnGap(cspace, kNone, 0.0, at, turn, walls)
-             ? TurnWay::kLong
-             : TurnWay::kShort;
+  return walls_long > walls_short ? TurnWay::kLong : TurnWay::kShort;
 }
 
 Replanner::Replanner(map::OccupancyGrid grid, const map::ConfigSpaceParams& cspace,

@@ -477,8 +477,9 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
   }
 }
 
-void ParticleFilter::endPointColumns(const std::vector<RayPoint>& points, double* xs, double* ys) {
-  for (std::size_t k = 0; k < points.size(); ++k) {
+void ParticleFilter::endPointColumns(const RayPoint* points, std::size_t n, double* xs,
+                                     double* ys) {
+  for (std::size_t k = 0; k < n; ++k) {
     xs[k] = points[k].x;
     ys[k] = points[k].y;
   }
@@ -563,10 +564,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
       const double* cy = ys != nullptr ? ys + b : nullptr;
       std::array<double, kChunk> x_here, y_here;  // without columns: this chunk's, written first
       if (cx == nullptr || cy == nullptr) {
-        for (std::size_t k = 0; k < chunk; ++k) {
-          x_here[k] = points[b + k].x;
-          y_here[k] = points[b + k].y;
-        }
+        endPointColumns(points.data() + b, chunk, x_here.data(), y_here.data());
         cx = x_here.data();
         cy = y_here.data();
       }
@@ -698,7 +696,7 @@ void ParticleFilter::weigh() {
   beam_ok_.resize(n * beams);
   ray_x_.resize(ray_points_.size());
   ray_y_.resize(ray_points_.size());
-  endPointColumns(ray_points_, ray_x_.data(), ray_y_.data());
+  endPointColumns(ray_points_.data(), ray_points_.size(), ray_x_.data(), ray_y_.data());
   for (std::size_t i = 0; i < n; ++i) {
     beamProbabilities(particles_[i].pose, ray_points_, ray_x_.data(), ray_y_.data(),
                       &beam_p_[i * beams], &beam_ok_[i * beams]);

@@ -103,6 +103,7 @@ json xyJson(const std::vector<double>& x, const std::vector<double>& y) {
 json avoidanceJson(const std::string& robot, const p3dx::avoidance_t& a) {
   static const char* const kZones[] = {"free", "slow", "stop"};
   static const char* const kDetours[] = {"none", "round", "aside", "give way"};
+  constexpr int kDetourCount = static_cast<int>(sizeof kDetours / sizeof kDetours[0]);
   json statics = json::array();
   for (std::int8_t c : a.cell_static) statics.push_back(c != 0 ? 1 : 0);
   return {{"type", "avoidance"},
@@ -125,7 +126,7 @@ json avoidanceJson(const std::string& robot, const p3dx::avoidance_t& a) {
           {"cell_size", r3(a.cell_size)},
           {"cells", xyJson(a.cell_x, a.cell_y)},
           {"static", statics},
-          {"detour", a.detour >= 0 && a.detour < 4 ? kDetours[a.detour] : "unknown"},
+          {"detour", a.detour >= 0 && a.detour < kDetourCount ? kDetours[a.detour] : "unknown"},
           {"detour_xy", xyJson(a.detour_x, a.detour_y)}};
 }
 

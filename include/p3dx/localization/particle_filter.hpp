@@ -278,9 +278,9 @@ class ParticleFilter final : public Localizer {
   };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
-  // The end points' x and y (robot frame, m), points.size() of each: the columns
-  // beamProbabilities transforms, two a vector.
-  static void endPointColumns(const std::vector<RayPoint>& points, double* xs, double* ys);
+  // The x and y (robot frame, m) of n end points: the columns beamProbabilities transforms,
+  // two a vector.
+  static void endPointColumns(const RayPoint* points, std::size_t n, double* xs, double* ys);
   // The grid positions (eus, evs) and cell indices (LikelihoodField::indexAt, -1 outside) of n
   // end points xs, ys at grid pose g.
   void endPointCells(const LikelihoodField::GridPose& g, const double* xs, const double* ys,
