@@ -108,6 +108,9 @@ void BM_FilterUpdateSeeds(benchmark::State& state) {
   state.counters["resamplings"] = resamplings;
 }
 BENCHMARK(BM_FilterUpdateSeeds)->Args({1000, 8})->Unit(benchmark::kMicrosecond);
+// The same with a fixed number of updates (40 of each filter), for instruction counts that
+// compare to the unit (valgrind --tool=callgrind; docs/performance.md, "One update").
+BENCHMARK(BM_FilterUpdateSeeds)->Args({1000, 8})->Iterations(320)->Unit(benchmark::kMicrosecond);
 
 void BM_LikelihoodFieldBuild(benchmark::State& state) {
   static const map::OccupancyGrid grid = floorGrid();
