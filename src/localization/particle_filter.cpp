@@ -1,11 +1,8 @@
 #include "p3dx/localization/particle_filter.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -29,6 +26,70 @@ void require(bool ok, const char* field, double value, const char* what) {
                                 std::to_string(value));
   }
 }
+
+// endPointCells' pass, kLanes end points a vector (GCC's and Clang's vector extensions: SSE2 or
+// NEON for two doubles, AVX2 for four), without branches: the same operations in the same order
+// as the scalar loop and LikelihoodField::indexAt, multiplies and adds apart (no FMA), so the
+// same bits and cells. Returns how many points it did (a multiple of kLanes).
+template <int kLanes>
+struct Lanes {
+  using D [[gnu::vector_size(8 * kLanes)]] = double;
+  using I [[gnu::vector_size(4 * kLanes)]] = std::int32_t;
+};
+
+template <int kLanes>
+[[gnu::always_inline]] inline std::size_t endPointCellsLanes(
+    const LikelihoodField::GridPose& g, const double* xs, const double* ys, const double* uxs,
+    const double* uys, std::size_t n, double width, double height, double* eus, double* evs,
+    double* dus, double* dvs, int* idxs) {
+  using D = typename Lanes<kLanes>::D;
+  using I = typename Lanes<kLanes>::I;
+  // The pose in locals: the stores below could alias g as far as the compiler knows.
+  const double u0 = g.u0, v0 = g.v0, uu_x = g.uu_x, uu_y = g.uu_y, vv_x = g.vv_x, vv_y = g.vv_y;
+  const D zero = D{} + 0.0, outside = D{} - 1.0;
+  const D w_last = D{} + (width - 1.0), h_last = D{} + (height - 1.0);
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    // Unaligned loads and stores by memcpy (no lambdas: they would not take the AVX2 target).
+    D x, y, ux, uy;
+    std::memcpy(&x, xs + k, sizeof x);
+    std::memcpy(&y, ys + k, sizeof y);
+    std::memcpy(&ux, uxs + k, sizeof ux);
+    std::memcpy(&uy, uys + k, sizeof uy);
+    // (u0 + uu_x x) + uu_y y, as indexAt's callers evaluate it: the same bits.
+    const D u = (u0 + uu_x * x) + uu_y * y;
+    const D v = (v0 + vv_x * x) + vv_y * y;
+    const D du = uu_x * ux + uu_y * uy, dv = vv_x * ux + vv_y * uy;
+    std::memcpy(eus + k, &u, sizeof u);
+    std::memcpy(evs + k, &v, sizeof v);
+    std::memcpy(dus + k, &du, sizeof du);
+    std::memcpy(dvs + k, &dv, sizeof dv);
+    const auto inside = (u >= 0.0) & (v >= 0.0) & (u < width) & (v < height);
+    // Truncated after clamping into the map (NaN and far points convert to something), then
+    // row * width + column in doubles (exact below 2^53), -1 outside, and to ints.
+    D uc = u >= 0.0 ? u : zero, vc = v >= 0.0 ? v : zero;
+    uc = uc < w_last ? uc : w_last;
+    vc = vc < h_last ? vc : h_last;
+    const D col = __builtin_convertvector(__builtin_convertvector(uc, I), D);
+    const D row = __builtin_convertvector(__builtin_convertvector(vc, I), D);
+    const D idx = inside ? row * width + col : outside;
+    const I idx32 = __builtin_convertvector(idx, I);
+    std::memcpy(idxs + k, &idx32, sizeof idx32);
+  }
+  return k;
+}
+
+#if defined(__x86_64__)
+// Four a vector, for CPUs with AVX2 (chosen at run time: the baseline build has SSE2 only).
+[[gnu::target("avx2")]] std::size_t endPointCellsAvx2(const LikelihoodField::GridPose& g,
+                                                      const double* xs, const double* ys,
+                                                      const double* uxs, const double* uys,
+                                                      std::size_t n, double width, double height,
+                                                      double* eus, double* evs, double* dus,
+                                                      double* dvs, int* idxs) {
+  return endPointCellsLanes<4>(g, xs, ys, uxs, uys, n, width, height, eus, evs, dus, dvs, idxs);
+}
+#endif
 
 }  // namespace
 
@@ -220,6 +281,11 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   ray_points_.reserve(static_cast<std::size_t>(robot::kNumFrontSonars * n_rays));
   ray_x_.reserve(ray_points_.capacity());
   ray_y_.reserve(ray_points_.capacity());
+  ray_ux_.reserve(ray_points_.capacity());
+  ray_uy_.reserve(ray_points_.capacity());
+#if defined(__x86_64__)
+  avx2_ = __builtin_cpu_supports("avx2") != 0;
+#endif
   sweep_.reserve(kSweepCapacity);
   path_.reserve(kPathCapacity);
   if (params_.path_check) {
@@ -477,57 +543,46 @@ void ParticleFilter::collectBeams(const SonarArray& sonar, double now_s) {
   }
 }
 
-void ParticleFilter::endPointColumns(const RayPoint* points, std::size_t n, double* xs,
-                                     double* ys) {
+void ParticleFilter::endPointColumns(const RayPoint* points, std::size_t n, double* xs, double* ys,
+                                     double* uxs, double* uys) {
   for (std::size_t k = 0; k < n; ++k) {
     xs[k] = points[k].x;
     ys[k] = points[k].y;
+    uxs[k] = points[k].ux;
+    uys[k] = points[k].uy;
   }
 }
 
-void ParticleFilter::endPointCells(const LikelihoodField::GridPose& g, const double* xs,
-                                   const double* ys, std::size_t n, double* eus, double* evs,
-                                   int* idxs) const {
+void ParticleFilter::endPointCells(const LikelihoodField::GridPose& g, const RayColumns& cols,
+                                   std::size_t n, double* eus, double* evs, double* dus,
+                                   double* dvs, int* idxs) const {
+  const double* xs = cols.x;
+  const double* ys = cols.y;
+  const double* uxs = cols.ux;
+  const double* uys = cols.uy;
   const double width = field_.width();
   const double height = field_.height();
   std::size_t k = 0;
-#if defined(__SSE2__)
-  const __m128d u0 = _mm_set1_pd(g.u0), v0 = _mm_set1_pd(g.v0);
-  const __m128d uu_x = _mm_set1_pd(g.uu_x), uu_y = _mm_set1_pd(g.uu_y);
-  const __m128d vv_x = _mm_set1_pd(g.vv_x), vv_y = _mm_set1_pd(g.vv_y);
-  const __m128d zero = _mm_setzero_pd();
-  const __m128d w = _mm_set1_pd(width), h = _mm_set1_pd(height);
-  const __m128d w_last = _mm_set1_pd(width - 1.0), h_last = _mm_set1_pd(height - 1.0);
-  const __m128i all = _mm_set1_epi32(-1);
-  for (; k + 2 <= n; k += 2) {
-    const __m128d x = _mm_loadu_pd(xs + k), y = _mm_loadu_pd(ys + k);
-    // (u0 + uu_x x) + uu_y y, as indexAt's callers evaluate it: the same bits.
-    const __m128d u = _mm_add_pd(_mm_add_pd(u0, _mm_mul_pd(uu_x, x)), _mm_mul_pd(uu_y, y));
-    const __m128d v = _mm_add_pd(_mm_add_pd(v0, _mm_mul_pd(vv_x, x)), _mm_mul_pd(vv_y, y));
-    _mm_storeu_pd(eus + k, u);
-    _mm_storeu_pd(evs + k, v);
-    const __m128d inside = _mm_and_pd(_mm_and_pd(_mm_cmpge_pd(u, zero), _mm_cmpge_pd(v, zero)),
-                                      _mm_and_pd(_mm_cmplt_pd(u, w), _mm_cmplt_pd(v, h)));
-    // Truncated (clamped into the map first: NaN and far points convert to something), then
-    // row * width + column in doubles (exact below 2^53) and back to ints.
-    const __m128d col = _mm_cvtepi32_pd(_mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(u, zero), w_last)));
-    const __m128d row = _mm_cvtepi32_pd(_mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(v, zero), h_last)));
-    const __m128i idx = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(row, w), col));
-    const __m128i in32 = _mm_shuffle_epi32(_mm_castpd_si128(inside), _MM_SHUFFLE(2, 0, 2, 0));
-    const __m128i out = _mm_or_si128(_mm_and_si128(in32, idx), _mm_andnot_si128(in32, all));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(idxs + k), out);
+#if defined(__x86_64__)
+  if (avx2_) {
+    k = endPointCellsAvx2(g, xs, ys, uxs, uys, n, width, height, eus, evs, dus, dvs, idxs);
   }
 #endif
+  if (k == 0) {
+    k = endPointCellsLanes<2>(g, xs, ys, uxs, uys, n, width, height, eus, evs, dus, dvs, idxs);
+  }
   for (; k < n; ++k) {
     eus[k] = g.u0 + g.uu_x * xs[k] + g.uu_y * ys[k];
     evs[k] = g.v0 + g.vv_x * xs[k] + g.vv_y * ys[k];
+    dus[k] = g.uu_x * uxs[k] + g.uu_y * uys[k];
+    dvs[k] = g.vv_x * uxs[k] + g.vv_y * uys[k];
     idxs[k] = field_.indexAt(eus[k], evs[k]);
   }
 }
 
 std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
-                                              const std::vector<RayPoint>& points, const double* xs,
-                                              const double* ys, double* out_p,
+                                              const std::vector<RayPoint>& points,
+                                              const RayColumns* cols, double* out_p,
                                               std::uint8_t* explained,
                                               std::uint8_t* went_through) const {
   // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
@@ -552,7 +607,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
   // (SSE2, the same arithmetic as LikelihoodField::indexAt, so the same cells), without
   // branches; the look-ups below then overlap. Outside the map: -1.
   constexpr std::size_t kChunk = robot::kNumFrontSonars * kMaxConeRays;
-  std::array<double, kChunk> eus, evs;  // written for k < chunk before being read
+  std::array<double, kChunk> eus, evs, dus, dvs;  // written for k < chunk before being read
   std::array<int, kChunk> idxs;
   std::size_t chunk = 0;
   std::size_t chunk_start = 0;
@@ -560,15 +615,17 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
     if (b >= chunk_start + chunk) {
       chunk_start = b;
       chunk = std::min((points.size() - b) / rays, kChunk / rays) * rays;
-      const double* cx = xs != nullptr ? xs + b : nullptr;
-      const double* cy = ys != nullptr ? ys + b : nullptr;
-      std::array<double, kChunk> x_here, y_here;  // without columns: this chunk's, written first
-      if (cx == nullptr || cy == nullptr) {
-        endPointColumns(points.data() + b, chunk, x_here.data(), y_here.data());
-        cx = x_here.data();
-        cy = y_here.data();
+      RayColumns here;
+      // Without columns: this chunk's, written first.
+      std::array<double, kChunk> x_here, y_here, ux_here, uy_here;
+      if (cols != nullptr) {
+        here = {cols->x + b, cols->y + b, cols->ux + b, cols->uy + b};
+      } else {
+        endPointColumns(points.data() + b, chunk, x_here.data(), y_here.data(), ux_here.data(),
+                        uy_here.data());
+        here = {x_here.data(), y_here.data(), ux_here.data(), uy_here.data()};
       }
-      endPointCells(g, cx, cy, chunk, eus.data(), evs.data(), idxs.data());
+      endPointCells(g, here, chunk, eus.data(), evs.data(), dus.data(), dvs.data(), idxs.data());
     }
     const std::size_t at = b - chunk_start;
     double best = 0.0;
@@ -598,8 +655,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
         best = std::max(best, h);
         if (side_test) {
           // Behind it as seen from the sensor: the ray went past (through) it.
-          const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
-          const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
+          const double du = dus[at + j], dv = dvs[at + j];  // the ray's direction, cells / m
           const double eu_w = eus[at + j] - cell.wall_u, ev_w = evs[at + j] - cell.wall_v;
           const double su_w = eu_w - du * q.range, sv_w = ev_w - dv * q.range;
           through_wall = eu_w * su_w + ev_w * sv_w < 0.0 && eu_w * eu_w + ev_w * ev_w > margin2;
@@ -607,8 +663,7 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
         continue;
       }
       const double nu = cell.normal_u, nv = cell.normal_v;
-      const double du = g.uu_x * q.ux + g.uu_y * q.uy;  // the ray's direction, cells / m
-      const double dv = g.vv_x * q.ux + g.vv_y * q.uy;
+      const double du = dus[at + j], dv = dvs[at + j];  // the ray's direction, cells / m
       const double incidence = nu * du + nv * dv;
       const bool echoes = std::abs(incidence) >= min_cos;
       if (specular && !echoes) h *= params_.specular_weight;
@@ -668,7 +723,7 @@ double ParticleFilter::pointsLogLikelihood(const Pose2& pose,
     pp = pv.data();
     po = okv.data();
   }
-  const std::size_t n = beamProbabilities(pose, points, nullptr, nullptr, pp, po);
+  const std::size_t n = beamProbabilities(pose, points, nullptr, pp, po);
   return combine(pose, pp, n, nullptr);
 }
 
@@ -696,10 +751,14 @@ void ParticleFilter::weigh() {
   beam_ok_.resize(n * beams);
   ray_x_.resize(ray_points_.size());
   ray_y_.resize(ray_points_.size());
-  endPointColumns(ray_points_.data(), ray_points_.size(), ray_x_.data(), ray_y_.data());
+  ray_ux_.resize(ray_points_.size());
+  ray_uy_.resize(ray_points_.size());
+  endPointColumns(ray_points_.data(), ray_points_.size(), ray_x_.data(), ray_y_.data(),
+                  ray_ux_.data(), ray_uy_.data());
+  const RayColumns cols{ray_x_.data(), ray_y_.data(), ray_ux_.data(), ray_uy_.data()};
   for (std::size_t i = 0; i < n; ++i) {
-    beamProbabilities(particles_[i].pose, ray_points_, ray_x_.data(), ray_y_.data(),
-                      &beam_p_[i * beams], &beam_ok_[i * beams]);
+    beamProbabilities(particles_[i].pose, ray_points_, &cols, &beam_p_[i * beams],
+                      &beam_ok_[i * beams]);
   }
   // Health: the prior-weighted mean beam likelihood, every beam.
   {

@@ -328,7 +328,7 @@ void ParticleFilter::mappedWindow(const Pose2& belief) {
   path_p_.resize(n);
   path_ok_.resize(n);
   path_through_.resize(n);
-  beamProbabilities(belief, sweep_points_, nullptr, nullptr, path_p_.data(), path_ok_.data(),
+  beamProbabilities(belief, sweep_points_, nullptr, path_p_.data(), path_ok_.data(),
                     path_through_.data());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {

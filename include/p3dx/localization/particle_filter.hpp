@@ -278,21 +278,28 @@ class ParticleFilter final : public Localizer {
   };
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
-  // The x and y (robot frame, m) of n end points: the columns beamProbabilities transforms,
-  // two a vector.
-  static void endPointColumns(const RayPoint* points, std::size_t n, double* xs, double* ys);
-  // The grid positions (eus, evs) and cell indices (LikelihoodField::indexAt, -1 outside) of n
-  // end points xs, ys at grid pose g.
-  void endPointCells(const LikelihoodField::GridPose& g, const double* xs, const double* ys,
-                     std::size_t n, double* eus, double* evs, int* idxs) const;
-  // Per beam of `points` (cone_rays consecutive points each; xs, ys their endPointColumns, or
+  // Columns of ray points (robot frame): end points x, y (m) and unit directions ux, uy.
+  struct RayColumns {
+    const double* x = nullptr;
+    const double* y = nullptr;
+    const double* ux = nullptr;
+    const double* uy = nullptr;
+  };
+  // The columns of n points, which beamProbabilities transforms several a vector.
+  static void endPointColumns(const RayPoint* points, std::size_t n, double* xs, double* ys,
+                              double* uxs, double* uys);
+  // At grid pose g, for n points of `cols`: the end points' grid positions (eus, evs), the
+  // rays' directions in cells per metre (dus, dvs) and the cells' indices
+  // (LikelihoodField::indexAt, -1 outside).
+  void endPointCells(const LikelihoodField::GridPose& g, const RayColumns& cols, std::size_t n,
+                     double* eus, double* evs, double* dus, double* dvs, int* idxs) const;
+  // Per beam of `points` (cone_rays consecutive points each; `cols` their endPointColumns, or
   // null to take them from the points), the mixture probability z_hit * hit + z_rand /
   // max_range into `p`, whether the particle explains it into `explained` and, when
   // `went_through` is not null, whether it went through a wall there into `went_through`.
   // Returns the number of beams.
   std::size_t beamProbabilities(const geometry::Pose2& pose, const std::vector<RayPoint>& points,
-                                const double* xs, const double* ys, double* p,
-                                std::uint8_t* explained,
+                                const RayColumns* cols, double* p, std::uint8_t* explained,
                                 std::uint8_t* went_through = nullptr) const;
   // Log-likelihood of a pose from its beam probabilities, skipping the beams `skip` marks.
   double combine(const geometry::Pose2& pose, const double* p, std::size_t n_beams,
@@ -365,8 +372,9 @@ class ParticleFilter final : public Localizer {
   std::vector<double> weights_scratch_;
   std::vector<double> log_w_;
   std::vector<std::size_t> indices_;
-  std::vector<RayPoint> ray_points_;   // cone_rays consecutive points per beam
-  std::vector<double> ray_x_, ray_y_;  // their endPointColumns, for weigh()
+  std::vector<RayPoint> ray_points_;                     // cone_rays consecutive points per beam
+  std::vector<double> ray_x_, ray_y_, ray_ux_, ray_uy_;  // their endPointColumns, for weigh()
+  bool avx2_ = false;  // endPointCells four a vector (the CPU has AVX2)
   std::vector<std::uint64_t> kld_bins_;
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;
