@@ -58,16 +58,16 @@ bool Guard::stripClear(const geometry::Pose2& pose, double now_s, int direction)
   return true;
 }
 
-bool Guard::tailSweepsIntoMap(const geometry::Pose2& pose,
-                              const robot::VelocityCommand& command) const {
-  if (map_ == nullptr || std::abs(command.omega) < kTailTurnRate ||
+bool tailSweepsIntoMap(const map::ConfigSpace& map, const control::CollisionMonitorParams& monitor,
+                       const geometry::Pose2& pose, const robot::VelocityCommand& command) {
+  if (std::abs(command.omega) < kTailTurnRate ||
       std::abs(command.v) > kTailArcRadius * std::abs(command.omega)) {
     return false;
   }
   // The rear half's outline (both sides behind the axle and the rear edge, every 5 cm) along
   // the commanded arc over turn_lookahead: a point that comes within kTailGap of the map and
   // closer than it is now.
-  const auto& f = params_.monitor.footprint;
+  const auto& f = monitor.footprint;
   const double half = 0.5 * f.width;
   std::array<Eigen::Vector2d, 32> outline;
   std::size_t n = 0;
@@ -87,7 +87,7 @@ bool Guard::tailSweepsIntoMap(const geometry::Pose2& pose,
   std::array<ArcPose, kSteps + 1> arc;
   const double r = command.v / command.omega;
   for (int k = 0; k <= kSteps; ++k) {
-    const double t = params_.monitor.turn_lookahead * k / kSteps;
+    const double t = monitor.turn_lookahead * k / kSteps;
     const double th = command.omega * t;
     geometry::Pose2 at = pose;  // k = 0: the pose itself (th = 0 adds exactly nothing)
     at.x += r * (std::sin(pose.theta + th) - std::sin(pose.theta));
@@ -99,12 +99,41 @@ bool Guard::tailSweepsIntoMap(const geometry::Pose2& pose,
     return Eigen::Vector2d(at.x + at.c * q.x() - at.s * q.y(), at.y + at.s * q.x() + at.c * q.y());
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const double now = map_->clearanceInterpolated(world(arc[0], outline[i]));
+    const double now = map.clearanceInterpolated(world(arc[0], outline[i]));
     for (int k = 1; k <= kSteps; ++k) {
       const double gap =
-          map_->clearanceInterpolated(world(arc[static_cast<std::size_t>(k)], outline[i]));
+          map.clearanceInterpolated(world(arc[static_cast<std::size_t>(k)], outline[i]));
       if (gap < kTailGap && gap < now - 1e-3) return true;
     }
+  }
+  return false;
+}
+
+bool turnStopped(const control::CollisionMonitorParams& monitor, const map::ConfigSpace* map,
+                 const std::vector<Eigen::Vector2d>& points, const geometry::Pose2& at, double turn,
+                 double omega) {
+  // The guard's checks at every kTurnCheckStep of the way, each with the command it would get
+  // there: the pivot's omega, slowing to end on the heading (the tracker's pivot gain makes
+  // omega * turn_lookahead no more than the turn left), the points standing still.
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / kTurnCheckStep)));
+  const double rate = std::abs(omega);
+  std::vector<Eigen::Vector2d> robot_points(points.size());
+  for (int k = 0; k < n; ++k) {
+    const geometry::Pose2 pose{at.x, at.y, at.theta + turn * k / n};
+    const double left = std::abs(turn) * (n - k) / n;
+    const double w = std::copysign(
+        monitor.turn_lookahead > 0.0 ? std::min(rate, left / monitor.turn_lookahead) : rate, turn);
+    const double c = std::cos(pose.theta);
+    const double s = std::sin(pose.theta);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector2d d = points[i] - Eigen::Vector2d(pose.x, pose.y);
+      robot_points[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+    }
+    if (control::turnSweepsPoint(robot_points.data(), robot_points.size(),
+                                 w * monitor.turn_lookahead, control::kTurnSteps, monitor)) {
+      return true;
+    }
+    if (map != nullptr && tailSweepsIntoMap(*map, monitor, pose, {0.0, w})) return true;
   }
   return false;
 }
@@ -202,20 +231,38 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
     // against it): back off after a front bump, forward after a rear one (someone walking into
     // the robot's tail, a tail swung into a wall's corner), when the way there is clear.
     backoff_direction_ = state.bump_rear ? 1 : -1;
+    backing_off_ = false;
+    asked_backoff_ = 0.0;
     if (!(state.bump_front && state.bump_rear) && stripClear(pose, now_s, backoff_direction_)) {
       backing_off_ = true;
+      backoff_asked_ = false;
+      backoff_goal_ = params_.backoff_distance;
       backoff_start_ = state.odom;
-      backoff_until_ = now_s + params_.backoff_distance / params_.backoff_speed + kBackoffSlack;
+      backoff_until_ = now_s + backoff_goal_ / params_.backoff_speed + kBackoffSlack;
     } else {
       pause_until_ = now_s + kBumpPause;
     }
   }
   was_bumped_ = bumped;
+  if (asked_backoff_ > 0.0) {
+    if (!backing_off_ && !bumped) {
+      backing_off_ = true;
+      backoff_asked_ = true;
+      backoff_direction_ = -1;
+      backoff_goal_ = asked_backoff_;
+      backoff_start_ = state.odom;
+      backoff_until_ = now_s + backoff_goal_ / params_.backoff_speed + kBackoffSlack;
+    }
+    asked_backoff_ = 0.0;
+  }
   if (backing_off_) {
-    if (geometry::distance(state.odom, backoff_start_) >= params_.backoff_distance ||
-        (backoff_direction_ < 0 ? state.bump_rear : state.bump_front) || now_s > backoff_until_) {
+    const bool hit = backoff_direction_ < 0 ? state.bump_rear : state.bump_front;
+    if (geometry::distance(state.odom, backoff_start_) >= backoff_goal_ || hit ||
+        now_s > backoff_until_) {
       backing_off_ = false;
-      pause_until_ = now_s + kBumpPause;
+      pause_until_ = backoff_asked_ && !hit ? now_s : now_s + kBumpPause;
+      // A back-off asked for that ends on a bump: the bump is handled as any other next cycle.
+      if (backoff_asked_ && hit) was_bumped_ = false;
     } else {
       out.command = {backoff_direction_ * params_.backoff_speed, 0.0};
       out.mode = GuardMode::kBackingOff;
@@ -234,11 +281,12 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   // The tail: a turn on the spot or on a tight arc swings the rear corners out where the front
   // ring does not look; the map has the walls there. Such a turn is dropped for a creep straight
   // on when that is free, else the robot stops (and is held like any stop).
-  if (tailSweepsIntoMap(pose, m.command)) {
+  if (map_ != nullptr && tailSweepsIntoMap(*map_, params_.monitor, pose, m.command)) {
     const robot::VelocityCommand straight{std::max(m.command.v, params_.monitor.v_creep), 0.0};
     const control::MonitorResult ms =
         control::monitorCommand(straight, robot_points_.data(), n, params_.monitor);
-    if (ms.state != control::MonitorState::kStop && !tailSweepsIntoMap(pose, ms.command)) {
+    if (ms.state != control::MonitorState::kStop &&
+        !tailSweepsIntoMap(*map_, params_.monitor, pose, ms.command)) {
       m.command = ms.command;
     } else {
       m.command = {};

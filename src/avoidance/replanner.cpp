@@ -6,6 +6,8 @@
 #include <exception>
 #include <sstream>
 
+#include "p3dx/avoidance/guard.hpp"
+
 namespace p3dx::avoidance {
 
 std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference,
@@ -127,7 +129,7 @@ double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d
 
 TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
                    const geometry::Pose2& at, double turn, const control::MonitorFootprint& walls,
-                   const control::MonitorFootprint& body, double point_gap) {
+                   const control::MonitorFootprint& body, double point_gap, const TurnStop* stop) {
   static const std::vector<Eigen::Vector2d> kNone;
   const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
   const double walls_short = turnGap(cspace, kNone, 0.0, at, turn, walls);
@@ -138,7 +140,13 @@ TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vect
   // point_gap of it is never taken, whatever the map allows.
   // (A way that only keeps what the body keeps now is no closer: as the guard's tail check.)
   const double now = sweptGap(nullptr, points, 0.0, at, 0.0, body);
+  // A way the guard stops under way (the stop zone's turn check, the tail check) leaves the
+  // robot standing in the way: no better than one through someone.
   const auto clear = [&](double t) {
+    if (stop != nullptr &&
+        turnStopped(stop->monitor, stop->map, stop->points, at, t, stop->omega)) {
+      return false;
+    }
     const double gap = sweptGap(nullptr, points, 0.0, at, t, body);
     return gap >= point_gap || gap >= now - 1e-3;
   };

@@ -65,6 +65,27 @@ double travelToContact(const Eigen::Vector2d& point, double curvature, int direc
   return horizon;
 }
 
+bool turnSweepsPoint(const Eigen::Vector2d* points, std::size_t count, double angle, int steps,
+                     const CollisionMonitorParams& p) {
+  const int n = std::max(1, steps);
+  const double half_w = 0.5 * p.footprint.width + p.turn_margin;
+  MonitorFootprint grown = p.footprint;
+  grown.front += p.turn_margin;
+  grown.rear += p.turn_margin;
+  for (int k = 1; k <= n; ++k) {
+    const double a = angle * k / n;
+    const double c = std::cos(a);
+    const double s = std::sin(a);
+    for (std::size_t i = 0; i < count; ++i) {
+      // The point in the frame of the robot turned by a.
+      const Eigen::Vector2d q(c * points[i].x() + s * points[i].y(),
+                              -s * points[i].x() + c * points[i].y());
+      if (!inside(points[i], grown, half_w) && inside(q, grown, half_w)) return true;
+    }
+  }
+  return false;
+}
+
 MonitorResult monitorCommand(const robot::VelocityCommand& command, const Eigen::Vector2d* points,
                              std::size_t count, const CollisionMonitorParams& p) {
   MonitorResult out;
@@ -97,32 +118,11 @@ MonitorResult monitorCommand(const robot::VelocityCommand& command, const Eigen:
   }
   // Turning in place (or what is left of the turn once v is zeroed): the footprint's rotation
   // over the lookahead must not sweep a point.
-  if (out.command.v == 0.0 && std::abs(out.command.omega) > 1e-9) {
-    const double angle = out.command.omega * p.turn_lookahead;
-    const int n = 8;
-    const double half_w = 0.5 * p.footprint.width + p.turn_margin;
-    MonitorFootprint grown = p.footprint;
-    grown.front += p.turn_margin;
-    grown.rear += p.turn_margin;
-    for (int k = 1; k <= n && !out.turn_blocked; ++k) {
-      const double a = angle * k / n;
-      const double c = std::cos(a);
-      const double s = std::sin(a);
-      for (std::size_t i = 0; i < count; ++i) {
-        // The point in the frame of the robot turned by a.
-        const Eigen::Vector2d q(c * points[i].x() + s * points[i].y(),
-                                -s * points[i].x() + c * points[i].y());
-        const bool was_inside = inside(points[i], grown, half_w);
-        if (!was_inside && inside(q, grown, half_w)) {
-          out.turn_blocked = true;
-          break;
-        }
-      }
-    }
-    if (out.turn_blocked) {
-      out.command.omega = 0.0;
-      out.state = MonitorState::kStop;
-    }
+  if (out.command.v == 0.0 && std::abs(out.command.omega) > 1e-9 &&
+      turnSweepsPoint(points, count, out.command.omega * p.turn_lookahead, kTurnSteps, p)) {
+    out.turn_blocked = true;
+    out.command.omega = 0.0;
+    out.state = MonitorState::kStop;
   }
   return out;
 }

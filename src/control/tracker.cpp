@@ -7,6 +7,13 @@
 
 namespace p3dx::control {
 
+namespace {
+
+// A turn on the spot the nearest-point search may not jump: facing back more than this (rad).
+constexpr double kTurnBack = 0.75 * geometry::kPi;
+
+}  // namespace
+
 Tracker::Tracker(const trajectory::Trajectory& reference, const Eigen::Vector2d& goal,
                  const TrackerParams& control, const SonarReactionParams& sonar, double period_s)
     : reference_(reference), goal_(goal), control_(control), sonar_(sonar), period_s_(period_s) {
@@ -102,8 +109,18 @@ void Tracker::locate(const geometry::Pose2& pose, TrackOutput& out) {
     }
   }
   if (phase_ != TrackPhase::kPivoting) {
+    const std::size_t ahead = next_pivot_[search_.index];
     search_ = nearestPoint(search_, reference_, pose, control_.search).state;
-    const std::size_t p = next_pivot_[search_.index];
+    // The search's window may reach past a whole turn on the spot whose way out runs back
+    // beside its way in (a give-way's pocket, docs/safety.md): landing there facing back from
+    // the way on (more than kTurnBack), the turn is made, not jumped (the robot tracked on facing
+    // the wrong way, turning slowly on the spot until the run's time limit). A corner's quarter
+    // turn jumped is the lap's own way (the tracking law turns it).
+    std::size_t p = next_pivot_[search_.index];
+    if (ahead < reference_.size() && search_.index > pivot_end_[ahead] &&
+        std::fabs(geometry::wrapAngle(reference_[search_.index].theta - pose.theta)) > kTurnBack) {
+      p = ahead;
+    }
     if (phase_ == TrackPhase::kTracking && p < reference_.size() && search_.index >= p) {
       phase_ = TrackPhase::kPivoting;  // on the corner: stop and turn
       pivot_to_ = pivot_end_[p];

@@ -128,12 +128,33 @@ constexpr double kGiveWayTurnGap = 0.05;
 // A turn refused leaves the robot standing (no moving contact); asked again this often (s).
 constexpr double kGiveWayPointGap = 0.0;
 constexpr double kGiveWayRetry = 0.5;
+// With both ways of a give-way's turn refused, the robot backs straight off along the way it
+// came (the front ring does not see behind it: only where its axle went, within kDrivenTol, is
+// known free) by the least multiple of kBackOffStep up to kBackOffMax from where a way of the
+// turn is not refused, its body keeping kBackOffGap from the map and the points (or no less
+// than where it stands), then gives way from there; at most kBackOffTotal between two plans.
+constexpr double kBackOffStep = 0.05;
+constexpr double kBackOffMax = 0.4;
+constexpr double kBackOffTotal = 0.8;
+constexpr double kBackOffGap = 0.05;
+constexpr double kDrivenTol = 0.1;
+constexpr double kDrivenSpacing = 0.05;
 
 // A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
 // at most this long (m).
 constexpr double kDetourSpacing = 0.1;
 constexpr double kDetourOn = 0.05;
 constexpr double kDetourMaxLength = 30.0;
+
+// The last sample of the turn on the spot `reference` starts with (0: none).
+std::size_t turnEnd(const trajectory::Trajectory& reference) {
+  std::size_t k = 0;
+  while (k + 1 < reference.size() && reference[k + 1].x == reference[0].x &&
+         reference[k + 1].y == reference[0].y && reference[k + 1].s == reference[0].s) {
+    ++k;
+  }
+  return k;
+}
 
 }  // namespace
 
@@ -477,36 +498,62 @@ AvoidanceStep::Job AvoidanceStep::makeGiveWay(const geometry::Pose2& pose,
   for (const trajectory::Sample& q : *mission_reference_) {
     if ((Eigen::Vector2d(q.x, q.y) - at).norm() <= reach) job.entry_from.push_back(q);
   }
+  guard_.recentReturns(pose, job.zone);
+  for (std::size_t i = 0; i < trail_n_; ++i) {
+    job.driven.push_back(trail_[(trail_head_ + kDrivenCap - i) % kDrivenCap]);
+  }
   return job;
 }
 
 bool AvoidanceStep::turnAway(trajectory::Trajectory& reference,
                              const avoidance::ReplanRequest& request,
-                             const control::MonitorFootprint& body) const {
+                             const control::MonitorFootprint& body,
+                             const avoidance::TurnStop& stop) const {
   // The way of the first turn on the spot: the map's walls kept the guard's tail gap (the grown
   // footprint of `request`) and the points (someone standing close, their echoes' surface)
   // kept off the body itself; the way that keeps more when the shorter one does not. A way that
-  // sweeps the body through a point (kGiveWayPointGap) is refused (false: no turn, the robot
-  // stands).
-  std::size_t k = 0;
-  while (k + 1 < reference.size() && reference[k + 1].x == reference[0].x &&
-         reference[k + 1].y == reference[0].y && reference[k + 1].s == reference[0].s) {
-    ++k;
-  }
+  // sweeps the body through a point (kGiveWayPointGap) or that the guard stops under way is
+  // refused (false: no turn, the robot stands).
+  const std::size_t k = turnEnd(reference);
   const double shift = reference[k].t - reference[0].t;
   reference.erase(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(k));
   for (trajectory::Sample& q : reference) q.t -= shift;
   const double turn = geometry::wrapAngle(reference.front().theta - request.start.theta);
   bool long_way = false;
   if (std::abs(turn) >= request.min_turn) {
-    const avoidance::TurnWay way = avoidance::chooseTurn(
-        map_, request.obstacles, request.start, turn, request.footprint, body, kGiveWayPointGap);
+    const avoidance::TurnWay way =
+        avoidance::chooseTurn(map_, request.obstacles, request.start, turn, request.footprint, body,
+                              kGiveWayPointGap, &stop);
     if (way == avoidance::TurnWay::kRefused) return false;
     long_way = way == avoidance::TurnWay::kLong;
   }
   avoidance::prependTurn(reference, request.start.theta, planning_.planner.max_omega,
                          planning_.planner.dt, request.min_turn, long_way);
   return true;
+}
+
+double AvoidanceStep::backOffToTurn(const Job& job, const avoidance::ReplanRequest& request,
+                                    double turn, const avoidance::TurnStop& stop) const {
+  // Straight back along the heading, every kBackOffStep: the axle on the way it came, the body
+  // clear of the map and the points, until a way of the turn is not refused there.
+  const geometry::Pose2& at = request.start;
+  const control::MonitorFootprint& body = job.request.footprint;
+  const double gap_now = avoidance::turnGap(map_, request.obstacles, 0.0, at, 0.0, body);
+  for (double d = kBackOffStep; d <= kBackOffMax + 1e-9; d += kBackOffStep) {
+    const geometry::Pose2 p{at.x - d * std::cos(at.theta), at.y - d * std::sin(at.theta), at.theta};
+    const Eigen::Vector2d axle(p.x, p.y);
+    const bool came = std::any_of(job.driven.begin(), job.driven.end(), [&](const auto& q) {
+      return (q - axle).squaredNorm() <= kDrivenTol * kDrivenTol;
+    });
+    if (!came) return 0.0;
+    const double gap = avoidance::turnGap(map_, request.obstacles, 0.0, p, 0.0, body);
+    if (gap < kBackOffGap && gap < gap_now - 1e-3) return 0.0;
+    if (avoidance::chooseTurn(map_, request.obstacles, p, turn, request.footprint, body,
+                              kGiveWayPointGap, &stop) != avoidance::TurnWay::kRefused) {
+      return d;
+    }
+  }
+  return 0.0;
 }
 
 AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
@@ -569,10 +616,20 @@ AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
   }
   if (approach) there.waypoints.insert(there.waypoints.begin(), entry);
   avoidance::ReplanResult a = detour_planner_.plan(there);
-  if (a.ok && !turnAway(a.reference, there, job.request.footprint)) {
-    r.result.error = "the turn to give way would sweep someone beside the robot";
-    r.turn_refused = true;
-    return r;
+  avoidance::TurnStop stop;
+  stop.monitor = params_.monitor;
+  stop.map = &map_;
+  stop.points = job.zone;
+  stop.omega = planning_.tracker.limits.omega_max;
+  if (a.ok) {
+    const double turn =
+        geometry::wrapAngle(a.reference[turnEnd(a.reference)].theta - there.start.theta);
+    if (!turnAway(a.reference, there, job.request.footprint, stop)) {
+      r.result.error = "the turn to give way would sweep someone beside the robot";
+      r.turn_refused = true;
+      r.backoff_m = backOffToTurn(job, there, turn, stop);
+      return r;
+    }
   }
   if (!a.ok) {
     r.result = std::move(a);
@@ -736,6 +793,7 @@ void AvoidanceStep::adopt(std::unique_ptr<AvoidancePlan> plan) {
   if (p.detour) last_detour_at_ = {p.reference.front().x, p.reference.front().y};
   giving_way_ = p.give_way ? &p : nullptr;
   give_way_phase_ = GiveWayPhase::kGoing;
+  backed_m_ = 0.0;
   give_ways_ += p.give_way ? 1 : 0;
   active_detour_ = p.detour && !p.detour_path.empty() ? &p : nullptr;
   guard_.resetWait();
@@ -803,6 +861,7 @@ bool AvoidanceStep::givingWay(const geometry::Pose2& pose, const control::TrackO
 
 void AvoidanceStep::estimateJumped(double now_s) {
   guard_.layer().clear();
+  trail_n_ = 0;  // world points through the old estimate
   forget_kept_ = true;
   jumped_at_ = now_s;
   jump_retries_ = 0;
@@ -820,6 +879,12 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   if (active_detour_ != nullptr && track.ref.s >= active_detour_->rejoin_s) {
     active_detour_ = nullptr;
   }
+  const Eigen::Vector2d axle(pose.x, pose.y);
+  if (trail_n_ == 0 || (axle - trail_[trail_head_]).norm() >= kDrivenSpacing) {
+    trail_head_ = (trail_head_ + 1) % kDrivenCap;
+    trail_[trail_head_] = axle;
+    trail_n_ = std::min(trail_n_ + 1, kDrivenCap);
+  }
   out_.guard = guard_.step(pose, state, now_s, track.command);
   out_.command = out_.guard.command;
   out_.mode = AvoidanceMode::kGuard;
@@ -827,6 +892,15 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
   if (g == avoidance::GuardMode::kBumpFault) {
     out_.mode = AvoidanceMode::kBumpFault;
     return out_;
+  }
+  if (backoff_give_way_) {
+    // Backing off to give way from there: nothing else until it is done, then the give-way.
+    if (guard_.backingOff()) return out_;
+    backoff_give_way_ = false;
+    if (!planning_now_) {
+      give_way_tried_ = true;
+      submit(makeGiveWay(pose, track, now_s));
+    }
   }
   if (g != avoidance::GuardMode::kBackingOff && givingWay(pose, track, now_s)) return out_;
   // A hold lasts through short releases: the stop zone lets the robot creep on at v_creep
@@ -929,9 +1003,15 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
         turn_refused_s_ = -1.0;
         adopt(std::move(r.plan));
       } else if (r.turn_refused) {
-        // Stand and ask again as they move: never turn into them.
+        // Stand and ask again as they move: never turn into them; or back straight off along
+        // the way the robot came to where it can turn, and give way from there.
         turn_refused_s_ = now_s;
         give_way_tried_ = false;
+        if (r.backoff_m > 0.0 && backed_m_ + r.backoff_m <= kBackOffTotal + 1e-9) {
+          guard_.backOff(r.backoff_m);
+          backed_m_ += r.backoff_m;
+          backoff_give_way_ = true;
+        }
       } else if (!r.detour && jump_retries_ < kJumpRetries &&
                  (jump_retries_ > 0 || now_s - jumped_at_ <= kJumpSettle)) {
         ++jump_retries_;

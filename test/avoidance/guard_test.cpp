@@ -2,6 +2,9 @@
 
 #include "p3dx/avoidance/guard.hpp"
 
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace p3dx::avoidance {
@@ -202,6 +205,109 @@ TEST(Guard, NoBackingOffIntoAWallBehind) {
   const GuardOutput out = guard.step({4.8, 5.0, 0.0}, s, 0.0, {0.3, 0.0});
   EXPECT_EQ(out.mode, GuardMode::kBackingOff);  // stopped, pausing
   EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+}
+
+// turnStopped is what Guard::step does to a turn on the spot under way: turned cycle by cycle
+// (the tracker's pivot: omega at most 1.2 rad/s, slowing to end on the heading), a turn the
+// guard stops somewhere (its tail check beside a wall, its stop zone on a return) is one
+// turnStopped tells before it starts.
+TEST(Guard, ATurnTheGuardStopsUnderWayIsKnownBeforeItStarts) {
+  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 0; c < g.width(); ++c) {
+      const Eigen::Vector2d q = g.cellCenter(c, r);
+      if (q.x() > 4.0 && q.x() < 6.0 && q.y() > 5.4 && q.y() < 5.6) {
+        g.set(c, r, map::CellState::kOccupied);
+      }
+    }
+  }
+  const map::ConfigSpace map(std::move(g), {});
+  AvoidanceParams p;
+  p.sonar_max_age = 1e3;  // one reading, kept: the return stands still while the robot turns
+  const double dt = 0.1;
+  int stopped_both = 0, free_both = 0;
+  for (const double range : {robot::kSonarMaxRange, 0.45, 0.6}) {
+    for (const double y : {4.95, 5.0, 5.05}) {
+      for (const double theta : {-1.0, 0.0, 0.5}) {
+        for (const double turn : {-3.0, -1.5, 1.5, 3.0}) {
+          const geometry::Pose2 start{5.0, y, theta};
+          Guard guard(p, &map);
+          robot::RobotState s = stateAt(0.0, range);
+          s.odom = start;
+          std::vector<Eigen::Vector2d> points;
+          guard.step(start, s, 0.0, {});
+          guard.recentReturns(start, points);
+          double done = 0.0, t = 0.0;
+          bool stopped = false;
+          while (std::abs(turn - done) > 0.02 && t < 30.0) {
+            const double w = std::copysign(
+                std::min(1.2, std::abs(turn - done) / p.monitor.turn_lookahead), turn);
+            geometry::Pose2 pose = start;
+            pose.theta += done;
+            s.odom = pose;
+            t += dt;
+            const GuardOutput out = guard.step(pose, s, t, {0.0, w});
+            if (out.command.omega == 0.0) {
+              stopped = true;
+              break;
+            }
+            done += w * dt;
+          }
+          const bool known = turnStopped(p.monitor, &map, points, start, turn, 1.2);
+          EXPECT_TRUE(known || !stopped) << y << " " << theta << " " << turn << " " << range;
+          stopped_both += stopped && known ? 1 : 0;
+          free_both += !stopped && !known ? 1 : 0;
+        }
+      }
+    }
+  }
+  // Both kinds are met, and it is not simply every turn refused.
+  EXPECT_GT(stopped_both, 10);
+  EXPECT_GT(free_both, 10);
+}
+
+// Backing off when asked (to turn from farther back): straight back the distance asked at
+// backoff_speed, then the tracker's command at once (no pause); a rear bump ends it.
+TEST(Guard, BackingOffWhenAskedGoesStraightBackTheDistanceThenOn) {
+  const map::ConfigSpace map = openMap();
+  AvoidanceParams p;
+  Guard guard(p, &map);
+  robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  guard.backOff(0.3);
+  EXPECT_TRUE(guard.backingOff());
+  double t = 0.0, x = 0.0;
+  GuardOutput out = guard.step(kPose, s, t, {0.3, 0.0});
+  int cycles = 0;
+  while (out.mode == GuardMode::kBackingOff && t < 10.0) {
+    EXPECT_DOUBLE_EQ(out.command.v, -p.backoff_speed);
+    EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+    ++cycles;
+    t += 0.1;
+    x += 0.1 * out.command.v;
+    s = stateAt(t, robot::kSonarMaxRange);
+    s.odom = {x, 0.0, 0.0};
+    out = guard.step({kPose.x + x, kPose.y, 0.0}, s, t, {0.3, 0.0});
+  }
+  EXPECT_NEAR(x, -0.3, 0.011);
+  EXPECT_FALSE(guard.backingOff());
+  EXPECT_EQ(out.mode, GuardMode::kClear);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+  EXPECT_EQ(guard.bumps(), 0u);
+  // A rear bump ends it where it is, and is handled as a bump: counted, then forward.
+  Guard bumped(p, &map);
+  bumped.backOff(0.3);
+  s = stateAt(0.0, robot::kSonarMaxRange);
+  out = bumped.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_LT(out.command.v, 0.0);
+  s = stateAt(0.1, robot::kSonarMaxRange);
+  s.bumped = s.bump_rear = true;
+  out = bumped.step(kPose, s, 0.1, {0.3, 0.0});
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  s.stamp_s = 0.2;
+  out = bumped.step(kPose, s, 0.2, {0.3, 0.0});
+  EXPECT_TRUE(out.bumped);
+  EXPECT_EQ(bumped.bumps(), 1u);
+  EXPECT_GT(out.command.v, 0.0);
 }
 
 }  // namespace

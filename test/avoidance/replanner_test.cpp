@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "p3dx/avoidance/guard.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::avoidance {
@@ -242,6 +243,49 @@ TEST(Replanner, AGiveWayTurnNeverSweepsSomeoneStandingBesideTheTail) {
     EXPECT_EQ(chooseTurn(cspace, close, mid, back, walls, body, 0.0), TurnWay::kRefused);
     EXPECT_EQ(chooseTurn(cspace, close, mid, other, walls, body, 0.0), TurnWay::kRefused);
   }
+}
+
+// yielding_back_and_forth seed 20, recorded: the robot held beside the south corridor's south
+// wall, heading -0.3 rad, the yielding person standing ahead-left of its nose (their echoes
+// and the layer's cells round them); the give-way's turn back west. The shorter way swings the
+// tail within the guard's 8 cm of the wall, where the guard stops it under way (the robot then
+// stood there until the run's end); the longer way swings the body through the person. With
+// what the guard stops known, both are refused; 0.3 m back on the way it came, a way is free.
+TEST(Replanner, AGiveWayTurnTheGuardWouldStopUnderWayIsRefused) {
+  map::ConfigSpaceParams cs;
+  const map::ConfigSpace cspace(map::loadMap("maps/fifth_floor.yaml"), cs);
+  control::MonitorFootprint body;
+  control::MonitorFootprint walls = body;
+  walls.front += 0.05;
+  walls.rear += 0.05;
+  walls.width += 0.1;
+  const geometry::Pose2 at{16.995, 5.014, -0.296};
+  const double turn = 3.01;  // to heading 2.71, the way to the pocket behind
+  const std::vector<Eigen::Vector2d> person = {
+      {17.179, 5.396}, {17.208, 5.385}, {17.149, 5.403}, {17.329, 5.219}, {17.342, 5.198},
+      {17.315, 5.239}, {17.25, 5.25},   {17.35, 5.25},   {17.15, 5.35},   {17.15, 5.45}};
+  std::vector<Eigen::Vector2d> returns(person.begin(), person.begin() + 6);
+  for (const Eigen::Vector2d& q :  // the south wall's echoes, which the stop zone has too
+       {Eigen::Vector2d(17.660, 4.674), Eigen::Vector2d(17.378, 4.605),
+        Eigen::Vector2d(17.182, 4.584), Eigen::Vector2d(16.930, 4.579)}) {
+    returns.push_back(q);
+  }
+  TurnStop stop;
+  stop.map = &cspace;
+  stop.points = returns;
+  stop.omega = 1.2;
+  EXPECT_TRUE(turnStopped(stop.monitor, &cspace, {}, at, turn, stop.omega));  // the tail
+  EXPECT_FALSE(turnStopped(stop.monitor, nullptr, returns, at, turn, stop.omega));
+  EXPECT_LT(turnGap(cspace, person, 0.0, at, turn - 2.0 * geometry::kPi, body), 0.0);
+  // Before: the shorter way, which the guard stops 0.8 rad on.
+  EXPECT_EQ(chooseTurn(cspace, person, at, turn, walls, body, 0.0), TurnWay::kShort);
+  EXPECT_EQ(chooseTurn(cspace, person, at, turn, walls, body, 0.0, &stop), TurnWay::kRefused);
+  const geometry::Pose2 back{at.x - 0.3 * std::cos(at.theta), at.y - 0.3 * std::sin(at.theta),
+                             at.theta};
+  const TurnWay there = chooseTurn(cspace, person, back, turn, walls, body, 0.0, &stop);
+  ASSERT_NE(there, TurnWay::kRefused);
+  const double way = there == TurnWay::kShort ? turn : turn - 2.0 * geometry::kPi;
+  EXPECT_FALSE(turnStopped(stop.monitor, &cspace, returns, back, way, stop.omega));
 }
 
 }  // namespace

@@ -146,6 +146,47 @@ TEST(Tracker, ATurnOnTheSpotGoesTheWayItsSamplesGo) {
   EXPECT_LT(std::hypot(pose.x, pose.y + 1.5), c.goal_tolerance);
 }
 
+// A turn back on the spot whose way out runs back beside its way in (a give-way's pocket,
+// docs/safety.md): arriving 2 cm off the way in, on the way out's side, the search's window
+// reaches the way out beyond the whole turn. The turn is made, not jumped (before, the robot
+// tracked on facing the way in, the law turning it slowly on the spot for ever).
+TEST(Tracker, ATurnBackIsNotJumpedWhereTheWayOutRunsBesideTheWayIn) {
+  trajectory::Trajectory ref;
+  double t = 0.0;
+  for (int i = 0; i <= 40; ++i) {  // in along +x to (1.2, 0)
+    ref.push_back({t, 0.03 * i, 0.0, 0.0, 0.3, 0.0, 0.0, 0.03 * i});
+    t += 0.1;
+  }
+  const double out_theta = geometry::kPi - 0.05;
+  const int n = 35;
+  for (int k = 1; k <= n; ++k) {  // the turn back, counter-clockwise
+    ref.push_back({t, 1.2, 0.0, out_theta * k / n, 0.0, 0.8, 0.0, 1.2});
+    t += 0.1;
+  }
+  for (int i = 1; i <= 40; ++i) {  // out, 2 cm beside the way in
+    const double d = 0.03 * i;
+    ref.push_back({t, 1.2 + d * std::cos(out_theta), 0.02, out_theta, 0.3, 0.0, 0.0, 1.2 + d});
+    t += 0.1;
+  }
+  TrackerParams c;
+  SonarReactionParams so;
+  Tracker tracker(ref, {ref.back().x, ref.back().y}, c, so, 0.1);
+  TrackOutput out;
+  bool pivoted = false;
+  geometry::Pose2 pose{0.0, 0.02, 0.0};
+  for (int k = 0; k <= 40 && !pivoted; ++k) {  // along the way in, 2 cm off it
+    pose.x = 0.03 * k;
+    out = tracker.step(pose, clearSonar(), 0.1 * k);
+    pivoted = out.phase == TrackPhase::kPivoting;
+  }
+  ASSERT_TRUE(pivoted) << "the turn back was jumped";
+  for (int k = 0; k < 100 && out.phase == TrackPhase::kPivoting; ++k) {
+    pose.theta = geometry::wrapAngle(pose.theta + out.command.omega * 0.1);
+    out = tracker.step(pose, clearSonar(), 5.0 + 0.1 * k);
+  }
+  EXPECT_NEAR(geometry::wrapAngle(pose.theta - out_theta), 0.0, 0.1);
+}
+
 TEST(Tracker, RefusesAShortReference) {
   TrackerParams c;
   SonarReactionParams so;

@@ -78,6 +78,25 @@ struct GuardOutput {
   bool tail_blocked = false;
 };
 
+/// The guard's tail check: a turn on the spot or on a tight arc (faster than 0.2 rad/s, radius
+/// under 0.5 m) of `command` at `pose` that brings a point of the footprint's rear half (the
+/// outline every 5 cm) within 8 cm of `map` and closer than it is now, over `turn_lookahead`.
+bool tailSweepsIntoMap(const map::ConfigSpace& map, const control::CollisionMonitorParams& monitor,
+                       const geometry::Pose2& pose, const robot::VelocityCommand& command);
+
+/// The guard's checks of a turn on the spot are made this often along a whole turn (rad).
+inline constexpr double kTurnCheckStep = 0.05;
+
+/// What Guard::step does to a turn on the spot under way: true when turning at `at` by `turn` rad
+/// (signed) at `omega` rad/s (slowing to end on the heading) is stopped before its end, by the
+/// stop zone's turn check (control::turnSweepsPoint) on `points` (world; they stand still) or by
+/// the tail check on `map` (null: none), each made where the guard would make it (every
+/// kTurnCheckStep of the way). A plan whose first turn this stops leaves the robot standing in
+/// the way (docs/safety.md "Giving way").
+bool turnStopped(const control::CollisionMonitorParams& monitor, const map::ConfigSpace* map,
+                 const std::vector<Eigen::Vector2d>& points, const geometry::Pose2& at, double turn,
+                 double omega);
+
 /// The avoidance step. Not thread-safe (the loop thread owns it).
 class Guard {
  public:
@@ -92,6 +111,13 @@ class Guard {
 
   /// The loop has replanned (or decided not to): the wait starts again.
   void resetWait() { held_since_ = -1.0; }
+
+  /// Backs straight off `distance` m at backoff_speed from the next step() on, then goes on
+  /// (no pause): the caller has checked the way behind (the front ring does not see it).
+  /// Given up, as after a bump, on a rear bump or when it takes a second longer than it should.
+  void backOff(double distance) { asked_backoff_ = distance; }
+  /// Backing off (after a bump, or asked), or about to.
+  bool backingOff() const { return backing_off_ || asked_backoff_ > 0.0; }
 
   /// The sonar returns the last step() handed to the stop zone, in the world frame at `pose`
   /// (appended to `out`). Unlike the layer they include echoes the map explains: a box against
@@ -109,8 +135,6 @@ class Guard {
   // The strip the robot would drive through backing off (-1) or going forward (+1) after a bump.
   bool stripClear(const geometry::Pose2& pose, double now_s, int direction) const;
   bool unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const;
-  // A tight turn of `command` brings the rear half of the footprint into the map's walls.
-  bool tailSweepsIntoMap(const geometry::Pose2& pose, const robot::VelocityCommand& command) const;
 
   AvoidanceParams params_;
   const map::ConfigSpace* map_;
@@ -130,6 +154,9 @@ class Guard {
   bool was_bumped_ = false;
   bool backing_off_ = false;
   int backoff_direction_ = -1;  // -1 back (a front bump), +1 forward (a rear bump)
+  double backoff_goal_ = 0.0;   // m to move
+  double asked_backoff_ = 0.0;  // m: backOff() asked for it, from the next step
+  bool backoff_asked_ = false;  // the back-off under way was asked (no pause after it)
   geometry::Pose2 backoff_start_;
   double backoff_until_ = -1.0;  // given up then
   double pause_until_ = -1.0;

@@ -89,15 +89,26 @@ double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d
 /// The way of a give-way's first turn on the spot, or none.
 enum class TurnWay { kShort, kLong, kRefused };
 
+/// What stops a turn on the spot under way (avoidance::turnStopped: the guard's stop zone on its
+/// returns and its tail check on the map), for chooseTurn: a way it stops is never taken.
+struct TurnStop {
+  control::CollisionMonitorParams monitor;
+  const map::ConfigSpace* map = nullptr;  ///< the guard's map (null: none); outlives the call
+  std::vector<Eigen::Vector2d> points;    ///< the stop zone's returns, world
+  double omega = 0.0;                     ///< rad/s of the turn (the tracker's pivot)
+};
+
 /// The way to turn on the spot at `at` by `turn` rad (the shorter way) or the other: the way
 /// whose `walls` footprint keeps kTurnGap from the map; of two, the one whose `body` keeps
 /// farther from the map and the `points` (the stop zone's returns, the local layer's cells).
 /// A way whose `body` comes within `point_gap` of a point is never taken (someone standing beside
 /// the tail: docs/safety.md "Giving way"): kRefused when neither way is clear of them, or when
-/// the only way clear of them swings into the map the other way keeps off.
+/// the only way clear of them swings into the map the other way keeps off. With `stop`, a way the
+/// guard would stop under way counts as not clear of them either.
 TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d>& points,
                    const geometry::Pose2& at, double turn, const control::MonitorFootprint& walls,
-                   const control::MonitorFootprint& body, double point_gap);
+                   const control::MonitorFootprint& body, double point_gap,
+                   const TurnStop* stop = nullptr);
 
 /// The planner with its own copy of the map.
 class Replanner {

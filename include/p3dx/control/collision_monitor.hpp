@@ -62,6 +62,17 @@ struct MonitorResult {
 double travelToContact(const Eigen::Vector2d& point, double curvature, int direction,
                        const MonitorFootprint& footprint, double side_margin, double horizon);
 
+/// The stop zone's turn check: true when turning on the spot by `angle` rad (signed, + left),
+/// checked at `steps` equal steps, brings a point (robot frame) that is outside the footprint
+/// grown by `turn_margin` inside it. monitorCommand drops a turn in place when this holds for
+/// omega * turn_lookahead in kTurnSteps steps; a planner asks it along a whole turn so that a
+/// plan never starts with a turn the stop zone will stop.
+bool turnSweepsPoint(const Eigen::Vector2d* points, std::size_t count, double angle, int steps,
+                     const CollisionMonitorParams& params);
+
+/// Steps of monitorCommand's turn check over omega * turn_lookahead.
+inline constexpr int kTurnSteps = 8;
+
 /// Applies the monitor to `command` against `points` (robot frame, m; `count` of them).
 MonitorResult monitorCommand(const robot::VelocityCommand& command, const Eigen::Vector2d* points,
                              std::size_t count, const CollisionMonitorParams& params);

@@ -176,15 +176,17 @@ class AvoidanceStep {
   struct Job {
     avoidance::ReplanRequest request;
     bool detour = false;
-    bool aside = false;                 // stepping aside for someone coming head-on
-    bool give_way = false;              // to a pocket, then on (AvoidanceStep::giveWay)
-    std::vector<Eigen::Vector2d> lane;  // give_way: the reference round the robot
-    trajectory::Trajectory entry_from;  // give_way: the mission's reference round it
-    double ahead = 0.3;                 // give_way: the pocket's way at most this far ahead (m)
-    double behind = 1e9;                // give_way: the pocket at most this far behind (m)
-    double range = 1e9;                 // give_way: the way there at most this long (m)
-    std::shared_ptr<Job> fallback;      // give_way: planned instead when there is no pocket
-    double max_length = 0.0;            // m: a longer detour is refused
+    bool aside = false;                   // stepping aside for someone coming head-on
+    bool give_way = false;                // to a pocket, then on (AvoidanceStep::giveWay)
+    std::vector<Eigen::Vector2d> lane;    // give_way: the reference round the robot
+    trajectory::Trajectory entry_from;    // give_way: the mission's reference round it
+    double ahead = 0.3;                   // give_way: the pocket's way at most this far ahead (m)
+    double behind = 1e9;                  // give_way: the pocket at most this far behind (m)
+    double range = 1e9;                   // give_way: the way there at most this long (m)
+    std::shared_ptr<Job> fallback;        // give_way: planned instead when there is no pocket
+    std::vector<Eigen::Vector2d> zone;    // give_way: the stop zone's returns (world, all)
+    std::vector<Eigen::Vector2d> driven;  // give_way: where the axle went lately (world)
+    double max_length = 0.0;              // m: a longer detour is refused
     std::int64_t utime = 0;
     const trajectory::Trajectory* old = nullptr;  // the plan followed when it was asked
     std::size_t old_index = 0;                    // the nearest sample on it then
@@ -198,6 +200,7 @@ class AvoidanceStep {
     double pocket_out_theta = 0.0;
     double pocket_way_theta = 0.0;
     bool turn_refused = false;  // a give-way whose first turn would sweep someone beside
+    double backoff_m = 0.0;     // ... and backing straight off this far lets it turn
   };
   void submit(Job job);
   Result work(const Job& job);
@@ -208,7 +211,9 @@ class AvoidanceStep {
   Job makeGiveWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   Result giveWay(const Job& job);
   bool turnAway(trajectory::Trajectory& reference, const avoidance::ReplanRequest& request,
-                const control::MonitorFootprint& body) const;
+                const control::MonitorFootprint& body, const avoidance::TurnStop& stop) const;
+  double backOffToTurn(const Job& job, const avoidance::ReplanRequest& request, double turn,
+                       const avoidance::TurnStop& stop) const;
   bool givingWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   bool closingIn(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
   bool staticAhead(const geometry::Pose2& pose, double now_s, double range) const;
@@ -264,8 +269,18 @@ class AvoidanceStep {
   Eigen::Vector2d last_detour_at_{1e9, 1e9};  // where the last detour started
   bool detour_tried_ = false;                 // in this hold
   bool give_way_tried_ = false;               // in this hold
-  double turn_refused_s_ = -1.0;   // a give-way's turn refused then (s): standing, retried
-  double last_approach_s_ = -1.0;  // someone was last seen closing in then
+  double turn_refused_s_ = -1.0;  // a give-way's turn refused then (s): standing, retried
+  // Backing straight off along the way the robot came, to give way from there (the give-way's
+  // turn refused where it stands), and how far it backed since the last plan (m).
+  bool backoff_give_way_ = false;
+  double backed_m_ = 0.0;
+  // Where the axle went lately (world, about every kDrivenSpacing m; a ring, newest at
+  // trail_head_): the way behind the robot that is known free.
+  static constexpr std::size_t kDrivenCap = 64;
+  std::array<Eigen::Vector2d, kDrivenCap> trail_{};
+  std::size_t trail_n_ = 0;
+  std::size_t trail_head_ = 0;
+  double last_approach_s_ = -1.0;              // someone was last seen closing in then
   const AvoidancePlan* giving_way_ = nullptr;  // the give-way plan followed now
   enum class GiveWayPhase : std::int8_t { kGoing, kTurning, kWatching };
   GiveWayPhase give_way_phase_ = GiveWayPhase::kGoing;
