@@ -8,7 +8,12 @@ namespace p3dx::map {
 
 OccupancyGrid::OccupancyGrid(int width, int height, double resolution, geometry::Pose2 origin,
                              CellState fill)
-    : width_(width), height_(height), resolution_(resolution), origin_(origin) {
+    : width_(width),
+      height_(height),
+      resolution_(resolution),
+      origin_(origin),
+      cos_(std::cos(origin.theta)),
+      sin_(std::sin(origin.theta)) {
   if (width <= 0 || height <= 0) {
     throw MapError("map size " + std::to_string(width) + " x " + std::to_string(height) +
                    " px is not positive");
@@ -25,16 +30,16 @@ Eigen::Vector2d OccupancyGrid::gridToWorld(const Eigen::Vector2d& uv) const {
   // Map frame: x along columns, y up from the bottom edge.
   const double mx = uv.x() * resolution_;
   const double my = (static_cast<double>(height_) - uv.y()) * resolution_;
-  const double c = std::cos(origin_.theta);
-  const double s = std::sin(origin_.theta);
+  const double c = cos_;
+  const double s = sin_;
   return {origin_.x + c * mx - s * my, origin_.y + s * mx + c * my};
 }
 
 Eigen::Vector2d OccupancyGrid::worldToGrid(const Eigen::Vector2d& p_world) const {
   const double dx = p_world.x() - origin_.x;
   const double dy = p_world.y() - origin_.y;
-  const double c = std::cos(origin_.theta);
-  const double s = std::sin(origin_.theta);
+  const double c = cos_;
+  const double s = sin_;
   const double mx = c * dx + s * dy;
   const double my = -s * dx + c * dy;
   return {mx / resolution_, static_cast<double>(height_) - my / resolution_};

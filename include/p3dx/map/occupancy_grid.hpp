@@ -72,6 +72,9 @@ class OccupancyGrid {
   int height_ = 0;
   double resolution_ = 0.05;
   geometry::Pose2 origin_;
+  // cos and sin of origin_.theta, once: the transforms run per sample of every segment check.
+  double cos_ = 1.0;
+  double sin_ = 0.0;
   std::vector<CellState> cells_;
 };
 
