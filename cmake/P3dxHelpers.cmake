@@ -17,6 +17,27 @@ function(p3dx_add_library module)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
+# p3dx_add_module(<target> FOR <library> DEFINE <prefix> SOURCES ... LIBS ...): an optional part
+# built as a module (include/p3dx/io/module.hpp) under <build>/lib/p3dx, installed in
+# <libdir>/p3dx, built whenever <library> is; <library>'s sources get <prefix>_MODULE, an
+# io::ModuleLocation initializer for finding it.
+function(p3dx_add_module target)
+  cmake_parse_arguments(ARG "" "FOR;DEFINE" "SOURCES;LIBS" ${ARGN})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} p3dx_warnings)
+  # Only the entry points (marked visibility default) are exported. The p3dx static libraries
+  # cannot be linked in (their code is for position-independent executables): a module gets
+  # what it needs from its caller.
+  set_target_properties(${target} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON
+                        LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib/p3dx")
+  install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/p3dx)
+  add_dependencies(${ARG_FOR} ${target})
+  set(file "lib${target}.so")
+  target_compile_definitions(${ARG_FOR} PRIVATE
+    "${ARG_DEFINE}_MODULE={\"${file}\", \"${CMAKE_INSTALL_LIBDIR}\", \"$<TARGET_FILE:${target}>\", \"${CMAKE_INSTALL_FULL_LIBDIR}/p3dx/${file}\"}")
+endfunction()
+
 # p3dx_add_test(<name> SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
 # One GoogleTest executable registered with ctest; runs from the source dir so tests find maps/.
 function(p3dx_add_test name)

@@ -1,52 +1,28 @@
-// OMPL adapters. OMPL headers stay in this file; the public header only names PlannerKind.
+// OMPL adapters: the checks around a search (waypoints, connectivity, the configuration
+// space's segment test) here; the OMPL search itself in a module loaded on first use
+// (ompl_search.hpp says why).
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/informedtrees/BITstar.h>
-#include <ompl/geometric/planners/prm/PRM.h>
-#include <ompl/geometric/planners/rrt/RRTstar.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
+#include "ompl_search.hpp"
 
+#include "p3dx/io/module.hpp"
 #include "p3dx/planning/path_planner.hpp"
 #include "p3dx/planning/waypoint_check.hpp"
 
 namespace p3dx::planning {
 namespace {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
-
 // Motion checks every half cell (as ConfigSpace::segmentFree).
 constexpr double kCheckResolutionCells = 0.5;
-// The simplified path is interpolated so that consecutive points are at most this far apart (m).
-constexpr double kMaxPointSpacing = 0.5;
 // Without a path at the time limit the search goes on, up to this many times the limit.
 constexpr double kGiveUpFactor = 10.0;
-// How often (s) a second thread evaluates the time budget, so that the planners' loops only
-// read a flag.
-constexpr double kBudgetCheckPeriodS = 0.005;
-
-std::vector<Eigen::Vector2d> toPoints(const og::PathGeometric& path) {
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(path.getStateCount());
-  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-    const auto* s = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
-    out.emplace_back(s->values[0], s->values[1]);
-  }
-  return out;
-}
-
 // True when the free cells holding @p a and @p b are joined by 8-connected free cells (both
 // must be free). Sampling planners cannot tell "no path" from "not found yet"; this answers
 // at once for waypoints in separate parts of the free space. 8-connected, so that it never
@@ -89,68 +65,38 @@ bool freeConnected(const map::ConfigSpace& cspace, const Eigen::Vector2d& a,
   return false;
 }
 
-// Sets OMPL's (process-wide) console level for a scope; OMPL's informational output would
-// flood the diagnostics on stderr.
-class ScopedOmplLogLevel {
- public:
-  explicit ScopedOmplLogLevel(ompl::msg::LogLevel level) : saved_(ompl::msg::getLogLevel()) {
-    ompl::msg::setLogLevel(level);
-  }
-  ~ScopedOmplLogLevel() { ompl::msg::setLogLevel(saved_); }
-  ScopedOmplLogLevel(const ScopedOmplLogLevel&) = delete;
-  ScopedOmplLogLevel& operator=(const ScopedOmplLogLevel&) = delete;
-
- private:
-  ompl::msg::LogLevel saved_;
-};
+ompl_module::CreateSearch loadSearch() {
+  static_assert(sizeof(void*) == sizeof(ompl_module::CreateSearch), "dlsym's function pointers");
+  const io::ModuleLocation where P3DX_OMPL_MODULE;
+  return reinterpret_cast<ompl_module::CreateSearch>(
+      io::moduleSymbol(where, ompl_module::kCreateSearchSymbol, "the OMPL planners"));
+}
 
 class OmplPlanner final : public PathPlanner {
  public:
-  OmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind, double time_limit_s,
+  OmplPlanner(const map::ConfigSpace& cspace, PlannerKind kind, double time_limit_s, unsigned seed,
               const std::atomic<bool>* cancel)
       : cspace_(cspace), kind_(kind), time_limit_s_(time_limit_s), cancel_(cancel) {
     const map::OccupancyGrid& grid = cspace.grid();
     const double w = grid.width();
     const double h = grid.height();
+    ompl_module::SearchSpace space;
     // World bounding box of the map (the origin may carry a yaw).
-    Eigen::Vector2d lo(1e300, 1e300);
-    Eigen::Vector2d hi(-1e300, -1e300);
+    space.lo = Eigen::Vector2d(1e300, 1e300);
+    space.hi = Eigen::Vector2d(-1e300, -1e300);
     for (const Eigen::Vector2d& uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(w, 0),
                                       Eigen::Vector2d(0, h), Eigen::Vector2d(w, h)}) {
       const Eigen::Vector2d p = grid.gridToWorld(uv);
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+      space.lo = space.lo.cwiseMin(p);
+      space.hi = space.hi.cwiseMax(p);
     }
-    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
-    ob::RealVectorBounds bounds(2);
-    bounds.setLow(0, lo.x());
-    bounds.setLow(1, lo.y());
-    bounds.setHigh(0, hi.x());
-    bounds.setHigh(1, hi.y());
-    space->setBounds(bounds);
-    space->setLongestValidSegmentFraction(kCheckResolutionCells * grid.resolution() /
-                                          space->getMaximumExtent());
-    setup_ = std::make_unique<og::SimpleSetup>(space);
+    space.check_resolution_m = kCheckResolutionCells * grid.resolution();
+    space.algorithm = kind == PlannerKind::kPrm       ? ompl_module::Algorithm::kPrm
+                      : kind == PlannerKind::kBitStar ? ompl_module::Algorithm::kBitStar
+                                                      : ompl_module::Algorithm::kRrtStar;
     const map::ConfigSpace* cs = &cspace_;
-    setup_->setStateValidityChecker([cs](const ob::State* s) {
-      const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-      return cs->isFreeAt(Eigen::Vector2d(v->values[0], v->values[1]));
-    });
-    const ob::SpaceInformationPtr& si = setup_->getSpaceInformation();
-    switch (kind) {
-      case PlannerKind::kRrtStar:
-        setup_->setPlanner(std::make_shared<og::RRTstar>(si));
-        break;
-      case PlannerKind::kPrm:
-        setup_->setPlanner(std::make_shared<og::PRM>(si));
-        break;
-      case PlannerKind::kBitStar:
-        setup_->setPlanner(std::make_shared<og::BITstar>(si));
-        break;
-      case PlannerKind::kQuadtree:
-        break;
-    }
-    setup_->setup();
+    space.valid = [cs](const Eigen::Vector2d& p) { return cs->isFreeAt(p); };
+    search_.reset(loadSearch()(space, seed));
   }
 
   LegResult plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) override {
@@ -171,61 +117,26 @@ class OmplPlanner final : public PathPlanner {
       r.message = "no path from " + leg + ": they lie in separate parts of the free space";
       return r;
     }
-    const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
-    setup_->clear();
-    ob::ScopedState<> s(setup_->getStateSpace());
-    ob::ScopedState<> g(setup_->getStateSpace());
-    s[0] = start.x();
-    s[1] = start.y();
-    g[0] = goal.x();
-    g[1] = goal.y();
-    setup_->setStartAndGoalStates(s, g);
-    // The planners poll the condition in their loops (every iteration), so a raised flag
-    // ends the search within one iteration. The time limit is the budget for improving a
-    // path (these planners are anytime); a search that has no path yet goes on up to
-    // kGiveUpFactor times the limit, so that a loaded machine (fewer iterations per second)
-    // still finds the path an idle one finds, only later.
-    const std::atomic<bool>* cancel = cancel_;
-    const ob::ProblemDefinitionPtr& pdef = setup_->getProblemDefinition();
-    const double limit_s = time_limit_s_;
-    const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerTerminationCondition budget(
-        [pdef, limit_s, t0] {
-          const double elapsed_s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          if (elapsed_s < limit_s) return false;
-          return pdef->hasExactSolution() || elapsed_s >= kGiveUpFactor * limit_s;
-        },
-        kBudgetCheckPeriodS);
-    const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-        budget, ob::PlannerTerminationCondition([cancel] {
-          return cancel != nullptr && cancel->load(std::memory_order_relaxed);
-        }));
-    const ob::PlannerStatus status = setup_->solve(ptc);
-    if (cancel != nullptr && cancel->load()) {
+    ompl_module::SearchResult found =
+        search_->solve(start, goal, time_limit_s_, kGiveUpFactor, cancel_);
+    if (found.outcome == ompl_module::Outcome::kCancelled) {
       r.status = PlanStatus::kCancelled;
       r.message = plannerName(kind_) + " search from " + leg + " cancelled";
       return r;
     }
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    if (found.outcome != ompl_module::Outcome::kExact) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.2f s", kGiveUpFactor * time_limit_s_);
-      r.status =
-          status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
-              ? PlanStatus::kTimeout
-              : PlanStatus::kNoPath;
+      r.status = found.outcome == ompl_module::Outcome::kTimeout ? PlanStatus::kTimeout
+                                                                 : PlanStatus::kNoPath;
       r.message = plannerName(kind_) + " found no path from " + leg + " within " + buf + " (" +
-                  status.asString() + ")";
+                  found.status + ")";
       return r;
     }
-    const std::vector<Eigen::Vector2d> unsimplified = toPoints(setup_->getSolutionPath());
-    setup_->simplifySolution();
-    og::PathGeometric& path = setup_->getSolutionPath();
-    const double length = path.length();
-    path.interpolate(static_cast<unsigned>(std::ceil(length / kMaxPointSpacing)) + 1);
     // OMPL checks motions by sampling; check again with the configuration space's own test,
     // falling back to the unsimplified path.
-    for (std::vector<Eigen::Vector2d> points : {toPoints(path), unsimplified}) {
+    for (std::vector<Eigen::Vector2d>* candidate : {&found.simplified, &found.unsimplified}) {
+      std::vector<Eigen::Vector2d>& points = *candidate;
       points.front() = start;
       if ((points.back() - goal).norm() > 1e-9) points.push_back(goal);
       points.back() = goal;
@@ -254,7 +165,7 @@ class OmplPlanner final : public PathPlanner {
   PlannerKind kind_;
   double time_limit_s_;
   const std::atomic<bool>* cancel_;
-  std::unique_ptr<og::SimpleSetup> setup_;
+  std::unique_ptr<ompl_module::Search> search_;
 };
 
 }  // namespace
@@ -269,16 +180,9 @@ std::unique_ptr<PathPlanner> makeOmplPlanner(const map::ConfigSpace& cspace, Pla
     throw std::invalid_argument("makeOmplPlanner: time limit must be > 0 s, got " +
                                 std::to_string(time_limit_s));
   }
-  {
-    // OMPL's seed is process-wide and takes effect only before OMPL's first random generator is
-    // created (later calls are ignored, with an error message we silence). Even when it takes
-    // effect a time-limited run is not reproducible: the number of iterations depends on the
-    // machine's speed (and PRM grows its roadmap in a second thread).
-    const ScopedOmplLogLevel quiet(ompl::msg::LOG_NONE);
-    ompl::RNG::setSeed(seed);
-  }
-  const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
-  return std::make_unique<OmplPlanner>(cspace, kind, time_limit_s, cancel);
+  // A time-limited run is not reproducible even when the seed takes effect: the number of
+  // iterations depends on the machine's speed (and PRM grows its roadmap in a second thread).
+  return std::make_unique<OmplPlanner>(cspace, kind, time_limit_s, seed, cancel);
 }
 
 }  // namespace p3dx::planning

@@ -14,7 +14,8 @@ file(REMOVE_RECURSE ${WORK})
 step("cmake --install" ${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix)
 foreach(f bin/p3plan include/p3dx/planning/path_planner.hpp include/p3dx/state_t.hpp
           lib/cmake/p3dx/p3dxConfig.cmake share/p3dx/maps/fifth_floor.yaml
-          share/p3dx/lcmtypes/state_t.lcm etc/p3dx/lab.yaml lib/systemd/system/p3dxd@.service)
+          share/p3dx/lcmtypes/state_t.lcm etc/p3dx/lab.yaml lib/systemd/system/p3dxd@.service
+          lib/p3dx/libp3dx_planning_ompl.so)
   if(NOT EXISTS ${WORK}/prefix/${f})
     message(FATAL_ERROR "cmake --install did not install ${f}")
   endif()
