@@ -8,13 +8,26 @@
 #include <string>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace p3dx::planning {
 
 namespace {
 
-// Bit x set where p[x] != 0, for x < n <= 32: eight bytes at a time (the high bit of each
-// non-zero byte, gathered into one byte by a multiplication).
-std::uint32_t nonzeroBits(const std::uint8_t* p, int n) {
+// Bit x set where p[x] != 0, for x < n <= 16 (p + n <= end): sixteen bytes at once where they
+// lie before end, else eight bytes at a time (the high bit of each non-zero byte, gathered into
+// one byte by a multiplication).
+std::uint32_t nonzeroBits(const std::uint8_t* p, int n, const std::uint8_t* end) {
+#if defined(__SSE2__)
+  if (end - p >= 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const auto zero =
+        static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
+    return ~zero & ((1U << n) - 1U);
+  }
+#endif
   std::uint32_t bits = 0;
   int x = 0;
   for (; x + 8 <= n; x += 8) {
@@ -64,13 +77,29 @@ int MixedCells::labelCell(int col, int row, Labels& lab, Reps* reps) const {
   // blocked minimum cells are all blocked: nothing more to do for them.
   std::array<std::uint32_t, kMaxCellPx> rest{};
   std::uint32_t any = 0;
+  const std::uint8_t* end = mask_.data() + mask_.size();
   for (int y = 0; y < ch; ++y) {
     rest[static_cast<std::size_t>(y)] =
-        nonzeroBits(mask_.data() + static_cast<std::size_t>(row + y) * w + col, cw);
+        nonzeroBits(mask_.data() + static_cast<std::size_t>(row + y) * w + col, cw, end);
     any |= rest[static_cast<std::size_t>(y)];
   }
   if (any == 0) return 0;
   std::fill(lab.begin(), lab.begin() + static_cast<std::ptrdiff_t>(m * m), 0);
+  // Most cells hold one component (a strip along a wall): when the rows with free pixels are
+  // consecutive, each holds one run and each run shares a column with the next, the free
+  // pixels are one component, with no sweeps.
+  int first_row = 0;
+  while (rest[static_cast<std::size_t>(first_row)] == 0) ++first_row;
+  bool one = true;
+  for (int y = first_row; y < ch && one; ++y) {
+    const std::uint32_t r = rest[static_cast<std::size_t>(y)];
+    if (r == 0) {
+      for (int z = y + 1; z < ch && one; ++z) one = rest[static_cast<std::size_t>(z)] == 0;
+      break;
+    }
+    one = ((r + (r & (0U - r))) & r) == 0 &&
+          (y == first_row || (r & rest[static_cast<std::size_t>(y) - 1]) != 0);
+  }
   // One 4-connected component at a time from the first free pixel left in raster order (so the
   // labels number the components by their first pixel): whole runs of a row at once, sweeps
   // down and up until one changes nothing.
@@ -81,25 +110,29 @@ int MixedCells::labelCell(int col, int row, Labels& lab, Reps* reps) const {
     if (y0 == ch) break;
     ++count;
     std::array<std::uint32_t, kMaxCellPx> comp{};
-    const std::uint32_t first = rest[static_cast<std::size_t>(y0)];
-    comp[static_cast<std::size_t>(y0)] = fillRuns(first, first & (0U - first));
-    for (bool down = true;; down = !down) {
-      bool changed = false;
-      auto grow = [&](int y, int from) {
-        const std::size_t i = static_cast<std::size_t>(y);
-        const std::uint32_t seed = comp[static_cast<std::size_t>(from)] & rest[i] & ~comp[i];
-        if (seed == 0) return;
-        comp[i] = fillRuns(rest[i], comp[i] | seed);
-        changed = true;
-      };
-      if (down) {
-        for (int y = y0 + 1; y < ch; ++y) grow(y, y - 1);
-      } else {
-        for (int y = ch - 2; y >= y0; --y) grow(y, y + 1);
+    if (one) {
+      comp = rest;
+    } else {
+      const std::uint32_t first = rest[static_cast<std::size_t>(y0)];
+      comp[static_cast<std::size_t>(y0)] = fillRuns(first, first & (0U - first));
+      for (bool down = true;; down = !down) {
+        bool changed = false;
+        auto grow = [&](int y, int from) {
+          const std::size_t i = static_cast<std::size_t>(y);
+          const std::uint32_t seed = comp[static_cast<std::size_t>(from)] & rest[i] & ~comp[i];
+          if (seed == 0) return;
+          comp[i] = fillRuns(rest[i], comp[i] | seed);
+          changed = true;
+        };
+        if (down) {
+          for (int y = y0 + 1; y < ch; ++y) grow(y, y - 1);
+        } else {
+          for (int y = ch - 2; y >= y0; --y) grow(y, y + 1);
+        }
+        // Closed in both directions: this sweep's, and the one before's (for the first sweep
+        // down, the rows above y0 have no free pixels left).
+        if (!changed) break;
       }
-      // Closed in both directions: this sweep's, and the one before's (for the first sweep
-      // down, the rows above y0 have no free pixels left).
-      if (!changed) break;
     }
     const auto l = static_cast<std::uint8_t>(count);
     long long sx = 0;
@@ -179,7 +212,7 @@ MixedCells::MixedCells(const std::vector<std::uint8_t>& mask, const Quadtree& tr
     for (int bx = 0; bx < bw; ++bx) {
       const int col = bx * m;
       const int row = by * m;
-      const int j = tree.leafAt(col, row);
+      const int j = tree.leafAtCell(bx, by);
       const QuadLeaf& f = tree.leaves()[static_cast<std::size_t>(j)];
       if (f.free || f.size != m) continue;
       const int count = labelCell(col, row, lab, &rep);
@@ -203,24 +236,30 @@ MixedCells::MixedCells(const std::vector<std::uint8_t>& mask, const Quadtree& tr
       auto side = [&](int x0, int y0, int dx, int dy, int nbx, int nby, const std::uint8_t* nlab,
                       int nfirst, int qx0, int qy0) {
         if (nbx < 0 || nby < 0 || nbx >= bw || nby >= bh) return;
-        const int jn = tree.leafAt(nbx * m, nby * m);
+        const int jn = tree.leafAtCell(nbx, nby);
         const bool leaf = tree.leaves()[static_cast<std::size_t>(jn)].free;
         if (!leaf && nlab == nullptr) return;
         side_pairs.clear();
+        std::uint64_t seen[2] = {0, 0};  // labels already joined to the free leaf jn
         for (int t = 0; t < m; ++t) {
           const int l = lab[static_cast<std::size_t>((y0 + t * dy) * m + x0 + t * dx)];
           if (l == 0) continue;
           int other = jn;
-          if (!leaf) {
+          if (leaf) {
+            std::uint64_t& word = seen[l >> 6];
+            const std::uint64_t bit = std::uint64_t{1} << (l & 63);
+            if ((word & bit) != 0) continue;
+            word |= bit;
+          } else {
             const int l2 = nlab[static_cast<std::size_t>((qy0 + t * dy) * m + qx0 + t * dx)];
             if (l2 == 0) continue;
             other = nfirst + l2 - 1;
+            const std::pair<int, int> e{first + l - 1, other};
+            if (std::find(side_pairs.begin(), side_pairs.end(), e) != side_pairs.end()) continue;
+            side_pairs.push_back(e);
           }
-          const std::pair<int, int> e{first + l - 1, other};
-          if (std::find(side_pairs.begin(), side_pairs.end(), e) != side_pairs.end()) continue;
-          side_pairs.push_back(e);
-          extra.push_back(e);
-          extra.emplace_back(e.second, e.first);
+          extra.emplace_back(first + l - 1, other);
+          extra.emplace_back(other, first + l - 1);
         }
       };
       const int fa = by > 0 ? first_above[static_cast<std::size_t>(bx)] : -1;

@@ -52,6 +52,12 @@ class Quadtree {
 
   /// Index into leaves() of the leaf holding pixel (col, row); -1 outside the map.
   int leafAt(int col, int row) const;
+  /// The same for minimum cell (bx, by), the one holding pixel (bx, by) * minCellPx().
+  /// Precondition: 0 <= bx < ceil(width / minCellPx()), 0 <= by < ceil(height / minCellPx()).
+  int leafAtCell(int bx, int by) const {
+    return block_leaf_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_w_) +
+                       static_cast<std::size_t>(bx)];
+  }
 
   /// Free neighbours (indices into leaves()) of leaf `i`, in no particular order; empty for a
   /// blocked leaf. Precondition: 0 <= i < leafCount().
