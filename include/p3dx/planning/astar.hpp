@@ -47,6 +47,17 @@ AStarResult aStar(const GeometricGraph& graph, int start, int goal);
 /// @p graph.
 void checkEndpoints(const GeometricGraph& graph, int start, int goal, const char* who);
 
+namespace detail {
+/// lazyThetaStar's state of a node, one record (a cache line holds four): the search touches
+/// all of it at once, in an order that jumps across the graph.
+struct SearchNode {
+  double g;
+  int parent;
+  bool closed;
+  bool sight;  ///< parent taken in line of sight
+};
+}  // namespace detail
+
 /// Any-angle A* (Lazy Theta*: Nash, Koenig and Tovey, "Lazy Theta*: Any-Angle Path Planning
 /// and Path Length Analysis in 3D", AAAI 2010) over the same graph: a node reached from u may
 /// take u's parent as its own when the two are at most `max_sight` apart (graph position
@@ -66,62 +77,64 @@ AStarResult lazyThetaStar(const GeometricGraph& graph, int start, int goal, Visi
     return v[static_cast<std::size_t>(i)];
   };
   const Eigen::Vector2d& p_goal = at(graph.position, goal);
-  std::vector<double> g(static_cast<std::size_t>(n), kInf);
-  std::vector<int> parent(static_cast<std::size_t>(n), -1);
-  std::vector<char> closed(static_cast<std::size_t>(n), 0);
-  std::vector<char> sight(static_cast<std::size_t>(n), 0);  // parent taken in line of sight
+  using Node = detail::SearchNode;
+  std::vector<Node> node(static_cast<std::size_t>(n), Node{kInf, -1, false, false});
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   auto dist = [&](int a, int b) { return (at(graph.position, a) - at(graph.position, b)).norm(); };
 
   AStarResult result;
-  at(g, start) = 0.0;
-  at(parent, start) = start;
+  at(node, start).g = 0.0;
+  at(node, start).parent = start;
   open.emplace((at(graph.position, start) - p_goal).norm(), start);
   while (!open.empty()) {
     const int u = open.top().second;
     open.pop();
-    if (at(closed, u)) continue;
-    at(closed, u) = 1;
+    Node& nu = at(node, u);
+    if (nu.closed) continue;
+    nu.closed = true;
     ++result.expanded;
     // The parent was assumed in sight when u was reached; if it is not, the best closed
     // neighbour along an edge.
-    const int pu = at(parent, u);
-    if (at(sight, u) && !visible(pu, u)) {
-      at(sight, u) = 0;
-      at(g, u) = kInf;
+    const int pu = nu.parent;
+    if (nu.sight && !visible(pu, u)) {
+      nu.sight = false;
+      nu.g = kInf;
       for (int k = at(graph.offsets, u); k < at(graph.offsets, u + 1); ++k) {
         const int v = at(graph.targets, k);
-        if (!at(closed, v) || v == u) continue;
-        const double gv = at(g, v) + dist(v, u);
-        if (gv < at(g, u)) {
-          at(g, u) = gv;
-          at(parent, u) = v;
+        const Node& nv = at(node, v);
+        if (!nv.closed || v == u) continue;
+        const double gv = nv.g + dist(v, u);
+        if (gv < nu.g) {
+          nu.g = gv;
+          nu.parent = v;
         }
       }
     }
     if (u == goal) break;
-    const int from = at(parent, u);
+    const int from = nu.parent;
+    const double g_from = at(node, from).g;
     for (int k = at(graph.offsets, u); k < at(graph.offsets, u + 1); ++k) {
       const int v = at(graph.targets, k);
-      if (at(closed, v)) continue;
+      Node& nv = at(node, v);
+      if (nv.closed) continue;
       // Through u's parent (line of sight checked when v is expanded) unless u is the start.
       const bool via = from != u && dist(from, v) <= max_sight;
-      const double gv = via ? at(g, from) + dist(from, v) : at(g, u) + dist(u, v);
-      if (gv < at(g, v)) {
-        at(g, v) = gv;
-        at(parent, v) = via ? from : u;
-        at(sight, v) = via ? 1 : 0;
+      const double gv = via ? g_from + dist(from, v) : nu.g + dist(u, v);
+      if (gv < nv.g) {
+        nv.g = gv;
+        nv.parent = via ? from : u;
+        nv.sight = via;
         open.emplace(gv + (at(graph.position, v) - p_goal).norm(), v);
       }
     }
   }
-  if (!at(closed, goal)) return result;
+  if (!at(node, goal).closed) return result;
   result.found = true;
-  result.cost = at(g, goal);
-  for (int v = goal;; v = at(parent, v)) {
+  result.cost = at(node, goal).g;
+  for (int v = goal;; v = at(node, v).parent) {
     result.nodes.push_back(v);
-    result.in_sight.push_back(at(sight, v));
+    result.in_sight.push_back(at(node, v).sight ? 1 : 0);
     if (v == start) break;
   }
   std::reverse(result.nodes.begin(), result.nodes.end());
