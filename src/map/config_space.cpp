@@ -262,6 +262,13 @@ bool ConfigSpace::hasClearance(const Eigen::Vector2d& p_world, double required) 
   int c = 0;
   int r = 0;
   if (!grid_.worldToCell(p_world, c, r)) return 0.0 >= required;
+  // A free cell of the mask has a clearance of at least the inflation (which clearance()
+  // computes with no limit, so at most what is computed below).
+  if (required <= inflation() &&
+      free_[static_cast<std::size_t>(r) * static_cast<std::size_t>(grid_.width()) +
+            static_cast<std::size_t>(c)] != 0) {
+    return true;
+  }
   const double res = grid_.resolution();
   // The squared distance whose clearance is `required`, rounded down a little: cells at least
   // that far are then decided by their exact clearance.
