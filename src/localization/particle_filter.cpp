@@ -283,6 +283,8 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   ray_y_.reserve(ray_points_.capacity());
   ray_ux_.reserve(ray_points_.capacity());
   ray_uy_.reserve(ray_points_.capacity());
+  heading_cos_.reserve(capacity);
+  heading_sin_.reserve(capacity);
 #if defined(__x86_64__)
   avx2_ = __builtin_cpu_supports("avx2") != 0;
 #endif
@@ -431,15 +433,7 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
   const double dtheta = std::abs(wrapAngle(odom_pose.theta - odom_at_update_.theta));
   if (delta.trans < params_.update_min_d && dtheta < params_.update_min_a) return;
 
-  // sampleMotionOdometry with the terms' deviations computed once, and one normal distribution
-  // kept across draws (it makes two draws per pair of uniforms).
-  const MotionStd sd = motionStd(delta, params_.motion);
-  for (auto& p : particles_) {
-    const double n1 = sd.rot1 > 0.0 ? normal_(rng_) : 0.0;
-    const double n2 = sd.trans > 0.0 ? normal_(rng_) : 0.0;
-    const double n3 = sd.rot2 > 0.0 ? normal_(rng_) : 0.0;
-    p.pose = applyMotion(p.pose, delta, sd, n1, n2, n3);
-  }
+  moveParticles(delta);
   collectBeams(sonar, now_s);
   health_.injected_fraction = 0.0;
   if (!ray_points_.empty()) {
@@ -447,7 +441,7 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
     updateTrend();
     // The estimate of the weighed set, before resampling (the recovery particles it brings
     // carry no evidence yet).
-    computeEstimate();
+    computeEstimate(heading_cos_.data(), heading_sin_.data());
     const double recovery = recoveryFraction();
     if (spread_.n_eff < params_.resample_threshold * static_cast<double>(particles_.size()) ||
         recovery > 0.0) {
@@ -465,6 +459,19 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
              travel_ - last_check_travel_ >= params_.path_check_every &&
              travel_ - window_start_ >= params_.path_min_window) {
     checkPath();
+  }
+}
+
+// Flattened: the normal draws inline (GCC left Boost's ziggurat a call a draw, a third of the
+// draws' instructions in its entry and exit).
+[[gnu::flatten]] void ParticleFilter::moveParticles(const OdometryDelta& delta) {
+  // sampleMotionOdometry with the terms' deviations computed once.
+  const MotionStd sd = motionStd(delta, params_.motion);
+  for (auto& p : particles_) {
+    const double n1 = sd.rot1 > 0.0 ? normal_(rng_) : 0.0;
+    const double n2 = sd.trans > 0.0 ? normal_(rng_) : 0.0;
+    const double n3 = sd.rot2 > 0.0 ? normal_(rng_) : 0.0;
+    p.pose = applyMotion(p.pose, delta, sd, n1, n2, n3);
   }
 }
 
@@ -585,10 +592,19 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose,
                                               const RayColumns* cols, double* out_p,
                                               std::uint8_t* explained,
                                               std::uint8_t* went_through) const {
-  // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
-  // transform per particle, one record per end point.
   double sin_theta = 0.0, cos_theta = 1.0;
   geometry::sinCos(pose.theta, sin_theta, cos_theta);
+  return beamProbabilities(pose, cos_theta, sin_theta, points, cols, out_p, explained,
+                           went_through);
+}
+
+std::size_t ParticleFilter::beamProbabilities(const Pose2& pose, double cos_theta, double sin_theta,
+                                              const std::vector<RayPoint>& points,
+                                              const RayColumns* cols, double* out_p,
+                                              std::uint8_t* explained,
+                                              std::uint8_t* went_through) const {
+  // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
+  // transform per particle, one record per end point.
   const LikelihoodField::GridPose g = field_.gridPose(pose.x, pose.y, cos_theta, sin_theta);
   const double inv_res = 1.0 / field_.resolution();
   const std::size_t rays = cone_cos_.size();
@@ -756,9 +772,12 @@ void ParticleFilter::weigh() {
   endPointColumns(ray_points_.data(), ray_points_.size(), ray_x_.data(), ray_y_.data(),
                   ray_ux_.data(), ray_uy_.data());
   const RayColumns cols{ray_x_.data(), ray_y_.data(), ray_ux_.data(), ray_uy_.data()};
+  heading_cos_.resize(n);
+  heading_sin_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    beamProbabilities(particles_[i].pose, ray_points_, &cols, &beam_p_[i * beams],
-                      &beam_ok_[i * beams]);
+    geometry::sinCos(particles_[i].pose.theta, heading_sin_[i], heading_cos_[i]);
+    beamProbabilities(particles_[i].pose, heading_cos_[i], heading_sin_[i], ray_points_, &cols,
+                      &beam_p_[i * beams], &beam_ok_[i * beams], nullptr);
   }
   // Health: the prior-weighted mean beam likelihood, every beam.
   {
@@ -941,7 +960,7 @@ double ParticleFilter::clusterAround(double& cx, double& cy) const {
   return sw;
 }
 
-void ParticleFilter::computeEstimate() {
+void ParticleFilter::computeEstimate(const double* cos_theta, const double* sin_theta) {
   double total = 0.0, sum_sq = 0.0;
   const Particle* heaviest = nullptr;
   for (const auto& p : particles_) {
@@ -964,14 +983,20 @@ void ParticleFilter::computeEstimate() {
     return dx * dx + dy * dy <= r2;
   };
   double sx = 0.0, sy = 0.0, sc = 0.0, ss = 0.0, sw = 0.0;
-  for (const auto& p : particles_) {
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const Particle& p = particles_[i];
     if (!inside(p)) continue;
     sx += p.weight * p.pose.x;
     sy += p.weight * p.pose.y;
-    double sin_theta = 0.0, cos_theta = 1.0;
-    geometry::sinCos(p.pose.theta, sin_theta, cos_theta);
-    sc += p.weight * cos_theta;
-    ss += p.weight * sin_theta;
+    double s = 0.0, c = 1.0;
+    if (cos_theta != nullptr && sin_theta != nullptr) {
+      c = cos_theta[i];
+      s = sin_theta[i];
+    } else {
+      geometry::sinCos(p.pose.theta, s, c);
+    }
+    sc += p.weight * c;
+    ss += p.weight * s;
     sw += p.weight;
   }
   if (!(sw > 0.0)) return;

@@ -276,6 +276,8 @@ class ParticleFilter final : public Localizer {
     double uy = 0.0;
     double range = 0.0;  // the reading, m
   };
+  // The motion model applied to every particle.
+  void moveParticles(const OdometryDelta& delta);
   void collectBeams(const SonarArray& sonar, double now_s);
   geometry::Pose2 odomAt(double t) const;
   // Columns of ray points (robot frame): end points x, y (m) and unit directions ux, uy.
@@ -301,6 +303,11 @@ class ParticleFilter final : public Localizer {
   std::size_t beamProbabilities(const geometry::Pose2& pose, const std::vector<RayPoint>& points,
                                 const RayColumns* cols, double* p, std::uint8_t* explained,
                                 std::uint8_t* went_through = nullptr) const;
+  // The same with the heading's cosine and sine given.
+  std::size_t beamProbabilities(const geometry::Pose2& pose, double cos_theta, double sin_theta,
+                                const std::vector<RayPoint>& points, const RayColumns* cols,
+                                double* p, std::uint8_t* explained,
+                                std::uint8_t* went_through) const;
   // Log-likelihood of a pose from its beam probabilities, skipping the beams `skip` marks.
   double combine(const geometry::Pose2& pose, const double* p, std::size_t n_beams,
                  const std::uint8_t* skip) const;
@@ -313,7 +320,9 @@ class ParticleFilter final : public Localizer {
   geometry::Pose2 randomFreePose();
   geometry::Pose2 candidatePose();
   geometry::Pose2 recoveryPose();
-  void computeEstimate();
+  // The estimate and spread of the set; with the particles' heading cosines and sines when
+  // they are at hand (weigh()'s), else computed.
+  void computeEstimate(const double* cos_theta = nullptr, const double* sin_theta = nullptr);
   // A reading kept in the odometry frame (sweep, path window).
   struct KeptReading {
     geometry::Pose2 sensor_odom;  // sensor pose in the odometry frame when it fired
@@ -374,6 +383,7 @@ class ParticleFilter final : public Localizer {
   std::vector<std::size_t> indices_;
   std::vector<RayPoint> ray_points_;                     // cone_rays consecutive points per beam
   std::vector<double> ray_x_, ray_y_, ray_ux_, ray_uy_;  // their endPointColumns, for weigh()
+  std::vector<double> heading_cos_, heading_sin_;        // the particles', weigh() to the estimate
   bool avx2_ = false;  // endPointCells four a vector (the CPU has AVX2)
   std::vector<std::uint64_t> kld_bins_;
   std::vector<double> cone_cos_;
