@@ -273,6 +273,17 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
                  turnGap(judged, points, req.obstacle_radius, req.start,
                          turn - std::copysign(2.0 * geometry::kPi, turn), req.footprint) > gap;
     }
+    if (std::abs(turn) >= req.min_turn && req.turn_stop.omega > 0.0) {
+      // A way the guard stops under way leaves the robot standing: the other, if it does not.
+      const TurnStop& ts = req.turn_stop;
+      const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+      const auto stopped = [&](double t) {
+        return turnStopped(ts.monitor, ts.map, ts.points, req.start, t, ts.omega);
+      };
+      if (stopped(long_way ? other : turn) && !stopped(long_way ? turn : other)) {
+        long_way = !long_way;
+      }
+    }
     prependTurn(out.reference, req.start.theta, options_.max_omega, options_.dt, req.min_turn,
                 long_way);
     out.ok = out.reference.size() >= 2;

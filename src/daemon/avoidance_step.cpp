@@ -139,6 +139,13 @@ constexpr double kBackOffTotal = 0.8;
 constexpr double kBackOffGap = 0.05;
 constexpr double kDrivenTol = 0.1;
 constexpr double kDrivenSpacing = 0.05;
+// A turn on the spot the tracker asks for (faster than this, rad/s, with v at most this, m/s)
+// and the guard stops is no hold (the tracker does not ask to drive on): stopped this long (s),
+// it leads to a give-way (someone came towards the robot) or a replan from where it stands,
+// whose turn goes a way the guard does not stop; never a stand-off until the time limit.
+constexpr double kTurnAsked = 0.1;
+constexpr double kTurnAskedV = 0.02;
+constexpr double kStoppedTurnWait = 3.0;
 
 // A detour's path in its telemetry: a point this often (m), on the old plan within this (m),
 // at most this long (m).
@@ -430,6 +437,11 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
                      }),
       cells_.end());
   job.request.obstacles = cells_;
+  // What the guard stops under way: its stop zone's returns (all of them), its map.
+  job.request.turn_stop.monitor = params_.monitor;
+  job.request.turn_stop.map = &map_;
+  guard_.recentReturns(pose, job.request.turn_stop.points);
+  job.request.turn_stop.omega = planning_.tracker.limits.omega_max;
   // The waypoints still ahead of the nearest sample (the goal always).
   for (std::size_t i = 0; i < waypoints_.size(); ++i) {
     const bool last = i + 1 == waypoints_.size();
@@ -498,7 +510,6 @@ AvoidanceStep::Job AvoidanceStep::makeGiveWay(const geometry::Pose2& pose,
   for (const trajectory::Sample& q : *mission_reference_) {
     if ((Eigen::Vector2d(q.x, q.y) - at).norm() <= reach) job.entry_from.push_back(q);
   }
-  guard_.recentReturns(pose, job.zone);
   for (std::size_t i = 0; i < trail_n_; ++i) {
     job.driven.push_back(trail_[(trail_head_ + kDrivenCap - i) % kDrivenCap]);
   }
@@ -616,11 +627,7 @@ AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
   }
   if (approach) there.waypoints.insert(there.waypoints.begin(), entry);
   avoidance::ReplanResult a = detour_planner_.plan(there);
-  avoidance::TurnStop stop;
-  stop.monitor = params_.monitor;
-  stop.map = &map_;
-  stop.points = job.zone;
-  stop.omega = planning_.tracker.limits.omega_max;
+  const avoidance::TurnStop& stop = job.request.turn_stop;
   if (a.ok) {
     const double turn =
         geometry::wrapAngle(a.reference[turnEnd(a.reference)].theta - there.start.theta);
@@ -929,6 +936,15 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     turn_refused_s_ = -1.0;
   }
   const bool held = held_since_ >= 0.0;
+  const bool turn_stopped = std::abs(track.command.v) <= kTurnAskedV &&
+                            std::abs(track.command.omega) >= kTurnAsked && !planning_now_ &&
+                            g != avoidance::GuardMode::kBackingOff && out_.command.v == 0.0 &&
+                            out_.command.omega == 0.0;
+  if (!turn_stopped) {
+    turn_stopped_since_ = -1.0;
+  } else if (turn_stopped_since_ < 0.0) {
+    turn_stopped_since_ = now_s;
+  }
   // A give-way's turn refused (someone beside the tail): the robot stands still, no turn either.
   if (held && turn_refused_s_ >= 0.0) out_.command = {};
   const bool approaching = closingIn(pose, state, now_s);
@@ -942,6 +958,23 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     }
     retry_at_ = -1.0;
     replan_requested_ = true;
+  }
+  if (!held && !planning_now_ && !replan_requested_ && turn_stopped_since_ >= 0.0 &&
+      now_s - turn_stopped_since_ >= kStoppedTurnWait) {
+    turn_stopped_since_ = -1.0;
+    if (params_.give_way && giving_way_ == nullptr && last_approach_s_ >= 0.0 &&
+        now_s - last_approach_s_ < kGiveWayMemory) {
+      give_way_tried_ = true;
+      submit(makeGiveWay(pose, track, now_s));
+    } else if (static_cast<int>(replans_) >= params_.max_replans) {
+      blocked_ = "blocked at " + where(pose.x, pose.y) + ": a turn on the spot stopped after " +
+                 std::to_string(replans_) + " replans";
+      out_.mode = AvoidanceMode::kBlocked;
+      out_.command = {};
+      return out_;
+    } else {
+      replan_requested_ = true;
+    }
   }
   if (!held && !planning_now_ && !replan_requested_) {
     // Someone coming head-on: step aside now, before the stop zone holds the robot in the way.

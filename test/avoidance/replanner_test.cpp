@@ -288,5 +288,45 @@ TEST(Replanner, AGiveWayTurnTheGuardWouldStopUnderWayIsRefused) {
   EXPECT_FALSE(turnStopped(stop.monitor, &cspace, returns, back, way, stop.omega));
 }
 
+// A replan's (or a detour's) turn on the spot: the shorter way keeps the replanner's 5 cm from a
+// wall but not the guard's 8 cm of tail, so the guard would stop it under way (the robot then
+// stands); with the guard's checks in the request, the other way, which it does not stop.
+TEST(Replanner, AReplanTurnsTheWayTheGuardDoesNotStop) {
+  map::OccupancyGrid grid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      const Eigen::Vector2d q = grid.cellCenter(c, r);
+      // South of the robot: its tail's corner passes 0.37 m off the axle.
+      if (q.x() > 4.5 && q.x() < 5.5 && q.y() < 4.56) grid.set(c, r, map::CellState::kOccupied);
+    }
+  }
+  const map::ConfigSpaceParams cs;
+  const map::ConfigSpace cspace(grid, cs);
+  ReplanRequest req;
+  req.start = {5.0, 4.985, 0.0};  // the tail 6.7 cm off the wall at its nearest
+  req.waypoints = {{2.0, 5.0}};
+  req.turn_stop.map = &cspace;
+  req.turn_stop.omega = 1.2;
+  // Back west: counter-clockwise (the shorter way, as wrapAngle gives +pi) swings the tail
+  // south, past the wall.
+  const double turn = geometry::kPi - 1e-6;
+  ASSERT_GE(turnGap(cspace, {}, 0.0, req.start, turn, req.footprint), kTurnGap);
+  ASSERT_TRUE(turnStopped(req.turn_stop.monitor, &cspace, {}, req.start, turn, 1.2));
+  ASSERT_FALSE(
+      turnStopped(req.turn_stop.monitor, &cspace, {}, req.start, turn - 2.0 * geometry::kPi, 1.2));
+  const auto firstTurn = [](const ReplanResult& r) {
+    return r.reference.size() > 1 ? r.reference[1].theta - r.reference[0].theta : 0.0;
+  };
+  Replanner with(grid, cs, {});
+  const ReplanResult a = with.plan(req);
+  ASSERT_TRUE(a.ok) << a.error;
+  EXPECT_LT(firstTurn(a), 0.0) << "clockwise, the tail swung north";
+  req.turn_stop.omega = 0.0;  // without: the shorter way
+  Replanner without(grid, cs, {});
+  const ReplanResult b = without.plan(req);
+  ASSERT_TRUE(b.ok) << b.error;
+  EXPECT_GT(firstTurn(b), 0.0);
+}
+
 }  // namespace
 }  // namespace p3dx::avoidance

@@ -219,5 +219,65 @@ TEST(AvoidanceStep, AReplanThatFailsAfterAJumpIsRetriedBeforeTheRunIsBlocked) {
   }
 }
 
+// The tracker turning on the spot beside a wall where the guard stops the turn (its tail check:
+// the tail's corner would pass within 8 cm of the wall), something standing just ahead (no
+// creep on either): not a hold (the tracker does not ask to drive on), but after a few seconds
+// stopped a replan from where the robot stands, whose turn goes the way the guard does not stop.
+// Before, nothing followed: the robot stood until the run's time limit.
+TEST(AvoidanceStep, ATurnOnTheSpotTheGuardStopsLeadsToAReplanTurningTheOtherWay) {
+  map::OccupancyGrid grid = open();
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      const Eigen::Vector2d q = grid.cellCenter(c, r);
+      if (q.x() > 4.5 && q.x() < 5.5 && q.y() < 4.56) grid.set(c, r, map::CellState::kOccupied);
+    }
+  }
+  trajectory::Trajectory reference;  // west along y = 5 from x = 8 to 2
+  for (int i = 0; i <= 120; ++i) {
+    trajectory::Sample q;
+    q.x = 8.0 - 0.05 * i;
+    q.y = 5.0;
+    q.theta = geometry::kPi;
+    q.s = 0.05 * i;
+    q.t = 0.1 * i;
+    reference.push_back(q);
+  }
+  AvoidancePlanning planning;
+  planning.waypoints = {{8.0, 5.0}, {2.0, 5.0}};
+  planning.goal = {2.0, 5.0};
+  planning.threaded = false;
+  AvoidanceStep step({}, grid, planning, reference);
+  geometry::Pose2 at{5.0, 4.985, 0.0};  // the tail 6.7 cm off the wall at its nearest
+  double planned_at = -1.0, stood_since = -1.0;
+  for (double t = 0.0; t < 8.0 && planned_at < 0.0; t += 0.1) {
+    robot::RobotState state;
+    state.stamp_s = t;
+    state.odom = at;
+    for (int i = 0; i < robot::kNumFrontSonars; ++i) {
+      const bool front = i == 3 || i == 4;
+      state.sonar[i] = {front ? 0.3 : robot::kSonarMaxRange, t};
+    }
+    control::TrackOutput track;
+    track.command = {0.0, 1.2};  // counter-clockwise: the tail swings south, towards the wall
+    track.ref_index = 60;
+    track.ref = reference[60];
+    const AvoidanceOutput& out = step.step(at, state, t, track);
+    if (out.mode == AvoidanceMode::kNewPlan) {
+      planned_at = t;
+      break;
+    }
+    ASSERT_LE(out.command.v, 0.0) << t;
+    if (out.command.omega == 0.0 && stood_since < 0.0) stood_since = t;
+    at.theta += out.command.omega * 0.1;
+  }
+  ASSERT_GE(stood_since, 0.0) << "the guard never stopped the turn";
+  ASSERT_GT(planned_at, stood_since + 2.5) << "no replan after the turn stood";
+  EXPECT_LT(planned_at, stood_since + 4.0);
+  EXPECT_EQ(step.replans(), 1u);
+  const trajectory::Trajectory& plan = step.newPlan().reference;
+  ASSERT_GT(plan.size(), 2u);
+  EXPECT_LT(plan[1].theta - plan[0].theta, 0.0) << "the replan turns clockwise";
+}
+
 }  // namespace
 }  // namespace p3dx::daemon

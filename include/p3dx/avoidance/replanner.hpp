@@ -25,6 +25,15 @@
 
 namespace p3dx::avoidance {
 
+/// What stops a turn on the spot under way (avoidance::turnStopped: the guard's stop zone on its
+/// returns and its tail check on the map), for chooseTurn: a way it stops is never taken.
+struct TurnStop {
+  control::CollisionMonitorParams monitor;
+  const map::ConfigSpace* map = nullptr;  ///< the guard's map (null: none); outlives the call
+  std::vector<Eigen::Vector2d> points;    ///< the stop zone's returns, world
+  double omega = 0.0;                     ///< rad/s of the turn (the tracker's pivot)
+};
+
 /// What to plan.
 struct ReplanRequest {
   geometry::Pose2 start;                   ///< the robot now, world
@@ -47,6 +56,9 @@ struct ReplanRequest {
   /// tail check judges it: someone standing close to the robot (giving way) is in every way
   /// round, and the stop zone's turn check has the last word on them. Must outlive plan().
   const map::ConfigSpace* turn_map = nullptr;
+  /// omega > 0: the turn on the spot goes the other way when the guard would stop the way chosen
+  /// above under way and not the other (avoidance::turnStopped).
+  TurnStop turn_stop;
 };
 
 /// A turn on the spot keeps at least this gap (m) from what is known, or goes the way that keeps
@@ -88,15 +100,6 @@ double turnGap(const map::ConfigSpace& cspace, const std::vector<Eigen::Vector2d
 
 /// The way of a give-way's first turn on the spot, or none.
 enum class TurnWay { kShort, kLong, kRefused };
-
-/// What stops a turn on the spot under way (avoidance::turnStopped: the guard's stop zone on its
-/// returns and its tail check on the map), for chooseTurn: a way it stops is never taken.
-struct TurnStop {
-  control::CollisionMonitorParams monitor;
-  const map::ConfigSpace* map = nullptr;  ///< the guard's map (null: none); outlives the call
-  std::vector<Eigen::Vector2d> points;    ///< the stop zone's returns, world
-  double omega = 0.0;                     ///< rad/s of the turn (the tracker's pivot)
-};
 
 /// The way to turn on the spot at `at` by `turn` rad (the shorter way) or the other: the way
 /// whose `walls` footprint keeps kTurnGap from the map; of two, the one whose `body` keeps

@@ -184,7 +184,6 @@ class AvoidanceStep {
     double behind = 1e9;                  // give_way: the pocket at most this far behind (m)
     double range = 1e9;                   // give_way: the way there at most this long (m)
     std::shared_ptr<Job> fallback;        // give_way: planned instead when there is no pocket
-    std::vector<Eigen::Vector2d> zone;    // give_way: the stop zone's returns (world, all)
     std::vector<Eigen::Vector2d> driven;  // give_way: where the axle went lately (world)
     double max_length = 0.0;              // m: a longer detour is refused
     std::int64_t utime = 0;
@@ -273,6 +272,7 @@ class AvoidanceStep {
   // Backing straight off along the way the robot came, to give way from there (the give-way's
   // turn refused where it stands), and how far it backed since the last plan (m).
   bool backoff_give_way_ = false;
+  double turn_stopped_since_ = -1.0;  // the tracker's turn on the spot stopped by the guard since
   double backed_m_ = 0.0;
   // Where the axle went lately (world, about every kDrivenSpacing m; a ring, newest at
   // trail_head_): the way behind the robot that is known free.
