@@ -137,6 +137,7 @@ robot::Status ArcosRobot::write(const robot::VelocityCommand& command) {
   const double w = std::isfinite(command.omega) ? command.omega : 0.0;
   command_.v = std::clamp(v, -params_.max_v, params_.max_v);
   command_.omega = std::clamp(w, -params_.max_omega, params_.max_omega);
+  command_.decel = std::isfinite(command.decel) ? std::max(0.0, command.decel) : 0.0;
   command_mono_s_ = monotonic();
   if (phase_ != Phase::kRunning || !link_up_) return robot::Status::kError;
   return robot::Status::kOk;
@@ -183,6 +184,9 @@ void ArcosRobot::handlePacket(const Packet& packet) {
   if (packet.type == pkt::kConfigPac) {
     ConfigPac config;
     if (parseConfigPac(packet, config)) {
+      // motion[12] is TransDecel (STALLVAL .. TransKI in wire order).
+      if (config.motion[12] > 0) own_decel_mm_ = config.motion[12];
+      if (config.trans_acc_top > 0) decel_top_mm_ = config.trans_acc_top;
       std::lock_guard<std::mutex> lock(mutex_);
       diag_.config = config;
     }
@@ -368,6 +372,7 @@ ArcosRobot::ConnectResult ArcosRobot::connect() {
   if (params_.enable_sonar) send(encodeCommand(cmd::kSonar, 1));
   send(encodeCommand(cmd::kConfig, 1));
   sent_once_ = false;
+  last_decel_mm_ = -1;
   Packet config_packet;
   if (pump(params_.config_timeout_s, pkt::kConfigPac, &config_packet)) {
     ConfigPac config;
@@ -429,7 +434,17 @@ robot::VelocityCommand ArcosRobot::commandTarget(double now, double& since_sip) 
 void ArcosRobot::refreshCommand(double now, const robot::VelocityCommand& target) {
   const int v_mm = static_cast<int>(std::lround(target.v * 1000.0));
   const int rvel = static_cast<int>(std::lround(target.omega * kRadToDeg));
-  const bool changed = !sent_once_ || v_mm != last_v_mm_s_ || rvel != last_rvel_deg_s_;
+  bool changed = !sent_once_ || v_mm != last_v_mm_s_ || rvel != last_rvel_deg_s_;
+  // A command that asks to slow down harder than the robot's own deceleration (the stop
+  // zone's hard stop) sets it with SETA first, at most TransAccTop; the next command that does
+  // not ask sets the robot's own again.
+  const int asked = static_cast<int>(std::lround(target.decel * 1000.0));
+  const int decel_mm = asked > own_decel_mm_ ? std::min(asked, decel_top_mm_) : -1;
+  if (decel_mm != last_decel_mm_) {
+    send(encodeCommand(cmd::kSetA, -(decel_mm < 0 ? own_decel_mm_ : decel_mm)));
+    last_decel_mm_ = decel_mm;
+    changed = true;
+  }
   // Changes at most every min_send_period_s; the same command again every refresh_period_s
   // keeps the robot's watchdog fed (docs/arcos.md, "Watchdog").
   if ((changed && now - last_sent_s_ >= params_.min_send_period_s) ||

@@ -134,6 +134,8 @@ bool EmuController::applyMotion(std::uint8_t command, int value) {
 bool EmuController::applySetting(std::uint8_t command, int value) {
   switch (command) {
     case cmd::kSetA:  // + acceleration, - deceleration
+      ++status_.seta_commands;
+      status_.last_seta = value;
       if (value > 0) params_.trans_accel = value * 1e-3;
       if (value < 0) params_.trans_decel = -value * 1e-3;
       return true;

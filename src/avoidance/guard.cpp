@@ -21,6 +21,10 @@ constexpr double kBackoffSlack = 1.0;  // s
 constexpr double kTailTurnRate = 0.2;
 constexpr double kTailArcRadius = 0.5;
 constexpr double kTailGap = 0.08;
+// A stop brakes at stop_decel when the robot's own deceleration would take more than this (m) to
+// stop it (above 0.17 m/s): slower, a harder stop saves a few millimetres and only changes the
+// timing (a detour's 0.15 m/s stopped by the bench it goes round: 3.75 cm).
+constexpr double kHardStopGain = 0.05;
 
 }  // namespace
 
@@ -293,6 +297,27 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
       m.state = control::MonitorState::kStop;
     }
     out.tail_blocked = true;
+  }
+  // A stop while the robot is still faster than the slowdown lets it be there (its own braking
+  // takes more than kHardStopGain), by a return the map does not explain: something came into the
+  // path from beside it, too late for the slowdown (someone stepping out: the stop zone sees them
+  // there only a few tenths of a second before, and they keep coming, docs/safety.md). Brake harder
+  // than the robot's own deceleration, and straight: a turn swings the nose's corner towards them.
+  // Held until the robot is down to v_creep: a cycle the zone lets go (their echo flickers
+  // between cones) is not the end of it.
+  const double v_now = std::max(0.0, state.v);
+  if (params_.stop_decel <= robot::kTransDecel || v_now <= params_.monitor.v_creep) {
+    hard_stop_ = false;
+  } else if (m.state == control::MonitorState::kStop &&
+             v_now * v_now / (2.0 * robot::kTransDecel) > kHardStopGain &&
+             std::abs(desired.v) > 1e-6) {
+    // Only for what the map does not have: a door's jamb coming into a tight arc's path is
+    // there all along and braking at the robot's own rate stops short of it.
+    hard_stop_ = unmappedStop(pose, desired);
+  }
+  if (hard_stop_) {
+    m.command = {0.0, 0.0, std::min(params_.stop_decel, robot::kTransAccTop)};
+    out.hard_stop = true;
   }
   out.command = m.command;
   out.monitor = m.state;

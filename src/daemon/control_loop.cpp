@@ -241,7 +241,7 @@ class LoopRun {
   // command (for the stop zone a faster command is the conservative one), and the tracker's
   // rate limits never see the factor, which changes at a bounded rate itself.
   robot::VelocityCommand slowed(const robot::VelocityCommand& c) const {
-    return {c.v * speed_scale_, c.omega * speed_scale_};
+    return {c.v * speed_scale_, c.omega * speed_scale_, c.decel};
   }
 
   // The cycle's figures and its P3DX_STATE / P3DX_SONAR.

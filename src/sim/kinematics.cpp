@@ -49,7 +49,8 @@ robot::VelocityCommand limitVelocity(const robot::VelocityCommand& current,
                                      const VelocityLimits& limits, double dt) {
   const double v_target = std::clamp(target.v, -limits.max_v, limits.max_v);
   const double w_target = std::clamp(target.omega, -limits.max_omega, limits.max_omega);
-  return {rampAxis(current.v, v_target, limits.accel, limits.decel, dt),
+  const double decel = std::max(limits.decel, std::min(target.decel, limits.decel_top));
+  return {rampAxis(current.v, v_target, limits.accel, decel, dt),
           rampAxis(current.omega, w_target, limits.rot_accel, limits.rot_decel, dt)};
 }
 

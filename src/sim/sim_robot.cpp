@@ -108,6 +108,7 @@ double SimRobot::clearance(const geometry::Pose2& pose, double cap) const {
 void SimRobot::setCommand(const robot::VelocityCommand& command) {
   command_.v = std::isfinite(command.v) ? command.v : 0.0;
   command_.omega = std::isfinite(command.omega) ? command.omega : 0.0;
+  command_.decel = std::isfinite(command.decel) ? command.decel : 0.0;
 }
 
 void SimRobot::emergencyStop() {

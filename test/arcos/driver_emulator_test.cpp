@@ -415,6 +415,27 @@ TEST(ArcosDriver, CommandsZeroItselfWhileTheLoopIsSilent) {
   EXPECT_EQ(rig.emu.status().last_vel_mm_s, 200);
 }
 
+// A command asking to slow down harder than the robot's own deceleration (the stop zone's hard
+// stop) sets it with SETA first, at most the CONFIGpac's TransAccTop; the next command that does
+// not ask sets the robot's own (its CONFIGpac's TransDecel) back. Ordinary commands send none.
+TEST(ArcosDriver, AHardStopSetsTheDecelerationWithSetaAndTheNextCommandRestoresIt) {
+  EmulatorParams ep;  // the P3-DX-SH's own 0.3 m/s^2
+  Rig rig(ep);
+  ASSERT_TRUE(rig.up());
+  rig.drive({0.3, 0.0}, 0.5);
+  EXPECT_EQ(rig.emu.status().seta_commands, 0);
+  rig.drive({0.0, 0.0, 1.0}, 0.3);
+  EXPECT_EQ(rig.emu.status().seta_commands, 1);
+  EXPECT_EQ(rig.emu.status().last_seta, -1000);
+  EXPECT_EQ(rig.emu.status().last_vel_mm_s, 0);
+  rig.drive({0.0, 0.0}, 0.2);
+  EXPECT_EQ(rig.emu.status().seta_commands, 2);
+  EXPECT_EQ(rig.emu.status().last_seta, -static_cast<int>(ep.trans_decel * 1000.0));
+  rig.drive({0.0, 0.0, 50.0}, 0.2);  // more than TransAccTop
+  EXPECT_EQ(rig.emu.status().last_seta,
+            -static_cast<int>(rig.driver->diagnostics().config->trans_acc_top));
+}
+
 TEST(ArcosDriver, CountsChecksumFailuresAndResyncsOfTheReceiver) {
   Rig rig;
   ASSERT_TRUE(rig.up());

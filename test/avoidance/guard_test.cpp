@@ -128,6 +128,68 @@ TEST(Guard, ARearBumpMovesForwardStraightWhenTheFrontIsClear) {
   EXPECT_DOUBLE_EQ(out.command.v, 0.0);
 }
 
+// Stopped by a return the map does not explain while still faster than the slowdown lets the
+// robot be there (someone stepped into the path from beside it): the stop asks for stop_decel,
+// straight, until the robot is down to v_creep; a wall of the map in the same place, or the
+// robot at a detour's speed, is stopped for at the robot's own deceleration.
+TEST(Guard, AStopAtSpeedForAnUnmappedReturnBrakesHardAndStraight) {
+  const map::ConfigSpace open = openMap();
+  AvoidanceParams p;
+  robot::RobotState s = stateAt(0.0, 0.25);  // 0.2 m of travel: a stop
+  s.v = 0.3;
+  Guard guard(p, &open);
+  GuardOutput out = guard.step(kPose, s, 0.0, {0.3, 0.5});
+  EXPECT_EQ(out.monitor, control::MonitorState::kStop);
+  EXPECT_TRUE(out.hard_stop);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.decel, p.stop_decel);
+  s = stateAt(0.1, 0.25);
+  s.v = 0.2;  // braking: held
+  out = guard.step(kPose, s, 0.1, {0.3, 0.5});
+  EXPECT_DOUBLE_EQ(out.command.decel, p.stop_decel);
+  s = stateAt(0.2, 0.25);
+  s.v = 0.03;  // down to v_creep: the robot's own again, the turn checked as ever
+  out = guard.step(kPose, s, 0.2, {0.3, 0.5});
+  EXPECT_FALSE(out.hard_stop);
+  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
+
+  // At a detour's 0.15 m/s its own deceleration stops the robot within 4 cm: no harder.
+  Guard slow(p, &open);
+  s = stateAt(0.0, 0.25);
+  s.v = 0.15;
+  out = slow.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_EQ(out.monitor, control::MonitorState::kStop);
+  EXPECT_FALSE(out.hard_stop);
+  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
+
+  // A wall of the map where the echo is (x 5.4-5.5): the reference passes it on purpose.
+  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 0; c < g.width(); ++c) {
+      const Eigen::Vector2d q = g.cellCenter(c, r);
+      if (q.x() > 5.4 && q.x() < 5.5) g.set(c, r, map::CellState::kOccupied);
+    }
+  }
+  const map::ConfigSpace walled(std::move(g), {});
+  Guard mapped(p, &walled);
+  s = stateAt(0.0, 0.25);
+  s.v = 0.3;
+  out = mapped.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_EQ(out.monitor, control::MonitorState::kStop);
+  EXPECT_FALSE(out.hard_stop);
+  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
+
+  // stop_decel at the robot's own (or 0): never harder.
+  p.stop_decel = 0.0;
+  Guard off(p, &open);
+  s = stateAt(0.0, 0.25);
+  s.v = 0.3;
+  out = off.step(kPose, s, 0.0, {0.3, 0.0});
+  EXPECT_FALSE(out.hard_stop);
+  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
+}
+
 // The end of a wall beside the robot's tail (x 4.0-4.9, y 5.35-5.6; the robot at (5, 5) facing
 // +x, its rear-left corner at (4.7, 5.21)): turning clockwise on the spot swings that corner into
 // it, where no front sonar looks. The turn is dropped for a creep straight on; the other way

@@ -16,15 +16,15 @@ namespace {
 
 const std::string kSource = P3DX_SOURCE_DIR;
 
-RunSummary runCorridor(const std::string& extra) {
+RunSummary runCorridor(const std::string& extra,
+                       const std::string& control = "{v_ref: 0.5, no_progress_timeout: 20}") {
   const std::string waypoints = testing::TempDir() + "/stop_zone_waypoints.txt";
   {
     std::ofstream out(waypoints);
     out << "1.5 2.0\n12.0 2.0\n";
   }
   const std::string text = "map: " + kSource + "/maps/corridor_test.yaml\n" +
-                           "waypoints: " + waypoints + "\n" +
-                           "control: {v_ref: 0.5, no_progress_timeout: 20}\n"
+                           "waypoints: " + waypoints + "\n" + "control: " + control + "\n" +
                            "localization: {mode: odometry}\n"
                            "telemetry: {enabled: false}\n" +
                            extra;
@@ -82,6 +82,26 @@ TEST(StopZone, ABoxBesideTheWayDoesNotStopTheRobot) {
   EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << toHuman(s);
   EXPECT_EQ(s.collisions, 0u) << toHuman(s);
   EXPECT_LT(s.wait_s, 0.5) << toHuman(s);
+}
+
+// Someone standing against the corridor's right wall steps across it at 0.5 m/s, blind, as the
+// robot comes by at 0.3 m/s (the lab's speed) with its nose about half a metre short of their
+// line: the stop zone sees them in the path only a few tenths of a second before the nose gets
+// there, too late for the robot's own 0.3 m/s^2 (docs/safety.md, door_crosser). The hard stop
+// brakes in time; with stop_decel 0 each of these starts is a moving contact.
+TEST(StopZone, SomeoneSteppingInFromBesideThePathIsNotDrivenInto) {
+  for (const char* start : {"13.3", "13.4", "13.5", "13.6"}) {
+    const std::string sim =
+        std::string("sim: {odometry_error: none, people: [{from: [6.0, 1.35], to: [6.0, 2.65], ") +
+        "speed: 0.5, radius: 0.25, start_delay: " + start +
+        ", behavior: blind, back_and_forth: false}]}\n";
+    const std::string lab_speed = "{v_ref: 0.3, no_progress_timeout: 20}";
+    const RunSummary s = runCorridor(sim, lab_speed);
+    EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << start << ": " << toHuman(s);
+    EXPECT_EQ(s.collisions_moving, 0u) << start << ": " << toHuman(s);
+    const RunSummary soft = runCorridor(sim + "avoidance: {stop_decel: 0}\n", lab_speed);
+    EXPECT_GT(soft.collisions_moving, 0u) << start << ": " << toHuman(soft);
+  }
 }
 
 TEST(StopZone, WithoutTheAvoidanceStepTheBoxIsDrivenInto) {

@@ -60,6 +60,17 @@ TEST(Kinematics, LimitsRampAndClamp) {
   EXPECT_DOUBLE_EQ(inst.omega, -2.0);
 }
 
+TEST(Kinematics, ACommandsDecelSlowsHarderUpToTheTopNeverSofter) {
+  const VelocityLimits lim;  // the P3-DX-SH's: decel 0.3, top 2.0 m/s^2
+  const robot::VelocityCommand moving{0.3, 0.0};
+  EXPECT_NEAR(limitVelocity(moving, {0.0, 0.0}, lim, 0.1).v, 0.27, 1e-12);  // its own
+  EXPECT_NEAR(limitVelocity(moving, {0.0, 0.0, 1.0}, lim, 0.1).v, 0.2, 1e-12);
+  EXPECT_NEAR(limitVelocity(moving, {0.0, 0.0, 5.0}, lim, 0.1).v, 0.1, 1e-12);   // the top
+  EXPECT_NEAR(limitVelocity(moving, {0.0, 0.0, 0.1}, lim, 0.1).v, 0.27, 1e-12);  // not softer
+  // Speeding up is not touched.
+  EXPECT_NEAR(limitVelocity({0.0, 0.0}, {0.3, 0.0, 1.0}, lim, 0.1).v, 0.03, 1e-12);
+}
+
 TEST(Kinematics, WheelConversionsRoundTrip) {
   const WheelSpeeds w = twistToWheels(0.3, 0.5, kP3dxWheelbase);
   EXPECT_NEAR(w.right - w.left, 0.5 * kP3dxWheelbase, 1e-12);

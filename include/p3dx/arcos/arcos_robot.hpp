@@ -179,6 +179,12 @@ class ArcosRobot final : public robot::RobotInterface {
   double last_any_sent_s_ = -1e9;
   int last_v_mm_s_ = 0, last_rvel_deg_s_ = 0;
   bool sent_once_ = false;
+  // The robot's own deceleration and the most SETA may ask (its CONFIGpac's TransDecel and
+  // TransAccTop, else the P3-DX-SH's), and the decel the last SETA asked for (-1: none this
+  // session, the robot's own), mm/s^2.
+  int own_decel_mm_ = static_cast<int>(robot::kTransDecel * 1000.0);
+  int decel_top_mm_ = static_cast<int>(robot::kTransAccTop * 1000.0);
+  int last_decel_mm_ = -1;
 
   // Shared, under mutex_.
   mutable std::mutex mutex_;

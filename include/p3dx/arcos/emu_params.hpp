@@ -43,6 +43,7 @@ struct EmulatorStatus {
   int enable_commands = 0, last_enable = -1;
   int stop_commands = 0, vel_commands = 0, rvel_commands = 0;
   int last_vel_mm_s = 0, last_rvel_deg_s = 0;
+  int seta_commands = 0, last_seta = 0;  ///< SETA received, its last argument (mm/s^2, - decel)
   int watchdog_trips = 0;
   int host_baud_code = -1;  ///< last HOSTBAUD argument
   std::size_t packets_rx = 0, checksum_failures = 0, sips_sent = 0, packets_dropped = 0;

@@ -52,6 +52,11 @@ struct AvoidanceParams {
   double give_way_wait = 4.0;    ///< s waited in the pocket
   double give_way_range = 8.0;   ///< m at most of way to the pocket
   double give_way_offset = 1.1;  ///< m the pocket keeps from the reference
+  /// m/s^2 the robot brakes at, straight, when the stop zone stops it by a return the map does
+  /// not explain while it is still faster than the slowdown lets it be there: someone who
+  /// stepped into the path from beside it. At most robot::kTransAccTop; at or below the robot's
+  /// own deceleration (robot::kTransDecel): never harder than that.
+  double stop_decel = 1.0;
 };
 
 /// What the guard is doing.
@@ -76,6 +81,8 @@ struct GuardOutput {
   bool unmapped_stop = false;
   /// A tight turn was dropped: it would have swung the tail into a wall of the map.
   bool tail_blocked = false;
+  /// Braking at `stop_decel`, straight (the command's decel).
+  bool hard_stop = false;
 };
 
 /// The guard's tail check: a turn on the spot or on a tight arc (faster than 0.2 rad/s, radius
@@ -153,6 +160,8 @@ class Guard {
   std::uint64_t bumps_ = 0;
   bool was_bumped_ = false;
   bool backing_off_ = false;
+  // Braking at stop_decel until the robot is down to v_creep.
+  bool hard_stop_ = false;
   int backoff_direction_ = -1;  // -1 back (a front bump), +1 forward (a rear bump)
   double backoff_goal_ = 0.0;   // m to move
   double asked_backoff_ = 0.0;  // m: backOff() asked for it, from the next step

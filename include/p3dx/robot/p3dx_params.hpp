@@ -21,6 +21,12 @@ inline constexpr double kSonarMinRange = 0.1;                       ///< m
 inline constexpr double kSonarFiringPeriod = 0.040;                 ///< s between successive sonars
 inline constexpr int kNumFrontSonars = 8;
 
+/// m/s^2: the controller's own deceleration (ARCOS TransDecel of p3dx-sh, 300 mm/s^2) and the
+/// most a client may set with SETA (TransAccTop of a P3-DX-SH's CONFIGpac, 2000 mm/s^2;
+/// ../shared/reference/arcos-protocol.md §4.2).
+inline constexpr double kTransDecel = 0.3;
+inline constexpr double kTransAccTop = 2.0;
+
 /// Mounting pose of each front sonar in the robot frame (x forward, y left), sonar 0..7,
 /// headings +90, +50, +30, +10, -10, -30, -50, -90 degrees.
 inline constexpr std::array<geometry::Pose2, kNumFrontSonars> kFrontSonarMounts{{

@@ -9,6 +9,9 @@ namespace p3dx::robot {
 struct VelocityCommand {
   double v = 0.0;      ///< m/s, + forward
   double omega = 0.0;  ///< rad/s, + counter-clockwise (turning left)
+  /// m/s^2 the robot slows down at to reach v, when it asks for more than the robot's own
+  /// setting (the stop zone's emergency stop); 0: the robot's own (ARCOS TransDecel, SETA).
+  double decel = 0.0;
 };
 
 }  // namespace p3dx::robot

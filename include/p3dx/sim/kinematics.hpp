@@ -19,7 +19,8 @@ struct VelocityLimits {
   double max_v = 1.5;                                ///< m/s, |v| bound
   double max_omega = 300.0 * geometry::kPi / 180.0;  ///< rad/s, |omega| bound
   double accel = 0.3;                                ///< m/s^2 when |v| grows
-  double decel = 0.3;                                ///< m/s^2 when |v| shrinks
+  double decel = robot::kTransDecel;                 ///< m/s^2 when |v| shrinks
+  double decel_top = robot::kTransAccTop;            ///< m/s^2: the most a command's decel gets
   double rot_accel = 100.0 * geometry::kPi / 180.0;  ///< rad/s^2 when |omega| grows
   double rot_decel = 100.0 * geometry::kPi / 180.0;  ///< rad/s^2 when |omega| shrinks
 };
@@ -46,7 +47,8 @@ inline geometry::Pose2 integrateTwist(const geometry::Pose2& pose, double v, dou
 
 /// Moves `current` towards `target` by at most the accelerations of `limits` over dt, after
 /// clamping `target` to max_v / max_omega. Speeding up through zero uses decel down to 0 then
-/// accel (as ARCOS does).
+/// accel (as ARCOS does). A `target.decel` above `limits.decel` slows v at that rate, at most
+/// `decel_top` (the client's SETA).
 robot::VelocityCommand limitVelocity(const robot::VelocityCommand& current,
                                      const robot::VelocityCommand& target,
                                      const VelocityLimits& limits, double dt);
