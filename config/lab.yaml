@@ -16,6 +16,7 @@ control:
   goal_tolerance: 0.15
   no_progress_timeout: 30
   realtime_priority: 50   # SCHED_FIFO for the loop thread in real time (best effort; 0: off)
+  wake_spin_us: 300       # in real time, spin the last 300 us to each cycle (docs/daemon.md)
   limits: {v_max: 0.6, omega_max: 1.2, accel_max: 0.5, alpha_max: 2.5}
 
 planner:

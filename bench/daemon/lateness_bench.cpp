@@ -3,7 +3,8 @@
 // stopped; prints the loop figures and how the loop thread was set up. Usage:
 // daemon_lateness_bench [seconds=60] [rate_hz=100] [rt_priority=0] [key=value ...] (a priority
 // > 0 asks for SCHED_FIFO, granted only with CAP_SYS_NICE; the key=value pairs are config
-// overrides, e.g. control.timer_slack_ns=50000 control.lock_memory=false control.cpu=1).
+// overrides, e.g. control.timer_slack_ns=50000 control.lock_memory=false control.cpu=1
+// control.wake_spin_us=300).
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -40,11 +41,11 @@ int main(int argc, char** argv) {
   std::printf(
       "rate %s Hz, %.1f s, %llu cycles, SCHED_FIFO %s: period mean %.6f s, lateness p50 %.1f us "
       "p99 %.1f us max %.1f us, compute p50 %.1f us p99 %.1f us max %.1f us, overruns %llu; "
-      "timer slack %ld ns, memory locked %s, cpu %d\n",
+      "timer slack %ld ns, wake spin %d us, memory locked %s, cpu %d\n",
       rate.c_str(), s.duration_s, static_cast<unsigned long long>(l.cycles),
       s.realtime_scheduling ? "yes" : "no", l.period_mean_s, l.lateness_p50_s * 1e6,
       l.lateness_p99_s * 1e6, l.lateness_max_s * 1e6, l.compute_p50_s * 1e6, l.compute_p99_s * 1e6,
       l.compute_max_s * 1e6, static_cast<unsigned long long>(l.overruns), s.timer_slack_ns,
-      s.memory_locked ? "yes" : "no", s.cpu);
+      s.wake_spin_us, s.memory_locked ? "yes" : "no", s.cpu);
   return 0;
 }

@@ -132,6 +132,7 @@ void readControl(Section s, ControlConfig& c) {
   s.number("link_timeout", c.link_timeout, 0.05, 3600.0);
   s.integer("realtime_priority", c.realtime_priority, 0, 99);
   s.integer("timer_slack_ns", c.timer_slack_ns, 1, 50'000'000);
+  s.integer("wake_spin_us", c.wake_spin_us, 0, 2000);
   s.flag("lock_memory", c.lock_memory);
   const long cpus = sysconf(_SC_NPROCESSORS_CONF);
   s.integer("cpu", c.cpu, -1, cpus > 0 ? static_cast<int>(cpus) - 1 : 1023);

@@ -184,7 +184,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     cspace = std::make_unique<map::ConfigSpace>(grid, config.cspace);
     if (!mission) checkStartPose(*cspace, start);
   }
-  const std::unique_ptr<robot::Clock> clock = wiring::makeClock(manual);
+  const std::unique_ptr<robot::Clock> clock =
+      wiring::makeClock(manual, 1e-6 * config.control.wake_spin_us);
   const wiring::RobotParts robot = wiring::makeRobot(config, grid, start, *clock, options.stop);
   startup.world_s = lap();
   const auto loc = wiring::makeLocalization(config, grid, start, manual);
@@ -342,6 +343,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   }
   summary.realtime_scheduling = thread.fifo;
   summary.timer_slack_ns = thread.timer_slack_ns;
+  if (!manual) summary.wake_spin_us = config.control.wake_spin_us;
   summary.memory_locked = thread.memory_locked;
   summary.cpu = thread.cpu;
   robot.robot->deactivate();

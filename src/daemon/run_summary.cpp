@@ -106,6 +106,7 @@ std::string toJson(const RunSummary& s) {
     << "  \"sonar_level2_cycles\": " << s.sonar_level2_cycles << ",\n"
     << "  \"realtime_scheduling\": " << (s.realtime_scheduling ? "true" : "false") << ",\n"
     << "  \"timer_slack_ns\": " << s.timer_slack_ns << ",\n"
+    << "  \"wake_spin_us\": " << s.wake_spin_us << ",\n"
     << "  \"memory_locked\": " << (s.memory_locked ? "true" : "false") << ",\n"
     << "  \"cpu\": " << s.cpu << ",\n"
     << "  \"loop\": {\n"
@@ -136,7 +137,8 @@ std::string toHuman(const RunSummary& s) {
       "recovery particles %llu\n"
       "  %.1f s, %.1f m, %llu cycles; lateness p50 %.1f us p99 %.1f us max %.1f us, "
       "compute p99 %.1f us, overruns %llu\n"
-      "  loop thread: SCHED_FIFO %s, timer slack %ld ns, memory locked %s, cpu %d\n",
+      "  loop thread: SCHED_FIFO %s, timer slack %ld ns, wake spin %d us, memory locked %s, cpu "
+      "%d\n",
       outcomeName(s.outcome), s.fault.empty() ? "" : ": ", s.fault.c_str(), s.driver.c_str(),
       s.localization.c_str(), s.final_error_m, s.odometry_drift_m, s.estimate_rms_m,
       s.estimate_max_m, s.rms_cross_track_m, s.max_cross_track_m,
@@ -148,8 +150,8 @@ std::string toHuman(const RunSummary& s) {
       s.duration_s, s.distance_m, static_cast<unsigned long long>(s.loop.cycles),
       s.loop.lateness_p50_s * 1e6, s.loop.lateness_p99_s * 1e6, s.loop.lateness_max_s * 1e6,
       s.loop.compute_p99_s * 1e6, static_cast<unsigned long long>(s.loop.overruns),
-      s.realtime_scheduling ? "yes" : "no", s.timer_slack_ns, s.memory_locked ? "yes" : "no",
-      s.cpu);
+      s.realtime_scheduling ? "yes" : "no", s.timer_slack_ns, s.wake_spin_us,
+      s.memory_locked ? "yes" : "no", s.cpu);
   std::string text = buf;
   // The link's and the listener's counters, when there is a link or something went wrong.
   if (s.driver != "sim" || s.commands_malformed > 0 || s.link_checksum_errors > 0) {

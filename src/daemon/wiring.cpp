@@ -106,9 +106,9 @@ map::OccupancyGrid loadMap(const DaemonConfig& config) {
   }
 }
 
-std::unique_ptr<robot::Clock> makeClock(bool simulated_time) {
+std::unique_ptr<robot::Clock> makeClock(bool simulated_time, double wake_spin_s) {
   if (simulated_time) return std::make_unique<robot::ManualClock>();
-  return std::make_unique<robot::SteadyClock>();
+  return std::make_unique<robot::SteadyClock>(wake_spin_s);
 }
 
 arcos::DriverParams driverParams(const DaemonConfig& config,

@@ -32,8 +32,9 @@ namespace p3dx::daemon::wiring {
 /// The map of the configuration. @throws DaemonError "map: ...".
 map::OccupancyGrid loadMap(const DaemonConfig& config);
 
-/// Simulated time (robot::ManualClock) or CLOCK_MONOTONIC (robot::SteadyClock).
-std::unique_ptr<robot::Clock> makeClock(bool simulated_time);
+/// Simulated time (robot::ManualClock) or CLOCK_MONOTONIC (robot::SteadyClock, spinning the
+/// last @p wake_spin_s before each deadline).
+std::unique_ptr<robot::Clock> makeClock(bool simulated_time, double wake_spin_s);
 
 /// The ARCOS driver's parameters of the configuration (link, port, host, speed limits, the
 /// loop's heartbeat) and the stop flag that ends a handshake at once (may be null).

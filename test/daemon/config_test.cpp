@@ -142,6 +142,7 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
   const std::vector<BadCase> cases = {
       {"control: {rate_hz: 500}\n", "control.rate_hz: 500 is out of range [1, 100]"},
       {"control: {timer_slack_ns: 0}\n", "control.timer_slack_ns: 0 is out of range"},
+      {"control: {wake_spin_us: 5000}\n", "control.wake_spin_us: 5000 is out of range [0, 2000]"},
       {"control: {lock_memory: maybe}\n", "control.lock_memory: 'maybe' is not a boolean"},
       {"control: {cpu: 4096}\n", "control.cpu: 4096 is out of range [-1, "},
       {"control: {rate_hz: fast}\n", "control.rate_hz: 'fast' is not a number"},
@@ -299,8 +300,10 @@ TEST(Config, TheLoopThreadKeys) {
   EXPECT_EQ(c.control.timer_slack_ns, 1);
   EXPECT_TRUE(c.control.lock_memory);
   EXPECT_EQ(c.control.cpu, -1);
-  c = parse("control: {timer_slack_ns: 50000, lock_memory: false, cpu: 0}\n");
+  EXPECT_EQ(c.control.wake_spin_us, 0);
+  c = parse("control: {timer_slack_ns: 50000, wake_spin_us: 300, lock_memory: false, cpu: 0}\n");
   EXPECT_EQ(c.control.timer_slack_ns, 50000);
+  EXPECT_EQ(c.control.wake_spin_us, 300);
   EXPECT_FALSE(c.control.lock_memory);
   EXPECT_EQ(c.control.cpu, 0);
   const long cpus = sysconf(_SC_NPROCESSORS_CONF);

@@ -12,6 +12,17 @@ TEST(SteadyClock, SleepUntilReachesTheDeadline) {
   EXPECT_GE(clock.now(), deadline);
 }
 
+// The spin's last stretch reads the clock: it must not end the sleep early, neither when the
+// deadline is farther than the spin nor when it is nearer.
+TEST(SteadyClock, SpinningTheLastStretchNeverWakesBeforeTheDeadline) {
+  SteadyClock clock(0.002);
+  for (const double ahead_s : {0.005, 0.001, 0.0}) {
+    const double deadline = clock.now() + ahead_s;
+    clock.sleepUntil(deadline);
+    EXPECT_GE(clock.now(), deadline) << ahead_s;
+  }
+}
+
 TEST(ManualClock, JumpsForwardOnlyAndNeverBack) {
   ManualClock clock;
   clock.sleepUntil(1.5);

@@ -52,6 +52,10 @@ struct ControlConfig : control::TrackerParams {
   /// kernel may wake it to merge timers. A normal thread's default, 50 us, is most of its
   /// lateness; SCHED_FIFO threads have none. [1, 50 000 000].
   int timer_slack_ns = 1;
+  /// In real time, wake this long before each deadline and spin on the clock up to it, us
+  /// (robot::SteadyClock): the cycle then starts on time where the kernel's timer wake-up is
+  /// late, for this much CPU a cycle. 0: sleep to the deadline. [0, 2000].
+  int wake_spin_us = 0;
   /// In real time, lock the memory mapped at the start (mlockall MCL_CURRENT: the map, the
   /// filter, the plan, the libraries) and pre-fault the control thread's stack, so that no page
   /// fault lands in a cycle. Best effort (RLIMIT_MEMLOCK); unlocked when the loop ends.

@@ -92,6 +92,7 @@ struct RunSummary {
   std::uint64_t sonar_level2_cycles = 0;
   bool realtime_scheduling = false;  ///< the control thread ran under SCHED_FIFO
   long timer_slack_ns = -1;          ///< the control thread's timer slack, ns (-1: unknown)
+  int wake_spin_us = 0;              ///< spun on the clock before each deadline, us (real time)
   bool memory_locked = false;        ///< mlockall held while the loop ran
   int cpu = -1;                      ///< the CPU the control thread was pinned to; -1: none
   LoopFigures loop;

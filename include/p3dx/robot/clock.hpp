@@ -15,10 +15,19 @@ class Clock {
 };
 
 /// CLOCK_MONOTONIC with clock_nanosleep(TIMER_ABSTIME): deadlines do not drift.
+///
+/// With a spin of s > 0 it sleeps until s before the deadline and then reads the clock until the
+/// deadline: a virtual machine's (or a busy kernel's) timer wake-up can be 100-200 us late even
+/// under SCHED_FIFO (docs/daemon.md, "Loop timing"), the spin is not, at the cost of s of CPU
+/// each cycle.
 class SteadyClock final : public Clock {
  public:
+  explicit SteadyClock(double spin_s = 0.0) : spin_s_(spin_s > 0.0 ? spin_s : 0.0) {}
   double now() const override;
   void sleepUntil(double t) override;
+
+ private:
+  double spin_s_;
 };
 
 /// Simulated time: starts at 0 and advances only through sleepUntil / advance.
