@@ -16,6 +16,21 @@ map::ConfigSpace openMap() {
       map::OccupancyGrid(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree), {});
 }
 
+// A free 20 x 10 m map at 0.05 m a cell with one wall: the cells whose centres lie inside
+// x0 < x < x1, y0 < y < y1.
+map::ConfigSpace mapWithWall(double x0, double x1, double y0, double y1) {
+  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 0; c < g.width(); ++c) {
+      const Eigen::Vector2d q = g.cellCenter(c, r);
+      if (q.x() > x0 && q.x() < x1 && q.y() > y0 && q.y() < y1) {
+        g.set(c, r, map::CellState::kOccupied);
+      }
+    }
+  }
+  return map::ConfigSpace(std::move(g), {});
+}
+
 // The robot at (5, 5) facing +x, every front sonar reading `range` now.
 robot::RobotState stateAt(double now, double front_range) {
   robot::RobotState s;
@@ -154,40 +169,27 @@ TEST(Guard, AStopAtSpeedForAnUnmappedReturnBrakesHardAndStraight) {
   EXPECT_FALSE(out.hard_stop);
   EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
 
+  // A first stop at speed v of a fresh guard for the same return ahead: at the robot's own
+  // deceleration, not stop_decel.
+  const auto expectOwnStop = [](Guard& fresh, double v) {
+    robot::RobotState at = stateAt(0.0, 0.25);
+    at.v = v;
+    const GuardOutput stop = fresh.step(kPose, at, 0.0, {0.3, 0.0});
+    EXPECT_EQ(stop.monitor, control::MonitorState::kStop) << v;
+    EXPECT_FALSE(stop.hard_stop) << v;
+    EXPECT_DOUBLE_EQ(stop.command.decel, 0.0) << v;
+  };
   // At a detour's 0.15 m/s its own deceleration stops the robot within 4 cm: no harder.
   Guard slow(p, &open);
-  s = stateAt(0.0, 0.25);
-  s.v = 0.15;
-  out = slow.step(kPose, s, 0.0, {0.3, 0.0});
-  EXPECT_EQ(out.monitor, control::MonitorState::kStop);
-  EXPECT_FALSE(out.hard_stop);
-  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
-
+  expectOwnStop(slow, 0.15);
   // A wall of the map where the echo is (x 5.4-5.5): the reference passes it on purpose.
-  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
-  for (int r = 0; r < g.height(); ++r) {
-    for (int c = 0; c < g.width(); ++c) {
-      const Eigen::Vector2d q = g.cellCenter(c, r);
-      if (q.x() > 5.4 && q.x() < 5.5) g.set(c, r, map::CellState::kOccupied);
-    }
-  }
-  const map::ConfigSpace walled(std::move(g), {});
+  const map::ConfigSpace walled = mapWithWall(5.4, 5.5, -1.0, 11.0);
   Guard mapped(p, &walled);
-  s = stateAt(0.0, 0.25);
-  s.v = 0.3;
-  out = mapped.step(kPose, s, 0.0, {0.3, 0.0});
-  EXPECT_EQ(out.monitor, control::MonitorState::kStop);
-  EXPECT_FALSE(out.hard_stop);
-  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
-
+  expectOwnStop(mapped, 0.3);
   // stop_decel at the robot's own (or 0): never harder.
   p.stop_decel = 0.0;
   Guard off(p, &open);
-  s = stateAt(0.0, 0.25);
-  s.v = 0.3;
-  out = off.step(kPose, s, 0.0, {0.3, 0.0});
-  EXPECT_FALSE(out.hard_stop);
-  EXPECT_DOUBLE_EQ(out.command.decel, 0.0);
+  expectOwnStop(off, 0.3);
 }
 
 // The end of a wall beside the robot's tail (x 4.0-4.9, y 5.35-5.6; the robot at (5, 5) facing
@@ -195,16 +197,7 @@ TEST(Guard, AStopAtSpeedForAnUnmappedReturnBrakesHardAndStraight) {
 // it, where no front sonar looks. The turn is dropped for a creep straight on; the other way
 // round, or far from the wall, it is kept.
 TEST(Guard, ATurnThatSwingsTheTailIntoAWallIsDroppedForACreepStraightOn) {
-  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
-  for (int r = 0; r < g.height(); ++r) {
-    for (int c = 0; c < g.width(); ++c) {
-      const Eigen::Vector2d q = g.cellCenter(c, r);
-      if (q.x() > 4.0 && q.x() < 4.9 && q.y() > 5.35 && q.y() < 5.6) {
-        g.set(c, r, map::CellState::kOccupied);
-      }
-    }
-  }
-  const map::ConfigSpace map(std::move(g), {});
+  const map::ConfigSpace map = mapWithWall(4.0, 4.9, 5.35, 5.6);
   const AvoidanceParams p;
   const robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
   Guard guard(p, &map);
@@ -274,16 +267,7 @@ TEST(Guard, NoBackingOffIntoAWallBehind) {
 // guard stops somewhere (its tail check beside a wall, its stop zone on a return) is one
 // turnStopped tells before it starts.
 TEST(Guard, ATurnTheGuardStopsUnderWayIsKnownBeforeItStarts) {
-  map::OccupancyGrid g(400, 200, 0.05, {0.0, 0.0, 0.0}, map::CellState::kFree);
-  for (int r = 0; r < g.height(); ++r) {
-    for (int c = 0; c < g.width(); ++c) {
-      const Eigen::Vector2d q = g.cellCenter(c, r);
-      if (q.x() > 4.0 && q.x() < 6.0 && q.y() > 5.4 && q.y() < 5.6) {
-        g.set(c, r, map::CellState::kOccupied);
-      }
-    }
-  }
-  const map::ConfigSpace map(std::move(g), {});
+  const map::ConfigSpace map = mapWithWall(4.0, 6.0, 5.4, 5.6);
   AvoidanceParams p;
   p.sonar_max_age = 1e3;  // one reading, kept: the return stands still while the robot turns
   const double dt = 0.1;
