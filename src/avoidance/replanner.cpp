@@ -39,13 +39,22 @@ std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference
   return out;
 }
 
+namespace {
+
+// The same turn on the spot the long way round (signed, rad).
+double otherWay(double turn) {
+  return turn - std::copysign(2.0 * geometry::kPi, turn);
+}
+
+}  // namespace
+
 void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt,
                  double min_turn, bool long_way) {
   if (reference.empty() || !(omega > 0.0) || !(dt > 0.0)) return;
   const trajectory::Sample first = reference.front();
   double turn = geometry::wrapAngle(first.theta - heading);
   if (std::abs(turn) < min_turn) return;
-  if (long_way) turn -= std::copysign(2.0 * geometry::kPi, turn);
+  if (long_way) turn = otherWay(turn);
   const int n = std::max(2, static_cast<int>(std::ceil(std::abs(turn) / (omega * dt))));
   trajectory::Trajectory out;
   out.reserve(reference.size() + n);
@@ -131,7 +140,7 @@ TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vect
                    const geometry::Pose2& at, double turn, const control::MonitorFootprint& walls,
                    const control::MonitorFootprint& body, double point_gap, const TurnStop* stop) {
   static const std::vector<Eigen::Vector2d> kNone;
-  const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+  const double other = otherWay(turn);
   const double walls_short = turnGap(cspace, kNone, 0.0, at, turn, walls);
   const double walls_long = turnGap(cspace, kNone, 0.0, at, other, walls);
   const bool short_ok = walls_short >= kTurnGap;
@@ -269,14 +278,13 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
       const std::vector<Eigen::Vector2d>& points = req.turn_map != nullptr ? kNone : req.obstacles;
       const double gap =
           turnGap(judged, points, req.obstacle_radius, req.start, turn, req.footprint);
-      long_way = gap < kTurnGap &&
-                 turnGap(judged, points, req.obstacle_radius, req.start,
-                         turn - std::copysign(2.0 * geometry::kPi, turn), req.footprint) > gap;
+      long_way = gap < kTurnGap && turnGap(judged, points, req.obstacle_radius, req.start,
+                                           otherWay(turn), req.footprint) > gap;
     }
     if (std::abs(turn) >= req.min_turn && req.turn_stop.omega > 0.0) {
       // A way the guard stops under way leaves the robot standing: the other, if it does not.
       const TurnStop& ts = req.turn_stop;
-      const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+      const double other = otherWay(turn);
       const auto stopped = [&](double t) {
         return turnStopped(ts.monitor, ts.map, ts.points, req.start, t, ts.omega);
       };

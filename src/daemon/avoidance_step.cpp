@@ -516,6 +516,12 @@ AvoidanceStep::Job AvoidanceStep::makeGiveWay(const geometry::Pose2& pose,
   return job;
 }
 
+void AvoidanceStep::startGiveWay(const geometry::Pose2& pose, const control::TrackOutput& track,
+                                 double now_s) {
+  give_way_tried_ = true;
+  submit(makeGiveWay(pose, track, now_s));
+}
+
 bool AvoidanceStep::turnAway(trajectory::Trajectory& reference,
                              const avoidance::ReplanRequest& request,
                              const control::MonitorFootprint& body,
@@ -905,8 +911,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     if (guard_.backingOff()) return out_;
     backoff_give_way_ = false;
     if (!planning_now_) {
-      give_way_tried_ = true;
-      submit(makeGiveWay(pose, track, now_s));
+      startGiveWay(pose, track, now_s);
     }
   }
   if (g != avoidance::GuardMode::kBackingOff && givingWay(pose, track, now_s)) return out_;
@@ -964,8 +969,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     turn_stopped_since_ = -1.0;
     if (params_.give_way && giving_way_ == nullptr && last_approach_s_ >= 0.0 &&
         now_s - last_approach_s_ < kGiveWayMemory) {
-      give_way_tried_ = true;
-      submit(makeGiveWay(pose, track, now_s));
+      startGiveWay(pose, track, now_s);
     } else if (static_cast<int>(replans_) >= params_.max_replans) {
       blocked_ = "blocked at " + where(pose.x, pose.y) + ": a turn on the spot stopped after " +
                  std::to_string(replans_) + " replans";
@@ -1016,8 +1020,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     } else if (give_way_due && held_for >= params_.give_way_after) {
       // Someone came towards the robot and stands facing it: a detour round them is planned
       // through where they will walk (it led the robot on beside them, both standing).
-      give_way_tried_ = true;
-      submit(makeGiveWay(pose, track, now_s));
+      startGiveWay(pose, track, now_s);
     } else if (!give_way_due && turn_refused_s_ < 0.0 && !detour_tried_ &&
                held_for >= params_.detour_after &&
                std::hypot(pose.x - last_detour_at_.x(), pose.y - last_detour_at_.y()) >

@@ -208,6 +208,8 @@ class AvoidanceStep {
   void adopt(std::unique_ptr<AvoidancePlan> plan);
   Job makeStepAside(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   Job makeGiveWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
+  // Plans a give-way (makeGiveWay) on the worker, tried in this hold.
+  void startGiveWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   Result giveWay(const Job& job);
   bool turnAway(trajectory::Trajectory& reference, const avoidance::ReplanRequest& request,
                 const control::MonitorFootprint& body, const avoidance::TurnStop& stop) const;

@@ -23,7 +23,7 @@ inline constexpr int kNumFrontSonars = 8;
 
 /// m/s^2: the controller's own deceleration (ARCOS TransDecel of p3dx-sh, 300 mm/s^2) and the
 /// most a client may set with SETA (TransAccTop of a P3-DX-SH's CONFIGpac, 2000 mm/s^2;
-/// ../shared/reference/arcos-protocol.md §4.2).
+/// docs/arcos.md, "Using the driver").
 inline constexpr double kTransDecel = 0.3;
 inline constexpr double kTransAccTop = 2.0;
 
