@@ -606,15 +606,30 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose, double cos_thet
   // Everything in grid coordinates (cells; likelihood_field.hpp, GridPose and FieldCell): one
   // transform per particle, one record per end point.
   const LikelihoodField::GridPose g = field_.gridPose(pose.x, pose.y, cos_theta, sin_theta);
+  // The default model (specular and through-wall terms on, a margin beyond a cell's half
+  // diagonal) with its tests known to the compiler: fewer instructions a ray.
+  const double margin_cells = params_.through_margin / field_.resolution();
+  if (params_.specular_weight < 1.0 && params_.through_wall_weight < 1.0 &&
+      margin_cells * margin_cells > 0.5) {
+    return beamsAt<true>(g, points, cols, out_p, explained, went_through);
+  }
+  return beamsAt<false>(g, points, cols, out_p, explained, went_through);
+}
+
+template <bool kDefaultModel>
+std::size_t ParticleFilter::beamsAt(const LikelihoodField::GridPose& g,
+                                    const std::vector<RayPoint>& points, const RayColumns* cols,
+                                    double* out_p, std::uint8_t* explained,
+                                    std::uint8_t* went_through) const {
   const double inv_res = 1.0 / field_.resolution();
   const std::size_t rays = cone_cos_.size();
   const double p_rand = params_.z_rand / params_.sonar_max_range;
-  const bool specular = params_.specular_weight < 1.0;
-  const bool through = params_.through_wall_weight < 1.0;
-  const double margin = params_.through_margin;        // m
-  const double margin_cells = margin * inv_res;        // cells
-  const double margin2 = margin_cells * margin_cells;  // cells^2
-  const bool self_short = margin2 > 0.5;               // beyond a cell's half diagonal
+  const bool specular = kDefaultModel || params_.specular_weight < 1.0;
+  const bool through = kDefaultModel || params_.through_wall_weight < 1.0;
+  const double margin = params_.through_margin;            // m
+  const double margin_cells = margin * inv_res;            // cells
+  const double margin2 = margin_cells * margin_cells;      // cells^2
+  const bool self_short = kDefaultModel || margin2 > 0.5;  // beyond a cell's half diagonal
   // A ray direction below has length inv_res (cells per metre).
   const double min_cos = cos_max_incidence_ * inv_res;
   const double explained_min = explained_hit_ * params_.field.unknown_weight;
@@ -650,13 +665,16 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose, double cos_thet
       const int idx = idxs[at + j];
       if (idx < 0) continue;
       const FieldCell& cell = field_.cell(idx);
-      double h = cell.hit;
       // Deep inside a wall: the ray went through its surface. Walls only: unknown space may be
       // open in the world (an unexplored room), and a cone's side rays end deep behind a wall
       // the axis meets obliquely (the side test below weighs those by incidence).
       if (through && cell.state == LikelihoodField::kOccupiedCell && cell.dist > margin) {
         through_wall = true;
       }
+      // No reflector within max_dist: hit 0 (LikelihoodField: both from dist >= max_dist), no
+      // side tests (they need a wall): nothing more to add. Most rays of a spread set.
+      if (cell.has_wall == 0) continue;
+      const double h = cell.hit;
       if (!specular && !through) {
         best = std::max(best, h);
         continue;
@@ -664,16 +682,15 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose, double cos_thet
       // The side tests below measure from the nearest reflector cell's centre: in a reflector
       // cell, itself, less than half a diagonal away, so that they fail when the margin exceeds
       // that (through_margin 0.1 m = 2 cells): not computed.
-      const bool side_test =
-          through && !through_wall && cell.has_wall != 0 && (cell.reflector == 0 || !self_short);
-      const RayPoint& q = points[b + j];
+      const bool side_test = through && (cell.reflector == 0 || !self_short);
       if (cell.has_normal == 0) {  // a corner or clutter: echoes from anywhere
         best = std::max(best, h);
-        if (side_test) {
+        if (side_test && !through_wall) {
           // Behind it as seen from the sensor: the ray went past (through) it.
+          const double range = points[b + j].range;
           const double du = dus[at + j], dv = dvs[at + j];  // the ray's direction, cells / m
           const double eu_w = eus[at + j] - cell.wall_u, ev_w = evs[at + j] - cell.wall_v;
-          const double su_w = eu_w - du * q.range, sv_w = ev_w - dv * q.range;
+          const double su_w = eu_w - du * range, sv_w = ev_w - dv * range;
           through_wall = eu_w * su_w + ev_w * sv_w < 0.0 && eu_w * eu_w + ev_w * ev_w > margin2;
         }
         continue;
@@ -682,12 +699,11 @@ std::size_t ParticleFilter::beamProbabilities(const Pose2& pose, double cos_thet
       const double du = dus[at + j], dv = dvs[at + j];  // the ray's direction, cells / m
       const double incidence = nu * du + nv * dv;
       const bool echoes = std::abs(incidence) >= min_cos;
-      if (specular && !echoes) h *= params_.specular_weight;
-      best = std::max(best, h);
-      if (side_test && echoes) {
+      best = std::max(best, specular && !echoes ? h * params_.specular_weight : h);
+      if (echoes && side_test && !through_wall) {
         // The sensor and the end point on opposite sides of an echoing wall.
         const double side_end = nu * (eus[at + j] - cell.wall_u) + nv * (evs[at + j] - cell.wall_v);
-        const double side_sensor = side_end - q.range * incidence;
+        const double side_sensor = side_end - points[b + j].range * incidence;
         through_wall = side_end * side_sensor < 0.0 && std::abs(side_end) > margin_cells;
       }
     }

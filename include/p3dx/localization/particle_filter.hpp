@@ -308,6 +308,12 @@ class ParticleFilter final : public Localizer {
                                 const std::vector<RayPoint>& points, const RayColumns* cols,
                                 double* p, std::uint8_t* explained,
                                 std::uint8_t* went_through) const;
+  // beamProbabilities at grid pose g; kDefaultModel: the specular and through-wall terms on and
+  // the margin beyond a cell's half diagonal.
+  template <bool kDefaultModel>
+  std::size_t beamsAt(const LikelihoodField::GridPose& g, const std::vector<RayPoint>& points,
+                      const RayColumns* cols, double* p, std::uint8_t* explained,
+                      std::uint8_t* went_through) const;
   // Log-likelihood of a pose from its beam probabilities, skipping the beams `skip` marks.
   double combine(const geometry::Pose2& pose, const double* p, std::size_t n_beams,
                  const std::uint8_t* skip) const;
