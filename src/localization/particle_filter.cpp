@@ -11,6 +11,10 @@
 #include "p3dx/localization/resampling.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace p3dx::localization {
 
 using geometry::Pose2;
@@ -89,6 +93,57 @@ template <int kLanes>
                                                       double* dvs, int* idxs) {
   return endPointCellsLanes<4>(g, xs, ys, uxs, uys, n, width, height, eus, evs, dus, dvs, idxs);
 }
+
+// Eight a vector, for CPUs with AVX-512 (F and DQ), in intrinsics: GCC 12 makes scalar code of the
+// template's 512-bit comparisons; the conversions' zero-masked forms, whose plain ones GCC 12
+// warns about (an uninitialized source). The same operations in the same order. AVX-512F brings
+// FMA, which GCC would contract the multiplies and adds into (other bits): contraction off.
+#if defined(__clang__)
+#define P3DX_NO_FP_CONTRACT
+#else
+#define P3DX_NO_FP_CONTRACT gnu::optimize("fp-contract=off")
+#endif
+[[gnu::target("avx512f,avx512dq"), P3DX_NO_FP_CONTRACT]] std::size_t endPointCellsAvx512(
+    const LikelihoodField::GridPose& g, const double* xs, const double* ys, const double* uxs,
+    const double* uys, std::size_t n, double width, double height, double* eus, double* evs,
+    double* dus, double* dvs, int* idxs) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
+  const __m512d u0 = _mm512_set1_pd(g.u0), v0 = _mm512_set1_pd(g.v0);
+  const __m512d uu_x = _mm512_set1_pd(g.uu_x), uu_y = _mm512_set1_pd(g.uu_y);
+  const __m512d vv_x = _mm512_set1_pd(g.vv_x), vv_y = _mm512_set1_pd(g.vv_y);
+  const __m512d zero = _mm512_setzero_pd(), outside = _mm512_set1_pd(-1.0);
+  const __m512d w = _mm512_set1_pd(width), h = _mm512_set1_pd(height);
+  const __m512d w_last = _mm512_set1_pd(width - 1.0), h_last = _mm512_set1_pd(height - 1.0);
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    const __m512d x = _mm512_loadu_pd(xs + k), y = _mm512_loadu_pd(ys + k);
+    const __m512d ux = _mm512_loadu_pd(uxs + k), uy = _mm512_loadu_pd(uys + k);
+    const __m512d u =
+        _mm512_add_pd(_mm512_add_pd(u0, _mm512_mul_pd(uu_x, x)), _mm512_mul_pd(uu_y, y));
+    const __m512d v =
+        _mm512_add_pd(_mm512_add_pd(v0, _mm512_mul_pd(vv_x, x)), _mm512_mul_pd(vv_y, y));
+    _mm512_storeu_pd(eus + k, u);
+    _mm512_storeu_pd(evs + k, v);
+    _mm512_storeu_pd(dus + k, _mm512_add_pd(_mm512_mul_pd(uu_x, ux), _mm512_mul_pd(uu_y, uy)));
+    _mm512_storeu_pd(dvs + k, _mm512_add_pd(_mm512_mul_pd(vv_x, ux), _mm512_mul_pd(vv_y, uy)));
+    const __mmask8 u_pos = _mm512_cmp_pd_mask(u, zero, _CMP_GE_OQ);
+    const __mmask8 v_pos = _mm512_cmp_pd_mask(v, zero, _CMP_GE_OQ);
+    const __mmask8 inside =
+        u_pos & v_pos & _mm512_cmp_pd_mask(u, w, _CMP_LT_OQ) & _mm512_cmp_pd_mask(v, h, _CMP_LT_OQ);
+    __m512d uc = _mm512_mask_blend_pd(u_pos, zero, u), vc = _mm512_mask_blend_pd(v_pos, zero, v);
+    uc = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(uc, w_last, _CMP_LT_OQ), w_last, uc);
+    vc = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(vc, h_last, _CMP_LT_OQ), h_last, vc);
+    const __m512d col = _mm512_maskz_cvtepi32_pd(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, uc));
+    const __m512d row = _mm512_maskz_cvtepi32_pd(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, vc));
+    const __m512d idx =
+        _mm512_mask_blend_pd(inside, outside, _mm512_add_pd(_mm512_mul_pd(row, w), col));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(idxs + k), _mm512_maskz_cvttpd_epi32(0xFF, idx));
+  }
+  return k;
+}
+#undef P3DX_NO_FP_CONTRACT
 #endif
 
 }  // namespace
@@ -287,6 +342,7 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
   heading_sin_.reserve(capacity);
 #if defined(__x86_64__)
   avx2_ = __builtin_cpu_supports("avx2") != 0;
+  avx512_ = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
 #endif
   sweep_.reserve(kSweepCapacity);
   path_.reserve(kPathCapacity);
@@ -571,8 +627,12 @@ void ParticleFilter::endPointCells(const LikelihoodField::GridPose& g, const Ray
   const double height = field_.height();
   std::size_t k = 0;
 #if defined(__x86_64__)
+  if (avx512_) {
+    k = endPointCellsAvx512(g, xs, ys, uxs, uys, n, width, height, eus, evs, dus, dvs, idxs);
+  }
   if (avx2_) {
-    k = endPointCellsAvx2(g, xs, ys, uxs, uys, n, width, height, eus, evs, dus, dvs, idxs);
+    k += endPointCellsAvx2(g, xs + k, ys + k, uxs + k, uys + k, n - k, width, height, eus + k,
+                           evs + k, dus + k, dvs + k, idxs + k);
   }
 #endif
   if (k == 0) {

@@ -390,7 +390,8 @@ class ParticleFilter final : public Localizer {
   std::vector<RayPoint> ray_points_;                     // cone_rays consecutive points per beam
   std::vector<double> ray_x_, ray_y_, ray_ux_, ray_uy_;  // their endPointColumns, for weigh()
   std::vector<double> heading_cos_, heading_sin_;        // the particles', weigh() to the estimate
-  bool avx2_ = false;  // endPointCells four a vector (the CPU has AVX2)
+  bool avx2_ = false;    // endPointCells four a vector (the CPU has AVX2)
+  bool avx512_ = false;  // and eight (AVX-512F and DQ)
   std::vector<std::uint64_t> kld_bins_;
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;
