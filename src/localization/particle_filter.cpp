@@ -732,7 +732,7 @@ std::size_t ParticleFilter::beamsAt(const LikelihoodField::GridPose& g,
         through_wall = true;
       }
       // No reflector within max_dist: hit 0 (LikelihoodField: both from dist >= max_dist), no
-      // side tests (they need a wall): nothing more to add. Most rays of a spread set.
+      // side tests (they need a wall): nothing more to add.
       if (cell.has_wall == 0) continue;
       const double h = cell.hit;
       if (!specular && !through) {
