@@ -8,93 +8,113 @@ namespace p3dx::map {
 
 namespace {
 
-// Along one row: arg[q] = the p minimising (q - p)^2 + f[p] (f < 0: no site; -1 when none at
-// all), the lower envelope of the parabolas (Felzenszwalb and Huttenlocher 2012, fig. 2). The
-// parabolas' intersections s(a, b) = (F(b) - F(a)) / (2 (b - a)), F(p) = f[p] + p^2, are
-// compared cross-multiplied, in integers: no division (most of the time of the floating-point
-// form) and no rounding.
-void lowerEnvelope(const std::int64_t* f, int n, int* arg, int* v) {
-  auto big = [f](int p) { return f[p] + static_cast<std::int64_t>(p) * p; };
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (f[q] < 0) continue;
-    const std::int64_t fq = big(q);
-    // Parabola v[k] is hidden when s(v[k], q) <= s(v[k - 1], v[k]).
-    while (k > 0) {
-      const int b = v[k], a = v[k - 1];
-      const std::int64_t fb = big(b);
-      if ((fq - fb) * (b - a) <= (fb - big(a)) * (q - b)) {
-        --k;
-      } else {
-        break;
-      }
-    }
-    v[++k] = q;
-  }
-  if (k < 0) {
-    std::fill(arg, arg + n, -1);
-    return;
-  }
-  int j = 0;
-  for (int q = 0; q < n; ++q) {
-    // The next parabola takes over past s(v[j], v[j + 1]) < q.
-    while (j < k &&
-           big(v[j + 1]) - big(v[j]) < 2 * static_cast<std::int64_t>(q) * (v[j + 1] - v[j])) {
-      ++j;
-    }
-    arg[q] = v[j];
-  }
-}
-
 // The transform into `out`: per cell the nearest site's index (squared = false) or the squared
 // distance to it.
-void transform(const std::uint8_t* site, int width, int height, std::int32_t* nearest,
-               bool squared) {
+void transform(const std::uint8_t* site, int width, int height, std::int32_t* out, bool squared) {
   if (width <= 0 || height <= 0) return;
   const int w = width, h = height;
   // Columns: the nearest site row of each cell's column, the upper one of two equally near,
   // -1 when the column has none. Top down, the nearest at or above; bottom up, the nearer of
-  // that and the nearest at or below (whole rows at a time: the memory is walked in order).
-  for (int c = 0; c < w; ++c) nearest[c] = site[c] != 0 ? 0 : -1;
+  // that and the nearest at or below (whole rows at a time: the memory is walked in order, and
+  // the selections without branches vectorize).
+  for (int c = 0; c < w; ++c) out[c] = site[c] != 0 ? 0 : -1;
   for (int r = 1; r < h; ++r) {
     const std::uint8_t* s = site + static_cast<std::size_t>(r) * w;
-    const std::int32_t* up = nearest + static_cast<std::size_t>(r - 1) * w;
-    std::int32_t* out = nearest + static_cast<std::size_t>(r) * w;
-    for (int c = 0; c < w; ++c) out[c] = s[c] != 0 ? r : up[c];
+    const std::int32_t* up = out + static_cast<std::size_t>(r - 1) * w;
+    std::int32_t* row = out + static_cast<std::size_t>(r) * w;
+    for (int c = 0; c < w; ++c) row[c] = s[c] != 0 ? r : up[c];
   }
   std::vector<std::int32_t> below(static_cast<std::size_t>(w), -1);
   for (int r = h - 1; r >= 0; --r) {
     const std::uint8_t* s = site + static_cast<std::size_t>(r) * w;
-    std::int32_t* out = nearest + static_cast<std::size_t>(r) * w;
+    std::int32_t* row = out + static_cast<std::size_t>(r) * w;
+    std::int32_t* bl = below.data();
     for (int c = 0; c < w; ++c) {
-      if (s[c] != 0) below[static_cast<std::size_t>(c)] = r;
-      const std::int32_t a = out[c], b = below[static_cast<std::size_t>(c)];
-      if (b >= 0 && (a < 0 || b - r < r - a)) out[c] = b;
+      const std::int32_t b = s[c] != 0 ? r : bl[c];
+      bl[c] = b;
+      const std::int32_t a = row[c];
+      const bool take = (b >= 0) & ((a < 0) | (b - r < r - a));
+      row[c] = take ? b : a;
     }
   }
-  // Rows: the nearest of the columns' nearest sites, written over the row's column results.
-  std::vector<std::int64_t> f(static_cast<std::size_t>(w));
-  std::vector<int> arg(static_cast<std::size_t>(w)), v(static_cast<std::size_t>(w));
-  std::vector<std::int32_t> rows(static_cast<std::size_t>(w));
+  // Rows: along each row, the lower envelope of the parabolas (q - p)^2 + f(p), f(p) the
+  // squared distance to column p's nearest site (Felzenszwalb and Huttenlocher 2012, fig. 2),
+  // kept with F(p) = f(p) + p^2. Two parabolas' intersection s(a, b) = (F(b) - F(a)) /
+  // (2 (b - a)) is compared cross-multiplied, in integers: no division and no rounding. Each
+  // parabola of the envelope then writes the run of cells it is lowest over, up to its
+  // intersection with the next (a cell on the intersection keeps the left one). A site of the
+  // row itself (f = 0) is nearer than any column beyond it to every cell on its other side, so
+  // the cells between two of them depend only on the columns between: each such block is
+  // written as soon as its right site is reached and the envelope starts again from that site.
+  std::vector<int> v(static_cast<std::size_t>(w));
+  std::vector<std::int64_t> fv(static_cast<std::size_t>(w));
+  std::vector<std::int32_t> sv(static_cast<std::size_t>(w));
   for (int r = 0; r < h; ++r) {
-    std::int32_t* out = nearest + static_cast<std::size_t>(r) * w;
-    for (int c = 0; c < w; ++c) {
-      const std::int32_t sr = out[c];
-      rows[static_cast<std::size_t>(c)] = sr;
-      f[static_cast<std::size_t>(c)] = sr < 0 ? -1 : static_cast<std::int64_t>(r - sr) * (r - sr);
-    }
-    lowerEnvelope(f.data(), w, arg.data(), v.data());
-    if (squared) {
-      for (int c = 0; c < w; ++c) {
-        const int p = arg[static_cast<std::size_t>(c)];
-        out[c] = p < 0 ? -1 : (c - p) * (c - p) + static_cast<int>(f[static_cast<std::size_t>(p)]);
+    std::int32_t* row = out + static_cast<std::size_t>(r) * w;
+    int k = -1;
+    int next = 0;  // the first cell not yet written
+    // Writes the cells [next, last) from the envelope v[0..k].
+    auto write = [&](int last) {
+      int q = next;
+      for (int j = 0; j <= k && q < last; ++j) {
+        const int p = v[static_cast<std::size_t>(j)];
+        // The cells with 2 q (b - p) <= F(b) - F(p) for the next parabola b; the last takes the
+        // rest.
+        int end = last;
+        if (j < k) {
+          const std::int64_t num =
+              fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
+          const std::int64_t den =
+              2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
+          end = q;
+          while (end < last && end * den <= num) ++end;
+        }
+        if (squared) {
+          const std::int64_t fp =
+              fv[static_cast<std::size_t>(j)] - static_cast<std::int64_t>(p) * p;
+          for (; q < end; ++q) row[q] = static_cast<std::int32_t>((q - p) * (q - p) + fp);
+        } else {
+          const std::int32_t index = sv[static_cast<std::size_t>(j)] * w + p;
+          for (; q < end; ++q) row[q] = index;
+        }
       }
-    } else {
-      for (int c = 0; c < w; ++c) {
-        const int p = arg[static_cast<std::size_t>(c)];
-        out[c] = p < 0 ? -1 : rows[static_cast<std::size_t>(p)] * w + p;
+      next = last;
+    };
+    for (int q = 0; q < w; ++q) {
+      const std::int32_t sr = row[q];
+      if (sr < 0) continue;
+      const std::int64_t dr = r - sr;
+      const std::int64_t fq = dr * dr + static_cast<std::int64_t>(q) * q;
+      // Parabola v[k] is hidden when s(v[k], q) <= s(v[k - 1], v[k]).
+      while (k > 0) {
+        const int b = v[static_cast<std::size_t>(k)], a = v[static_cast<std::size_t>(k - 1)];
+        const std::int64_t fb = fv[static_cast<std::size_t>(k)];
+        if ((fq - fb) * (b - a) <= (fb - fv[static_cast<std::size_t>(k - 1)]) * (q - b)) {
+          --k;
+        } else {
+          break;
+        }
+      }
+      ++k;
+      v[static_cast<std::size_t>(k)] = q;
+      fv[static_cast<std::size_t>(k)] = fq;
+      sv[static_cast<std::size_t>(k)] = sr;
+      if (sr == r) {
+        // A site of the row: the block before it is complete; it is its own nearest.
+        if (next < q) write(q);
+        row[q] = squared ? 0 : r * w + q;
+        next = q + 1;
+        v[0] = q;
+        fv[0] = fq;
+        sv[0] = sr;
+        k = 0;
       }
     }
+    if (k < 0) {
+      std::fill(row, row + w, -1);
+      continue;
+    }
+    if (next < w) write(w);
   }
 }
 
