@@ -369,7 +369,10 @@ ArcosRobot::ConnectResult ArcosRobot::connect() {
     return ConnectResult::kRetry;
   }
   send(encodeCommand(cmd::kEnable, 1));
-  if (params_.enable_sonar) send(encodeCommand(cmd::kSonar, 1));
+  if (params_.enable_sonar) {
+    send(encodeCommand(cmd::kSonar, 1));
+    send(encodeCommandString(cmd::kPolling, pollingArgument(params_.sonar_sequence)));
+  }
   send(encodeCommand(cmd::kConfig, 1));
   sent_once_ = false;
   last_decel_mm_ = -1;

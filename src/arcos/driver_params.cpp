@@ -42,6 +42,10 @@ void validate(const DriverParams& p) {
     bad("refresh_period_s", std::to_string(p.refresh_period_s),
         "must be in (0, 0.5] to keep the robot's 2 s watchdog fed");
   }
+  const std::string sequence = robot::sonarSequenceError(p.sonar_sequence);
+  if (!sequence.empty()) {
+    bad("robot.sonar_sequence", robot::formatSonarSequence(p.sonar_sequence), sequence);
+  }
   if (p.link_timeout_s < p.sip_timeout_s) {
     bad("link_timeout_s", std::to_string(p.link_timeout_s), "must be >= sip_timeout_s");
   }

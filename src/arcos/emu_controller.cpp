@@ -28,6 +28,7 @@ EmuController::EmuController(EmulatorParams params, EmuWorld& world)
       world_(world),
       factors_(factorsForSubclass(params_.identity.subclass).value_or(ConversionFactors{})) {
   pending_sonar_mm_.fill(-1);
+  status_.sonar_sequence = params_.sonar_sequence;
   status_.true_pose = world_.truePose();
   last_odom_theta_ = world_.odometry().theta;
   odom_theta_unwrapped_ = last_odom_theta_;
@@ -87,6 +88,12 @@ void EmuController::onSessionCommand(const Packet& p, std::vector<Packet>& repli
       return;
     case cmd::kConfig:
       replies.push_back(makeConfigPac(configPacFor(params_)));
+      return;
+    case cmd::kPolling:  // the firing order, from its first disc
+      if (arg.kind != CommandArg::Kind::kString && arg.kind != CommandArg::Kind::kNone) return;
+      ++status_.polling_commands;
+      status_.sonar_sequence = frontSequenceOfPolling(arg.text);
+      next_sonar_ = 0;
       return;
     default:
       // Not emulated (MOVE, HEAD, gripper, ...): ignored like unknown commands.
@@ -208,12 +215,16 @@ void EmuController::stepMotion(double dt) {
 }
 
 void EmuController::fireSonar(double t) {
-  if (!sonar_on_ || t < next_sonar_s_) return;
+  const robot::SonarSequence& order = status_.sonar_sequence;
+  if (!sonar_on_ || order.empty() || t < next_sonar_s_) return;
   next_sonar_s_ = std::max(next_sonar_s_ + params_.sonar_period_s, t);
-  const double r = world_.sonarRange(next_sonar_);
-  pending_sonar_mm_[next_sonar_] = static_cast<int>(
+  if (next_sonar_ >= order.size()) next_sonar_ = 0;
+  const int disc = order[next_sonar_];
+  const double r = world_.sonarRange(disc);
+  // A disc fired twice between two SIPs reports its latest reading.
+  pending_sonar_mm_[static_cast<std::size_t>(disc)] = static_cast<int>(
       std::lround(std::clamp(r, robot::kSonarMinRange, robot::kSonarMaxRange) * 1000.0));
-  next_sonar_ = (next_sonar_ + 1) % robot::kNumFrontSonars;
+  next_sonar_ = (next_sonar_ + 1) % order.size();
 }
 
 bool EmuController::sipDue(double t) {

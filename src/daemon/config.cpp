@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -466,8 +468,27 @@ void readTelemetry(Section s, TelemetryConfig& c) {
   }
 }
 
+void readSonarSequence(Section& s, robot::SonarSequence& out) {
+  const std::string key = "sonar_sequence";
+  if (!s.has(key)) return;
+  const YAML::Node n = s.take(key);
+  robot::SonarSequence sequence;
+  if (!n.IsSequence() || n.size() > 0) {  // numbers() refuses what is not a list of numbers
+    std::vector<double> v;
+    s.numbers(key, v, 0);
+    for (const double x : v) {
+      if (x != std::floor(x)) s.fail(key, render(n) + " is not a list of sonar numbers (0..7)");
+      sequence.push_back(static_cast<int>(std::clamp(x, -1e6, 1e6)));
+    }
+  }
+  const std::string why = robot::sonarSequenceError(sequence);
+  if (!why.empty()) s.fail(key, render(n) + " " + why);
+  out = sequence;
+}
+
 void readRobot(Section s, RobotConfig& c) {
   s.text("name", c.name);
+  readSonarSequence(s, c.sonar_sequence);
   s.finish();
   const std::string why = telemetry::robotNameError(c.name);
   if (!why.empty()) s.fail("name", "'" + c.name + "': " + why);

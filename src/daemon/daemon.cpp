@@ -342,6 +342,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     }
   }
   summary.realtime_scheduling = thread.fifo;
+  summary.sonar_sequence = robot::formatSonarSequence(config.robot.sonar_sequence);
   summary.timer_slack_ns = thread.timer_slack_ns;
   if (!manual) summary.wake_spin_us = config.control.wake_spin_us;
   summary.memory_locked = thread.memory_locked;

@@ -92,6 +92,7 @@ std::string toJson(const RunSummary& s) {
     << "  \"path_relocalizations\": " << s.path_relocalizations << ",\n"
     << "  \"max_path_margin\": " << num(s.max_path_margin) << ",\n"
     << "  \"driver\": " << quoted(s.driver) << ",\n"
+    << "  \"sonar_sequence\": " << quoted(s.sonar_sequence) << ",\n"
     << "  \"telemetry_dropped\": " << s.telemetry_dropped << ",\n"
     << "  \"missions\": " << s.missions << ",\n"
     << "  \"missions_succeeded\": " << s.missions_succeeded << ",\n"

@@ -86,6 +86,7 @@ std::unique_ptr<sim::Simulator> makeSimulator(const DaemonConfig& config,
                                               const geometry::Pose2& initial_pose,
                                               robot::Clock& clock) {
   sim::SimParams sp = config.sim.params;
+  sp.sonar.sequence = config.robot.sonar_sequence;
   const geometry::Pose2& o = config.sim.initial_pose_offset;
   sp.initial_pose = {initial_pose.x + o.x, initial_pose.y + o.y,
                      geometry::wrapAngle(initial_pose.theta + o.theta)};
@@ -123,6 +124,7 @@ arcos::DriverParams driverParams(const DaemonConfig& config,
   dp.max_omega = config.control.limits.omega_max;
   dp.command_timeout_s = std::max(0.2, 3.0 / config.control.rate_hz);  // the loop's heartbeat
   dp.stop_request = stop_request;  // SIGTERM during the handshake ends it at once
+  dp.sonar_sequence = config.robot.sonar_sequence;
   return dp;
 }
 

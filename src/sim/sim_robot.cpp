@@ -64,6 +64,11 @@ void validate(const SimParams& p) {
   require(p.sonar.max_incidence >= 0.0, "sonar.max_incidence", ">= 0 rad", p.sonar.max_incidence);
   require(p.sonar.dropout >= 0.0 && p.sonar.dropout <= 1.0, "sonar.dropout", "in [0, 1]",
           p.sonar.dropout);
+  const std::string sequence = robot::sonarSequenceError(p.sonar.sequence);
+  if (!sequence.empty()) {
+    throw std::invalid_argument("sim.sonar.sequence " +
+                                robot::formatSonarSequence(p.sonar.sequence) + " " + sequence);
+  }
   require(p.odometry.wheel_noise >= 0.0, "odometry.wheel_noise", ">= 0", p.odometry.wheel_noise);
   require(p.odometry.wheelbase_error > -1.0, "odometry.wheelbase_error", "> -1",
           p.odometry.wheelbase_error);
@@ -221,7 +226,8 @@ void SimRobot::step() {
 }
 
 void SimRobot::fireSonar() {
-  const int index = static_cast<int>(firings_ % robot::kNumFrontSonars);
+  const robot::SonarSequence& order = params_.sonar.sequence;
+  const int index = order[static_cast<std::size_t>(firings_) % order.size()];
   sonar_[index].range_m = sonarRangeNoisy(world_, true_pose_, robot::kFrontSonarMounts[index],
                                           params_.sonar, sonar_rng_);
   sonar_[index].stamp_s = time();

@@ -436,6 +436,33 @@ TEST(ArcosDriver, AHardStopSetsTheDecelerationWithSetaAndTheNextCommandRestoresI
             -static_cast<int>(rig.driver->diagnostics().config->trans_acc_top));
 }
 
+TEST(ArcosDriver, SendsTheFiringSequenceAsPollingAndReadsOnlyThoseSonars) {
+  DriverParams dp = testDriver();
+  dp.sonar_sequence = {3, 4, 3, 4, 6};
+  Rig rig(snappyRobot(), dp);
+  ASSERT_TRUE(rig.up()) << rig.driver->diagnostics().last_error;
+  EXPECT_EQ(rig.emu.status().polling_commands, 1);
+  EXPECT_EQ(rig.emu.status().sonar_sequence, dp.sonar_sequence);
+  rig.drive({}, 0.3);  // the readings taken before POLLING arrived
+  const robot::RobotState before = rig.state;
+  rig.drive({}, 0.6);
+  for (int i : {3, 4, 6}) EXPECT_GT(rig.state.sonar[i].stamp_s, before.sonar[i].stamp_s) << i;
+  for (int i : {0, 1, 2, 5, 7}) {
+    EXPECT_EQ(rig.state.sonar[i].stamp_s, before.sonar[i].stamp_s) << i;
+  }
+}
+
+TEST(ArcosDriver, ABadFiringSequenceIsRefusedNamingTheKey) {
+  DriverParams dp = testDriver();
+  dp.sonar_sequence = {0, 9};
+  try {
+    validate(dp);
+    FAIL() << "accepted sonar 9";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.sonar_sequence"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ArcosDriver, CountsChecksumFailuresAndResyncsOfTheReceiver) {
   Rig rig;
   ASSERT_TRUE(rig.up());

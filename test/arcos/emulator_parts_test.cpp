@@ -2,7 +2,9 @@
 // the controller's session state machine and watchdog, the fault injector's determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "p3dx/arcos/commands.hpp"
 #include "p3dx/arcos/emu_controller.hpp"
@@ -121,6 +123,51 @@ TEST(EmuController, HandshakeOpensASessionWithTheMotorsOff) {
   EXPECT_EQ(c.status().state, EmuState::kWait);
   EXPECT_FALSE(c.status().motors_enabled);
   EXPECT_EQ(c.status().closes, 1);
+}
+
+// The discs of the SIPs sent between from and to (s), ticking every 5 ms.
+std::vector<int> discsReported(EmuController& c, double from, double to) {
+  std::vector<int> discs;
+  for (double t = from; t < to; t += 0.005) {
+    c.tick(t, 0.005);
+    if (!c.sipDue(t)) continue;
+    Sip s;
+    if (!parseSip(c.sip(), s)) ADD_FAILURE() << "a SIP that does not parse";
+    for (std::size_t i = 0; i < s.sonar_count; ++i) discs.push_back(s.sonar[i].number);
+  }
+  return discs;
+}
+
+TEST(EmuController, PollingSetsTheFiringSequenceAndAnEmptyOneSilencesTheArray) {
+  UnicycleWorld world;
+  EmuController c({}, world);
+  for (std::uint8_t command : {cmd::kSync0, cmd::kSync1, cmd::kSync2, cmd::kOpen}) {
+    send(c, command, 0.0);
+  }
+  EXPECT_EQ(c.status().sonar_sequence, (robot::SonarSequence{0, 1, 2, 3, 4, 5, 6, 7}));
+  const std::vector<int> all = discsReported(c, 0.0, 0.5);
+  for (int i = 0; i < 8; ++i) EXPECT_NE(std::find(all.begin(), all.end(), i), all.end()) << i;
+
+  auto polling = [&](std::string_view discs, double t) {
+    const std::vector<std::uint8_t> bytes = encodeCommandString(cmd::kPolling, discs);
+    Packet p;
+    p.type = bytes[3];
+    p.data.assign(bytes.begin() + 4, bytes.end() - 2);
+    std::vector<Packet> replies;
+    c.onPacket(p, t, replies);
+  };
+  polling("\x04\x05\x07", 0.5);  // discs 4, 5, 7 of the protocol: sonars 3, 4, 6
+  EXPECT_EQ(c.status().polling_commands, 1);
+  EXPECT_EQ(c.status().sonar_sequence, (robot::SonarSequence{3, 4, 6}));
+  const std::vector<int> some = discsReported(c, 0.5, 1.0);
+  EXPECT_GE(std::count(some.begin(), some.end(), 3), 3);  // ~12 firings in 0.5 s, one in three
+  EXPECT_GE(std::count(some.begin(), some.end(), 6), 3);
+  for (int d : some) EXPECT_TRUE(d == 3 || d == 4 || d == 6) << d;
+
+  polling("", 1.0);
+  EXPECT_TRUE(c.status().sonar_sequence.empty());
+  discsReported(c, 1.0, 1.1);  // what fired before it
+  EXPECT_TRUE(discsReported(c, 1.1, 1.6).empty());
 }
 
 TEST(EmuController, WatchdogStopsTheRobotAndTheNextPacketRevivesIt) {

@@ -325,6 +325,28 @@ TEST(Config, BadOverridesAreNamed) {
             std::string::npos);
 }
 
+TEST(Config, TheSonarSequenceIsReadAndABadOneIsRefusedNamingTheKey) {
+  EXPECT_EQ(parse("").robot.sonar_sequence, (robot::SonarSequence{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(parse("robot: {sonar_sequence: [1, 6, 1, 6, 3, 4]}\n").robot.sonar_sequence,
+            (robot::SonarSequence{1, 6, 1, 6, 3, 4}));
+  auto error = [](const std::string& value) {
+    return errorOf(kMinimal + "robot: {sonar_sequence: " + value + "}\n");
+  };
+  EXPECT_NE(error("[]").find("robot.sonar_sequence: [] is empty"), std::string::npos)
+      << error("[]");
+  EXPECT_NE(error("[0, 8]").find("robot.sonar_sequence: [0, 8] names sonar 8"), std::string::npos)
+      << error("[0, 8]");
+  EXPECT_NE(error("[-1]").find("names sonar -1"), std::string::npos) << error("[-1]");
+  EXPECT_NE(error("[1.5]").find("robot.sonar_sequence: [1.5] is not a list of sonar numbers"),
+            std::string::npos)
+      << error("[1.5]");
+  EXPECT_NE(error("3").find("robot.sonar_sequence: 3 is not a list"), std::string::npos)
+      << error("3");
+  const std::string seventeen = "[0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7, 0]";
+  EXPECT_NE(error(seventeen).find("has 17 firings (at most 16)"), std::string::npos)
+      << error(seventeen);
+}
+
 TEST(Config, LoadConfigNamesTheFile) {
   try {
     loadConfig("/nonexistent/p3dx.yaml");

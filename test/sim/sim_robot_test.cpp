@@ -112,6 +112,32 @@ TEST(SimRobot, SonarsFireInTurnEvery40ms) {
   EXPECT_NEAR(robot.sonar()[2].stamp_s, 100.08, 1e-9);
 }
 
+TEST(SimRobot, SonarsFireInTheConfiguredSequence) {
+  SimParams p = boxParams();
+  p.sonar.sequence = {6, 1, 6, 3};  // 6 twice as often, 0, 2, 4, 5, 7 never
+  SimRobot robot(hall(p), p, 100.0);
+  robot.advanceTo(100.0 + 0.04 * 4 + 0.001);  // firings at 0, 0.04, ..., 0.16: 6 1 6 3 6
+  EXPECT_EQ(robot.sonarFirings(), 5);
+  EXPECT_NEAR(robot.sonar()[6].stamp_s, 100.16, 1e-9);
+  EXPECT_NEAR(robot.sonar()[1].stamp_s, 100.04, 1e-9);
+  EXPECT_NEAR(robot.sonar()[3].stamp_s, 100.12, 1e-9);
+  for (int i : {0, 2, 4, 5, 7}) EXPECT_LT(robot.sonar()[i].stamp_s, 0.0) << i;
+}
+
+TEST(SimRobot, ABadSonarSequenceIsRefusedNamingIt) {
+  for (const robot::SonarSequence& bad :
+       {robot::SonarSequence{}, robot::SonarSequence{0, 8}, robot::SonarSequence(17, 3)}) {
+    SimParams p = boxParams();
+    p.sonar.sequence = bad;
+    try {
+      SimRobot robot(hall(p), p);
+      ADD_FAILURE() << "accepted " << robot::formatSonarSequence(bad);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("sim.sonar.sequence"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // A robot standing at (5, 3) and a person walking across it from (5, 0.5) to (5, 5.5).
 SimRobot crossedBy(PersonBehavior behavior) {
   SimParams p;

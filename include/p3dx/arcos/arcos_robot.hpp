@@ -29,6 +29,7 @@
 #include "p3dx/arcos/transport.hpp"
 #include "p3dx/robot/clock.hpp"
 #include "p3dx/robot/robot_interface.hpp"
+#include "p3dx/robot/sonar_sequence.hpp"
 
 namespace p3dx::arcos {
 
@@ -60,8 +61,11 @@ struct DriverParams {
   /// never leaves the robot on its last command). Three periods of a 10 Hz loop.
   double command_timeout_s = 0.3;
   bool enable_sonar = true;  ///< send SONAR 1 after ENABLE
-  double max_v = 1.5;        ///< m/s, commands are clamped to this
-  double max_omega = 5.2;    ///< rad/s (~300 deg/s), commands are clamped to this
+  /// The front array's firing order (robot.sonar_sequence, 0..7), sent as POLLING (discs 1..8
+  /// on the wire) after SONAR 1: a controller keeps the order a previous client set.
+  robot::SonarSequence sonar_sequence = robot::defaultSonarSequence();
+  double max_v = 1.5;      ///< m/s, commands are clamped to this
+  double max_omega = 5.2;  ///< rad/s (~300 deg/s), commands are clamped to this
   /// Optional stop request from outside (e.g. the daemon's SIGTERM flag; it must outlive the
   /// robot): while true, a connect in progress is abandoned within ~20 ms, so activate() and
   /// background reconnects give up at once. A running session is left to deactivate().

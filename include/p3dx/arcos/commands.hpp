@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "p3dx/robot/sonar_sequence.hpp"
+
 namespace p3dx::arcos {
 
 /// Client -> robot command numbers.
@@ -81,6 +83,26 @@ inline std::string baudRateList(std::string_view separator) {
   for (int baud : kBaudRates) {
     if (!out.empty()) out += separator;
     out += std::to_string(baud);
+  }
+  return out;
+}
+
+/// POLLING's argument for a front-array firing sequence (sonars 0..7): one byte per firing,
+/// the disc's protocol number 1..8 (docs/arcos.md, "Sonar").
+inline std::string pollingArgument(const robot::SonarSequence& sequence) {
+  std::string out;
+  for (const int n : sequence) out += static_cast<char>(n + 1);
+  return out;
+}
+
+/// The front array's sequence (sonars 0..7) a POLLING argument sets: its bytes 1..8 in order,
+/// at most robot::kMaxSonarSequence of them; the other arrays' discs (9..32) are not the front
+/// array's. Empty (an empty argument): the array does not fire.
+inline robot::SonarSequence frontSequenceOfPolling(std::string_view argument) {
+  robot::SonarSequence out;
+  for (const char c : argument) {
+    const int disc = static_cast<unsigned char>(c);
+    if (disc >= 1 && disc <= 8 && out.size() < robot::kMaxSonarSequence) out.push_back(disc - 1);
   }
   return out;
 }

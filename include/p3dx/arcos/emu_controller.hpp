@@ -2,11 +2,12 @@
 /// @file
 /// The emulated P3-DX-SH controller's logic, without I/O or threads: the session state machine
 /// (wait / SYNC0-2 / open, where PULSE = SYNC0, OPEN = SYNC1, CLOSE = SYNC2), the commands of an
-/// open session, the 2 s watchdog, acceleration limits, sonar firing one front disc per cycle,
-/// and the SIP and CONFIGpac it answers with (docs/arcos.md). Driven by the Emulator's thread
-/// with explicit times, so it is testable without a link. Not thread-safe.
+/// open session, the 2 s watchdog, acceleration limits, sonar firing one front disc per cycle in
+/// the POLLING order, and the SIP and CONFIGpac it answers with (docs/arcos.md). Driven by the
+/// Emulator's thread with explicit times, so it is testable without a link. Not thread-safe.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -61,7 +62,7 @@ class EmuController {
   double v_set_ = 0.0, omega_set_ = 0.0;
   bool sonar_on_ = true;
   double last_rx_s_ = 0.0, next_sip_s_ = 0.0, next_sonar_s_ = 0.0;
-  int next_sonar_ = 0;
+  std::size_t next_sonar_ = 0;             ///< position in status_.sonar_sequence
   std::array<int, 8> pending_sonar_mm_{};  ///< -1: no new reading since the last SIP
   geometry::Pose2 odom_origin_;            ///< SETO
   double odom_theta_unwrapped_ = 0.0, last_odom_theta_ = 0.0;

@@ -7,6 +7,7 @@
 
 #include "p3dx/arcos/sip.hpp"
 #include "p3dx/geometry/pose2.hpp"
+#include "p3dx/robot/sonar_sequence.hpp"
 
 namespace p3dx::arcos {
 
@@ -15,6 +16,9 @@ struct EmulatorParams {
   RobotIdentity identity{"p3dx-emu", "Pioneer", "p3dx-sh"};  ///< SYNC2 reply strings
   double sip_period_s = 0.1;                                 ///< SIP cycle
   double sonar_period_s = 0.040;                             ///< one front disc per period
+  /// The front array's firing order until a client's POLLING sets another (the FLASH default
+  /// fires 0..7 in turn).
+  robot::SonarSequence sonar_sequence = robot::defaultSonarSequence();
   double watchdog_s = 2.0;                           ///< no client packet for this long -> stop
   double trans_accel = 0.3;                          ///< m/s^2 (ARCOS TransAccel 300 mm/s^2)
   double trans_decel = 0.3;                          ///< m/s^2
@@ -45,7 +49,10 @@ struct EmulatorStatus {
   int last_vel_mm_s = 0, last_rvel_deg_s = 0;
   int seta_commands = 0, last_seta = 0;  ///< SETA received, its last argument (mm/s^2, - decel)
   int watchdog_trips = 0;
-  int host_baud_code = -1;  ///< last HOSTBAUD argument
+  int host_baud_code = -1;   ///< last HOSTBAUD argument
+  int polling_commands = 0;  ///< POLLING received
+  /// The front array's firing order now (params, else the last POLLING's); empty: none fires.
+  robot::SonarSequence sonar_sequence;
   std::size_t packets_rx = 0, checksum_failures = 0, sips_sent = 0, packets_dropped = 0;
 };
 

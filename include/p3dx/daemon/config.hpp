@@ -19,6 +19,7 @@
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/map/config_space.hpp"
 #include "p3dx/mission/mission.hpp"
+#include "p3dx/robot/sonar_sequence.hpp"
 #include "p3dx/sim/sim_params.hpp"
 
 namespace p3dx::daemon {
@@ -110,9 +111,14 @@ struct TelemetryConfig {
   int queue_size = 256;
 };
 
-/// `robot`: which robot this daemon is on the network (telemetry/robot_channels.hpp).
+/// `robot`: which robot this daemon is on the network (telemetry/robot_channels.hpp), and how
+/// its front sonars fire.
 struct RobotConfig {
   std::string name = "p3dx";  ///< [a-z][a-z0-9_]{0,31}; channels are NAME_STATE, ...
+  /// `sonar_sequence`: the front array's firing order, sonar numbers 0..7, 1..16 firings, a
+  /// number may repeat (ARCOS POLLING, robot/sonar_sequence.hpp). The simulator fires in it, the
+  /// ARCOS driver sends it at connect.
+  robot::SonarSequence sonar_sequence = robot::defaultSonarSequence();
 };
 
 /// `commands`: who may command the daemon (docs/service.md, "Only those allowed").

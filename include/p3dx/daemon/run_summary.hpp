@@ -86,6 +86,7 @@ struct RunSummary {
   std::uint64_t path_relocalizations = 0;
   double max_path_margin = 0.0;
   std::string driver = "sim";
+  std::string sonar_sequence;  ///< the front sonars' firing order (`robot.sonar_sequence`)
   std::uint64_t telemetry_dropped = 0;
   std::string record_error;  ///< why the --record log could not be written (empty: written)
   std::uint64_t sonar_level1_cycles = 0;

@@ -52,7 +52,7 @@ struct ContactFlags {
 class SimRobot {
  public:
   /// Powers up at `start_time` (s) at params.initial_pose. The first odometry sample and the
-  /// first sonar firing (sonar 0) happen at start_time.
+  /// first sonar firing (the sequence's first) happen at start_time.
   /// @throws std::invalid_argument for invalid params (see validate()).
   SimRobot(World world, const SimParams& params, double start_time = 0.0);
 
@@ -81,7 +81,7 @@ class SimRobot {
   geometry::Pose2 odometryInWorld() const;
   /// Latest reading of each front sonar, stamped with its firing time.
   const std::array<robot::SonarReading, robot::kNumFrontSonars>& sonar() const { return sonar_; }
-  /// Total sonar firings so far (sonar (n mod 8) is the n-th firing).
+  /// Total sonar firings so far (the n-th is sonar params().sonar.sequence[n mod its size]).
   long sonarFirings() const { return firings_; }
   /// Number of collision events (contact starting), not steps in contact.
   int collisions() const { return collisions_; }

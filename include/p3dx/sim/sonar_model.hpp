@@ -9,6 +9,7 @@
 
 #include "p3dx/geometry/pose2.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
+#include "p3dx/robot/sonar_sequence.hpp"
 #include "p3dx/sim/world.hpp"
 
 namespace p3dx::sim {
@@ -24,6 +25,9 @@ struct SonarParams {
   double max_incidence = 60.0 * geometry::kPi / 180.0;  ///< rad; beyond it a ray has no echo
   double dropout = 0.0;                       ///< probability a reading is lost (no echo), [0, 1]
   double period = robot::kSonarFiringPeriod;  ///< s between successive firings (one sonar each)
+  /// The firing order (ARCOS POLLING; `robot.sonar_sequence`), repeated: the n-th firing is
+  /// sonar sequence[n mod size].
+  robot::SonarSequence sequence = robot::defaultSonarSequence();
 };
 
 /// Noise-free reading of one sonar at `mount` (robot frame) on a robot at `pose` (world), the
