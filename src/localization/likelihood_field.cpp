@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,38 @@ namespace {
 constexpr std::uint8_t kOpen = 0;     // not a reflector
 constexpr std::uint8_t kInner = 1;    // a reflector whose 4-neighbours all are
 constexpr std::uint8_t kSurface = 2;  // a reflector with an open 4-neighbour (or the map's edge)
+
+// A function of a float memoized by the float's bits in a small open-addressing table: for
+// the field's distances, which take few values over many cells.
+class ExpMemo {
+ public:
+  template <typename F>
+  double get(float key, F&& compute) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &key, sizeof bits);
+    std::size_t slot = (bits * 2654435761u) >> (32 - kLogSize);
+    for (std::size_t probes = 0; probes < kSize; ++probes) {
+      Entry& e = table_[slot];
+      if (!e.used) {
+        e = {bits, true, compute()};
+        return e.value;
+      }
+      if (e.bits == bits) return e.value;
+      slot = (slot + 1) & (kSize - 1);
+    }
+    return compute();  // full: more distinct values than expected
+  }
+
+ private:
+  static constexpr int kLogSize = 12;
+  static constexpr std::size_t kSize = std::size_t{1} << kLogSize;
+  struct Entry {
+    std::uint32_t bits = 0;
+    bool used = false;
+    double value = 0.0;
+  };
+  std::vector<Entry> table_ = std::vector<Entry>(kSize);
+};
 
 // The unit normal (grid coordinates: u along the columns, v down the rows) of the surface cell
 // (c, r) from the principal axes of the surface cells in the window around it, (0, 0) for
@@ -87,7 +120,6 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
   // and a dozen full-map arrays made the first construction in a process five times slower
   // than a repeated one (docs/performance.md, "p3dxd start-up").
   io::reserveHuge(cells_, n);
-  cells_.resize(n);
   std::vector<std::uint8_t, io::UninitializedAllocator<std::uint8_t>> mark;
   io::reserveHuge(mark, n);
   mark.resize(n);
@@ -106,11 +138,13 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
       any_reflector = any_reflector || reflector;
       any_open = any_open || !reflector;
       any_wall = any_wall || s == map::CellState::kOccupied;
-      FieldCell& k = cells_[i];
+      // Each record written whole once here (a resize would first write every one with zeros).
+      FieldCell k;
       k.state = s == map::CellState::kFree       ? kFreeCell
                 : s == map::CellState::kOccupied ? kOccupiedCell
                                                  : kUnknownCell;
       k.dist = max_dist;
+      cells_.push_back(k);
     }
   }
   if (any_reflector) {
@@ -192,13 +226,17 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
     }
   }
   const double inv_two_sigma2 = 1.0 / (2.0 * params.sigma_hit * params.sigma_hit);
+  // The distances are those of cell centres, a few hundred values below max_dist: the
+  // exponential once per value (the same arithmetic, so the same likelihoods).
+  ExpMemo gauss;
   for (FieldCell& k : cells_) {
     const double d = k.dist;
     // Far from every wall (clamped) means "no wall explains this echo": likelihood 0, the
     // random term of the mixture takes over.
     const double scale = k.nearest_unknown != 0 ? params.unknown_weight : 1.0;
-    k.hit =
-        d >= params.max_dist ? 0.0f : static_cast<float>(scale * std::exp(-d * d * inv_two_sigma2));
+    k.hit = d >= params.max_dist ? 0.0f : static_cast<float>(scale * gauss.get(k.dist, [&] {
+      return std::exp(-d * d * inv_two_sigma2);
+    }));
     k.has_wall = d < params.max_dist ? 1 : 0;
     k.has_normal = k.normal_u != 0.0f || k.normal_v != 0.0f ? 1 : 0;
   }

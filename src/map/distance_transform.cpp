@@ -8,6 +8,30 @@ namespace p3dx::map {
 
 namespace {
 
+// One row of the columns' pass down: a site's own row, else the nearest site row above.
+// Separate arrays (restrict): the loop vectorizes without run-time overlap checks.
+void columnDown(const std::uint8_t* __restrict s, const std::int32_t* __restrict up,
+                std::int32_t* __restrict row, int w, int r) {
+  for (int c = 0; c < w; ++c) {
+    const std::int32_t above = up[c];  // read whatever the site: no branch in the loop
+    row[c] = s[c] != 0 ? r : above;
+  }
+}
+
+// One row of the columns' pass up: the nearer of the site row above (`row`) and the one at or
+// below (`below`, updated), the upper one of two equally near.
+void columnUp(const std::uint8_t* __restrict s, std::int32_t* __restrict below,
+              std::int32_t* __restrict row, int w, int r) {
+  for (int c = 0; c < w; ++c) {
+    const std::int32_t old = below[c];
+    const std::int32_t b = s[c] != 0 ? r : old;
+    below[c] = b;
+    const std::int32_t a = row[c];
+    const bool take = (b >= 0) & ((a < 0) | (b - r < r - a));
+    row[c] = take ? b : a;
+  }
+}
+
 // The transform into `out`: per cell the nearest site's index (squared = false) or the squared
 // distance to it.
 void transform(const std::uint8_t* site, int width, int height, std::int32_t* out, bool squared) {
@@ -19,23 +43,13 @@ void transform(const std::uint8_t* site, int width, int height, std::int32_t* ou
   // the selections without branches vectorize).
   for (int c = 0; c < w; ++c) out[c] = site[c] != 0 ? 0 : -1;
   for (int r = 1; r < h; ++r) {
-    const std::uint8_t* s = site + static_cast<std::size_t>(r) * w;
-    const std::int32_t* up = out + static_cast<std::size_t>(r - 1) * w;
-    std::int32_t* row = out + static_cast<std::size_t>(r) * w;
-    for (int c = 0; c < w; ++c) row[c] = s[c] != 0 ? r : up[c];
+    columnDown(site + static_cast<std::size_t>(r) * w, out + static_cast<std::size_t>(r - 1) * w,
+               out + static_cast<std::size_t>(r) * w, w, r);
   }
   std::vector<std::int32_t> below(static_cast<std::size_t>(w), -1);
   for (int r = h - 1; r >= 0; --r) {
-    const std::uint8_t* s = site + static_cast<std::size_t>(r) * w;
-    std::int32_t* row = out + static_cast<std::size_t>(r) * w;
-    std::int32_t* bl = below.data();
-    for (int c = 0; c < w; ++c) {
-      const std::int32_t b = s[c] != 0 ? r : bl[c];
-      bl[c] = b;
-      const std::int32_t a = row[c];
-      const bool take = (b >= 0) & ((a < 0) | (b - r < r - a));
-      row[c] = take ? b : a;
-    }
+    columnUp(site + static_cast<std::size_t>(r) * w, below.data(),
+             out + static_cast<std::size_t>(r) * w, w, r);
   }
   // Rows: along each row, the lower envelope of the parabolas (q - p)^2 + f(p), f(p) the
   // squared distance to column p's nearest site (Felzenszwalb and Huttenlocher 2012, fig. 2),
@@ -60,22 +74,30 @@ void transform(const std::uint8_t* site, int width, int height, std::int32_t* ou
         const int p = v[static_cast<std::size_t>(j)];
         // The cells with 2 q (b - p) <= F(b) - F(p) for the next parabola b; the last takes the
         // rest.
-        int end = last;
-        if (j < k) {
-          const std::int64_t num =
-              fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
-          const std::int64_t den =
-              2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
-          end = q;
-          while (end < last && end * den <= num) ++end;
-        }
         if (squared) {
           const std::int64_t fp =
               fv[static_cast<std::size_t>(j)] - static_cast<std::int64_t>(p) * p;
-          for (; q < end; ++q) row[q] = static_cast<std::int32_t>((q - p) * (q - p) + fp);
+          auto value = [&](int x) { return static_cast<std::int32_t>((x - p) * (x - p) + fp); };
+          if (j == k) {
+            for (; q < last; ++q) row[q] = value(q);
+          } else {
+            const std::int64_t num =
+                fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
+            const std::int64_t den =
+                2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
+            for (; q < last && q * den <= num; ++q) row[q] = value(q);
+          }
         } else {
           const std::int32_t index = sv[static_cast<std::size_t>(j)] * w + p;
-          for (; q < end; ++q) row[q] = index;
+          if (j == k) {
+            for (; q < last; ++q) row[q] = index;
+          } else {
+            const std::int64_t num =
+                fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
+            const std::int64_t den =
+                2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
+            for (; q < last && q * den <= num; ++q) row[q] = index;
+          }
         }
       }
       next = last;
@@ -83,6 +105,16 @@ void transform(const std::uint8_t* site, int width, int height, std::int32_t* ou
     for (int q = 0; q < w; ++q) {
       const std::int32_t sr = row[q];
       if (sr < 0) continue;
+      if (sr == r && next == q) {
+        // A site right after written cells (a run of sites): nothing before it to write.
+        row[q] = squared ? 0 : r * w + q;
+        next = q + 1;
+        v[0] = q;
+        fv[0] = static_cast<std::int64_t>(q) * q;
+        sv[0] = sr;
+        k = 0;
+        continue;
+      }
       const std::int64_t dr = r - sr;
       const std::int64_t fq = dr * dr + static_cast<std::int64_t>(q) * q;
       // Parabola v[k] is hidden when s(v[k], q) <= s(v[k - 1], v[k]).
