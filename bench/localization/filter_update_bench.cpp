@@ -69,6 +69,10 @@ BENCHMARK(BM_FilterUpdate)
     ->Args({2000, 8})
     ->Args({1000, 3})
     ->Unit(benchmark::kMicrosecond);
+// A fixed 1000 updates (60 m of the loop, a reset at 40 m: the path checks and their searches
+// as in the timed run, which also makes about 1000), for instruction counts that include them
+// (docs/performance.md, "One update: the path check's refinement").
+BENCHMARK(BM_FilterUpdate)->Args({1000, 8})->Iterations(1000)->Unit(benchmark::kMicrosecond);
 
 // The same updates spread over filters of eight seeds, one update of one filter an iteration:
 // the corridor's fixed readings leave a filter in a state (spread, how often it resamples) that

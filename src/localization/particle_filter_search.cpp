@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
@@ -64,8 +65,37 @@ void ParticleFilter::readingPoints(const std::vector<KeptReading>& from, std::si
 }
 
 double ParticleFilter::refine(Pose2& pose, const std::vector<RayPoint>& points) const {
-  // Coordinate ascent with shrinking steps (from half the coarse grid's).
-  double best = pointsLogLikelihood(pose, points);
+  // Coordinate ascent with shrinking steps (from half the coarse grid's). The points' columns
+  // made once for every pose scored (pointsLogLikelihood makes a chunk's for each), and no pose
+  // scored twice: a round's last iteration, which moves nowhere, comes back to the neighbours
+  // scored after the last move, at the same pose and so with the same bits. A score depends on
+  // the pose's bits alone (the readings and the field are fixed here): the same result.
+  const std::size_t n_points = points.size();
+  std::vector<double> columns(4 * n_points);
+  double* const xs = columns.data();
+  endPointColumns(points.data(), n_points, xs, xs + n_points, xs + 2 * n_points, xs + 3 * n_points);
+  const RayColumns cols{xs, xs + n_points, xs + 2 * n_points, xs + 3 * n_points};
+  std::vector<double> p(n_points / cone_cos_.size() + 1);
+  std::vector<std::uint8_t> explained(p.size());
+  // The poses scored last (the neighbours of one pose and the moves between: 16 reach back
+  // past the previous iteration).
+  struct Scored {
+    Pose2 pose;
+    double ll = 0.0;
+  };
+  static_assert(sizeof(Pose2) == 3 * sizeof(double), "Pose2 compared as its bits");
+  std::array<Scored, 16> recent{};
+  std::size_t n_scored = 0;
+  const auto score = [&](const Pose2& q) {
+    for (std::size_t k = 0; k < std::min(n_scored, recent.size()); ++k) {
+      if (std::memcmp(&recent[k].pose, &q, sizeof q) == 0) return recent[k].ll;
+    }
+    const std::size_t beams = beamProbabilities(q, points, &cols, p.data(), explained.data());
+    const double ll = combine(q, p.data(), beams, nullptr);
+    recent[n_scored++ % recent.size()] = {q, ll};
+    return ll;
+  };
+  double best = score(pose);
   double step_xy = 0.5 * params_.sweep_step;
   double step_theta = 0.5 * params_.sweep_heading_step;
   for (int round = 0; round < 4; ++round) {
@@ -77,7 +107,7 @@ double ParticleFilter::refine(Pose2& pose, const std::vector<RayPoint>& points) 
                               {0.0, 0.0, step_theta}, {0.0, 0.0, -step_theta}};
       for (const Pose2& d : steps) {
         const Pose2 q{pose.x + d.x, pose.y + d.y, wrapAngle(pose.theta + d.theta)};
-        const double ll = pointsLogLikelihood(q, points);
+        const double ll = score(q);
         if (ll > best) {
           best = ll;
           pose = q;
