@@ -702,10 +702,13 @@ std::size_t ParticleFilter::beamsAt(const LikelihoodField::GridPose& g,
   std::array<int, kChunk> idxs;
   std::size_t chunk = 0;
   std::size_t chunk_start = 0;
-  for (std::size_t b = 0; b + rays <= points.size(); b += rays) {
+  // The count in a local: the stores below could alias the vector as far as the compiler knows
+  // (it reloaded and divided its size every beam).
+  const std::size_t n_points = points.size();
+  for (std::size_t b = 0; b + rays <= n_points; b += rays) {
     if (b >= chunk_start + chunk) {
       chunk_start = b;
-      chunk = std::min((points.size() - b) / rays, kChunk / rays) * rays;
+      chunk = std::min((n_points - b) / rays, kChunk / rays) * rays;
       RayColumns here;
       // Without columns: this chunk's, written first.
       std::array<double, kChunk> x_here, y_here, ux_here, uy_here;
@@ -1016,18 +1019,31 @@ void ParticleFilter::resample(double recovery_fraction) {
   ++resamplings_;
 }
 
-double ParticleFilter::clusterAround(double& cx, double& cy) const {
+bool ParticleFilter::SetSums::within(double cx, double cy, double r2) const {
+  // A NaN position (which min and max pass over) makes its sum NaN: the loops decide then.
+  if (!(std::isfinite(sx) && std::isfinite(sy))) return false;
+  const double ax = min_x - cx, bx = max_x - cx, ay = min_y - cy, by = max_y - cy;
+  return std::max(ax * ax, bx * bx) + std::max(ay * ay, by * by) <= r2;
+}
+
+double ParticleFilter::clusterAround(double& cx, double& cy, const SetSums& set) const {
   const double r2 = params_.cluster_radius * params_.cluster_radius;
   double sw = 0.0;
   for (int iteration = 0; iteration < 3; ++iteration) {  // mean shift, flat kernel
     double sx = 0.0, sy = 0.0;
-    sw = 0.0;
-    for (const auto& p : particles_) {
-      const double dx = p.pose.x - cx, dy = p.pose.y - cy;
-      if (dx * dx + dy * dy > r2) continue;
-      sx += p.weight * p.pose.x;
-      sy += p.weight * p.pose.y;
-      sw += p.weight;
+    if (set.within(cx, cy, r2)) {  // all inside (a tracked set): the same sums as the loop's
+      sx = set.sx;
+      sy = set.sy;
+      sw = set.sw;
+    } else {
+      sw = 0.0;
+      for (const auto& p : particles_) {
+        const double dx = p.pose.x - cx, dy = p.pose.y - cy;
+        if (dx * dx + dy * dy > r2) continue;
+        sx += p.weight * p.pose.x;
+        sy += p.weight * p.pose.y;
+        sw += p.weight;
+      }
     }
     if (!(sw > 0.0)) return 0.0;
     cx = sx / sw;
@@ -1039,24 +1055,34 @@ double ParticleFilter::clusterAround(double& cx, double& cy) const {
 void ParticleFilter::computeEstimate(const double* cos_theta, const double* sin_theta) {
   double total = 0.0, sum_sq = 0.0;
   const Particle* heaviest = nullptr;
+  SetSums set{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+              std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (const auto& p : particles_) {
     total += p.weight;
     sum_sq += p.weight * p.weight;
     if (heaviest == nullptr || p.weight > heaviest->weight) heaviest = &p;
+    set.min_x = std::min(set.min_x, p.pose.x);
+    set.max_x = std::max(set.max_x, p.pose.x);
+    set.min_y = std::min(set.min_y, p.pose.y);
+    set.max_y = std::max(set.max_y, p.pose.y);
+    set.sx += p.weight * p.pose.x;
+    set.sy += p.weight * p.pose.y;
   }
+  set.sw = total;
   if (!(total > 0.0) || heaviest == nullptr) return;
   // The heavier of the clusters around the heaviest particle and around the last estimate (a
   // tie keeps the last estimate).
   double ax = heaviest->pose.x, ay = heaviest->pose.y;
-  const double wa = clusterAround(ax, ay);
+  const double wa = clusterAround(ax, ay, set);
   double bx = estimate_at_update_.x, by = estimate_at_update_.y;
-  const double wb = clusterAround(bx, by);
+  const double wb = clusterAround(bx, by, set);
   const bool first = wa > params_.cluster_switch * wb;
   const double cx = first ? ax : bx, cy = first ? ay : by;
   const double r2 = params_.cluster_radius * params_.cluster_radius;
+  const bool all = set.within(cx, cy, r2);
   const auto inside = [&](const Particle& p) {
     const double dx = p.pose.x - cx, dy = p.pose.y - cy;
-    return dx * dx + dy * dy <= r2;
+    return all || dx * dx + dy * dy <= r2;
   };
   double sx = 0.0, sy = 0.0, sc = 0.0, ss = 0.0, sw = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {

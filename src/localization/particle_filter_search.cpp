@@ -226,14 +226,16 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
       const std::uint8_t* at = codes + place.index;
       double score = 0.0;
       bool beaten = false;
-      for (std::size_t k = 0; k < n_points; ++k) {
-        // Branch and bound: once the rest cannot lift it into the kept poses, it is out.
-        if ((k & 15) == 0 && best.size() == keep &&
-            score + static_cast<double>(n_points - k) * log_best <= best.back().score) {
+      for (std::size_t k0 = 0; k0 < n_points; k0 += 16) {
+        // Branch and bound, every 16 readings: once the rest cannot lift it into the kept poses,
+        // it is out.
+        if (best.size() == keep &&
+            score + static_cast<double>(n_points - k0) * log_best <= best.back().score) {
           beaten = true;
           break;
         }
-        score += row[k][at[offset[k]]];
+        const std::size_t k1 = std::min(n_points, k0 + 16);
+        for (std::size_t k = k0; k < k1; ++k) score += row[k][at[offset[k]]];
       }
       if (beaten || (best.size() == keep && score <= best.back().score)) continue;
       const Candidate cand{score, {place.x, place.y, theta}};

@@ -372,8 +372,17 @@ class ParticleFilter final : public Localizer {
   double adoptHypotheses(const std::vector<Candidate>& ranked, const geometry::Pose2& from);
   // Local search of the full model's log-likelihood from `pose` (returns the best).
   double refine(geometry::Pose2& pose, const std::vector<RayPoint>& points) const;
+  // The set's bounding box and weighted sums (in the particles' order, as the mean shifts add
+  // them), so that a mean shift whose circle holds the whole box need not visit the particles.
+  struct SetSums {
+    double min_x = 0.0, max_x = 0.0, min_y = 0.0, max_y = 0.0;
+    double sx = 0.0, sy = 0.0, sw = 0.0;
+    // Every particle within sqrt(r2) of (cx, cy): the box's farthest corner is, and no
+    // particle's dx * dx + dy * dy (rounded as the loops round it) exceeds the corner's.
+    bool within(double cx, double cy, double r2) const;
+  };
   // Weighted mean (x, y) and weight of the particles within cluster_radius of (cx, cy).
-  double clusterAround(double& cx, double& cy) const;
+  double clusterAround(double& cx, double& cy, const SetSums& set) const;
 
   McLParams params_;
   LikelihoodField field_;
