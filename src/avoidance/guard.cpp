@@ -33,6 +33,12 @@ Guard::Guard(const AvoidanceParams& params, const map::ConfigSpace* map)
   last_stamp_.fill(-1.0);
   return_stamp_.fill(-1.0);
   bump_places_.reserve(64);
+  const auto& f = params_.monitor.footprint;
+  const double res = params_.layer.resolution;
+  cell_reach_ = std::hypot(std::max(f.front, f.rear), 0.5 * f.width) + params_.monitor.turn_margin +
+                0.75 * res;
+  const auto side = static_cast<std::size_t>(std::ceil(2.0 * cell_reach_ / res)) + 2;
+  near_cells_.resize(side * side);
 }
 
 bool Guard::stripClear(const geometry::Pose2& pose, double now_s, int direction) const {
@@ -113,15 +119,23 @@ bool tailSweepsIntoMap(const map::ConfigSpace& map, const control::CollisionMoni
   return false;
 }
 
+bool turnSweepsCells(const Eigen::Vector2d* cells, std::size_t count, double angle,
+                     const control::CollisionMonitorParams& monitor) {
+  control::CollisionMonitorParams p = monitor;
+  p.turn_margin = kCellTurnMargin;
+  return control::turnSweepsPoint(cells, count, angle, control::kTurnSteps, p);
+}
+
 bool turnStopped(const control::CollisionMonitorParams& monitor, const map::ConfigSpace* map,
                  const std::vector<Eigen::Vector2d>& points, const geometry::Pose2& at, double turn,
-                 double omega) {
+                 double omega, const std::vector<Eigen::Vector2d>& cells) {
   // The guard's checks at every kTurnCheckStep of the way, each with the command it would get
   // there: the pivot's omega, slowing to end on the heading (the tracker's pivot gain makes
   // omega * turn_lookahead no more than the turn left), the points standing still.
   const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / kTurnCheckStep)));
   const double rate = std::abs(omega);
   std::vector<Eigen::Vector2d> robot_points(points.size());
+  std::vector<Eigen::Vector2d> robot_cells(cells.size());
   for (int k = 0; k < n; ++k) {
     const geometry::Pose2 pose{at.x, at.y, at.theta + turn * k / n};
     const double left = std::abs(turn) * (n - k) / n;
@@ -135,6 +149,14 @@ bool turnStopped(const control::CollisionMonitorParams& monitor, const map::Conf
     }
     if (control::turnSweepsPoint(robot_points.data(), robot_points.size(),
                                  w * monitor.turn_lookahead, control::kTurnSteps, monitor)) {
+      return true;
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const Eigen::Vector2d d = cells[i] - Eigen::Vector2d(pose.x, pose.y);
+      robot_cells[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+    }
+    if (turnSweepsCells(robot_cells.data(), robot_cells.size(), w * monitor.turn_lookahead,
+                        monitor)) {
       return true;
     }
     if (map != nullptr && tailSweepsIntoMap(*map, monitor, pose, {0.0, w})) return true;
@@ -211,6 +233,18 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   }
 
   n_points_ = n;
+  // The layer's cells a turn on the spot could sweep (world at the estimate, as the layer),
+  // in the robot frame.
+  n_cells_ = layer_.cellsNear({pose.x, pose.y}, cell_reach_, now_s, near_cells_.data(),
+                              near_cells_.size());
+  {
+    const double cp = std::cos(pose.theta);
+    const double sp = std::sin(pose.theta);
+    for (std::size_t i = 0; i < n_cells_; ++i) {
+      const Eigen::Vector2d d = near_cells_[i] - Eigen::Vector2d(pose.x, pose.y);
+      near_cells_[i] = {cp * d.x() + sp * d.y(), -sp * d.x() + cp * d.y()};
+    }
+  }
 
   // 4. Bumps: stop, back off if the rear is clear, mark, go on.
   const bool bumped = state.bumped || state.stalled;
@@ -252,7 +286,7 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
     if (!backing_off_ && !bumped) {
       backing_off_ = true;
       backoff_asked_ = true;
-      backoff_direction_ = -1;
+      backoff_direction_ = asked_direction_;
       backoff_goal_ = asked_backoff_;
       backoff_start_ = state.odom;
       backoff_until_ = now_s + backoff_goal_ / params_.backoff_speed + kBackoffSlack;
@@ -261,7 +295,13 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   }
   if (backing_off_) {
     const bool hit = backoff_direction_ < 0 ? state.bump_rear : state.bump_front;
-    if (geometry::distance(state.odom, backoff_start_) >= backoff_goal_ || hit ||
+    // An asked move forward is the stop zone's too: the front ring sees that way.
+    const robot::VelocityCommand ahead{params_.backoff_speed, 0.0};
+    const bool seen =
+        backoff_asked_ && backoff_direction_ > 0 && !hit &&
+        control::monitorCommand(ahead, robot_points_.data(), n, params_.monitor).state ==
+            control::MonitorState::kStop;
+    if (geometry::distance(state.odom, backoff_start_) >= backoff_goal_ || hit || seen ||
         now_s > backoff_until_) {
       backing_off_ = false;
       pause_until_ = backoff_asked_ && !hit ? now_s : now_s + kBumpPause;
@@ -283,14 +323,26 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   control::MonitorResult m =
       control::monitorCommand(desired, robot_points_.data(), n, params_.monitor);
   // The tail: a turn on the spot or on a tight arc swings the rear corners out where the front
-  // ring does not look; the map has the walls there. Such a turn is dropped for a creep straight
-  // on when that is free, else the robot stops (and is held like any stop).
-  if (map_ != nullptr && tailSweepsIntoMap(*map_, params_.monitor, pose, m.command)) {
+  // ring does not look; the map has the walls there. And a turn on the spot swings the nose's
+  // and the tail's corners over what the layer holds beside the robot and no return shows now
+  // (a bench's corner 0.27 m off the axle, its echoes on the face beyond the corner's reach:
+  // docs/safety.md, bench seed 37): the stop zone's turn check on the layer's cells. Such a turn
+  // is dropped for a creep straight on when that is free (of the returns and the cells), else
+  // the robot stops (and is held like any stop).
+  const auto sweepsCells = [&](const robot::VelocityCommand& cmd) {
+    return cmd.v == 0.0 && std::abs(cmd.omega) > 1e-9 &&
+           turnSweepsCells(near_cells_.data(), n_cells_, cmd.omega * params_.monitor.turn_lookahead,
+                           params_.monitor);
+  };
+  if ((map_ != nullptr && tailSweepsIntoMap(*map_, params_.monitor, pose, m.command)) ||
+      sweepsCells(m.command)) {
     const robot::VelocityCommand straight{std::max(m.command.v, params_.monitor.v_creep), 0.0};
     const control::MonitorResult ms =
         control::monitorCommand(straight, robot_points_.data(), n, params_.monitor);
-    if (ms.state != control::MonitorState::kStop &&
-        !tailSweepsIntoMap(*map_, params_.monitor, pose, ms.command)) {
+    const control::MonitorResult mc =
+        control::monitorCommand(straight, near_cells_.data(), n_cells_, params_.monitor);
+    if (ms.state != control::MonitorState::kStop && mc.state != control::MonitorState::kStop &&
+        (map_ == nullptr || !tailSweepsIntoMap(*map_, params_.monitor, pose, ms.command))) {
       m.command = ms.command;
     } else {
       m.command = {};

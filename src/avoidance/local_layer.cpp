@@ -159,4 +159,26 @@ void LocalLayer::occupiedCells(double now_s, std::vector<Eigen::Vector2d>& out) 
   }
 }
 
+std::size_t LocalLayer::cellsNear(const Eigen::Vector2d& center, double radius, double now_s,
+                                  Eigen::Vector2d* out, std::size_t capacity) const {
+  const double res = params_.resolution;
+  const int c0 =
+      std::max(0, static_cast<int>(std::floor((center.x() - radius - origin_.x()) / res)));
+  const int r0 =
+      std::max(0, static_cast<int>(std::floor((center.y() - radius - origin_.y()) / res)));
+  const int c1 =
+      std::min(n_ - 1, static_cast<int>(std::floor((center.x() + radius - origin_.x()) / res)));
+  const int r1 =
+      std::min(n_ - 1, static_cast<int>(std::floor((center.y() + radius - origin_.y()) / res)));
+  std::size_t n = 0;
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1 && n < capacity; ++c) {
+      if (!marked(cells_[static_cast<std::size_t>(r) * n_ + c], now_s)) continue;
+      const Eigen::Vector2d p(origin_.x() + (c + 0.5) * res, origin_.y() + (r + 0.5) * res);
+      if ((p - center).squaredNorm() <= radius * radius) out[n++] = p;
+    }
+  }
+  return n;
+}
+
 }  // namespace p3dx::avoidance

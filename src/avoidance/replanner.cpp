@@ -153,7 +153,7 @@ TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vect
   // robot standing in the way: no better than one through someone.
   const auto clear = [&](double t) {
     if (stop != nullptr &&
-        turnStopped(stop->monitor, stop->map, stop->points, at, t, stop->omega)) {
+        turnStopped(stop->monitor, stop->map, stop->points, at, t, stop->omega, stop->cells)) {
       return false;
     }
     const double gap = sweptGap(nullptr, points, 0.0, at, t, body);
@@ -209,6 +209,14 @@ void Replanner::block(map::OccupancyGrid& grid, const std::vector<Eigen::Vector2
   }
 }
 
+void Replanner::unkeep(double stamp_s) {
+  const auto then = [&](const Kept& k) { return k.stamp_s == stamp_s; };
+  if (std::none_of(kept_.begin(), kept_.end(), then)) return;
+  kept_.erase(std::remove_if(kept_.begin(), kept_.end(), then), kept_.end());
+  grid_ = base_;
+  for (const Kept& k : kept_) block(grid_, k.points, k.radius, k.start);
+}
+
 ReplanResult Replanner::plan(const ReplanRequest& req) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = Clock::now();
@@ -238,9 +246,8 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
     if (!req.keep_obstacles) scratch = grid_;
     map::OccupancyGrid& grid = req.keep_obstacles ? grid_ : scratch;
     block(grid, req.obstacles, req.obstacle_radius, start);
-    if (req.keep_obstacles && memory_s_ > 0.0) {
-      kept_.push_back({req.stamp_s, req.obstacles, req.obstacle_radius});
-    }
+    if (req.keep_obstacles)
+      kept_.push_back({req.stamp_s, req.obstacles, req.obstacle_radius, start});
     const map::ConfigSpace cspace(grid, cspace_);
     if (!cspace.isFreeAt(start)) {
       out.error = "the robot at " + where(start) + " is not in free space";
@@ -286,7 +293,7 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
       const TurnStop& ts = req.turn_stop;
       const double other = otherWay(turn);
       const auto stopped = [&](double t) {
-        return turnStopped(ts.monitor, ts.map, ts.points, req.start, t, ts.omega);
+        return turnStopped(ts.monitor, ts.map, ts.points, req.start, t, ts.omega, ts.cells);
       };
       if (stopped(long_way ? other : turn) && !stopped(long_way ? turn : other)) {
         long_way = !long_way;

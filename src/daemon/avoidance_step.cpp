@@ -138,6 +138,9 @@ constexpr double kBackOffMax = 0.4;
 constexpr double kBackOffTotal = 0.8;
 constexpr double kBackOffGap = 0.05;
 constexpr double kDrivenTol = 0.1;
+// The robot stands when slower than these (m/s, rad/s).
+constexpr double kStandingV = 0.005;
+constexpr double kStandingOmega = 0.01;
 constexpr double kDrivenSpacing = 0.05;
 // A turn on the spot the tracker asks for (faster than this, rad/s, with v at most this, m/s)
 // and the guard stops is no hold (the tracker does not ask to drive on): stopped this long (s),
@@ -437,10 +440,13 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
                      }),
       cells_.end());
   job.request.obstacles = cells_;
-  // What the guard stops under way: its stop zone's returns (all of them), its map.
+  // What the guard stops under way: its stop zone's returns (all of them), the layer's cells,
+  // its map.
   job.request.turn_stop.monitor = params_.monitor;
   job.request.turn_stop.map = &map_;
   guard_.recentReturns(pose, job.request.turn_stop.points);
+  job.request.turn_stop.cells.assign(cells_.begin(),
+                                     cells_.begin() + static_cast<std::ptrdiff_t>(layer_cells));
   job.request.turn_stop.omega = planning_.tracker.limits.omega_max;
   // The waypoints still ahead of the nearest sample (the goal always).
   for (std::size_t i = 0; i < waypoints_.size(); ++i) {
@@ -450,7 +456,11 @@ AvoidanceStep::Job AvoidanceStep::makeJob(const geometry::Pose2& pose,
       job.request.waypoints.push_back(waypoints_[i]);
     }
   }
+  for (std::size_t i = 0; i < trail_n_; ++i) {
+    job.driven.push_back(trail_[(trail_head_ + kDrivenCap - i) % kDrivenCap]);
+  }
   job.max_length = reference_->back().s - track.ref.s + params_.detour_max_extra;
+  job.may_move = kBackOffTotal - backed_m_;
   job.old = reference_;
   job.old_index = track.ref_index;
   return job;
@@ -510,9 +520,6 @@ AvoidanceStep::Job AvoidanceStep::makeGiveWay(const geometry::Pose2& pose,
   for (const trajectory::Sample& q : *mission_reference_) {
     if ((Eigen::Vector2d(q.x, q.y) - at).norm() <= reach) job.entry_from.push_back(q);
   }
-  for (std::size_t i = 0; i < trail_n_; ++i) {
-    job.driven.push_back(trail_[(trail_head_ + kDrivenCap - i) % kDrivenCap]);
-  }
   return job;
 }
 
@@ -549,28 +556,58 @@ bool AvoidanceStep::turnAway(trajectory::Trajectory& reference,
   return true;
 }
 
-double AvoidanceStep::backOffToTurn(const Job& job, const avoidance::ReplanRequest& request,
-                                    double turn, const avoidance::TurnStop& stop) const {
-  // Straight back along the heading, every kBackOffStep: the axle on the way it came, the body
-  // clear of the map and the points, until a way of the turn is not refused there.
+template <typename Turnable>
+double AvoidanceStep::moveToTurn(const Job& job, const avoidance::ReplanRequest& request,
+                                 bool forward, const Turnable& turnable) const {
+  // Straight along the heading, every kBackOffStep, the body clear of the map and the points:
+  // back with the axle on the way it came (the front ring does not see behind), forward with
+  // the stop zone's returns beyond the move and its stop distance; the least move after which
+  // the turn is free there, back first at each distance.
   const geometry::Pose2& at = request.start;
   const control::MonitorFootprint& body = job.request.footprint;
+  const control::CollisionMonitorParams& zone = params_.monitor;
   const double gap_now = avoidance::turnGap(map_, request.obstacles, 0.0, at, 0.0, body);
-  for (double d = kBackOffStep; d <= kBackOffMax + 1e-9; d += kBackOffStep) {
-    const geometry::Pose2 p{at.x - d * std::cos(at.theta), at.y - d * std::sin(at.theta), at.theta};
-    const Eigen::Vector2d axle(p.x, p.y);
-    const bool came = std::any_of(job.driven.begin(), job.driven.end(), [&](const auto& q) {
-      return (q - axle).squaredNorm() <= kDrivenTol * kDrivenTol;
-    });
-    if (!came) return 0.0;
-    const double gap = avoidance::turnGap(map_, request.obstacles, 0.0, p, 0.0, body);
-    if (gap < kBackOffGap && gap < gap_now - 1e-3) return 0.0;
-    if (avoidance::chooseTurn(map_, request.obstacles, p, turn, request.footprint, body,
-                              kGiveWayPointGap, &stop) != avoidance::TurnWay::kRefused) {
-      return d;
+  const double c = std::cos(at.theta);
+  const double s = std::sin(at.theta);
+  double ahead = zone.horizon;  // m of travel forward to the nearest return
+  for (const Eigen::Vector2d& q : request.turn_stop.points) {
+    const Eigen::Vector2d d = q - Eigen::Vector2d(at.x, at.y);
+    const Eigen::Vector2d r(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    ahead = std::min(
+        ahead, control::travelToContact(r, 0.0, 1, zone.footprint, zone.side_margin, zone.horizon));
+  }
+  bool back_ok = true;
+  bool front_ok = forward;
+  for (double d = kBackOffStep; d <= kBackOffMax + 1e-9 && (back_ok || front_ok);
+       d += kBackOffStep) {
+    for (const int dir : {-1, 1}) {
+      bool& ok = dir < 0 ? back_ok : front_ok;
+      if (!ok) continue;
+      const geometry::Pose2 p{at.x + dir * d * c, at.y + dir * d * s, at.theta};
+      if (dir < 0) {
+        const Eigen::Vector2d axle(p.x, p.y);
+        ok = std::any_of(job.driven.begin(), job.driven.end(), [&](const auto& q) {
+          return (q - axle).squaredNorm() <= kDrivenTol * kDrivenTol;
+        });
+      } else {
+        ok = d + zone.stop_distance < ahead;
+      }
+      const double gap = ok ? avoidance::turnGap(map_, request.obstacles, 0.0, p, 0.0, body) : 0.0;
+      ok = ok && !(gap < kBackOffGap && gap < gap_now - 1e-3);
+      if (ok && turnable(p)) return dir * d;
     }
   }
   return 0.0;
+}
+
+double AvoidanceStep::backOffToTurn(const Job& job, const avoidance::ReplanRequest& request,
+                                    double turn, const avoidance::TurnStop& stop) const {
+  // Straight back along the way it came until a way of the turn is not refused there.
+  const control::MonitorFootprint& body = job.request.footprint;
+  return -moveToTurn(job, request, false, [&](const geometry::Pose2& p) {
+    return avoidance::chooseTurn(map_, request.obstacles, p, turn, request.footprint, body,
+                                 kGiveWayPointGap, &stop) != avoidance::TurnWay::kRefused;
+  });
 }
 
 AvoidanceStep::Result AvoidanceStep::giveWay(const Job& job) {
@@ -712,6 +749,34 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
     r.result.plan_time_s = time_s;
   }
   if (!r.result.ok) return r;
+  if (!job.give_way && !job.aside) {
+    // The first turn on the spot, the way the replanner chose: the guard stops it both ways
+    // (the replanner turns it the other way when that one is free) where the robot stands.
+    // Move straight to where a way is free, and plan from there (the robot touched a bench's
+    // corner turning beside it: docs/safety.md, bench seed 37).
+    const trajectory::Trajectory& ref = r.result.reference;
+    const std::size_t k = turnEnd(ref);
+    const avoidance::TurnStop& ts = job.request.turn_stop;
+    if (k > 0 && ts.omega > 0.0) {
+      double turn = geometry::wrapAngle(ref[k].theta - job.request.start.theta);
+      if (turn * ref[0].omega < 0.0) turn -= std::copysign(2.0 * geometry::kPi, turn);
+      const auto stopped = [&](const geometry::Pose2& at, double t) {
+        return avoidance::turnStopped(ts.monitor, ts.map, ts.points, at, t, ts.omega, ts.cells);
+      };
+      if (stopped(job.request.start, turn)) {
+        const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+        r.move_m = moveToTurn(job, job.request, true, [&](const geometry::Pose2& p) {
+          return !stopped(p, turn) || !stopped(p, other);
+        });
+        if (std::abs(r.move_m) > job.may_move + 1e-9) r.move_m = 0.0;
+        if (r.move_m != 0.0 && !job.detour) {
+          // Not taken: what it kept in the map is planned again from where the robot goes.
+          replanner_.unkeep(job.request.stamp_s);
+          narrow_planner_.unkeep(job.request.stamp_s);
+        }
+      }
+    }
+  }
   const trajectory::Trajectory& ref = r.result.reference;
   const double length = ref.back().s - ref.front().s;
   if (job.aside && r.result.dropped > 0) {  // the point aside is not free: no room there
@@ -906,12 +971,25 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     out_.mode = AvoidanceMode::kBumpFault;
     return out_;
   }
-  if (backoff_give_way_) {
-    // Backing off to give way from there: nothing else until it is done, then the give-way.
+  if (after_move_ != AfterMove::kNone) {
+    // Moving to plan from there: nothing else until it is done, then the plan. A replan or a
+    // detour waits until the robot stands: planned while it still rolls on along the way the
+    // new plan goes, the tracker found itself past the plan's first turn on the spot, facing
+    // 2.3 rad off it, and tracked on the spot until the run's end (slow_walker seed 39).
     if (guard_.backingOff()) return out_;
-    backoff_give_way_ = false;
+    if (after_move_ != AfterMove::kGiveWay &&
+        (std::abs(state.v) > kStandingV || std::abs(state.omega) > kStandingOmega)) {
+      out_.command = {};
+      return out_;
+    }
+    const AfterMove next = after_move_;
+    after_move_ = AfterMove::kNone;
     if (!planning_now_) {
-      startGiveWay(pose, track, now_s);
+      if (next == AfterMove::kGiveWay) {
+        startGiveWay(pose, track, now_s);
+      } else {
+        submit(makeJob(pose, track, now_s, next == AfterMove::kDetour));
+      }
     }
   }
   if (g != avoidance::GuardMode::kBackingOff && givingWay(pose, track, now_s)) return out_;
@@ -1035,7 +1113,13 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
     Result r;
     if (poll(r)) {
       max_plan_s_ = std::max(max_plan_s_, r.result.plan_time_s);
-      if (r.plan != nullptr) {
+      const double move = std::abs(r.move_m);
+      if (r.plan != nullptr && move > 0.0) {
+        // Its first turn would be stopped both ways here: move to where it is not, plan there.
+        guard_.moveStraight(r.move_m);
+        backed_m_ += move;
+        after_move_ = r.detour ? AfterMove::kDetour : AfterMove::kReplan;
+      } else if (r.plan != nullptr) {
         turn_refused_s_ = -1.0;
         adopt(std::move(r.plan));
       } else if (r.turn_refused) {
@@ -1046,7 +1130,7 @@ const AvoidanceOutput& AvoidanceStep::step(const geometry::Pose2& pose,
         if (r.backoff_m > 0.0 && backed_m_ + r.backoff_m <= kBackOffTotal + 1e-9) {
           guard_.backOff(r.backoff_m);
           backed_m_ += r.backoff_m;
-          backoff_give_way_ = true;
+          after_move_ = AfterMove::kGiveWay;
         }
       } else if (!r.detour && jump_retries_ < kJumpRetries &&
                  (jump_retries_ > 0 || now_s - jumped_at_ <= kJumpSettle)) {

@@ -225,6 +225,45 @@ TEST(Guard, ATurnThatSwingsTheTailIntoAWallIsDroppedForACreepStraightOn) {
   EXPECT_DOUBLE_EQ(out.command.omega, 0.0);
 }
 
+// bench seed 37 (docs/safety.md): the robot 0.27 m from a bench's corner that only the layer
+// holds (the returns lie on the face beyond the corner's reach). Counter-clockwise the nose's
+// left corner (0.30 m from the axle) meets it 0.9 rad on, clockwise the tail's (0.37 m) 0.4 rad
+// on: a turn on the spot either way is dropped (a stop: the cell is too close beside the body
+// for a creep straight on); a metre on both are free. turnStopped, given the cells, knows it
+// before the turn starts; without them (main 05d0d5a) neither way was stopped.
+TEST(Guard, ATurnOnTheSpotThatSweepsTheLayersCellsIsDropped) {
+  const map::ConfigSpace map = openMap();
+  const AvoidanceParams p;
+  const geometry::Pose2 at{6.011, 5.472, 1.223};
+  const std::vector<Eigen::Vector2d> bench = {{5.15, 5.45}, {5.25, 5.45}, {5.55, 5.45},
+                                              {5.65, 5.45}, {5.75, 5.45}, {5.65, 5.55},
+                                              {5.75, 5.65}, {5.75, 5.95}};
+  robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  s.odom = at;
+  for (const double w : {1.2, -1.2}) {
+    Guard guard(p, &map);
+    guard.step(at, s, 0.0, {});  // the layer's grid round the robot
+    for (const Eigen::Vector2d& q : bench) guard.layer().markStatic(q, 0.0);
+    // At the turn's start the lookahead (0.6 rad) does not reach the contact counter-clockwise:
+    // 0.6 rad on it does.
+    const geometry::Pose2 on{at.x, at.y, at.theta + (w > 0.0 ? 0.6 : 0.0)};
+    s.odom = on;
+    const GuardOutput out = guard.step(on, s, 0.1, {0.0, w});
+    EXPECT_TRUE(out.tail_blocked) << w;
+    EXPECT_DOUBLE_EQ(out.command.omega, 0.0) << w;
+    // No creep on either: the corner's cell lies within the stop zone's side margin.
+    EXPECT_DOUBLE_EQ(out.command.v, 0.0) << w;
+    EXPECT_EQ(out.monitor, control::MonitorState::kStop) << w;
+    const geometry::Pose2 away{at.x + 1.0, at.y, at.theta};
+    s.odom = away;
+    EXPECT_DOUBLE_EQ(guard.step(away, s, 0.2, {0.0, w}).command.omega, w) << w;
+  }
+  for (const double turn : {1.9, 1.9 - 2.0 * geometry::kPi}) {
+    EXPECT_TRUE(turnStopped(p.monitor, &map, {}, at, turn, 1.2, bench)) << turn;
+    EXPECT_FALSE(turnStopped(p.monitor, &map, {}, at, turn, 1.2)) << turn;
+  }
+}
+
 // Moving away from a bump that gets nowhere (something the robot does not see holds it) is
 // given up after its time plus a second: the pause, then the tracker's command again.
 TEST(Guard, MovingAwayFromABumpThatGetsNowhereIsGivenUp) {

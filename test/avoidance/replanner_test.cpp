@@ -92,6 +92,32 @@ TEST(Replanner, DetourObstaclesAreNotKeptAndKeptOnesExpire) {
   for (const auto& smp : r.reference) ASSERT_LT(smp.x, 21.5) << "went east at t = " << smp.t;
 }
 
+// A replan the robot does not take (its first turn stopped both ways: it moves first and plans
+// again, docs/safety.md) is undone: what it kept leaves the map, what earlier plans kept stays.
+TEST(Replanner, AReplanNotTakenIsUnkept) {
+  map::ConfigSpaceParams cs;
+  cs.margin = 0.1;
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options(), 0.0);
+  ReplanRequest req;
+  req.start = {21.2, 19.5, geometry::kPi};
+  req.waypoints = {{5.5, 19.5}, {5.5, 12.5}};
+  req.obstacles = boxFace();
+  req.stamp_s = 100.0;
+  ASSERT_TRUE(replanner.plan(req).ok);
+  int c, row, c2, row2;
+  ASSERT_TRUE(replanner.grid().worldToCell({20.2, 19.5}, c, row));
+  ASSERT_TRUE(replanner.grid().worldToCell({30.0, 19.5}, c2, row2));
+  ReplanRequest next = req;
+  next.start = {31.5, 19.5, geometry::kPi};
+  next.obstacles = {{30.0, 19.5}};
+  next.stamp_s = 110.0;
+  replanner.plan(next);
+  EXPECT_EQ(replanner.grid().at(c2, row2), map::CellState::kOccupied);
+  replanner.unkeep(110.0);
+  EXPECT_EQ(replanner.grid().at(c2, row2), map::CellState::kFree);
+  EXPECT_EQ(replanner.grid().at(c, row), map::CellState::kOccupied) << "the box forgotten too";
+}
+
 // After a relocalization the obstacles kept so far stand where the old belief put them (kidnap
 // seed 12, docs/localization.md "Known gaps"): kept across the south corridor at x = 18 and the
 // north corridor at x = 31.3, they leave no way from (28.1, 19.5) to the east corridor's south

@@ -17,6 +17,7 @@
 /// Real-time safe after construction (no allocation in step()); a cycle costs tens of µs.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -79,7 +80,8 @@ struct GuardOutput {
   /// than `layer.map_tolerance` from its obstacles): something in the way, not a wall the
   /// reference passes close to.
   bool unmapped_stop = false;
-  /// A tight turn was dropped: it would have swung the tail into a wall of the map.
+  /// A tight turn was dropped: it would have swung the tail into a wall of the map, or (a turn
+  /// on the spot) the footprint into a cell the layer holds.
   bool tail_blocked = false;
   /// Braking at `stop_decel`, straight (the command's decel).
   bool hard_stop = false;
@@ -91,18 +93,31 @@ struct GuardOutput {
 bool tailSweepsIntoMap(const map::ConfigSpace& map, const control::CollisionMonitorParams& monitor,
                        const geometry::Pose2& pose, const robot::VelocityCommand& command);
 
+/// The turn margin (m) of the local layer's cells in turnSweepsCells: none. A cell (0.1 m)
+/// stands for a surface somewhere in it, its centre up to half its diagonal beyond it or short
+/// of it; the stop zone's 3 cm on them cost the bench scenario its time (seeds 16-45: 35.3 ->
+/// 37.8 s and 37.3 -> 43.2 s median lost) for nothing the suite touched (docs/safety.md).
+inline constexpr double kCellTurnMargin = 0.0;
+
+/// The guard's check of a turn on the spot by `angle` rad (signed) against the local layer's
+/// cells near the robot (`cells`, their centres in the robot frame): the stop zone's turn check
+/// (control::turnSweepsPoint) on them with kCellTurnMargin for its turn margin. Real-time safe.
+bool turnSweepsCells(const Eigen::Vector2d* cells, std::size_t count, double angle,
+                     const control::CollisionMonitorParams& monitor);
+
 /// The guard's checks of a turn on the spot are made this often along a whole turn (rad).
 inline constexpr double kTurnCheckStep = 0.05;
 
 /// What Guard::step does to a turn on the spot under way: true when turning at `at` by `turn` rad
 /// (signed) at `omega` rad/s (slowing to end on the heading) is stopped before its end, by the
-/// stop zone's turn check (control::turnSweepsPoint) on `points` (world; they stand still) or by
-/// the tail check on `map` (null: none), each made where the guard would make it (every
+/// stop zone's turn check (control::turnSweepsPoint) on `points` (world; they stand still: the
+/// stop zone's returns), by its check of the layer's `cells` (world, turnSweepsCells) or by the
+/// tail check on `map` (null: none), each made where the guard would make it (every
 /// kTurnCheckStep of the way). A plan whose first turn this stops leaves the robot standing in
 /// the way (docs/safety.md "Giving way").
 bool turnStopped(const control::CollisionMonitorParams& monitor, const map::ConfigSpace* map,
                  const std::vector<Eigen::Vector2d>& points, const geometry::Pose2& at, double turn,
-                 double omega);
+                 double omega, const std::vector<Eigen::Vector2d>& cells = {});
 
 /// The avoidance step. Not thread-safe (the loop thread owns it).
 class Guard {
@@ -122,7 +137,14 @@ class Guard {
   /// Backs straight off `distance` m at backoff_speed from the next step() on, then goes on
   /// (no pause): the caller has checked the way behind (the front ring does not see it).
   /// Given up, as after a bump, on a rear bump or when it takes a second longer than it should.
-  void backOff(double distance) { asked_backoff_ = distance; }
+  void backOff(double distance) { moveStraight(-distance); }
+  /// Moves straight `distance` m (> 0 forward, < 0 back) at backoff_speed from the next step()
+  /// on, then goes on (no pause), as backOff(); forward, the stop zone ends it early (a return
+  /// within stop_distance ahead).
+  void moveStraight(double distance) {
+    asked_backoff_ = std::abs(distance);
+    asked_direction_ = distance > 0.0 ? 1 : -1;
+  }
   /// Backing off (after a bump, or asked), or about to.
   bool backingOff() const { return backing_off_ || asked_backoff_ > 0.0; }
 
@@ -154,6 +176,11 @@ class Guard {
   std::array<double, robot::kNumFrontSonars> return_stamp_{};
   std::array<Eigen::Vector2d, robot::kNumFrontSonars * kPointsPerSonar> robot_points_{};
   std::size_t n_points_ = 0;  // of robot_points_, the last step
+  // The layer's cells within reach of a turn on the spot (robot frame, the last step): the
+  // footprint's farthest corner, the turn margin and half a cell's diagonal.
+  double cell_reach_ = 0.0;
+  std::vector<Eigen::Vector2d> near_cells_;
+  std::size_t n_cells_ = 0;
   double held_since_ = -1.0;
   double last_now_ = -1.0;
   double waited_s_ = 0.0;
@@ -164,7 +191,8 @@ class Guard {
   bool hard_stop_ = false;
   int backoff_direction_ = -1;  // -1 back (a front bump), +1 forward (a rear bump)
   double backoff_goal_ = 0.0;   // m to move
-  double asked_backoff_ = 0.0;  // m: backOff() asked for it, from the next step
+  double asked_backoff_ = 0.0;  // m: moveStraight() asked for it, from the next step
+  int asked_direction_ = -1;    // ... back (-1) or forward (+1)
   bool backoff_asked_ = false;  // the back-off under way was asked (no pause after it)
   geometry::Pose2 backoff_start_;
   double backoff_until_ = -1.0;  // given up then

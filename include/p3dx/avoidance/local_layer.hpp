@@ -18,6 +18,7 @@
 ///
 /// Allocation-free after construction; a reading costs a few tens of microseconds.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -65,6 +66,11 @@ class LocalLayer {
   bool fresh(const Eigen::Vector2d& p, double now_s) const;
   /// Centres of the cells marked at now_s, appended to `out` (cleared first).
   void occupiedCells(double now_s, std::vector<Eigen::Vector2d>& out) const;
+  /// Centres of the cells marked at now_s within `radius` m of `center` (world), written to
+  /// `out` (at most `capacity` of them; the nearest are not preferred): their number.
+  /// Allocation-free.
+  std::size_t cellsNear(const Eigen::Vector2d& center, double radius, double now_s,
+                        Eigen::Vector2d* out, std::size_t capacity) const;
   /// Forgets everything.
   void clear();
 

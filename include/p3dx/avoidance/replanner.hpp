@@ -26,11 +26,13 @@
 namespace p3dx::avoidance {
 
 /// What stops a turn on the spot under way (avoidance::turnStopped: the guard's stop zone on its
-/// returns and its tail check on the map), for chooseTurn: a way it stops is never taken.
+/// returns and the layer's cells, its tail check on the map), for chooseTurn: a way it stops is
+/// never taken.
 struct TurnStop {
   control::CollisionMonitorParams monitor;
   const map::ConfigSpace* map = nullptr;  ///< the guard's map (null: none); outlives the call
   std::vector<Eigen::Vector2d> points;    ///< the stop zone's returns, world
+  std::vector<Eigen::Vector2d> cells;     ///< the layer's cells, world
   double omega = 0.0;                     ///< rad/s of the turn (the tracker's pivot)
 };
 
@@ -125,6 +127,9 @@ class Replanner {
   /// inflation plus a cell are left out: the robot is there; for this plan only unless
   /// `keep_obstacles`) and plans. Never throws.
   ReplanResult plan(const ReplanRequest& request);
+  /// Forgets the obstacles the plan of `stamp_s` kept (the robot did not take that plan: it
+  /// moved first and plans again from there); the map is as if that plan had not been made.
+  void unkeep(double stamp_s);
   /// The map with every obstacle kept (and not expired) at the last plan.
   const map::OccupancyGrid& grid() const { return grid_; }
 
@@ -133,6 +138,7 @@ class Replanner {
     double stamp_s;
     std::vector<Eigen::Vector2d> points;
     double radius;
+    Eigen::Vector2d start;  // the robot then (its own points left out round it)
   };
   void block(map::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& points, double radius,
              const Eigen::Vector2d& start) const;

@@ -186,6 +186,7 @@ class AvoidanceStep {
     std::shared_ptr<Job> fallback;        // give_way: planned instead when there is no pocket
     std::vector<Eigen::Vector2d> driven;  // give_way: where the axle went lately (world)
     double max_length = 0.0;              // m: a longer detour is refused
+    double may_move = 0.0;                // m the robot may still move before its turn
     std::int64_t utime = 0;
     const trajectory::Trajectory* old = nullptr;  // the plan followed when it was asked
     std::size_t old_index = 0;                    // the nearest sample on it then
@@ -200,6 +201,9 @@ class AvoidanceStep {
     double pocket_way_theta = 0.0;
     bool turn_refused = false;  // a give-way whose first turn would sweep someone beside
     double backoff_m = 0.0;     // ... and backing straight off this far lets it turn
+    // A replan's or a detour's first turn the guard stops both ways: moving straight this far
+    // (m; > 0 forward, < 0 back) lets it turn; planned again from there (0: `plan` is taken).
+    double move_m = 0.0;
   };
   void submit(Job job);
   Result work(const Job& job);
@@ -215,6 +219,11 @@ class AvoidanceStep {
                 const control::MonitorFootprint& body, const avoidance::TurnStop& stop) const;
   double backOffToTurn(const Job& job, const avoidance::ReplanRequest& request, double turn,
                        const avoidance::TurnStop& stop) const;
+  // The least straight move (m; < 0 back along the way the robot came, > 0 forward within what
+  // the stop zone sees) after which `turnable` holds at the pose there; 0: none.
+  template <typename Turnable>
+  double moveToTurn(const Job& job, const avoidance::ReplanRequest& request, bool forward,
+                    const Turnable& turnable) const;
   bool givingWay(const geometry::Pose2& pose, const control::TrackOutput& track, double now_s);
   bool closingIn(const geometry::Pose2& pose, const robot::RobotState& state, double now_s);
   bool staticAhead(const geometry::Pose2& pose, double now_s, double range) const;
@@ -271,9 +280,11 @@ class AvoidanceStep {
   bool detour_tried_ = false;                 // in this hold
   bool give_way_tried_ = false;               // in this hold
   double turn_refused_s_ = -1.0;  // a give-way's turn refused then (s): standing, retried
-  // Backing straight off along the way the robot came, to give way from there (the give-way's
-  // turn refused where it stands), and how far it backed since the last plan (m).
-  bool backoff_give_way_ = false;
+  // Moving straight to where a first turn on the spot is free, to plan from there: a give-way
+  // (its turn refused where the robot stands: backing along the way it came), a replan or a
+  // detour (their turn stopped both ways); and how far it moved since the last plan (m).
+  enum class AfterMove : std::int8_t { kNone, kGiveWay, kReplan, kDetour };
+  AfterMove after_move_ = AfterMove::kNone;
   double turn_stopped_since_ = -1.0;  // the tracker's turn on the spot stopped by the guard since
   double backed_m_ = 0.0;
   // Where the axle went lately (world, about every kDrivenSpacing m; a ring, newest at
