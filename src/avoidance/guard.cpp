@@ -25,6 +25,9 @@ constexpr double kTailGap = 0.08;
 // stop it (above 0.17 m/s): slower, a harder stop saves a few millimetres and only changes the
 // timing (a detour's 0.15 m/s stopped by the bench it goes round: 3.75 cm).
 constexpr double kHardStopGain = 0.05;
+// A hard slowdown is held while the return is this much (m) farther than the static braking
+// distance: someone stepping in comes 0.05 m nearer each cycle at 0.5 m/s.
+constexpr double kHardSlowHold = 0.2;
 
 }  // namespace
 
@@ -164,22 +167,31 @@ bool turnStopped(const control::CollisionMonitorParams& monitor, const map::Conf
   return false;
 }
 
-bool Guard::unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const {
-  // The returns within stop_distance (and a little) of travel along the commanded arc.
+double Guard::unmappedTravel(const geometry::Pose2& pose, const robot::VelocityCommand& desired,
+                             double horizon) const {
+  // The travel along the commanded arc to the nearest return the map does not explain (more
+  // than map_tolerance from its walls); `horizon` when none is within it.
   const control::CollisionMonitorParams& p = params_.monitor;
   const int direction = desired.v > 0.0 ? 1 : -1;
   const double curvature = desired.omega / desired.v;
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
+  double nearest = horizon;
   for (std::size_t i = 0; i < n_points_; ++i) {
     const Eigen::Vector2d& q = robot_points_[i];
-    const double travel = control::travelToContact(q, curvature, direction, p.footprint,
-                                                   p.side_margin, p.stop_distance + 0.1);
-    if (travel > p.stop_distance + 0.05) continue;
+    const double travel =
+        control::travelToContact(q, curvature, direction, p.footprint, p.side_margin, horizon);
+    if (travel >= nearest) continue;
     const Eigen::Vector2d w(pose.x + c * q.x() - s * q.y(), pose.y + s * q.x() + c * q.y());
-    if (map_ == nullptr || map_->clearanceAt(w) > params_.layer.map_tolerance) return true;
+    if (map_ == nullptr || map_->clearanceAt(w) > params_.layer.map_tolerance) nearest = travel;
   }
-  return false;
+  return nearest;
+}
+
+bool Guard::unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const {
+  // A return within stop_distance (and a little) of travel along the commanded arc.
+  const double d = params_.monitor.stop_distance;
+  return unmappedTravel(pose, desired, d + 0.1) <= d + 0.05;
 }
 
 void Guard::recentReturns(const geometry::Pose2& pose, std::vector<Eigen::Vector2d>& out) const {
@@ -360,15 +372,38 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   const double v_now = std::max(0.0, state.v);
   if (params_.stop_decel <= robot::kTransDecel || v_now <= params_.monitor.v_creep) {
     hard_stop_ = false;
-  } else if (m.state == control::MonitorState::kStop &&
-             v_now * v_now / (2.0 * robot::kTransDecel) > kHardStopGain &&
-             std::abs(desired.v) > 1e-6) {
-    // Only for what the map does not have: a door's jamb coming into a tight arc's path is
-    // there all along and braking at the robot's own rate stops short of it.
-    hard_stop_ = unmappedStop(pose, desired);
+    hard_slow_ = false;
+  } else {
+    if (m.state == control::MonitorState::kStop &&
+        (hard_slow_ || v_now * v_now / (2.0 * robot::kTransDecel) > kHardStopGain) &&
+        std::abs(desired.v) > 1e-6) {
+      // Only for what the map does not have: a door's jamb coming into a tight arc's path is
+      // there all along and braking at the robot's own rate stops short of it.
+      hard_stop_ = unmappedStop(pose, desired);
+    }
+    // Slowing down (the zone's slowdown, or the tracker's sonar reactions) for a return the map
+    // does not explain, when the robot's own deceleration would take more than kHardStopGain to
+    // shed the speed and would not have it shed before stop_distance of the return: brake at
+    // stop_decel too (someone stepping in from beside the path: the zone slows for them a
+    // cycle or two before it stops, docs/safety.md). Measured along the arc the robot is on:
+    // braking, it goes on along that, not along the command's. Once braking, held while the
+    // robot is faster than asked and the return is kHardSlowHold nearer than that (they keep
+    // coming: the static travel says there is room when there is not), as the hard stop is.
+    const double v_to = std::max(0.0, m.command.v);
+    const double braking = (v_now * v_now - v_to * v_to) / (2.0 * robot::kTransDecel);
+    const bool go_on = hard_slow_ && braking > 0.0;
+    hard_slow_ = false;
+    if (m.state != control::MonitorState::kStop && desired.v > 1e-6 &&
+        (go_on || braking > kHardStopGain)) {
+      const double needed = params_.monitor.stop_distance + braking + (go_on ? kHardSlowHold : 0.0);
+      hard_slow_ = unmappedTravel(pose, {v_now, state.omega}, needed + 0.05) < needed;
+    }
   }
   if (hard_stop_) {
     m.command = {0.0, 0.0, std::min(params_.stop_decel, robot::kTransAccTop)};
+    out.hard_stop = true;
+  } else if (hard_slow_) {
+    m.command.decel = std::min(params_.stop_decel, robot::kTransAccTop);
     out.hard_stop = true;
   }
   out.command = m.command;

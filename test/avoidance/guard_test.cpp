@@ -3,6 +3,7 @@
 #include "p3dx/avoidance/guard.hpp"
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -190,6 +191,44 @@ TEST(Guard, AStopAtSpeedForAnUnmappedReturnBrakesHardAndStraight) {
   p.stop_decel = 0.0;
   Guard off(p, &open);
   expectOwnStop(off, 0.3);
+}
+
+// Slowed for a return the map does not explain faster than the robot's own deceleration can
+// shed before stop_distance of it (someone coming in from beside the path, the corridor test's
+// crosser): the slowdown asks for stop_decel and keeps its arc; for a wall of the map, at a
+// detour's speed, or with the return far enough ahead, the robot's own deceleration.
+TEST(Guard, ASlowdownItsOwnBrakingCannotMeetBrakesHardForAnUnmappedReturn) {
+  const map::ConfigSpace open = openMap();
+  const AvoidanceParams p;
+  // The first step of a fresh guard, every front sonar reading `range`, the robot at v.
+  const auto firstStep = [&](const map::ConfigSpace& map, double range, double v,
+                             const robot::VelocityCommand& desired) {
+    robot::RobotState at = stateAt(0.0, range);
+    at.v = v;
+    Guard fresh(p, &map);
+    return fresh.step(kPose, at, 0.0, desired);
+  };
+  // 0.4 m ahead of the front sonars: about 0.35 m of travel, 0.1 m beyond stop_distance; from
+  // 0.3 m/s the robot's 0.3 m/s^2 takes 0.14 m to come down to the slowdown's 0.07 m/s.
+  GuardOutput out = firstStep(open, 0.4, 0.3, {0.3, 0.1});
+  EXPECT_EQ(out.monitor, control::MonitorState::kSlow);
+  EXPECT_TRUE(out.hard_stop);
+  EXPECT_GT(out.command.v, 0.0);
+  EXPECT_LT(out.command.v, 0.1);
+  EXPECT_NEAR(out.command.omega / out.command.v, 0.1 / 0.3, 1e-9);  // the same arc
+  EXPECT_DOUBLE_EQ(out.command.decel, p.stop_decel);
+  // The tracker asking for as little itself (its sonar reactions): the same.
+  EXPECT_DOUBLE_EQ(firstStep(open, 0.4, 0.3, {0.05, 0.0}).command.decel, p.stop_decel);
+
+  // 0.55 m of travel: its own braking is in time; a detour's speed: 3 cm of its own braking;
+  // a wall of the map where the echo is: slowed for on time.
+  const map::ConfigSpace walled = mapWithWall(5.5, 5.6, -1.0, 11.0);
+  for (const auto& [map, range, v] :
+       {std::tuple{&open, 0.6, 0.3}, std::tuple{&open, 0.4, 0.15}, std::tuple{&walled, 0.4, 0.3}}) {
+    const GuardOutput o = firstStep(*map, range, v, {0.3, 0.0});
+    EXPECT_FALSE(o.hard_stop) << range << " " << v;
+    EXPECT_DOUBLE_EQ(o.command.decel, 0.0) << range << " " << v;
+  }
 }
 
 // The end of a wall beside the robot's tail (x 4.0-4.9, y 5.35-5.6; the robot at (5, 5) facing

@@ -83,7 +83,8 @@ struct GuardOutput {
   /// A tight turn was dropped: it would have swung the tail into a wall of the map, or (a turn
   /// on the spot) the footprint into a cell the layer holds.
   bool tail_blocked = false;
-  /// Braking at `stop_decel`, straight (the command's decel).
+  /// Braking at `stop_decel` (the command's decel): a hard stop (straight) or a hard slowdown
+  /// (the slowdown's arc).
   bool hard_stop = false;
 };
 
@@ -164,6 +165,8 @@ class Guard {
   // The strip the robot would drive through backing off (-1) or going forward (+1) after a bump.
   bool stripClear(const geometry::Pose2& pose, double now_s, int direction) const;
   bool unmappedStop(const geometry::Pose2& pose, const robot::VelocityCommand& desired) const;
+  double unmappedTravel(const geometry::Pose2& pose, const robot::VelocityCommand& desired,
+                        double horizon) const;
 
   AvoidanceParams params_;
   const map::ConfigSpace* map_;
@@ -189,6 +192,7 @@ class Guard {
   bool backing_off_ = false;
   // Braking at stop_decel until the robot is down to v_creep.
   bool hard_stop_ = false;
+  bool hard_slow_ = false;
   int backoff_direction_ = -1;  // -1 back (a front bump), +1 forward (a rear bump)
   double backoff_goal_ = 0.0;   // m to move
   double asked_backoff_ = 0.0;  // m: moveStraight() asked for it, from the next step
