@@ -1,5 +1,6 @@
 // p3dxd: the P3-DX navigation daemon. Thin main: parses the command line, loads the
 // configuration, sets up signal handling, runs the daemon, writes the summary.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -98,6 +99,14 @@ std::string absolute(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Blocks of up to 64 MiB from the heap, and freed memory kept for the next: glibc maps each
+  // block over 128 KiB afresh and unmaps it when freed, so the start-up's temporaries (the
+  // plan's configuration space, search and trajectory) were not reused by the world and the
+  // field built after them, whose every 4 KiB page then cost a fault (over a microsecond on this
+  // project's virtual machines: docs/performance.md, "p3dxd start-up"). The loop allocates
+  // nothing, so nothing later depends on memory being handed back.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   armTestDeath();
   std::atomic<bool> stop{false};
   SignalWatcher signals(stop);  // first: before any other thread starts, and as early as can be
@@ -212,6 +221,10 @@ int main(int argc, char** argv) {
       1e3 * (config_s + startup.total_s), 1e3 * startup.total_cpu_s, 1e3 * config_s,
       1e3 * startup.map_s, 1e3 * startup.plan_s, 1e3 * startup.world_s,
       1e3 * startup.localization_s, 1e3 * startup.rest_s);
+  spdlog::debug(
+      "p3dxd: start-up page faults {}: map {}, plan {}, world {}, localization {}, the rest {}",
+      startup.faults, startup.map_faults, startup.plan_faults, startup.world_faults,
+      startup.localization_faults, startup.rest_faults);
 
   lines.close();
   if (options.serve) {

@@ -183,11 +183,15 @@ TurnWay chooseTurn(const map::ConfigSpace& cspace, const std::vector<Eigen::Vect
 
 Replanner::Replanner(map::OccupancyGrid grid, const map::ConfigSpaceParams& cspace,
                      const mission::MissionOptions& options, double memory_s)
-    : base_(grid),
-      memory_s_(memory_s),
-      grid_(std::move(grid)),
-      cspace_(cspace),
-      options_(options) {}
+    : base_(std::move(grid)), memory_s_(memory_s), cspace_(cspace), options_(options) {}
+
+map::OccupancyGrid& Replanner::working() {
+  if (!grid_copied_) {
+    grid_ = base_;
+    grid_copied_ = true;
+  }
+  return grid_;
+}
 
 void Replanner::block(map::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& points,
                       double radius, const Eigen::Vector2d& start) const {
@@ -232,19 +236,19 @@ ReplanResult Replanner::plan(const ReplanRequest& req) {
     // The map with what is remembered (expired obstacles forgotten), then this request's.
     if (req.forget_kept && !kept_.empty()) {
       kept_.clear();
-      grid_ = base_;
+      working() = base_;
     }
     if (memory_s_ > 0.0) {
       const auto expired = [&](const Kept& k) { return req.stamp_s - k.stamp_s > memory_s_; };
       if (std::any_of(kept_.begin(), kept_.end(), expired)) {
         kept_.erase(std::remove_if(kept_.begin(), kept_.end(), expired), kept_.end());
-        grid_ = base_;
+        working() = base_;
         for (const Kept& k : kept_) block(grid_, k.points, k.radius, start);
       }
     }
     map::OccupancyGrid scratch;
-    if (!req.keep_obstacles) scratch = grid_;
-    map::OccupancyGrid& grid = req.keep_obstacles ? grid_ : scratch;
+    if (!req.keep_obstacles) scratch = this->grid();
+    map::OccupancyGrid& grid = req.keep_obstacles ? working() : scratch;
     block(grid, req.obstacles, req.obstacle_radius, start);
     if (req.keep_obstacles)
       kept_.push_back({req.stamp_s, req.obstacles, req.obstacle_radius, start});

@@ -1,5 +1,6 @@
 #include "p3dx/daemon/daemon.hpp"
 
+#include <sys/resource.h>
 #include <time.h>
 
 #include <cerrno>
@@ -162,9 +163,23 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   };
+  auto faults = [] {
+    rusage u{};
+    ::getrusage(RUSAGE_SELF, &u);
+    return static_cast<long>(u.ru_minflt);
+  };
+  const long faults_start = faults();
+  long faults_stage = faults_start;
+  auto faultsLap = [&faults, &faults_stage] {
+    const long f = faults();
+    const long n = f - faults_stage;
+    faults_stage = f;
+    return n;
+  };
   const double cpu_start = threadCpu();
   const map::OccupancyGrid grid = wiring::loadMap(config);
   startup.map_s = lap();
+  startup.map_faults = faultsLap();
   std::optional<Mission> mission;
   if (config.hasMission()) {
     try {
@@ -178,6 +193,7 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
     }
   }
   startup.plan_s = lap();
+  startup.plan_faults = faultsLap();
   const geometry::Pose2 start = mission ? mission->initial_pose : *config.initial_pose;
   std::unique_ptr<map::ConfigSpace> cspace;
   if (serve) {
@@ -188,8 +204,10 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
       wiring::makeClock(manual, 1e-6 * config.control.wake_spin_us);
   const wiring::RobotParts robot = wiring::makeRobot(config, grid, start, *clock, options.stop);
   startup.world_s = lap();
+  startup.world_faults = faultsLap();
   const auto loc = wiring::makeLocalization(config, grid, start, manual);
   startup.localization_s = lap();
+  startup.localization_faults = faultsLap();
   // Per mission: its plan is what detours rejoin and replans continue.
   const std::unique_ptr<AvoidanceStep> avoidance =
       mission ? wiring::makeAvoidance(config, grid, *mission, manual) : nullptr;
@@ -308,6 +326,8 @@ RunSummary runDaemon(const DaemonConfig& config, const RunOptions& options) {
   }
 
   startup.rest_s = lap();
+  startup.rest_faults = faultsLap();
+  startup.faults = faults_stage - faults_start;
   startup.total_s = std::chrono::duration<double>(t_stage - t_start).count();
   startup.total_cpu_s = threadCpu() - cpu_start;
   if (options.startup != nullptr) *options.startup = startup;

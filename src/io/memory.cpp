@@ -19,6 +19,35 @@ void adviseHugePages(void* data, std::size_t bytes) noexcept {
 #endif
 }
 
+namespace {
+constexpr std::size_t kHugeBytes = 2u * 1024u * 1024u;
+std::size_t hugeRounded(std::size_t bytes) {
+  return (bytes + kHugeBytes - 1) & ~(kHugeBytes - 1);
+}
+}  // namespace
+
+void* allocateHugeAligned(std::size_t bytes) noexcept {
+  if (bytes == 0) return nullptr;
+  const std::size_t size = hugeRounded(bytes);
+  // A mapping one huge page longer than needed, trimmed to the aligned part.
+  void* raw = ::mmap(nullptr, size + kHugeBytes, PROT_READ | PROT_WRITE,
+                     MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) return nullptr;
+  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t aligned = (begin + kHugeBytes - 1) & ~(kHugeBytes - 1);
+  if (aligned > begin) ::munmap(raw, aligned - begin);
+  const std::uintptr_t end = begin + size + kHugeBytes;
+  if (end > aligned + size) ::munmap(reinterpret_cast<void*>(aligned + size), end - aligned - size);
+#ifdef MADV_HUGEPAGE
+  ::madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);
+#endif
+  return reinterpret_cast<void*>(aligned);
+}
+
+void releaseHugeAligned(void* p, std::size_t bytes) noexcept {
+  if (p != nullptr) ::munmap(p, hugeRounded(bytes));
+}
+
 std::size_t peakResidentBytes() noexcept {
   std::FILE* f = std::fopen("/proc/self/status", "r");
   if (f == nullptr) return 0;

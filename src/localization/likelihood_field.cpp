@@ -115,17 +115,15 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
   }
   const int w = width_, h = height_;
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  // Written straight into the records, with one mark and one index a cell besides, all on huge
-  // pages: on this project's virtual machines a fresh 4 KiB page costs microseconds to fault in,
-  // and a dozen full-map arrays made the first construction in a process five times slower
-  // than a repeated one (docs/performance.md, "p3dxd start-up").
-  io::reserveHuge(cells_, n);
-  std::vector<std::uint8_t, io::UninitializedAllocator<std::uint8_t>> mark;
-  io::reserveHuge(mark, n);
-  mark.resize(n);
-  std::vector<std::int32_t, io::UninitializedAllocator<std::int32_t>> nearest;
-  io::reserveHuge(nearest, n);
-  nearest.resize(n);
+  // Written straight into the records, with one mark and one index a cell besides: on this
+  // project's virtual machines a fresh 4 KiB page costs over a microsecond to fault in, and a
+  // dozen full-map arrays made the first construction in a process five times slower than a
+  // repeated one (docs/performance.md, "p3dxd start-up"). The records, kept, on huge pages of
+  // their own; the two temporaries from the heap, where a process that keeps freed memory
+  // (p3dxd) has them from what it built before and hands them on to what it builds next.
+  cells_.reserve(n);
+  std::vector<std::uint8_t, io::UninitializedAllocator<std::uint8_t>> mark(n);
+  std::vector<std::int32_t, io::UninitializedAllocator<std::int32_t>> nearest(n);
   const float max_dist = static_cast<float>(params.max_dist);
   bool any_reflector = false, any_open = false, any_wall = false;
   for (int r = 0; r < h; ++r) {
@@ -243,11 +241,15 @@ LikelihoodField::LikelihoodField(const map::OccupancyGrid& grid,
 }
 
 std::vector<std::int32_t> LikelihoodField::freeCells(double clearance) const {
+  auto wanted = [&](std::size_t i) {
+    return cells_[i].state == kFreeCell && cells_[i].dist >= clearance;
+  };
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < cells_.size(); ++i) count += wanted(i) ? 1 : 0;
   std::vector<std::int32_t> cells;
+  cells.reserve(count);  // counted first: no copies of a growing vector
   for (std::size_t i = 0; i < cells_.size(); ++i) {
-    if (cells_[i].state == kFreeCell && cells_[i].dist >= clearance) {
-      cells.push_back(static_cast<std::int32_t>(i));
-    }
+    if (wanted(i)) cells.push_back(static_cast<std::int32_t>(i));
   }
   return cells;
 }

@@ -131,9 +131,13 @@ class Replanner {
   /// moved first and plans again from there); the map is as if that plan had not been made.
   void unkeep(double stamp_s);
   /// The map with every obstacle kept (and not expired) at the last plan.
-  const map::OccupancyGrid& grid() const { return grid_; }
+  const map::OccupancyGrid& grid() const { return grid_copied_ ? grid_ : base_; }
 
  private:
+  // The map that plans block obstacles in, copied from base_ at the first that does: until
+  // then it is base_ (a daemon builds three replanners, most of which never plan).
+  map::OccupancyGrid& working();
+
   struct Kept {
     double stamp_s;
     std::vector<Eigen::Vector2d> points;
@@ -147,6 +151,7 @@ class Replanner {
   double memory_s_;
   std::vector<Kept> kept_;
   map::OccupancyGrid grid_;
+  bool grid_copied_ = false;
   map::ConfigSpaceParams cspace_;
   mission::MissionOptions options_;
 };

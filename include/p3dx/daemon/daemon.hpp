@@ -52,6 +52,11 @@ struct StartupTimes {
   double rest_s = 0.0;          ///< avoidance, telemetry, command channel, the loop
   double total_s = 0.0;         ///< all of the above
   double total_cpu_s = 0.0;     ///< CPU time of the calling thread over all of the above
+  /// The process's page faults (minor: fresh memory first touched) over all of the above, and
+  /// those of each stage: on this project's virtual machines each costs over a microsecond
+  /// (docs/performance.md, "p3dxd start-up").
+  long faults = 0;
+  long map_faults = 0, plan_faults = 0, world_faults = 0, localization_faults = 0, rest_faults = 0;
 };
 
 struct RunOptions {

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "p3dx/io/memory.hpp"
 #include "p3dx/map/occupancy_grid.hpp"
 
 namespace p3dx::localization {
@@ -189,7 +190,8 @@ class LikelihoodField {
   double origin_y_ = 0.0;
   double cos_ = 1.0;
   double sin_ = 0.0;
-  std::vector<FieldCell> cells_;  // row-major
+  // Row-major, on huge pages of its own: 12.8 MB for the fifth floor, built once.
+  std::vector<FieldCell, io::HugeAllocator<FieldCell>> cells_;
 };
 
 }  // namespace p3dx::localization
