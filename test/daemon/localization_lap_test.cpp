@@ -61,9 +61,11 @@ TEST(LocalizationLap, FieldOdometryTwentySeedsMclSucceedsDeadReckoningFails) {
   for (int i = 0; i < kSeeds; ++i) {
     mcl_ok += inTheLab(mcl[i]) ? 1 : 0;
     odo_ok += inTheLab(odo[i]) ? 1 : 0;
-    // Dead reckoning drifts until the robot touches a wall, where the run ends (a bump), often
-    // before the whole lap's drift has built up.
-    EXPECT_GT(odo[i].odometry_drift_m, 0.5) << "seed " << i + 1 << ": the field profile drifts";
+    // The premise: the field profile drifts. Asserted on the mcl runs, which all drive the whole
+    // lap; a dead-reckoning run may stop short, or drive a path whose drift comes partly back
+    // (seed 17 reached the goal 0.47 m off with 0.49 m of drift after the hard slowdown changed
+    // its detours), so its drift at the end says little about the profile.
+    EXPECT_GT(mcl[i].odometry_drift_m, 0.5) << "seed " << i + 1 << ": the field profile drifts";
     EXPECT_LT(mcl[i].estimate_rms_m, 0.10) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     EXPECT_LT(mcl[i].estimate_max_m, 0.30) << "seed " << i + 1 << "\n" << toHuman(mcl[i]);
     // The path check (on by default) weighs every 2 m and never throws the belief away here.
