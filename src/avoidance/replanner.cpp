@@ -39,15 +39,6 @@ std::vector<std::size_t> waypointSamples(const trajectory::Trajectory& reference
   return out;
 }
 
-namespace {
-
-// The same turn on the spot the long way round (signed, rad).
-double otherWay(double turn) {
-  return turn - std::copysign(2.0 * geometry::kPi, turn);
-}
-
-}  // namespace
-
 void prependTurn(trajectory::Trajectory& reference, double heading, double omega, double dt,
                  double min_turn, bool long_way) {
   if (reference.empty() || !(omega > 0.0) || !(dt > 0.0)) return;

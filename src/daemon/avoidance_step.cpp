@@ -759,12 +759,12 @@ AvoidanceStep::Result AvoidanceStep::work(const Job& job) {
     const avoidance::TurnStop& ts = job.request.turn_stop;
     if (k > 0 && ts.omega > 0.0) {
       double turn = geometry::wrapAngle(ref[k].theta - job.request.start.theta);
-      if (turn * ref[0].omega < 0.0) turn -= std::copysign(2.0 * geometry::kPi, turn);
+      if (turn * ref[0].omega < 0.0) turn = avoidance::otherWay(turn);
       const auto stopped = [&](const geometry::Pose2& at, double t) {
         return avoidance::turnStopped(ts.monitor, ts.map, ts.points, at, t, ts.omega, ts.cells);
       };
       if (stopped(job.request.start, turn)) {
-        const double other = turn - std::copysign(2.0 * geometry::kPi, turn);
+        const double other = avoidance::otherWay(turn);
         r.move_m = moveToTurn(job, job.request, true, [&](const geometry::Pose2& p) {
           return !stopped(p, turn) || !stopped(p, other);
         });

@@ -26,10 +26,23 @@ std::vector<Eigen::Vector2d> boxFace() {
   return pts;
 }
 
-TEST(Replanner, AClosedNorthCorridorSendsTheRobotTheOtherWayRound) {
+// The robot heading west, stopped before the box; the mission's next two waypoints beyond it.
+ReplanRequest westPastTheBox() {
+  ReplanRequest req;
+  req.start = {21.2, 19.5, geometry::kPi};
+  req.waypoints = {{5.5, 19.5}, {5.5, 12.5}};
+  req.obstacles = boxFace();
+  return req;
+}
+
+map::ConfigSpaceParams tenCentimetres() {
   map::ConfigSpaceParams cs;
   cs.margin = 0.1;
-  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options());
+  return cs;
+}
+
+TEST(Replanner, AClosedNorthCorridorSendsTheRobotTheOtherWayRound) {
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), tenCentimetres(), options());
   ReplanRequest req;
   req.start = {21.2, 19.5, geometry::kPi};  // heading west, stopped before the box
   req.waypoints = {{20.0, 19.5}, {5.5, 19.5}, {5.5, 12.5}, {5.5, 5.5},
@@ -62,13 +75,8 @@ TEST(Replanner, AClosedNorthCorridorSendsTheRobotTheOtherWayRound) {
 
 // A detour's obstacles count for that plan only; kept obstacles are forgotten after memory_s.
 TEST(Replanner, DetourObstaclesAreNotKeptAndKeptOnesExpire) {
-  map::ConfigSpaceParams cs;
-  cs.margin = 0.1;
-  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options(), 60.0);
-  ReplanRequest req;
-  req.start = {21.2, 19.5, geometry::kPi};
-  req.waypoints = {{5.5, 19.5}, {5.5, 12.5}};
-  req.obstacles = boxFace();
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), tenCentimetres(), options(), 60.0);
+  ReplanRequest req = westPastTheBox();
   int c, row;
   ASSERT_TRUE(replanner.grid().worldToCell({20.2, 19.5}, c, row));
   req.keep_obstacles = false;
@@ -95,13 +103,8 @@ TEST(Replanner, DetourObstaclesAreNotKeptAndKeptOnesExpire) {
 // A replan the robot does not take (its first turn stopped both ways: it moves first and plans
 // again, docs/safety.md) is undone: what it kept leaves the map, what earlier plans kept stays.
 TEST(Replanner, AReplanNotTakenIsUnkept) {
-  map::ConfigSpaceParams cs;
-  cs.margin = 0.1;
-  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options(), 0.0);
-  ReplanRequest req;
-  req.start = {21.2, 19.5, geometry::kPi};
-  req.waypoints = {{5.5, 19.5}, {5.5, 12.5}};
-  req.obstacles = boxFace();
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), tenCentimetres(), options(), 0.0);
+  ReplanRequest req = westPastTheBox();
   req.stamp_s = 100.0;
   ASSERT_TRUE(replanner.plan(req).ok);
   int c, row, c2, row2;
@@ -123,9 +126,7 @@ TEST(Replanner, AReplanNotTakenIsUnkept) {
 // north corridor at x = 31.3, they leave no way from (28.1, 19.5) to the east corridor's south
 // end; a request that forgets them plans, and they are gone from the map.
 TEST(Replanner, ARequestThatForgetsTheKeptObstaclesPlansThroughWhereTheyWere) {
-  map::ConfigSpaceParams cs;
-  cs.margin = 0.1;
-  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), cs, options(), 120.0);
+  Replanner replanner(map::loadMap("maps/fifth_floor.yaml"), tenCentimetres(), options(), 120.0);
   ReplanRequest old;
   old.start = {15.0, 5.5, 0.0};
   old.waypoints = {{5.5, 5.5}};

@@ -10,6 +10,7 @@
 /// plan() blocks for tens to hundreds of milliseconds (the configuration space's distance
 /// transform, the planner): never on the control loop's thread in real time.
 
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -66,6 +67,11 @@ struct ReplanRequest {
 /// A turn on the spot keeps at least this gap (m) from what is known, or goes the way that keeps
 /// more.
 inline constexpr double kTurnGap = 0.05;
+
+/// The same turn on the spot (signed, rad) the long way round.
+inline double otherWay(double turn) {
+  return turn - std::copysign(2.0 * geometry::kPi, turn);
+}
 
 /// The new plan.
 struct ReplanResult {
