@@ -162,6 +162,41 @@ TEST(ParticleFilter, DeterministicForASeed) {
   EXPECT_NE(a.x, c.x);
 }
 
+// The end points' pass four or eight a vector (chosen by the CPU) gives the two-lane path's
+// bits: the same particles after a drive, weight for weight (on a CPU without AVX2 or AVX-512
+// the wider filters take the narrower path and this compares it with itself).
+TEST(ParticleFilter, TheVectorPathsGiveTheSameParticles) {
+  const auto grid = testing::corridor(8.0, 1.8);
+  const Pose2 start{2.0, 1.9, 0.0};
+  using Path = ParticleFilter::VectorPath;
+  ParticleFilter narrow(grid, McLParams{}, start, 7);
+  ParticleFilter avx2(grid, McLParams{}, start, 7);
+  ParticleFilter widest(grid, McLParams{}, start, 7);
+  narrow.limitVectorPath(Path::kTwoLanes);
+  avx2.limitVectorPath(Path::kAvx2);
+  Drive drive(grid, start, fieldError(), 1);
+  drive.driveTo(
+      7.0, 1.9,
+      [&](const Pose2& o, const SonarArray& s, double t) {
+        narrow.update(o, s, t);
+        avx2.update(o, s, t);
+        widest.update(o, s, t);
+      },
+      [](const Pose2&) {});
+  ASSERT_GT(narrow.resamplings(), 0u);
+  for (const ParticleFilter* other : {&avx2, &widest}) {
+    ASSERT_EQ(other->particles().size(), narrow.particles().size());
+    for (std::size_t i = 0; i < narrow.particles().size(); ++i) {
+      const Particle& a = narrow.particles()[i];
+      const Particle& b = other->particles()[i];
+      ASSERT_EQ(a.pose.x, b.pose.x) << "particle " << i;
+      ASSERT_EQ(a.pose.y, b.pose.y) << "particle " << i;
+      ASSERT_EQ(a.pose.theta, b.pose.theta) << "particle " << i;
+      ASSERT_EQ(a.weight, b.weight) << "particle " << i;
+    }
+  }
+}
+
 TEST(ParticleFilter, RobustToPeopleAndSpecularMisses) {
   const auto grid = testing::corridor(30.0, 1.8, {6.0, 12.0, 20.0});
   const Pose2 start{2.0, 1.9, 0.0};

@@ -253,6 +253,14 @@ class ParticleFilter final : public Localizer {
   const std::vector<Particle>& particles() const { return particles_; }
   const McLParams& params() const { return params_; }
   const LikelihoodField& field() const { return field_; }
+  /// The end points' pass: the widest vector path it may take (by default the CPU's widest).
+  /// Every path gives the same bits; limiting it lets one machine compare them (a CI machine
+  /// may have a narrower one than the machine the figures were measured on).
+  enum class VectorPath : std::uint8_t { kTwoLanes, kAvx2, kAvx512 };
+  void limitVectorPath(VectorPath widest) {
+    if (widest < VectorPath::kAvx512) avx512_ = false;
+    if (widest < VectorPath::kAvx2) avx2_ = false;
+  }
   /// Number of resamplings done.
   std::uint64_t resamplings() const { return resamplings_; }
   /// Beams weighed and beams skipped (beam skipping) so far.
