@@ -67,52 +67,48 @@ void transform(const std::uint8_t* site, int width, int height, std::int32_t* ou
     std::int32_t* row = out + static_cast<std::size_t>(r) * w;
     int k = -1;
     int next = 0;  // the first cell not yet written
-    // Writes the cells [next, last) from the envelope v[0..k].
+    // Writes the cells [next, last) from the envelope v[0..k]: parabola j is lowest over the
+    // cells with 2 q (b - p) <= F(b) - F(p) for the next parabola b; the last takes the rest.
     auto write = [&](int last) {
       int q = next;
       for (int j = 0; j <= k && q < last; ++j) {
         const int p = v[static_cast<std::size_t>(j)];
-        // The cells with 2 q (b - p) <= F(b) - F(p) for the next parabola b; the last takes the
-        // rest.
+        int end = last;
+        if (j < k) {
+          const std::int64_t num =
+              fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
+          const std::int64_t den =
+              2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
+          end = q;
+          while (end < last && end * den <= num) ++end;
+        }
         if (squared) {
           const std::int64_t fp =
               fv[static_cast<std::size_t>(j)] - static_cast<std::int64_t>(p) * p;
-          auto value = [&](int x) { return static_cast<std::int32_t>((x - p) * (x - p) + fp); };
-          if (j == k) {
-            for (; q < last; ++q) row[q] = value(q);
-          } else {
-            const std::int64_t num =
-                fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
-            const std::int64_t den =
-                2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
-            for (; q < last && q * den <= num; ++q) row[q] = value(q);
-          }
+          for (; q < end; ++q) row[q] = static_cast<std::int32_t>((q - p) * (q - p) + fp);
         } else {
-          const std::int32_t index = sv[static_cast<std::size_t>(j)] * w + p;
-          if (j == k) {
-            for (; q < last; ++q) row[q] = index;
-          } else {
-            const std::int64_t num =
-                fv[static_cast<std::size_t>(j + 1)] - fv[static_cast<std::size_t>(j)];
-            const std::int64_t den =
-                2 * static_cast<std::int64_t>(v[static_cast<std::size_t>(j + 1)] - p);
-            for (; q < last && q * den <= num; ++q) row[q] = index;
-          }
+          std::fill(row + q, row + end, sv[static_cast<std::size_t>(j)] * w + p);
+          q = end;
         }
       }
       next = last;
+    };
+    // A site of the row at q (its F is fq): its own nearest, and the envelope starts again
+    // from it.
+    auto restartAt = [&](int q, std::int64_t fq) {
+      row[q] = squared ? 0 : r * w + q;
+      next = q + 1;
+      v[0] = q;
+      fv[0] = fq;
+      sv[0] = r;
+      k = 0;
     };
     for (int q = 0; q < w; ++q) {
       const std::int32_t sr = row[q];
       if (sr < 0) continue;
       if (sr == r && next == q) {
         // A site right after written cells (a run of sites): nothing before it to write.
-        row[q] = squared ? 0 : r * w + q;
-        next = q + 1;
-        v[0] = q;
-        fv[0] = static_cast<std::int64_t>(q) * q;
-        sv[0] = sr;
-        k = 0;
+        restartAt(q, static_cast<std::int64_t>(q) * q);
         continue;
       }
       const std::int64_t dr = r - sr;
@@ -132,14 +128,9 @@ void transform(const std::uint8_t* site, int width, int height, std::int32_t* ou
       fv[static_cast<std::size_t>(k)] = fq;
       sv[static_cast<std::size_t>(k)] = sr;
       if (sr == r) {
-        // A site of the row: the block before it is complete; it is its own nearest.
+        // A site of the row: the block before it is complete.
         if (next < q) write(q);
-        row[q] = squared ? 0 : r * w + q;
-        next = q + 1;
-        v[0] = q;
-        fv[0] = fq;
-        sv[0] = sr;
-        k = 0;
+        restartAt(q, fq);
       }
     }
     if (k < 0) {
