@@ -1,9 +1,11 @@
 // The OMPL search (ompl_search.hpp), the only code built into libp3dx_planning_ompl.so: OMPL's
 // RRT*, PRM and BIT* over the map's bounding box with the validity test given.
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -102,15 +104,25 @@ class OmplSearch final : public Search {
     // path (these planners are anytime); a search that has no path yet goes on up to
     // give_up_factor times the limit, so that a loaded machine (fewer iterations per second)
     // still finds the path an idle one finds, only later.
+    // RRT* and BIT* add their path to the problem definition only when they return, so
+    // hasExactSolution() alone stayed false until the give-up time: every RRT* leg ran 10 times
+    // its limit (p3plan --planner rrtstar, 1 s per leg: 10 s a leg). Their intermediate
+    // solutions say a path exists as soon as they find one; PRM adds its path when found.
     const ob::ProblemDefinitionPtr& pdef = setup_->getProblemDefinition();
+    auto found = std::make_shared<std::atomic<bool>>(false);
+    pdef->setIntermediateSolutionCallback(
+        [found](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) {
+          found->store(true, std::memory_order_relaxed);
+        });
     const double limit_s = time_limit_s;
     const auto t0 = std::chrono::steady_clock::now();
     const ob::PlannerTerminationCondition budget(
-        [pdef, limit_s, give_up_factor, t0] {
+        [pdef, found, limit_s, give_up_factor, t0] {
           const double elapsed_s =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           if (elapsed_s < limit_s) return false;
-          return pdef->hasExactSolution() || elapsed_s >= give_up_factor * limit_s;
+          return found->load(std::memory_order_relaxed) || pdef->hasExactSolution() ||
+                 elapsed_s >= give_up_factor * limit_s;
         },
         kBudgetCheckPeriodS);
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(

@@ -1,6 +1,7 @@
 // Contract suite: every planner kind on the same small maps, plus the quadtree planner's error
 // paths and path shortening.
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -203,6 +204,23 @@ TEST(OmplPlanner, RejectsBadArguments) {
   const map::ConfigSpace cs = test::doorMap();
   EXPECT_THROW(makeOmplPlanner(cs, PlannerKind::kQuadtree, 1.0, 1), std::invalid_argument);
   EXPECT_THROW(makeOmplPlanner(cs, PlannerKind::kRrtStar, 0.0, 1), std::invalid_argument);
+}
+
+TEST(OmplPlanner, AnytimePlannersStopAtTheLimitOnceTheyHaveAPath) {
+  // The limit is the time to improve a path; only a search without one goes on, up to 10 times
+  // the limit. RRT* and BIT* add their path to OMPL's problem definition only when they return,
+  // and every leg ran for the whole 10 times (p3plan --planner rrtstar: 10 s a leg at 1 s).
+  const map::ConfigSpace cs = test::lCorridorMap();
+  constexpr double kLimit = 0.2;  // s; giving up would take 2 s
+  for (const PlannerKind kind : {PlannerKind::kRrtStar, PlannerKind::kBitStar}) {
+    auto planner = makeOmplPlanner(cs, kind, kLimit, 7);
+    const auto t0 = std::chrono::steady_clock::now();
+    const LegResult r = planner->plan({0.6, 0.6}, {5.4, 5.4});
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_EQ(r.status, PlanStatus::kOk) << plannerName(kind) << ": " << r.message;
+    EXPECT_LT(elapsed_s, 6 * kLimit) << plannerName(kind);
+  }
 }
 
 TEST(ShortenPath, KeepsEndpointsAndFreeSegments) {
