@@ -365,34 +365,8 @@ void classifyBytes(const std::uint8_t* __restrict raw, std::size_t n, const Cell
   }
 }
 
-}  // namespace
-
-OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) fail(path, "no such file");
-  const std::string kind = io::nonRegularKind(path);
-  if (!kind.empty()) fail(path, "is " + kind + ", not a map file");
-  const fs::path p(path);
-  const std::string ext = lower(p.extension().string());
-  MapMeta meta;
-  std::string image_path;
-  if (ext == ".yaml" || ext == ".yml") {
-    meta = readYaml(path);
-    const fs::path img(meta.image);
-    image_path = img.is_absolute() ? img.string() : (p.parent_path() / img).string();
-  } else {
-    fs::path yaml = p;
-    yaml.replace_extension(".yaml");
-    if (fs::exists(yaml, ec)) {
-      meta = readYaml(yaml.string());
-      image_path = path;  // the image given wins over the YAML's image key
-    } else {
-      meta.resolution = options.default_resolution;
-      if (!(meta.resolution > 0.0)) fail(path, "resolution must be positive");
-      image_path = path;
-    }
-  }
-  const GreyImage img = readImage(image_path, options);
+// The occupancy grid of an image read with its YAML's (or the default) metadata.
+OccupancyGrid gridFrom(const MapMeta& meta, const GreyImage& img) {
   OccupancyGrid grid(img.width, img.height, meta.resolution, meta.origin, CellState::kUnknown);
   // The cell of every grey level (opaque), looked up per pixel.
   CellState opaque[256];
@@ -420,6 +394,42 @@ OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
     }
   }
   return grid;
+}
+
+}  // namespace
+
+OccupancyGrid loadMap(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) fail(path, "no such file");
+  const std::string kind = io::nonRegularKind(path);
+  if (!kind.empty()) fail(path, "is " + kind + ", not a map file");
+  const fs::path p(path);
+  const std::string ext = lower(p.extension().string());
+  MapMeta meta;
+  std::string image_path;
+  if (ext == ".yaml" || ext == ".yml") {
+    meta = readYaml(path);
+    const fs::path img(meta.image);
+    image_path = img.is_absolute() ? img.string() : (p.parent_path() / img).string();
+    // The YAML's image key is what is wrong: name it, not only the path it gave.
+    try {
+      return gridFrom(meta, readImage(image_path, options));
+    } catch (const MapError& e) {
+      throw MapError(path + ": image '" + meta.image + "': " + e.what());
+    }
+  } else {
+    fs::path yaml = p;
+    yaml.replace_extension(".yaml");
+    if (fs::exists(yaml, ec)) {
+      meta = readYaml(yaml.string());
+      image_path = path;  // the image given wins over the YAML's image key
+    } else {
+      meta.resolution = options.default_resolution;
+      if (!(meta.resolution > 0.0)) fail(path, "resolution must be positive");
+      image_path = path;
+    }
+  }
+  return gridFrom(meta, readImage(image_path, options));
 }
 
 void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {

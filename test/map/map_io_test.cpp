@@ -113,6 +113,16 @@ TEST_F(MapIoTest, BadInputsNameTheProblem) {
   EXPECT_NE(messageOf(badmagic).find("not a PGM"), std::string::npos);
 }
 
+TEST_F(MapIoTest, AMissingImageNamesTheYamlThatPointsToIt) {
+  // Before: "gone.pgm: no such image file", without the YAML whose image key is wrong.
+  const auto y =
+      yaml("floor.yaml", "gone.pgm", "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const std::string m = messageOf(y);
+  EXPECT_EQ(m.rfind(y + ": image 'gone.pgm'", 0), 0u) << m;
+  EXPECT_NE(m.find((dir_ / "gone.pgm").string()), std::string::npos) << m;
+  EXPECT_NE(m.find("no such image file"), std::string::npos) << m;
+}
+
 TEST_F(MapIoTest, YamlErrorsNameTheKey) {
   pgm4("m.pgm", 0, 254, 205, 100);
   const auto no_res = write("a.yaml",
