@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -94,6 +95,26 @@ void armTestDeath() {
 
 std::string absolute(const std::string& path) {
   return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+// The --summary file's directory, created if missing and checked writable, so that a summary
+// that cannot be written is refused before the robot moves instead of failing the run at its
+// end. Empty when it can be written.
+std::string summaryPathProblem(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return "is a directory";
+  fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  fs::create_directories(parent, ec);
+  if (!fs::is_directory(parent, ec)) {
+    return "cannot create the directory " + parent.string() +
+           (ec ? ": " + ec.message() : std::string(": a file is in the way"));
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    return "cannot write in " + parent.string() + ": " + std::strerror(errno);
+  }
+  return {};
 }
 
 }  // namespace
@@ -181,6 +202,13 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  if (!summary_path.empty()) {
+    if (const std::string why = summaryPathProblem(summary_path); !why.empty()) {
+      std::cerr << "p3dxd: --summary " << summary_path << ": " << why << "\n";
+      return kExitConfig;
+    }
+  }
+
   // Progress and mission lines on stdout, written by a thread of their own.
   p3dx::daemon::LineSink lines(
       [](const std::string& line) { p3dx::io::writeAll(STDOUT_FILENO, line.data(), line.size()); });
@@ -235,9 +263,6 @@ int main(int argc, char** argv) {
   }
   bool written = true;
   if (!summary_path.empty()) {
-    const std::filesystem::path parent = std::filesystem::path(summary_path).parent_path();
-    std::error_code ec;
-    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     try {
       p3dx::io::writeFileAtomic(summary_path, p3dx::daemon::toJson(summary));
     } catch (const p3dx::io::FileError& e) {

@@ -153,6 +153,20 @@ TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
   }
 }
 
+// A --summary that cannot be written was found only after the whole run (a lab lap: 340 s, a
+// real robot driven), which then failed for it. It is refused before the robot is touched.
+TEST(P3dxdCli, ASummaryThatCannotBeWrittenIsRefusedBeforeTheRun) {
+  const std::string file = testing::TempDir() + "/p3dxd_cli_not_a_dir";
+  std::ofstream(file) << "a file, not a directory\n";
+  for (const std::string& summary : {file + "/s.json", file + "/sub/s.json", testing::TempDir()}) {
+    const Result r = run("--config " + writeConfig("summary_dir", "") + " --fast --summary " +
+                         summary + " --log-level off");
+    EXPECT_EQ(r.status, 2) << summary << ": " << r.out;
+    EXPECT_NE(r.out.find("p3dxd: --summary " + summary + ": "), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("goal_reached"), std::string::npos) << "it drove first: " << r.out;
+  }
+}
+
 // True when process @p pid's main thread has SIGTERM in its blocked mask (/proc/PID/status).
 bool blocksSigterm(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
