@@ -33,11 +33,14 @@ namespace {
 using p3dx::arcos::Emulator;
 using p3dx::arcos::EmulatorStatus;
 
+// "x,y,theta": three finite numbers and nothing else ("1,2,3junk" is refused).
 bool parsePose(const std::string& text, p3dx::geometry::Pose2& pose) {
   std::istringstream in(text);
   char c1 = 0, c2 = 0;
   in >> pose.x >> c1 >> pose.y >> c2 >> pose.theta;
-  return in && c1 == ',' && c2 == ',';
+  if (!in || c1 != ',' || c2 != ',') return false;
+  in >> std::ws;
+  return in.eof() && std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta);
 }
 
 const char* stateName(p3dx::arcos::EmuState s) {
@@ -82,7 +85,8 @@ int main(int argc, char** argv) {
   p3dx::arcos::EmulatorParams params;
   double stall_at = -1, stall_for = 1.0, drop_at = -1, drop_for = 1.0, stop_at = -1;
   double duration = 0.0, status_period = 1.0;
-  app.add_option("--tcp", tcp_port, "listen on 127.0.0.1:PORT instead of a pty (0 = any)");
+  app.add_option("--tcp", tcp_port, "listen on 127.0.0.1:PORT instead of a pty (0 = any)")
+      ->check(CLI::Range(0, 65535));
   app.add_option("--config", config_path,
                  "daemon YAML: its map, sim world (obstacles, people, odometry error, limits) "
                  "and true start pose (initial_pose or the first waypoint, + sim offset)");
@@ -91,21 +95,33 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "robot name in the SYNC2 reply");
   app.add_option("--subclass", subclass, "SYNC2 subclass (p3dx-sh; p3dx uses 0.485 mm/unit)");
   app.add_option("--seed", seed, "seed of the physics noise and of the faults");
-  app.add_option("--accel", params.trans_accel, "translational acceleration, m/s^2");
-  app.add_option("--rot-accel", params.rot_accel, "rotational acceleration, rad/s^2");
-  app.add_option("--watchdog", params.watchdog_s, "watchdog time, s");
-  app.add_option("--corrupt", faults.corrupt_fraction, "fraction of sent packets with a bit flip");
-  app.add_option("--drop", faults.drop_fraction, "fraction of sent packets dropped");
-  app.add_option("--garbage", faults.garbage_fraction, "fraction of packets after junk bytes");
+  app.add_option("--accel", params.trans_accel, "translational acceleration, m/s^2")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--rot-accel", params.rot_accel, "rotational acceleration, rad/s^2")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--watchdog", params.watchdog_s, "watchdog time, s")->check(CLI::PositiveNumber);
+  app.add_option("--corrupt", faults.corrupt_fraction, "fraction of sent packets with a bit flip")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--drop", faults.drop_fraction, "fraction of sent packets dropped")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--garbage", faults.garbage_fraction, "fraction of packets after junk bytes")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--input-corrupt", faults.input_corrupt_fraction,
-                 "fraction of received packets discarded as corrupted");
-  app.add_option("--stall-at", stall_at, "stop sending SIPs at this time (s)");
-  app.add_option("--stall-for", stall_for, "SIP stall duration (s)");
-  app.add_option("--drop-link-at", drop_at, "cut the link at this time (s)");
-  app.add_option("--drop-link-for", drop_for, "link cut duration (s)");
-  app.add_option("--stop-button-at", stop_at, "latch the STOP button at this time (s)");
-  app.add_option("--duration", duration, "exit after this many seconds (0 = until a signal)");
-  app.add_option("--status-period", status_period, "status line period on stderr (0 = none)");
+                 "fraction of received packets discarded as corrupted")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--stall-at", stall_at, "stop sending SIPs at this time (s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stall-for", stall_for, "SIP stall duration (s)")->check(CLI::NonNegativeNumber);
+  app.add_option("--drop-link-at", drop_at, "cut the link at this time (s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--drop-link-for", drop_for, "link cut duration (s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stop-button-at", stop_at, "latch the STOP button at this time (s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", duration, "exit after this many seconds (0 = until a signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--status-period", status_period, "status line period on stderr (0 = none)")
+      ->check(CLI::NonNegativeNumber);
   p3dx::apps::addVersion(app, "p3dx-emu");
   if (const int rc = p3dx::apps::parseCommandLine(app, "p3dx-emu", argc, argv); rc >= 0) return rc;
 

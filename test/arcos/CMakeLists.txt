@@ -9,3 +9,6 @@ p3dx_add_test(arcos_sim_world_test SOURCES sim_world_test.cpp LIBS p3dx::arcos_s
 p3dx_add_test(arcos_emulator_parts_test SOURCES emulator_parts_test.cpp LIBS p3dx::arcos_emulator
               TIMEOUT 60)
 p3dx_add_test(arcos_handshake_test SOURCES handshake_test.cpp LIBS p3dx::arcos TIMEOUT 60)
+p3dx_add_test(arcos_p3dx_emu_cli_test SOURCES p3dx_emu_cli_test.cpp LIBS p3dx_test_support
+              TIMEOUT 120)
+add_dependencies(arcos_p3dx_emu_cli_test p3dx-emu)
