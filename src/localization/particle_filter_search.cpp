@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "p3dx/localization/particle_filter.hpp"
 #include "p3dx/robot/p3dx_params.hpp"
@@ -205,6 +206,20 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
   };
   const std::uint8_t* codes = padded_code_.data();
   const std::uint8_t* drivable_at = padded_drivable_.data();
+  // A heading's places are scored together, a block of 16 readings at a time, each reading over
+  // all of them: the places' sums are independent additions (one place's sum, reading after
+  // reading, is a chain of dependent ones), and a reading's look-ups move along the codes' rows.
+  // Every place's sum adds the same readings in the same order as alone, and its bound before
+  // each block is the same expression, so a place is kept exactly when scoring the places one
+  // by one would keep it (branch and bound below: the kept poses only improve during a heading,
+  // so one beaten by the ones kept at the heading's start is beaten where its turn comes).
+  std::vector<std::ptrdiff_t> live_index;  // the heading's places still in, in places' order
+  std::vector<std::uint32_t> live_place;
+  std::vector<double> live_score, live_bound;  // the sum so far; the least bound before a block
+  live_index.reserve(places.size());
+  live_place.reserve(places.size());
+  live_score.reserve(places.size());
+  live_bound.reserve(places.size());
   for (int h = 0; h < headings; ++h) {
     const double theta = wrapAngle(2.0 * geometry::kPi * h / headings);
     // The end points and past poses relative to the candidate's cell centre.
@@ -217,28 +232,84 @@ std::vector<ParticleFilter::Candidate> ParticleFilter::coarseSearch(
       const Pose2& q = behind[k];
       past_offset[k] = cell_offset(g.uu_x * q.x + g.uu_y * q.y, g.vv_x * q.x + g.vv_y * q.y);
     }
-    for (const Place& place : places) {
-      bool drivable = true;  // the robot drove through its past poses: free space
-      for (std::size_t k = 0; k < behind.size() && drivable; ++k) {
-        drivable = drivable_at[place.index + past_offset[k]] != 0;
+    // The robot drove through its past poses: free space. One past pose at a time over the
+    // places still in.
+    live_index.resize(places.size());
+    live_place.resize(places.size());
+    std::size_t n_live = 0;
+    {
+      const std::uint8_t* first = drivable_at + (behind.empty() ? 0 : past_offset[0]);
+      for (std::size_t i = 0; i < places.size(); ++i) {
+        live_index[n_live] = places[i].index;
+        live_place[n_live] = static_cast<std::uint32_t>(i);
+        n_live += behind.empty() || first[places[i].index] != 0 ? 1 : 0;
       }
-      if (!drivable) continue;
-      const std::uint8_t* at = codes + place.index;
-      double score = 0.0;
-      bool beaten = false;
-      for (std::size_t k0 = 0; k0 < n_points; k0 += 16) {
-        // Branch and bound, every 16 readings: once the rest cannot lift it into the kept poses,
-        // it is out.
-        if (best.size() == keep &&
-            score + static_cast<double>(n_points - k0) * log_best <= best.back().score) {
-          beaten = true;
-          break;
+    }
+    for (std::size_t k = 1; k < behind.size(); ++k) {
+      const std::uint8_t* at = drivable_at + past_offset[k];
+      std::size_t kept_live = 0;
+      for (std::size_t j = 0; j < n_live; ++j) {
+        live_index[kept_live] = live_index[j];
+        live_place[kept_live] = live_place[j];
+        kept_live += at[live_index[j]] != 0 ? 1 : 0;
+      }
+      n_live = kept_live;
+    }
+    live_score.assign(n_live, 0.0);
+    live_bound.assign(n_live, std::numeric_limits<double>::infinity());
+    const bool full = best.size() == keep;
+    const double worst = full ? best.back().score : -std::numeric_limits<double>::infinity();
+    for (std::size_t k0 = 0; k0 < n_points && n_live > 0; k0 += 16) {
+      // Once the rest cannot lift it into the kept poses, it is out.
+      const double rest = static_cast<double>(n_points - k0) * log_best;
+      std::size_t kept_live = 0;
+      for (std::size_t j = 0; j < n_live; ++j) {
+        const double bound = std::min(live_bound[j], live_score[j] + rest);
+        if (full && bound <= worst) continue;
+        live_index[kept_live] = live_index[j];
+        live_place[kept_live] = live_place[j];
+        live_score[kept_live] = live_score[j];
+        live_bound[kept_live] = bound;
+        ++kept_live;
+      }
+      n_live = kept_live;
+      const std::size_t k1 = std::min(n_points, k0 + 16);
+      // Four places a pass over the block's readings: four independent sums in registers.
+      std::size_t j = 0;
+      for (; j + 4 <= n_live; j += 4) {
+        const std::uint8_t* a0 = codes + live_index[j];
+        const std::uint8_t* a1 = codes + live_index[j + 1];
+        const std::uint8_t* a2 = codes + live_index[j + 2];
+        const std::uint8_t* a3 = codes + live_index[j + 3];
+        double s0 = live_score[j], s1 = live_score[j + 1];
+        double s2 = live_score[j + 2], s3 = live_score[j + 3];
+        for (std::size_t k = k0; k < k1; ++k) {
+          const std::ptrdiff_t o = offset[k];
+          const double* table_k = row[k];
+          s0 += table_k[a0[o]];
+          s1 += table_k[a1[o]];
+          s2 += table_k[a2[o]];
+          s3 += table_k[a3[o]];
         }
-        const std::size_t k1 = std::min(n_points, k0 + 16);
-        for (std::size_t k = k0; k < k1; ++k) score += row[k][at[offset[k]]];
+        live_score[j] = s0;
+        live_score[j + 1] = s1;
+        live_score[j + 2] = s2;
+        live_score[j + 3] = s3;
       }
-      if (beaten || (best.size() == keep && score <= best.back().score)) continue;
-      const Candidate cand{score, {place.x, place.y, theta}};
+      for (; j < n_live; ++j) {
+        const std::uint8_t* a = codes + live_index[j];
+        double sum = live_score[j];
+        for (std::size_t k = k0; k < k1; ++k) sum += row[k][a[offset[k]]];
+        live_score[j] = sum;
+      }
+    }
+    for (std::size_t j = 0; j < n_live; ++j) {
+      if (best.size() == keep &&
+          (live_bound[j] <= best.back().score || live_score[j] <= best.back().score)) {
+        continue;
+      }
+      const Place& place = places[live_place[j]];
+      const Candidate cand{live_score[j], {place.x, place.y, theta}};
       best.insert(std::upper_bound(
                       best.begin(), best.end(), cand,
                       [](const Candidate& a, const Candidate& b) { return a.score > b.score; }),
