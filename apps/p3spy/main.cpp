@@ -4,8 +4,9 @@
 ///   p3spy --log FILE [--channel CH]       the same over an LCM log, no real-time waiting
 ///   p3spy --follow REGEX [--log FILE]     each matching message as one JSON line on stdout
 ///
-/// Exit status: 0 on success; 1 on a usage error or a file / URL that cannot be opened; 2 when a
-/// log is truncated or corrupt (what could be read is still printed).
+/// Exit status: 0 on success; 1 for a file / URL that cannot be opened; 2 for a usage error (an
+/// unknown option, a bad --robot or --follow regex) or when a log is truncated or corrupt (what
+/// could be read is still printed).
 
 #include <poll.h>
 #include <signal.h>
@@ -275,7 +276,7 @@ int main(int argc, char** argv) {
       filter = std::make_unique<p3dx::telemetry::ChannelFilter>(follow_regex);
     } catch (const std::invalid_argument& e) {
       std::cerr << "p3spy: --follow: " << e.what() << '\n';
-      return 1;
+      return p3dx::apps::kExitUsage;
     }
   }
   const p3dx::telemetry::ChannelFilter* follow = filter.get();

@@ -163,6 +163,14 @@ TEST_F(ToolsTest, SpyOnACorruptLogReportsItAndExitsNonZero) {
   std::remove(path.c_str());
 }
 
+TEST_F(ToolsTest, ABadFollowRegexIsAUsageError) {
+  // Before: exit 1, the status of a file that cannot be opened; every other usage error is 2.
+  const ToolResult r = runTool(kP3spy + " --log " + good_ + " --follow '('");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("p3spy: --follow: ", 0), 0u) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 TEST_F(ToolsTest, SpyOnAMissingLogNamesIt) {
   const ToolResult r = runTool(kP3spy + " --log /nonexistent/run.lcmlog");
   EXPECT_EQ(r.status, 1);
