@@ -4,9 +4,9 @@
 ///
 /// Writes DIR/map.png (reference, true, odometry and estimated paths over the map),
 /// DIR/omega.png, DIR/v.png, DIR/sonar.png (ranges with the danger distances, beside omega) and
-/// DIR/cross_track.png. Exit status: 0; 1 on a usage error, an unreadable file or a log without
-/// P3DX_STATE; 2 when the log is truncated or corrupt (the figures of what could be read are
-/// still written).
+/// DIR/cross_track.png. Exit status: 0; 1 for an unreadable file or a log without P3DX_STATE; 2
+/// for a usage error, or when the log is truncated or corrupt (the figures of what could be read
+/// are still written).
 
 #include <filesystem>
 #include <iostream>
@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
     }
     std::cout << run.states.size() << " states, " << run.sonars.size() << " sonar, "
               << run.statuses.size() << " status, " << (run.has_plan ? 1 : 0) << " plan";
-    if (run.foreign > 0) std::cout << ", " << run.foreign << " foreign";
+    // Other p3dx types (particles, simulation truth), other robots' and foreign messages.
+    if (run.foreign > 0) std::cout << ", " << run.foreign << " not drawn";
     if (run.undecodable > 0) std::cout << ", " << run.undecodable << " malformed (skipped)";
     std::cout << '\n';
     if (rc != 0) {

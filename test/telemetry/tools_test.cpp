@@ -189,6 +189,28 @@ TEST_F(ToolsTest, ReportWritesEveryFigure) {
   std::filesystem::remove_all(out);
 }
 
+TEST_F(ToolsTest, ReportCallsTheMessagesItDoesNotDrawSoNotForeign) {
+  // p3dxd's own P3DX_PARTICLES and P3DX_SIM_TRUTH were "2403 foreign" after every scripts/lap.
+  const std::string path = tempPath("not_drawn.lcmlog");
+  {
+    LogWriter writer(path);
+    const auto state = encode(p3dx::state_t{});
+    ASSERT_TRUE(writer.write(1, "P3DX_STATE", state.data(), state.size()));
+    const auto truth = encode(p3dx::sim_truth_t{});
+    ASSERT_TRUE(writer.write(2, "P3DX_SIM_TRUTH", truth.data(), truth.size()));
+    const std::uint8_t foreign[12] = {0xde, 0xad, 0xbe, 0xef, 1, 2, 3, 4, 5, 6, 7, 8};
+    ASSERT_TRUE(writer.write(3, "SOMEONE_ELSE", foreign, sizeof(foreign)));
+  }
+  const std::string out = tempPath("report_not_drawn");
+  const ToolResult r = runTool(kP3report + " " + path + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 states, 0 sonar, 0 status, 0 plan, 2 not drawn"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("foreign"), std::string::npos) << r.out;
+  std::filesystem::remove_all(out);
+  std::remove(path.c_str());
+}
+
 TEST_F(ToolsTest, ReportOnATruncatedLogDrawsWhatWasReadAndExitsNonZero) {
   const std::string path = tempPath("truncated_report.lcmlog");
   auto bytes = readBytes(good_);
