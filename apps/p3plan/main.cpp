@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
   app.add_option("--interp", interp_name, "pchip | spline")
       ->check(CLI::IsMember(names(mission::interpNames())))
       ->capture_default_str();
-  app.add_flag("--raw", raw, "keep the planner's centroid path (no shortening)");
+  app.add_flag("--raw", raw, "keep the planner's path (no line-of-sight shortening)");
   app.add_flag("--centroids", centroids,
                "quadtree: the centroid method (as p3dxd plans), not the search through the free "
                "pixels of partly free cells");
