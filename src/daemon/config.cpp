@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -465,6 +466,13 @@ void readTelemetry(Section s, TelemetryConfig& c) {
   if (colon == std::string::npos || colon == 0) {
     throw ConfigError(s.keyPath("lcm_url") + ": '" + c.lcm_url +
                       "' is not an LCM URL (provider://address)");
+  }
+  // The providers of Debian 12's liblcm1 (1.3.1): an unknown one fails only when the run starts.
+  const std::string provider = c.lcm_url.substr(0, colon);
+  const char* const kProviders[] = {"udpm", "mpudpm", "memq", "file", "tcpq"};
+  if (std::find(std::begin(kProviders), std::end(kProviders), provider) == std::end(kProviders)) {
+    throw ConfigError(s.keyPath("lcm_url") + ": '" + c.lcm_url + "': LCM has no provider '" +
+                      provider + "' (udpm|mpudpm|memq|file|tcpq)");
   }
 }
 

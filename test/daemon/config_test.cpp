@@ -214,6 +214,10 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
       {"sim: {kidnap: {at_s: 1, to: [1, 2]}}\n", "sim.kidnap.to: [1, 2] is not a list of 3"},
       {"sim: {kidnap: {at_s: 1, to: [1, 2, 0], when: now}}\n", "sim.kidnap.when: unknown key"},
       {"telemetry: {lcm_url: nowhere}\n", "telemetry.lcm_url: 'nowhere' is not an LCM URL"},
+      // Before: accepted (also by --check), and the run failed at start with exit 1.
+      {"telemetry: {lcm_url: 'udmp://239.255.76.67:7667'}\n",
+       "telemetry.lcm_url: 'udmp://239.255.76.67:7667': LCM has no provider 'udmp' "
+       "(udpm|mpudpm|memq|file|tcpq)"},
       {"telemetry: {queue_size: 0}\n", "telemetry.queue_size: 0 is out of range"},
       {"trajectory: maps/fifth_floor.yaml\n", "trajectory: give either waypoints or trajectory"},
   };
