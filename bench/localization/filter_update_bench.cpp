@@ -39,11 +39,17 @@ map::OccupancyGrid floorGrid() {
   return out;
 }
 
-void BM_FilterUpdate(benchmark::State& state) {
+// The path check (every 2 m) runs beside the updates by default (McLParams::path_check_delay):
+// Google Benchmark's CPU time is the calling thread's (ThreadCPUUsage; MeasureProcessCPUTime()
+// counts every thread), so BM_FilterUpdate is the update's own thread and the process_time
+// variant both. The counters: checks and the checks the update had to wait for, per update;
+// BM_FilterUpdateInline runs the checks inside the updates (path_check_delay 0), as before.
+void filterUpdates(benchmark::State& state, double path_check_delay) {
   static const map::OccupancyGrid grid = floorGrid();
   McLParams p;
   p.num_particles = static_cast<int>(state.range(0));
   p.max_beams = static_cast<int>(state.range(1));
+  p.path_check_delay = path_check_delay;
   ParticleFilter pf(grid, p, Pose2{5.0, 1.9, 0.0}, 1);
   SonarArray sonar{};
   const double ranges[8] = {0.85, 1.2, 1.8, 2.5, 2.5, 1.8, 1.2, 0.85};
@@ -62,6 +68,15 @@ void BM_FilterUpdate(benchmark::State& state) {
     }
   }
   state.counters["resamplings"] = static_cast<double>(pf.resamplings());
+  const auto per_update = [&](std::uint64_t n) {
+    return benchmark::Counter(static_cast<double>(n) / static_cast<double>(state.iterations()));
+  };
+  state.counters["checks"] = per_update(pf.health().path_checks);
+  state.counters["waits"] = per_update(pf.health().path_check_waits);
+}
+
+void BM_FilterUpdate(benchmark::State& state) {
+  filterUpdates(state, McLParams{}.path_check_delay);
 }
 BENCHMARK(BM_FilterUpdate)
     ->Args({500, 8})
@@ -73,6 +88,19 @@ BENCHMARK(BM_FilterUpdate)
 // as in the timed run, which also makes about 1000), for instruction counts that include them
 // (docs/performance.md, "One update: the path check's refinement").
 BENCHMARK(BM_FilterUpdate)->Args({1000, 8})->Iterations(1000)->Unit(benchmark::kMicrosecond);
+// Both threads' CPU (the update's and the path check's).
+BENCHMARK(BM_FilterUpdate)->Args({1000, 8})->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FilterUpdate)
+    ->Args({1000, 8})
+    ->Iterations(1000)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_FilterUpdateInline(benchmark::State& state) {
+  filterUpdates(state, 0.0);
+}
+BENCHMARK(BM_FilterUpdateInline)->Args({1000, 8})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FilterUpdateInline)->Args({1000, 8})->Iterations(1000)->Unit(benchmark::kMicrosecond);
 
 // The same updates spread over filters of eight seeds, one update of one filter an iteration:
 // the corridor's fixed readings leave a filter in a state (spread, how often it resamples) that

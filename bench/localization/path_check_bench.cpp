@@ -2,7 +2,8 @@
 // the readings of the last 8 m, on the fifth floor after 14 m along the south corridor (the
 // test-only sonar caster, `field`-like odometry drift): /1 a check that searches, /2 one that
 // only scores the belief (as the defaults do while it fits the window as before), /0 the same
-// update with the check off.
+// update with the check off. The check runs inside the update here (path_check_delay 0): the
+// figure is its cost, wherever it runs.
 //   build-<you>/bench/localization/localization_bench --benchmark_filter=PathCheck
 
 #include <benchmark/benchmark.h>
@@ -44,7 +45,9 @@ const Recorded& recorded() {
           out.feeds.push_back({odom, s, t});
         },
         [](const Pose2&) {});
-    ParticleFilter pf(out.grid, McLParams{}, start, 1);
+    McLParams p;
+    p.path_check_delay = 0.0;  // the check counted at the update that runs it
+    ParticleFilter pf(out.grid, p, start, 1);
     std::uint64_t checks = 0;
     for (std::size_t i = 0; i < out.feeds.size(); ++i) {
       pf.update(out.feeds[i].odom, out.feeds[i].sonar, out.feeds[i].t);
@@ -61,6 +64,7 @@ const Recorded& recorded() {
 void BM_PathCheck(benchmark::State& state) {
   const Recorded& r = recorded();
   McLParams p;
+  p.path_check_delay = 0.0;  // the check inside the update timed: its whole cost
   p.path_check = state.range(0) != 0;
   if (state.range(0) == 1) p.path_search_every = p.path_check_every;  // every check searches
   if (state.range(0) == 2) {  // the belief scored, no search (its history is full by then)

@@ -313,6 +313,7 @@ void readMcl(Section s, localization::McLParams& m) {
   s.number("path_margin", m.path_margin, 0.0, 1e6);
   s.integer("path_confirm", m.path_confirm, 1, 100);
   s.number("path_clearance", m.path_clearance, 0.0, 0.99);
+  s.number("path_check_delay", m.path_check_delay, 0.0, 60.0);
   s.flag("kld", m.kld);
   s.integer("min_particles", m.min_particles, 10, 100000);
   s.integer("max_particles", m.max_particles, 10, 100000);

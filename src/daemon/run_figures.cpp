@@ -50,6 +50,8 @@ void RunFigures::addHealth(const localization::Health& h, double dt) {
   if (h.path_checks > path_checks_) max_path_margin_ = std::max(max_path_margin_, h.path_margin);
   path_checks_ = h.path_checks;
   path_relocalizations_ = h.path_relocalizations;
+  path_check_waits_ = h.path_check_waits;
+  path_check_max_wait_s_ = h.path_check_max_wait_s;
 }
 
 void RunFigures::fill(RunSummary& s, bool with_truth) const {
@@ -64,6 +66,8 @@ void RunFigures::fill(RunSummary& s, bool with_truth) const {
     s.path_checks = path_checks_;
     s.path_relocalizations = path_relocalizations_;
     s.max_path_margin = path_checks_ > 0 ? max_path_margin_ : 0.0;
+    s.path_check_waits = path_check_waits_;
+    s.path_check_max_wait_s = path_check_max_wait_s_;
   }
   s.distance_m = distance_m_;
   s.sonar_level1_cycles = sonar_level1_cycles_;

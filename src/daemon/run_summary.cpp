@@ -91,6 +91,8 @@ std::string toJson(const RunSummary& s) {
     << "  \"path_checks\": " << s.path_checks << ",\n"
     << "  \"path_relocalizations\": " << s.path_relocalizations << ",\n"
     << "  \"max_path_margin\": " << num(s.max_path_margin) << ",\n"
+    << "  \"path_check_waits\": " << s.path_check_waits << ",\n"
+    << "  \"path_check_max_wait_s\": " << num(s.path_check_max_wait_s) << ",\n"
     << "  \"driver\": " << quoted(s.driver) << ",\n"
     << "  \"sonar_sequence\": " << quoted(s.sonar_sequence) << ",\n"
     << "  \"telemetry_dropped\": " << s.telemetry_dropped << ",\n"
@@ -154,6 +156,16 @@ std::string toHuman(const RunSummary& s) {
       s.realtime_scheduling ? "yes" : "no", s.timer_slack_ns, s.wake_spin_us,
       s.memory_locked ? "yes" : "no", s.cpu);
   std::string text = buf;
+  if (s.path_checks > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "  path checks %llu, relocalized %llu, max margin %.1f; waited for %llu, "
+                  "longest %.1f ms\n",
+                  static_cast<unsigned long long>(s.path_checks),
+                  static_cast<unsigned long long>(s.path_relocalizations), s.max_path_margin,
+                  static_cast<unsigned long long>(s.path_check_waits),
+                  s.path_check_max_wait_s * 1e3);
+    text += buf;
+  }
   // The link's and the listener's counters, when there is a link or something went wrong.
   if (s.driver != "sim" || s.commands_malformed > 0 || s.link_checksum_errors > 0) {
     std::snprintf(buf, sizeof buf,

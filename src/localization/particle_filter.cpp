@@ -256,6 +256,8 @@ void validate(const McLParams& p) {
           "must be in [1, 100]");
   require(p.path_clearance >= 0.0 && p.path_clearance < p.field.max_dist, "path_clearance",
           p.path_clearance, "must be in [0, field.max_dist)");
+  require(p.path_check_delay >= 0.0 && p.path_check_delay <= 60.0, "path_check_delay",
+          p.path_check_delay, "must be in [0, 60] s");
   try {
     validate(p.confidence);
   } catch (const std::invalid_argument& e) {
@@ -346,20 +348,33 @@ ParticleFilter::ParticleFilter(const map::OccupancyGrid& grid, const McLParams& 
 #endif
   sweep_.reserve(kSweepCapacity);
   path_.reserve(kPathCapacity);
+  const auto drop_checks = static_cast<std::size_t>(params_.path_drop_checks);
+  path_poses_max_ = static_cast<std::size_t>(std::ceil(params_.path_window)) + 4;
+  const std::size_t pose_capacity = path_poses_max_;
   if (params_.path_check) {
-    path_mapped_.reserve(kPathCapacity);
-    path_p_.reserve(kPathCapacity);
-    path_ok_.reserve(kPathCapacity);
-    path_through_.reserve(kPathCapacity);
+    // The launch copies into these (no allocation in update()); the check's own buffers grow on
+    // its thread.
+    path_in_.window.reserve(kPathCapacity);
+    path_in_.poses.reserve(pose_capacity);
+    path_in_.state.scores.reserve(drop_checks);
+    path_out_.state.scores.reserve(drop_checks + 1);
+    path_scratch_.mapped.reserve(kPathCapacity);
+    path_scratch_.p.reserve(kPathCapacity);
+    path_scratch_.ok.reserve(kPathCapacity);
+    path_scratch_.through.reserve(kPathCapacity);
   }
-  path_scores_.reserve(static_cast<std::size_t>(params_.path_drop_checks));
-  path_poses_.reserve(static_cast<std::size_t>(std::ceil(params_.path_window)) + 4);
+  path_state_.scores.reserve(drop_checks);
+  path_poses_.reserve(pose_capacity);
   last_used_stamp_.fill(-std::numeric_limits<double>::infinity());
   correction_ = initial_world;
   odom_ = Pose2{};
   odom_at_update_ = Pose2{};
   hist_count_ = 0;
   reset(initial_world, params_.init_std_x, params_.init_std_y, params_.init_std_theta);
+}
+
+ParticleFilter::~ParticleFilter() {
+  path_job_.wait();  // before the members it reads go (path_job_ is the first, so goes last)
 }
 
 void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y, double std_theta) {
@@ -376,9 +391,10 @@ void ParticleFilter::reset(const Pose2& robot_world, double std_x, double std_y,
   }
   odom_at_update_ = odom_;
   window_start_ = travel_;  // a belief given from outside: no path check before new evidence
-  path_wins_ = 0;
-  last_search_travel_ = -1e300;  // the first check on the new window searches
-  path_scores_.clear();
+  path_state_.wins = 0;
+  path_state_.last_search_travel = -1e300;  // the first check on the new window searches
+  path_state_.scores.clear();
+  ++belief_epoch_;
   health_.w_slow = health_.w_fast = 0.0;  // the averages start again at the next update
   health_.ratio = 1.0;
   health_.injected_fraction = 0.0;
@@ -410,6 +426,7 @@ bool ParticleFilter::resetGlobal() {
   health_.ratio = 1.0;
   health_.injected_fraction = 1.0;
   ++health_.resets;
+  ++belief_epoch_;
   computeEstimate();
   correction_ = geometry::compose(estimate_at_update_, geometry::inverse(odom_));
   return true;
@@ -484,6 +501,10 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
     sweep_turned_ += std::abs(wrapAngle(odom_pose.theta - sweep_last_theta_));
     sweep_last_theta_ = odom_pose.theta;
   }
+  // The path check launched last, at the update its delay after the launch (McLParams::
+  // path_check_delay): a point of the inputs' sequence, so the result is the same whatever the
+  // threads' timing. Before this update's own work (a relocalization re-initialises the set).
+  if (path_in_flight_ && now_s >= path_apply_s_) finishPathCheck();
 
   const OdometryDelta delta = decomposeOdometry(odom_at_update_, odom_pose);
   const double dtheta = std::abs(wrapAngle(odom_pose.theta - odom_at_update_.theta));
@@ -514,7 +535,10 @@ void ParticleFilter::update(const Pose2& odom_pose, const SonarArray& sonar, dou
   } else if (params_.path_check && !sweep_active_ &&
              travel_ - last_check_travel_ >= params_.path_check_every &&
              travel_ - window_start_ >= params_.path_min_window) {
-    checkPath();
+    // The next check due before the last one's result (a short delay or check spacing): that
+    // one applied first, here.
+    if (path_in_flight_) finishPathCheck();
+    checkPath(now_s);
   }
 }
 

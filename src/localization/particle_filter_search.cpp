@@ -43,11 +43,12 @@ bool ParticleFilter::startSweep() {
 }
 
 void ParticleFilter::readingPoints(const std::vector<KeptReading>& from, std::size_t begin,
-                                   std::size_t keep, bool cone, std::vector<RayPoint>& out) const {
+                                   std::size_t keep, bool cone, const Pose2& odom,
+                                   std::vector<RayPoint>& out) const {
   out.clear();
   const std::size_t n = from.size() - std::min(begin, from.size());
   keep = std::min(n, keep);
-  const Pose2 inv = geometry::inverse(odom_);
+  const Pose2 inv = geometry::inverse(odom);
   for (std::size_t j = 0; j < keep; ++j) {
     const KeptReading& r = from[begin + j * n / keep];  // evenly over the readings
     const Pose2 sensor = geometry::compose(inv, r.sensor_odom);
@@ -343,8 +344,9 @@ double ParticleFilter::adoptHypotheses(const std::vector<Candidate>& ranked, con
   // places that look the same from one spot, and driving on tells them apart. Each gets an
   // equal share of the particles (global_particles when there are several), weighted by its
   // likelihood.
-  path_wins_ = 0;  // a new belief: what was pending was measured against the old one
-  path_scores_.clear();
+  path_state_.wins = 0;  // a new belief: what was pending was measured against the old one
+  path_state_.scores.clear();
+  ++belief_epoch_;
   std::vector<Candidate> modes;
   for (const Candidate& cand : ranked) {
     const double w = std::exp(params_.beam_exponent * (cand.score - ranked.front().score));
@@ -387,11 +389,13 @@ void ParticleFilter::finishSweep() {
   ++health_.sweeps;
   health_.sweep_moved = 0.0;
   if (sweep_.empty() || free_cells_.empty()) return;  // heard nothing: keep the belief
-  readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), false, sweep_points_);
+  readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), false, odom_,
+                sweep_points_);
   std::vector<Candidate> found =
       coarseSearch(sweep_points_, sweep_center_, params_.sweep_radius, params_.sweep_step, 0.0, {});
   if (found.empty()) return;
-  readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), true, sweep_points_);
+  readingPoints(sweep_, 0, static_cast<std::size_t>(params_.sweep_readings), true, odom_,
+                sweep_points_);
   Candidate belief{0.0, estimate_at_update_};
   belief.score = refine(belief.pose, sweep_points_);
   const std::vector<Candidate> ranked = rank(std::move(found), belief, sweep_points_);
@@ -415,89 +419,160 @@ void ParticleFilter::keepPathReadings(const int* sonars, int n, const SonarArray
                      sonar[i].range_m, travel_});
   }
   if (path_poses_.empty() || travel_ - path_poses_.back().second >= 1.0) {
-    if (path_poses_.size() == path_poses_.capacity()) path_poses_.erase(path_poses_.begin());
+    // At most path_poses_max_ (not the vector's capacity: a copy of the filter has other).
+    if (path_poses_.size() == path_poses_max_) path_poses_.erase(path_poses_.begin());
     path_poses_.emplace_back(odom_, travel_);
   }
 }
 
-void ParticleFilter::mappedWindow(const Pose2& belief) {
-  path_mapped_.assign(path_.begin() + static_cast<std::ptrdiff_t>(path_begin_), path_.end());
-  if (!params_.path_unmapped || path_mapped_.empty()) return;
+double ParticleFilter::mappedWindow(const PathCheckInput& in, PathScratch& scratch) const {
+  std::vector<KeptReading>& mapped = scratch.mapped;
+  mapped.assign(in.window.begin(), in.window.end());
+  if (!params_.path_unmapped || mapped.empty()) return -1.0;
   // Every reading of the window at the belief (the full model), then those it cannot explain
   // that do not go through a wall there left out, in place. Within the reserved capacity: no
   // allocation.
-  readingPoints(path_mapped_, 0, path_mapped_.size(), true, sweep_points_);
-  const std::size_t n = path_mapped_.size();
-  path_p_.resize(n);
-  path_ok_.resize(n);
-  path_through_.resize(n);
-  beamProbabilities(belief, sweep_points_, nullptr, path_p_.data(), path_ok_.data(),
-                    path_through_.data());
+  readingPoints(mapped, 0, mapped.size(), true, in.odom, scratch.points);
+  const std::size_t n = mapped.size();
+  scratch.p.resize(n);
+  scratch.ok.resize(n);
+  scratch.through.resize(n);
+  beamProbabilities(in.belief, scratch.points, nullptr, scratch.p.data(), scratch.ok.data(),
+                    scratch.through.data());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (path_ok_[i] != 0 || path_through_[i] != 0) path_mapped_[kept++] = path_mapped_[i];
+    if (scratch.ok[i] != 0 || scratch.through[i] != 0) mapped[kept++] = mapped[i];
   }
-  health_.path_unmapped = static_cast<double>(n - kept) / static_cast<double>(n);
-  path_mapped_.resize(kept);
+  mapped.resize(kept);
+  return static_cast<double>(n - kept) / static_cast<double>(n);
 }
 
-void ParticleFilter::checkPath() {
+void ParticleFilter::checkPath(double now_s) {
   last_check_travel_ = travel_;
   if (path_.size() - path_begin_ < 30 || free_cells_.empty()) return;
-  const Pose2 belief = estimate_at_update_;
+  // What the check reads, copied (within the reserved capacity: no allocation), so that the
+  // updates may go on meanwhile.
+  PathCheckInput& in = path_in_;
+  in.belief = estimate_at_update_;
+  in.odom = odom_;
+  in.travel = travel_;
+  in.window.assign(path_.begin() + static_cast<std::ptrdiff_t>(path_begin_), path_.end());
+  in.poses.assign(path_poses_.begin(), path_poses_.end());
+  in.state.scores.assign(path_state_.scores.begin(), path_state_.scores.end());
+  in.state.pending = path_state_.pending;
+  in.state.wins = path_state_.wins;
+  in.state.last_search_travel = path_state_.last_search_travel;
+  path_launch_epoch_ = belief_epoch_;
+  if (params_.path_check_delay <= 0.0) {
+    runPathCheck(path_in_, path_scratch_, path_out_);
+    applyPathCheck();
+    return;
+  }
+  path_in_flight_ = true;
+  path_apply_s_ = now_s + params_.path_check_delay;
+  path_job_.start([this] { runPathCheck(path_in_, path_scratch_, path_out_); });
+}
+
+void ParticleFilter::finishPathCheck() {
+  path_in_flight_ = false;
+  const double waited = path_job_.wait();
+  if (waited > 0.0) {
+    ++health_.path_check_waits;
+    health_.path_check_max_wait_s = std::max(health_.path_check_max_wait_s, waited);
+  }
+  applyPathCheck();
+}
+
+void ParticleFilter::applyPathCheck() {
+  PathCheckOutcome& out = path_out_;
+  if (out.has_unmapped) health_.path_unmapped = out.unmapped;
+  if (!out.checked) return;
+  ++health_.path_checks;
+  if (out.searched) ++health_.path_searches;
+  if (out.has_margin) health_.path_margin = out.margin;
+  // A belief given or found since the launch (a reset, a sweep): what the check decided was
+  // about the old one.
+  if (belief_epoch_ != path_launch_epoch_) return;
+  path_state_.scores.assign(out.state.scores.begin(), out.state.scores.end());
+  path_state_.pending = out.state.pending;
+  path_state_.wins = out.state.wins;
+  path_state_.last_search_travel = out.state.last_search_travel;
+  if (!out.relocalize) return;
+  ++health_.path_relocalizations;
+  Pose2 from = path_in_.belief;
+  if (params_.path_check_delay > 0.0) {
+    // The hypotheses are world poses at the launch's odometry: carried on by the odometry since,
+    // as the pending alternative is.
+    const Pose2 since = geometry::compose(geometry::inverse(path_in_.odom), odom_);
+    for (Candidate& cand : out.ranked) cand.pose = geometry::compose(cand.pose, since);
+    from = geometry::compose(from, since);
+  }
+  health_.sweep_moved = adoptHypotheses(out.ranked, from);
+}
+
+void ParticleFilter::runPathCheck(const PathCheckInput& in, PathScratch& scratch,
+                                  PathCheckOutcome& out) const {
+  out.state = in.state;
+  out.checked = out.searched = out.has_margin = out.relocalize = false;
+  out.ranked.clear();
+  PathState& state = out.state;
+  const Pose2& belief = in.belief;
   // What the check scores: the window's readings but those an unmapped obstacle would give at
   // the belief (McLParams::path_unmapped).
-  mappedWindow(belief);
-  if (path_mapped_.size() < 30) return;
-  ++health_.path_checks;
+  out.unmapped = mappedWindow(in, scratch);
+  out.has_unmapped = out.unmapped >= 0.0;
+  const std::vector<KeptReading>& mapped = scratch.mapped;
+  std::vector<RayPoint>& points = scratch.points;
+  if (mapped.size() < 30) return;
+  out.checked = true;
   const auto keep = static_cast<std::size_t>(params_.path_readings);
   // The belief on the window (the full model: cone, specular, through-wall), refined.
-  readingPoints(path_mapped_, 0, keep, true, sweep_points_);
+  readingPoints(mapped, 0, keep, true, in.odom, points);
   Candidate refined{0.0, belief};
-  refined.score = refine(refined.pose, sweep_points_);
+  refined.score = refine(refined.pose, points);
   const double belief_score = refined.score;
   // Does it fit the window worse than it did (than its best of the last checks)? Per
   // path_readings readings (a short window). A new belief (the start, a reset, a
   // relocalization) has no history to compare with, and one that an alternative beat at the
   // last check is in question: both are searched against.
-  const double n = static_cast<double>(sweep_points_.size() / cone_cos_.size());
+  const double n = static_cast<double>(points.size() / cone_cos_.size());
   const double scaled = belief_score * static_cast<double>(keep) / std::max(1.0, n);
   const bool dropped =
-      path_scores_.size() < static_cast<std::size_t>(params_.path_drop_checks) ||
-      scaled < *std::max_element(path_scores_.begin(), path_scores_.end()) - params_.path_drop;
-  if (path_scores_.size() == static_cast<std::size_t>(params_.path_drop_checks)) {
-    path_scores_.erase(path_scores_.begin());
+      state.scores.size() < static_cast<std::size_t>(params_.path_drop_checks) ||
+      scaled < *std::max_element(state.scores.begin(), state.scores.end()) - params_.path_drop;
+  if (state.scores.size() == static_cast<std::size_t>(params_.path_drop_checks)) {
+    state.scores.erase(state.scores.begin());
   }
-  path_scores_.push_back(scaled);
+  state.scores.push_back(scaled);
   // A small tolerance: the checks come at updates, a little more than path_check_every apart.
-  const bool search =
-      dropped || path_wins_ > 0 ||
-      travel_ - last_search_travel_ >= params_.path_search_every - 0.5 * params_.path_check_every;
+  const bool search = dropped || state.wins > 0 ||
+                      in.travel - state.last_search_travel >=
+                          params_.path_search_every - 0.5 * params_.path_check_every;
   if (!search) return;  // it fits as it did: nothing to weigh it against
   std::vector<Candidate> found;
   {  // the search
-    ++health_.path_searches;
-    last_search_travel_ = travel_;
+    out.searched = true;
+    state.last_search_travel = in.travel;
     // The robot's past poses within the window, relative to now.
     std::vector<Pose2> past;
-    const Pose2 inv = geometry::inverse(odom_);
-    for (const auto& [pose, travel] : path_poses_) {
-      if (travel >= travel_ - params_.path_window && travel < travel_ - 0.5) {
+    const Pose2 inv = geometry::inverse(in.odom);
+    for (const auto& [pose, travel] : in.poses) {
+      if (travel >= in.travel - params_.path_window && travel < in.travel - 0.5) {
         past.push_back(geometry::compose(inv, pose));
       }
     }
     // The coarse search on half the readings (axis end points), at twice the sweep's spacing
     // (the past poses leave few headings per place; the readings of the window are many).
-    readingPoints(path_mapped_, 0, keep / 2, false, path_axis_);
-    found = coarseSearch(path_axis_, estimate_at_update_, params_.path_radius,
-                         2.0 * params_.sweep_step, 0.5 * params_.sweep_heading_step, past);
+    readingPoints(mapped, 0, keep / 2, false, in.odom, scratch.axis);
+    found = coarseSearch(scratch.axis, belief, params_.path_radius, 2.0 * params_.sweep_step,
+                         0.5 * params_.sweep_heading_step, past);
   }
   if (found.size() > static_cast<std::size_t>(params_.path_refine)) {
     found.resize(static_cast<std::size_t>(params_.path_refine));
   }
   // The alternative pending from the last check, carried on by the odometry, is scored too.
-  if (path_wins_ > 0) found.push_back({0.0, geometry::compose(path_pending_, odom_)});
-  std::vector<Candidate> ranked = rank(std::move(found), refined, sweep_points_);
+  if (state.wins > 0) found.push_back({0.0, geometry::compose(state.pending, in.odom)});
+  std::vector<Candidate> ranked = rank(std::move(found), refined, points);
   // A pose where the robot cannot stand (refined into a wall) is no hypothesis: a replan from
   // it has no start. The belief stays in, whatever it is.
   const std::vector<Candidate> self{{belief_score, belief}};
@@ -518,36 +593,37 @@ void ParticleFilter::checkPath() {
   drop_unstandable(ranked);
   const Candidate* alternative = best_alternative(ranked);
   const double margin = alternative != nullptr ? alternative->score - belief_score : -1e300;
-  health_.path_margin = margin;
+  out.has_margin = true;
+  out.margin = margin;
   if (margin < params_.path_margin) {
-    path_wins_ = 0;
+    state.wins = 0;
     return;
   }
-  if (path_mapped_.size() < path_.size() - path_begin_) {
+  if (mapped.size() < in.window.size()) {
     // The belief is clearly worse on the readings an unmapped obstacle cannot have given: it is
     // in question. Which place it is instead is asked of everything heard: the short readings
     // were left out for the belief's sake (something unmapped may stand there), and between the
     // other places they are evidence like any other (a wall where the belief has a door).
-    readingPoints(path_, path_begin_, keep, true, sweep_points_);
-    for (Candidate& cand : ranked) cand.score = refine(cand.pose, sweep_points_);
+    readingPoints(in.window, 0, keep, true, in.odom, points);
+    for (Candidate& cand : ranked) cand.score = refine(cand.pose, points);
     std::sort(ranked.begin(), ranked.end(),
               [](const Candidate& a, const Candidate& c) { return a.score > c.score; });
     drop_unstandable(ranked);
     alternative = best_alternative(ranked);
     if (alternative == nullptr || alternative != &ranked.front()) {
-      path_wins_ = 0;  // on everything heard, the belief is still the best place
+      state.wins = 0;  // on everything heard, the belief is still the best place
       return;
     }
   }
   // Confirmed when the same alternative (within 0.5 m and 20 deg of where the odometry carried
   // the last one) wins path_confirm checks in a row.
-  const std::vector<Candidate> pending{{0.0, geometry::compose(path_pending_, odom_)}};
-  path_wins_ = path_wins_ > 0 && !distinct(alternative->pose, pending) ? path_wins_ + 1 : 1;
-  path_pending_ = geometry::compose(alternative->pose, geometry::inverse(odom_));
-  if (path_wins_ < params_.path_confirm) return;
-  path_wins_ = 0;
-  ++health_.path_relocalizations;
-  health_.sweep_moved = adoptHypotheses(ranked, belief);
+  const std::vector<Candidate> pending{{0.0, geometry::compose(state.pending, in.odom)}};
+  state.wins = state.wins > 0 && !distinct(alternative->pose, pending) ? state.wins + 1 : 1;
+  state.pending = geometry::compose(alternative->pose, geometry::inverse(in.odom));
+  if (state.wins < params_.path_confirm) return;
+  state.wins = 0;
+  out.relocalize = true;
+  out.ranked = std::move(ranked);
 }
 
 }  // namespace p3dx::localization

@@ -126,6 +126,10 @@ TEST(Config, OverridesApplyBeforeValidation) {
   EXPECT_TRUE(parse("").localization.mcl.path_unmapped);
   EXPECT_FALSE(parse("localization: {mcl: {path_check: false, path_unmapped: off}}\n")
                    .localization.mcl.path_unmapped);
+  // Beside the updates by default; 0: inside them.
+  EXPECT_DOUBLE_EQ(parse("").localization.mcl.path_check_delay, 0.5);
+  EXPECT_DOUBLE_EQ(
+      parse("localization: {mcl: {path_check_delay: 0}}\n").localization.mcl.path_check_delay, 0.0);
   EXPECT_DOUBLE_EQ(h.sim.params.kidnap.at_s, 30.0);
   EXPECT_DOUBLE_EQ(h.sim.params.kidnap.to.theta, 0.5);
   EXPECT_LT(parse("").sim.params.kidnap.at_s, 0.0);  // no kidnapping by default
@@ -199,6 +203,8 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
        "localization.mcl.recovery_alpha_fast: 2 is out of range [0, 1]"},
       {"localization: {mcl: {path_confirm: 0}}\n",
        "localization.mcl.path_confirm: 0 is out of range [1, 100]"},
+      {"localization: {mcl: {path_check_delay: -0.5}}\n",
+       "localization.mcl.path_check_delay: -0.5 is out of range [0, 60]"},
       {"localization: {mcl: {path_unmapped: sometimes}}\n",
        "localization.mcl.path_unmapped: 'sometimes' is not a boolean"},
       {"localization: {mcl: {lost_ratio: 0.9}}\n",

@@ -1,10 +1,13 @@
 #include "p3dx/localization/particle_filter.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -495,6 +498,108 @@ TEST(ParticleFilter, PathCheckFindsACarriedRobotAndKeepsAGoodBelief) {
   }
 }
 
+// The same particles, bit for bit.
+bool sameParticles(const ParticleFilter& a, const ParticleFilter& b) {
+  if (a.particles().size() != b.particles().size()) return false;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    const Particle &p = a.particles()[i], &q = b.particles()[i];
+    if (p.pose.x != q.pose.x || p.pose.y != q.pose.y || p.pose.theta != q.pose.theta ||
+        p.weight != q.weight) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The path check beside the updates (McLParams::path_check_delay) and inside them: the same
+// inputs, the same particles until a check relocalizes; then the one beside re-initialises its
+// belief the delay later, on the same hypotheses carried on by the odometry, and finds the robot.
+TEST(ParticleFilter, ThePathCheckBesideTheUpdatesDecidesAsTheSynchronousOne) {
+  const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
+  for (const double carry : {0.0, 4.0}) {
+    SCOPED_TRACE("carried " + std::to_string(carry) + " m");
+    McLParams inline_check;
+    inline_check.path_check_delay = 0.0;
+    McLParams beside;
+    beside.path_check_delay = 0.5;  // 5 updates of the drive (one every 100 ms)
+    Drive drive(grid, Pose2{2.0, 1.9, 0.0}, fieldError(), 1);
+    ParticleFilter sync(grid, inline_check, Pose2{2.0, 1.9, 0.0}, 1);
+    ParticleFilter async(grid, beside, Pose2{2.0, 1.9, 0.0}, 1);
+    int feeds = 0, sync_relocalized_at = -1, async_relocalized_at = -1, differ_at = -1;
+    const auto feed = [&](const Pose2& odom, const SonarArray& s, double t) {
+      sync.update(odom, s, t);
+      async.update(odom, s, t);
+      ++feeds;
+      if (sync_relocalized_at < 0 && sync.health().path_relocalizations > 0) {
+        sync_relocalized_at = feeds;
+      }
+      if (async_relocalized_at < 0 && async.health().path_relocalizations > 0) {
+        async_relocalized_at = feeds;
+      }
+      if (differ_at < 0 && !sameParticles(sync, async)) differ_at = feeds;
+    };
+    drive.driveTo(10.0, 1.9, feed, [](const Pose2&) {});
+    drive.carry(Pose2{10.0 - carry, 1.9, 0.0});
+    drive.driveTo(19.0, 1.9, feed, [](const Pose2&) {});
+    EXPECT_GT(async.health().path_checks, 5u);
+    EXPECT_GE(async.health().path_checks + 1, sync.health().path_checks);  // one still running
+    if (carry == 0.0) {
+      EXPECT_EQ(differ_at, -1);  // no relocalization: the checks change no particle
+      EXPECT_EQ(sync.health().path_relocalizations, 0u);
+      EXPECT_EQ(async.health().path_relocalizations, 0u);
+      EXPECT_EQ(sync.health().path_searches, async.health().path_searches);
+      continue;
+    }
+    ASSERT_GT(sync_relocalized_at, 0);
+    EXPECT_EQ(differ_at, sync_relocalized_at);
+    // 0.5 s of input time on: 5 updates, or 6 (the drive's clock sums its 10 ms steps).
+    EXPECT_GE(async_relocalized_at, sync_relocalized_at + 5);
+    EXPECT_LE(async_relocalized_at, sync_relocalized_at + 6);
+    EXPECT_LT(geometry::distance(sync.estimate(), drive.truth()), 0.2);
+    EXPECT_LT(geometry::distance(async.estimate(), drive.truth()), 0.2);
+  }
+}
+
+// What the check beside the updates decides does not depend on when its thread ran: a delay of
+// one update (its result waited for at nearly every check) with two threads competing for the
+// cores gives the particles of the same run alone, bit for bit, and of copies and moves made
+// while a check runs.
+TEST(ParticleFilter, ThePathCheckBesideTheUpdatesIsDeterministic) {
+  const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
+  McLParams p;
+  p.path_check_delay = 0.05;
+  const auto run = [&](bool loaded, bool copy) {
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> load;
+    for (int k = 0; loaded && k < 2; ++k) {
+      load.emplace_back([&stop] {
+        volatile double x = 0.0;
+        while (!stop.load(std::memory_order_relaxed)) x = x + 1.0;
+      });
+    }
+    Drive drive(grid, Pose2{2.0, 1.9, 0.0}, fieldError(), 2);
+    ParticleFilter pf(grid, p, Pose2{2.0, 1.9, 0.0}, 2);
+    int feeds = 0;
+    const auto feed = [&](const Pose2& odom, const SonarArray& s, double t) {
+      pf.update(odom, s, t);
+      if (copy && ++feeds % 3 == 0) {  // a check may be running: copy, move
+        ParticleFilter copied = pf;
+        pf = std::move(copied);
+      }
+    };
+    drive.driveTo(10.0, 1.9, feed, [](const Pose2&) {});
+    drive.carry(Pose2{6.0, 1.9, 0.0});
+    drive.driveTo(19.0, 1.9, feed, [](const Pose2&) {});
+    stop = true;
+    for (auto& t : load) t.join();
+    return pf;
+  };
+  const ParticleFilter alone = run(false, false);
+  EXPECT_GE(alone.health().path_relocalizations, 1u);
+  EXPECT_TRUE(sameParticles(alone, run(true, false)));
+  EXPECT_TRUE(sameParticles(alone, run(false, true)));
+}
+
 TEST(ParticleFilter, ResetGlobalAndResetTo) {
   const auto grid = testing::corridor(20.0, 1.8, {3.5, 6.0, 9.0, 12.0, 13.5, 17.0});
   McLParams p;
@@ -553,6 +658,14 @@ TEST(ParticleFilter, ValidateNamesTheBadField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("confidence"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("lost_weight"), std::string::npos);
+  }
+  p = McLParams{};
+  p.path_check_delay = -0.1;
+  try {
+    validate(p);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("path_check_delay"), std::string::npos);
   }
   p = McLParams{};
   p.z_rand = 0.0;

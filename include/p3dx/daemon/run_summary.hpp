@@ -85,6 +85,10 @@ struct RunSummary {
   std::uint64_t path_checks = 0;
   std::uint64_t path_relocalizations = 0;
   double max_path_margin = 0.0;
+  /// Path checks whose result the localizer had to wait for at the update due to apply it, and
+  /// the longest wait (s, wall time): timing figures, which vary from run to run.
+  std::uint64_t path_check_waits = 0;
+  double path_check_max_wait_s = 0.0;
   std::string driver = "sim";
   std::string sonar_sequence;  ///< the front sonars' firing order (`robot.sonar_sequence`)
   std::uint64_t telemetry_dropped = 0;
@@ -136,6 +140,8 @@ class RunFigures {
   double uncertain_s_ = 0.0, lost_s_ = 0.0, not_localized_m_ = 0.0, min_ratio_ = 1.0;
   std::uint64_t recovery_particles_ = 0, resets_ = 0, path_checks_ = 0, path_relocalizations_ = 0;
   double max_path_margin_ = -1e300;
+  std::uint64_t path_check_waits_ = 0;
+  double path_check_max_wait_s_ = 0.0;
   std::uint64_t sonar_level1_cycles_ = 0;
   std::uint64_t sonar_level2_cycles_ = 0;
   double ct_sq_ = 0.0, ct_max_ = 0.0;

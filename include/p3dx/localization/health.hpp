@@ -60,6 +60,11 @@ struct Health {
   /// Share of the window's readings the last path check left out as an unmapped obstacle's
   /// (McLParams::path_unmapped).
   double path_unmapped = 0.0;
+  /// Path checks whose result the update due to apply it had to wait for (the check had not
+  /// ended: McLParams::path_check_delay too short for the machine's load), and the longest such
+  /// wait, s of wall time. Timing figures: they vary from run to run, the results do not.
+  std::uint64_t path_check_waits = 0;
+  double path_check_max_wait_s = 0.0;
 };
 
 /// Where the confidence levels start.

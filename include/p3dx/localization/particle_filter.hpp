@@ -16,6 +16,7 @@
 #include <boost/random/normal_distribution.hpp>
 
 #include "p3dx/geometry/pose2.hpp"
+#include "p3dx/localization/background_job.hpp"
 #include "p3dx/localization/likelihood_field.hpp"
 #include "p3dx/localization/localizer.hpp"
 #include "p3dx/localization/motion_model.hpp"
@@ -196,6 +197,12 @@ struct McLParams {
   /// belief stay, and they are a wrong belief's evidence. Without this a box closing a corridor
   /// fits a corridor's end elsewhere better than the true place (docs/localization.md).
   bool path_unmapped = true;
+  /// s of input time (update()'s now_s) between a path check's launch and the update() that
+  /// applies what it found: the check runs on a thread of the filter's own meanwhile, and that
+  /// update() waits for it if it has not ended (Health::path_check_waits), so that the result
+  /// does not depend on the threads' timing. Its hypotheses are carried on by the odometry since
+  /// the launch. 0: the check runs inside the update that launches it (synchronous).
+  double path_check_delay = 0.5;
 
   // KLD-sampling (Fox 2003) of the particle count at each resampling (AMCL pf_err, pf_z).
   bool kld = false;
@@ -217,7 +224,9 @@ struct Particle {
 };
 
 /// The particle filter. Not thread-safe (one thread calls update(); see LocalizationRunner).
-/// update() does not allocate once the particle set has reached its largest size.
+/// update() does not allocate once the particle set has reached its largest size. The path
+/// check runs on a thread the filter owns (McLParams::path_check_delay), reading only what it
+/// was handed at its launch and the filter's fixed parts (field, map codes, parameters).
 class ParticleFilter final : public Localizer {
  public:
   /// @param grid the map (the likelihood field is computed from it once, here).
@@ -227,6 +236,14 @@ class ParticleFilter final : public Localizer {
   /// @throws std::invalid_argument for bad parameters or an empty map.
   ParticleFilter(const map::OccupancyGrid& grid, const McLParams& params,
                  const geometry::Pose2& initial_world, std::uint64_t seed);
+  /// Waits for a path check still running (its result is dropped).
+  ~ParticleFilter() override;
+  /// Copies and moves wait for the source's path check first; the copy applies its result as
+  /// the source would.
+  ParticleFilter(const ParticleFilter&) = default;
+  ParticleFilter& operator=(const ParticleFilter&) = default;
+  ParticleFilter(ParticleFilter&&) = default;
+  ParticleFilter& operator=(ParticleFilter&&) = default;
 
   void update(const geometry::Pose2& odom_pose, const SonarArray& sonar, double now_s) override;
   geometry::Pose2 estimate() const override { return geometry::compose(correction_, odom_); }
@@ -258,6 +275,7 @@ class ParticleFilter final : public Localizer {
   /// may have a narrower one than the machine the figures were measured on).
   enum class VectorPath : std::uint8_t { kTwoLanes, kAvx2, kAvx512 };
   void limitVectorPath(VectorPath widest) {
+    path_job_.wait();  // a check running reads the flags
     if (widest < VectorPath::kAvx512) avx512_ = false;
     if (widest < VectorPath::kAvx2) avx2_ = false;
   }
@@ -351,16 +369,69 @@ class ParticleFilter final : public Localizer {
   void finishSweep();
   // The path check (McLParams::path_check).
   void keepPathReadings(const int* sonars, int n, const SonarArray& sonar);
-  void checkPath();
-  // The window's readings into path_mapped_, without those that end in free space away from
-  // every reflector at `belief` (McLParams::path_unmapped).
-  void mappedWindow(const geometry::Pose2& belief);
+  // What the checks carry from one to the next.
+  struct PathState {
+    // The belief's scores at the last checks (per path_readings readings), newest last.
+    std::vector<double> scores;
+    // The alternative that won the last check(s), as a world <- odometry transform (the
+    // odometry carries it on to the next check), and how many checks in a row it won (0: none
+    // pending).
+    geometry::Pose2 pending;
+    int wins = 0;
+    double last_search_travel = -1e300;  // travel at the last check that searched
+  };
+  // A check's inputs: what it reads of the filter, copied at its launch.
+  struct PathCheckInput {
+    geometry::Pose2 belief;  // the estimate at the launch's update
+    geometry::Pose2 odom;    // the odometry then
+    double travel = 0.0;
+    std::vector<KeptReading> window;                        // the window's readings
+    std::vector<std::pair<geometry::Pose2, double>> poses;  // path_poses_
+    PathState state;
+  };
+  // What it found: the path state after it, the health figures it sets, and the hypotheses to
+  // re-initialise the belief on (world poses at the launch's odometry).
+  struct PathCheckOutcome {
+    PathState state;
+    bool checked = false;  // counted (Health::path_checks)
+    bool searched = false;
+    bool has_unmapped = false;
+    double unmapped = 0.0;
+    bool has_margin = false;
+    double margin = 0.0;
+    bool relocalize = false;
+    std::vector<Candidate> ranked;
+  };
+  // A check's own working memory (on its thread).
+  struct PathScratch {
+    std::vector<KeptReading> mapped;  // the readings it scores
+    std::vector<double> p;            // mappedWindow()'s
+    std::vector<std::uint8_t> ok, through;
+    std::vector<RayPoint> points;  // refine()'s
+    std::vector<RayPoint> axis;    // the coarse search's
+  };
+  // Launches a check (copies its inputs; synchronous: runs and applies it).
+  void checkPath(double now_s);
+  // The check itself: reads `in` and the filter's fixed parts only (it may run on path_job_'s
+  // thread beside update()).
+  void runPathCheck(const PathCheckInput& in, PathScratch& scratch, PathCheckOutcome& out) const;
+  // Waits for the check launched last and applies what it found.
+  void finishPathCheck();
+  void applyPathCheck();
+  // The window's readings into scratch.mapped, without those that end in free space away from
+  // every reflector at `in.belief` (McLParams::path_unmapped). Returns the share left out (< 0:
+  // nothing was asked).
+  double mappedWindow(const PathCheckInput& in, PathScratch& scratch) const;
   // The robot's centre may stand at `pose`: free, path_clearance from a reflector.
   bool standable(const geometry::Pose2& pose) const;
-  // Readings [begin, end) of `from` as ray points in the current robot frame (at most `keep`,
-  // evenly; all cone rays, or the axis only).
+  // Readings [begin, end) of `from` as ray points in the robot frame at odometry pose `odom`
+  // (at most `keep`, evenly; all cone rays, or the axis only).
   void readingPoints(const std::vector<KeptReading>& from, std::size_t begin, std::size_t keep,
-                     bool cone, std::vector<RayPoint>& out) const;
+                     bool cone, const geometry::Pose2& odom, std::vector<RayPoint>& out) const;
+  // readingPoints, coarseSearch, rank, refine, standable (and what they call) run on the path
+  // check's thread beside update() (and finishSweep() on the update's): they must read only the
+  // filter's fixed parts (field, codes, free cells, parameters) and their arguments, and keep
+  // their working memory local or in PathScratch, never in a member.
   // The coarse search (docs/localization.md, "Relocalization sweep"): the best distinct poses
   // (sweep_refine at most) for the axis end points `axis` at positions every `step` (m) within
   // `radius` of `center` (<= 0: everywhere). A reading's hit Gaussian is widened by its lever arm
@@ -392,6 +463,9 @@ class ParticleFilter final : public Localizer {
   // Weighted mean (x, y) and weight of the particles within cluster_radius of (cx, cy).
   double clusterAround(double& cx, double& cy, const SetSums& set) const;
 
+  // The path check's thread. First of the members: a copy or move waits here for the source's
+  // check, which reads the members after it (and the destructor waits for it before they go).
+  BackgroundJob path_job_;
   McLParams params_;
   LikelihoodField field_;
   std::mt19937_64 rng_;
@@ -463,28 +537,29 @@ class ParticleFilter final : public Localizer {
   double sweep_last_theta_ = 0.0;  // odometry heading at the last update()
   geometry::Pose2 sweep_center_;   // estimate when it started
   std::vector<KeptReading> sweep_;
-  std::vector<RayPoint> sweep_points_;  // scratch of finishSweep() and checkPath()
-  std::vector<RayPoint> path_axis_;     // scratch of checkPath(): the coarse search's points
+  std::vector<RayPoint> sweep_points_;  // scratch of finishSweep()
 
   // Path check: the window's readings from path_begin_ on (older ones are dropped in blocks,
   // so that update() does not allocate), and the robot's odometry pose every metre.
   static constexpr std::size_t kPathCapacity = 2048;
   std::vector<KeptReading> path_;
   std::size_t path_begin_ = 0;
-  std::vector<KeptReading> path_mapped_;  // scratch of checkPath(): the readings it scores
-  std::vector<double> path_p_;            // scratch of mappedWindow()
-  std::vector<std::uint8_t> path_ok_, path_through_;
   std::vector<std::pair<geometry::Pose2, double>> path_poses_;  // (odometry pose, travel)
+  std::size_t path_poses_max_ = 0;                              // the most it keeps
   double travel_ = 0.0;  // m of odometry translation since the start
-  // The alternative that won the last check(s), as a world <- odometry transform (the odometry
-  // carries it on to the next check), and how many checks in a row it won (0: none pending).
-  geometry::Pose2 path_pending_;
-  int path_wins_ = 0;
-  double last_check_travel_ = 0.0;      // travel_ at the last check
-  double last_search_travel_ = -1e300;  // travel_ at the last check that searched
-  // The belief's scores at the last checks (per path_readings readings), newest last.
-  std::vector<double> path_scores_;
-  double window_start_ = 0.0;  // travel_ where the window's readings begin
+  PathState path_state_;
+  double last_check_travel_ = 0.0;  // travel_ at the last check
+  double window_start_ = 0.0;       // travel_ where the window's readings begin
+  // The check launched last: its inputs, its working memory and what it found (the job's while
+  // it runs), whether it is yet to be applied, at the first update() from when (now_s), and the
+  // belief it was launched on (belief_epoch_ counts the beliefs: resets, relocalizations).
+  PathCheckInput path_in_;
+  PathScratch path_scratch_;
+  PathCheckOutcome path_out_;
+  bool path_in_flight_ = false;
+  double path_apply_s_ = 0.0;
+  std::uint64_t path_launch_epoch_ = 0;
+  std::uint64_t belief_epoch_ = 0;
 };
 
 }  // namespace p3dx::localization
