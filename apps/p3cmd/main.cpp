@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -44,6 +45,18 @@ int fail(const std::string& what) {
   return kExitFailure;
 }
 
+// A coordinate is a finite number: "nan" or "inf" parse as doubles, and the daemon would only
+// refuse them after the round trip.
+const CLI::Validator kFinite(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      return end != text.c_str() && *end == '\0' && std::isfinite(v)
+                 ? std::string()
+                 : "'" + text + "' is not a finite number";
+    },
+    "FINITE");
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,7 +83,10 @@ int main(int argc, char** argv) {
 
   std::vector<double> goto_args;
   CLI::App* go = app.add_subcommand("goto", "drive to X Y [THETA]");
-  go->add_option("point", goto_args, "X Y [THETA] (m, m, rad)")->required()->expected(2, 3);
+  go->add_option("point", goto_args, "X Y [THETA] (m, m, rad)")
+      ->required()
+      ->expected(2, 3)
+      ->check(kFinite);
 
   std::string mission_path;
   CLI::App* mission = app.add_subcommand("mission", "drive through the waypoints of FILE");
@@ -80,7 +96,7 @@ int main(int argc, char** argv) {
   double std_xy = 0.0, std_theta = 0.0;
   bool global = false;
   CLI::App* pose = app.add_subcommand("pose", "set the robot's pose: X Y THETA, or --global");
-  pose->add_option("pose", pose_args, "X Y THETA (m, m, rad)")->expected(3);
+  pose->add_option("pose", pose_args, "X Y THETA (m, m, rad)")->expected(3)->check(kFinite);
   pose->add_option("--std", std_xy, "position spread, m (0: the daemon's default)")
       ->check(CLI::NonNegativeNumber);
   pose->add_option("--std-theta", std_theta, "heading spread, rad")->check(CLI::NonNegativeNumber);

@@ -97,6 +97,13 @@ std::unique_ptr<sim::Simulator> makeSimulator(const DaemonConfig& config,
   }
 }
 
+// The telemetry module's own errors already begin with its name ("telemetry: cannot open LCM
+// at ..."); others (LCM's, the log file's) do not.
+DaemonError telemetryError(const std::exception& e) {
+  const std::string what = e.what();
+  return DaemonError(what.rfind("telemetry: ", 0) == 0 ? what : "telemetry: " + what);
+}
+
 }  // namespace
 
 map::OccupancyGrid loadMap(const DaemonConfig& config) {
@@ -226,7 +233,7 @@ Telemetry makeTelemetry(const DaemonConfig& config, const RunOptions& options,
       t.fanout->add(std::move(log));
     }
   } catch (const std::exception& e) {
-    throw DaemonError(std::string("telemetry: ") + e.what());
+    throw telemetryError(e);
   }
   if (t.fanout->size() > 0) {
     telemetry::TelemetryWorkerOptions wo;
@@ -270,7 +277,7 @@ std::unique_ptr<CommandListener> startCommandListener(const DaemonConfig& config
     options.verifier.max_clock_skew_s = config.commands.max_clock_skew_s;
     listener = std::make_unique<CommandListener>(*channel.lcm, std::move(handlers), options);
   } catch (const std::exception& e) {
-    throw DaemonError(std::string("telemetry: ") + e.what());
+    throw telemetryError(e);
   }
   // Commands already waiting (a memq:// sender, a late subscriber's backlog) are handled here,
   // before the loop starts, so a CMD_STOP sent before the run stops it at once.

@@ -35,6 +35,13 @@ TEST(P3cmd, RefusesAnUnknownCommandAndABadUrl) {
   EXPECT_EQ(runTool("go --url memq://").status, 2);
   EXPECT_EQ(runTool("").status, 2);
   EXPECT_EQ(runTool("goto 1 --url memq://").status, 2);
+  // Coordinates that parse as doubles but are no place.
+  const Result nan = runTool("goto 1 nan --no-wait --url memq://");
+  EXPECT_EQ(nan.status, 2) << nan.out;
+  EXPECT_NE(nan.out.find("'nan' is not a finite number"), std::string::npos) << nan.out;
+  EXPECT_EQ(runTool("goto 1 2 inf --no-wait --url memq://").status, 2);
+  EXPECT_EQ(runTool("pose 1 2 -inf --no-wait --url memq://").status, 2);
+  EXPECT_EQ(runTool("goto 1 2 0.5 --no-wait --url memq://").status, 0);
   EXPECT_EQ(runTool("--robot Bad plan --url memq://").status, 2);
   const Result none = runTool("--timeout 0.2 stop --url memq://");
   EXPECT_EQ(none.status, 1);

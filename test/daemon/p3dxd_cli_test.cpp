@@ -136,6 +136,19 @@ TEST(P3dxdCli, AMissingConfigFileIsNamed) {
   EXPECT_NE(run("").status, 0);  // --config is required
 }
 
+// An LCM URL that cannot be opened (liblcm refuses the address before any socket) ends the run
+// before the robot moves, and the message names the module once.
+TEST(P3dxdCli, AnLcmUrlThatCannotBeOpenedIsNamedOnce) {
+  const Result r =
+      run("--config " + kSource +
+          "/config/lab.yaml --fast --set 'telemetry.lcm_url=udpm://300.1.1.1:7667?ttl=0'");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("p3dxd: telemetry: cannot open LCM at 'udpm://300.1.1.1:7667?ttl=0'"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("telemetry: telemetry:"), std::string::npos) << r.out;
+}
+
 TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
   const std::string summary = testing::TempDir() + "/p3dxd_cli_summary.json";
   std::remove(summary.c_str());
