@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace p3dx::avoidance {
 
@@ -29,6 +30,16 @@ constexpr double kHardStopGain = 0.05;
 // distance: someone stepping in comes 0.05 m nearer each cycle at 0.5 m/s.
 constexpr double kHardSlowHold = 0.2;
 
+// World points (`count` of them, in place) into the robot frame at `pose`.
+void toRobotFrame(const geometry::Pose2& pose, Eigen::Vector2d* points, std::size_t count) {
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Vector2d d = points[i] - Eigen::Vector2d(pose.x, pose.y);
+    points[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+  }
+}
+
 }  // namespace
 
 Guard::Guard(const AvoidanceParams& params, const map::ConfigSpace* map)
@@ -42,6 +53,50 @@ Guard::Guard(const AvoidanceParams& params, const map::ConfigSpace* map)
                 0.75 * res;
   const auto side = static_cast<std::size_t>(std::ceil(2.0 * cell_reach_ / res)) + 2;
   near_cells_.resize(side * side);
+  if (params_.beside_speed > 0.0) {
+    const auto beside = static_cast<std::size_t>(std::ceil(2.0 * besideReach(params_) / res)) + 2;
+    beside_cells_.resize(beside * beside);
+  }
+}
+
+double besideReach(const AvoidanceParams& params) {
+  const control::MonitorFootprint& f = params.monitor.footprint;
+  return params.beside_ahead +
+         std::hypot(std::max(f.front, f.rear),
+                    0.5 * f.width + params.monitor.side_margin + params.beside_width) +
+         params.layer.resolution;
+}
+
+double besideSpeedLimit(const Eigen::Vector2d* cells, std::size_t count,
+                        const robot::VelocityCommand& command, const AvoidanceParams& params,
+                        double zone_travel) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  if (!(params.beside_speed > 0.0) || command.v <= 1e-6) return kNone;
+  const control::MonitorFootprint& f = params.monitor.footprint;
+  const double margin = params.monitor.side_margin + params.beside_width;
+  const double curvature = command.omega / command.v;
+  double travel = params.beside_ahead;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (cells[i].x() <= f.front) continue;
+    travel = std::min(travel, control::travelToContact(cells[i], curvature, 1, f, margin, travel));
+  }
+  if (travel >= params.beside_ahead) return kNone;
+  // Something in the path itself (a cell, or a return of the stop zone's) that the stop zone
+  // stops for before the nose comes abreast of what is beside it: the stop zone's business. A
+  // bench across part of the way is both; slowed for its beside part first, the approach changes
+  // and the bench's detours with it (docs/safety.md).
+  const double reach = travel + params.monitor.stop_distance;
+  if (zone_travel <= reach) return kNone;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (cells[i].x() > f.front &&
+        control::travelToContact(cells[i], curvature, 1, f, params.monitor.side_margin, reach) <
+            reach) {
+      return kNone;
+    }
+  }
+  if (params.beside_time <= 0.0) return params.beside_speed;
+  return std::max(params.beside_speed,
+                  (travel - params.monitor.stop_distance) / params.beside_time);
 }
 
 bool Guard::stripClear(const geometry::Pose2& pose, double now_s, int direction) const {
@@ -249,13 +304,14 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   // in the robot frame.
   n_cells_ = layer_.cellsNear({pose.x, pose.y}, cell_reach_, now_s, near_cells_.data(),
                               near_cells_.size());
-  {
-    const double cp = std::cos(pose.theta);
-    const double sp = std::sin(pose.theta);
-    for (std::size_t i = 0; i < n_cells_; ++i) {
-      const Eigen::Vector2d d = near_cells_[i] - Eigen::Vector2d(pose.x, pose.y);
-      near_cells_[i] = {cp * d.x() + sp * d.y(), -sp * d.x() + cp * d.y()};
-    }
+  toRobotFrame(pose, near_cells_.data(), n_cells_);
+
+  // And those the slowdown beside them looks at (besideSpeedLimit), robot frame.
+  std::size_t n_beside = 0;
+  if (!beside_cells_.empty()) {
+    n_beside = layer_.cellsNear({pose.x, pose.y}, besideReach(params_), now_s, beside_cells_.data(),
+                                beside_cells_.size());
+    toRobotFrame(pose, beside_cells_.data(), n_beside);
   }
 
   // 4. Bumps: stop, back off if the rear is clear, mark, go on.
@@ -334,6 +390,17 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   // The stop zone.
   control::MonitorResult m =
       control::monitorCommand(desired, robot_points_.data(), n, params_.monitor);
+  // Beside what the layer holds: slow enough that someone stepping in from there is stopped for
+  // (besideSpeedLimit), the arc kept.
+  const double v_beside =
+      besideSpeedLimit(beside_cells_.data(), n_beside, m.command, params_, m.travel_to_contact);
+  if (m.command.v > v_beside) {
+    const double scale = v_beside / m.command.v;
+    m.command.v *= scale;
+    m.command.omega *= scale;
+    if (m.state == control::MonitorState::kFree) m.state = control::MonitorState::kSlow;
+    out.beside_slow = true;
+  }
   // The tail: a turn on the spot or on a tight arc swings the rear corners out where the front
   // ring does not look; the map has the walls there. And a turn on the spot swings the nose's
   // and the tail's corners over what the layer holds beside the robot and no return shows now

@@ -211,6 +211,10 @@ void readAvoidance(Section s, AvoidanceConfig& a) {
   s.number("turn_lookahead", m.turn_lookahead, 0.0, 5.0);
   s.number("sonar_max_age", a.sonar_max_age, 0.01, 10.0);
   s.number("stop_decel", a.stop_decel, 0.0, robot::kTransAccTop);
+  s.number("beside_speed", a.beside_speed, 0.0, robot::kMaxVelocity);
+  s.number("beside_width", a.beside_width, 0.0, 2.0);
+  s.number("beside_ahead", a.beside_ahead, 0.0, robot::kSonarMaxRange);
+  s.number("beside_time", a.beside_time, 0.0, 10.0);
   s.number("detour_after", a.detour_after, 0.0, 600.0);
   s.number("detour_max_extra", a.detour_max_extra, 0.0, 1000.0);
   s.number("wait_timeout", a.wait_timeout, 0.0, 600.0);

@@ -3,6 +3,7 @@
 #include "p3dx/avoidance/guard.hpp"
 
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <vector>
 
@@ -301,6 +302,93 @@ TEST(Guard, ATurnOnTheSpotThatSweepsTheLayersCellsIsDropped) {
     EXPECT_TRUE(turnStopped(p.monitor, &map, {}, at, turn, 1.2, bench)) << turn;
     EXPECT_FALSE(turnStopped(p.monitor, &map, {}, at, turn, 1.2)) << turn;
   }
+}
+
+// The slowdown beside what the layer holds (someone standing beside the way who may step in):
+// a cell ahead of the nose within beside_width of the swept path slows a forward command as the
+// stop zone slows for a return in its path, to beside_speed at the least. Beside the body (the
+// nose past it), farther out, beyond beside_ahead, reversing, turning on the spot or with the
+// slowdown off it does not; nor when the stop zone stops for something in the path before the
+// nose comes abreast of it. On an arc the arc's own swept path counts.
+TEST(Guard, BesideSpeedLimitSlowsForACellBesideTheWayAhead) {
+  const AvoidanceParams p;
+  const double half = 0.5 * p.monitor.footprint.width + p.monitor.side_margin;
+  const double front = p.monitor.footprint.front;
+  const double stop = p.monitor.stop_distance;
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto limit = [&](const Eigen::Vector2d& q, const robot::VelocityCommand& cmd,
+                         const AvoidanceParams& params = AvoidanceParams{},
+                         double zone_travel = std::numeric_limits<double>::infinity()) {
+    return besideSpeedLimit(&q, 1, cmd, params, zone_travel);
+  };
+  const robot::VelocityCommand ahead{0.3, 0.0};
+  // 0.4 m of travel ahead, just beyond the swept path's side either way and at beside_width.
+  for (const double y : {half + 0.05, -(half + 0.05), -(half + p.beside_width - 0.02)}) {
+    EXPECT_DOUBLE_EQ(limit({front + 0.4, y}, ahead), p.beside_speed) << y;
+  }
+  // 0.9 m: as the stop zone's slowdown.
+  EXPECT_NEAR(limit({front + 0.9, half + 0.1}, ahead), (0.9 - stop) / p.beside_time, 1e-9);
+  AvoidanceParams flat = p;
+  flat.beside_time = 0.0;
+  EXPECT_DOUBLE_EQ(limit({front + 0.9, half + 0.1}, ahead, flat), p.beside_speed);
+  EXPECT_EQ(limit({front + 0.4, half + p.beside_width + 0.05}, ahead), inf);
+  EXPECT_EQ(limit({front + p.beside_ahead + 0.05, half + 0.1}, ahead), inf);
+  EXPECT_EQ(limit({front - 0.05, half + 0.1}, ahead), inf);  // beside the body
+  EXPECT_EQ(limit({front + 0.4, half + 0.1}, {-0.3, 0.0}), inf);
+  EXPECT_EQ(limit({front + 0.4, half + 0.1}, {0.0, 0.5}), inf);
+  AvoidanceParams off = p;
+  off.beside_speed = 0.0;
+  EXPECT_EQ(limit({front + 0.4, half + 0.1}, ahead, off), inf);
+  // In the path: the stop zone's. A return in the path 0.6 m on stops the robot before the nose
+  // is abreast of the cell 0.4 m on; 0.8 m on it does not.
+  EXPECT_EQ(limit({front + 0.4, 0.0}, ahead), inf);
+  EXPECT_EQ(limit({front + 0.4, half + 0.1}, ahead, p, 0.6), inf);
+  EXPECT_DOUBLE_EQ(limit({front + 0.4, half + 0.1}, ahead, p, 0.8), p.beside_speed);
+  // 0.6 m ahead and 1 m to the left: out of reach straight on and on a right arc of 2 m radius,
+  // in reach about 1 m along a left one.
+  const Eigen::Vector2d left{front + 0.6, 1.0};
+  EXPECT_EQ(limit(left, ahead), inf);
+  EXPECT_EQ(limit(left, {0.3, -0.15}), inf);
+  const double on_arc = limit(left, {0.3, 0.15});
+  EXPECT_GE(on_arc, p.beside_speed);
+  EXPECT_LT(on_arc, (p.beside_ahead - stop) / p.beside_time);
+}
+
+// In the guard: a cell the layer holds beside the way ahead slows the tracker's command to
+// beside_speed on the same arc (the echo is not in the stop zone's path, which lets it go);
+// passed, it does not.
+TEST(Guard, ACellBesideTheWayAheadSlowsTheCommandOnItsArc) {
+  const map::ConfigSpace map = openMap();
+  const AvoidanceParams p;
+  Guard guard(p, &map);
+  // The readings of t = 0 only (no echo): later steps get no new ones, which would clear the
+  // cell (the layer's free space seen).
+  const robot::RobotState s = stateAt(0.0, robot::kSonarMaxRange);
+  guard.step(kPose, s, 0.0, {});  // the layer's grid round the robot
+  // Someone standing 0.35 m ahead of the nose, 0.45 m to the right of the axis.
+  const Eigen::Vector2d person{kPose.x + 0.55, kPose.y - 0.45};
+  guard.layer().markStatic(person, 0.0);
+  GuardOutput out = guard.step(kPose, s, 0.1, {0.3, 0.06});
+  EXPECT_TRUE(out.beside_slow);
+  EXPECT_EQ(out.monitor, control::MonitorState::kSlow);
+  EXPECT_NEAR(out.command.v, p.beside_speed, 1e-12);
+  EXPECT_NEAR(out.command.omega, 0.06 * p.beside_speed / 0.3, 1e-12);
+  // Already slower: unchanged.
+  out = guard.step(kPose, s, 0.2, {0.1, 0.0});
+  EXPECT_FALSE(out.beside_slow);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.1);
+  // The nose past them: full speed.
+  const geometry::Pose2 past{kPose.x + 0.5, kPose.y, 0.0};
+  out = guard.step(past, s, 0.3, {0.3, 0.0});
+  EXPECT_FALSE(out.beside_slow);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.3);
+  // Off: full speed.
+  AvoidanceParams off = p;
+  off.beside_speed = 0.0;
+  Guard plain(off, &map);
+  plain.step(kPose, s, 0.0, {});
+  plain.layer().markStatic(person, 0.0);
+  EXPECT_DOUBLE_EQ(plain.step(kPose, s, 0.1, {0.3, 0.0}).command.v, 0.3);
 }
 
 // Moving away from a bump that gets nowhere (something the robot does not see holds it) is

@@ -193,6 +193,8 @@ TEST(Config, EveryBadKeyOrValueIsNamed) {
        "avoidance.horizon: 1 m must exceed stop_distance (1.5 m)"},
       {"avoidance: {max_bumps: 0}\n", "avoidance.max_bumps: 0 is out of range [1, 100]"},
       {"avoidance: {give_way_offset: 0.1}\n", "avoidance.give_way_offset: 0.1 is out of range"},
+      {"avoidance: {beside_speed: -0.1}\n", "avoidance.beside_speed: -0.1 is out of range"},
+      {"avoidance: {beside_width: 3}\n", "avoidance.beside_width: 3 is out of range"},
       {"avoidance: {stop_zone: 1}\n", "avoidance.stop_zone: unknown key"},
       {"avoidance: {layer: {resolution: 0.5, size: 3}}\n",
        "avoidance.layer.resolution: 0.5 m is too coarse for size 3 m"},
@@ -260,6 +262,9 @@ TEST(Config, AvoidanceIsOnByDefaultAndEveryKeyIsRead) {
       "  give_way_wait: 2\n"
       "  give_way_range: 6\n"
       "  give_way_offset: 1.2\n"
+      "  beside_speed: 0.1\n"
+      "  beside_width: 0.5\n"
+      "  beside_ahead: 1.0\n"
       "  layer: {size: 8, resolution: 0.05, fade_time: 3, static_time: 4, clear_range: 2,\n"
       "          map_tolerance: 0.15, max_range: 3.5}\n");
   const AvoidanceConfig& a = c.avoidance;
@@ -283,6 +288,9 @@ TEST(Config, AvoidanceIsOnByDefaultAndEveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(a.give_way_wait, 2.0);
   EXPECT_DOUBLE_EQ(a.give_way_range, 6.0);
   EXPECT_DOUBLE_EQ(a.give_way_offset, 1.2);
+  EXPECT_DOUBLE_EQ(a.beside_speed, 0.1);
+  EXPECT_DOUBLE_EQ(a.beside_width, 0.5);
+  EXPECT_DOUBLE_EQ(a.beside_ahead, 1.0);
   EXPECT_DOUBLE_EQ(a.layer.size, 8.0);
   EXPECT_DOUBLE_EQ(a.layer.resolution, 0.05);
   EXPECT_DOUBLE_EQ(a.layer.fade_time, 3.0);

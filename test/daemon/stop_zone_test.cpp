@@ -2,6 +2,7 @@
 // robot never drives into a box across its way (avoidance on), stops short of it, and, the way
 // staying shut, ends `blocked` naming where; a box beside the way does not stop it; without the
 // avoidance step the same box is driven into.
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -84,26 +85,43 @@ TEST(StopZone, ABoxBesideTheWayDoesNotStopTheRobot) {
   EXPECT_LT(s.wait_s, 0.5) << toHuman(s);
 }
 
-// Someone standing against the corridor's right wall steps across it at 0.5 m/s, blind, as the
-// robot comes by at 0.3 m/s (the lab's speed) with its nose 0.5 m to 0.25 m short of their
-// line: the stop zone sees them coming in only a few tenths of a second before the nose gets
-// there, too late for the robot's own 0.3 m/s^2 (docs/safety.md, door_crosser). The hard stop
-// and the hard slowdown before it brake in time; with stop_decel 0 each of these starts is a
-// moving contact. (A start at 13.7 s is still touched: the -30 and -50 degree sonars fired just
-// before they start, and their next readings come 0.32 s later.)
+// Someone standing against the corridor's right wall steps across it, blind, at 0.5 or 0.7 m/s,
+// as the robot comes by at 0.3 m/s (the lab's speed) with its nose 0.5 m to 0.25 m short of
+// their line (start times 13.3-14.0 s): the stop zone sees them coming in only a few tenths of a
+// second before the nose gets there, and from 0.3 m/s no braking is in time when the -30 and -50
+// degree sonars fired just before they start (their next readings come 0.32 s later). The
+// slowdown beside what the layer holds has the robot pass them standing at 0.15 m/s: no start
+// is a moving contact. Without it (the hard stop and the hard slowdown alone, docs/safety.md)
+// some are (13.7 s at 0.5 m/s; 13.7-13.9 s at 0.7 m/s), and with neither each start at 0.5 m/s.
+std::string steppingIn(const std::string& speed, const std::string& start) {
+  return std::string("sim: {odometry_error: none, people: [{from: [6.0, 1.35], to: [6.0, 2.65], ") +
+         "speed: " + speed + ", radius: 0.25, start_delay: " + start +
+         ", behavior: blind, back_and_forth: false}]}\n";
+}
+
 TEST(StopZone, SomeoneSteppingInFromBesideThePathIsNotDrivenInto) {
-  for (const char* start : {"13.3", "13.4", "13.5", "13.6", "13.8", "13.9", "14.0"}) {
-    const std::string sim =
-        std::string("sim: {odometry_error: none, people: [{from: [6.0, 1.35], to: [6.0, 2.65], ") +
-        "speed: 0.5, radius: 0.25, start_delay: " + start +
-        ", behavior: blind, back_and_forth: false}]}\n";
-    const std::string lab_speed = "{v_ref: 0.3, no_progress_timeout: 20}";
-    const RunSummary s = runCorridor(sim, lab_speed);
-    EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << start << ": " << toHuman(s);
-    EXPECT_EQ(s.collisions_moving, 0u) << start << ": " << toHuman(s);
-    const RunSummary soft = runCorridor(sim + "avoidance: {stop_decel: 0}\n", lab_speed);
-    EXPECT_GT(soft.collisions_moving, 0u) << start << ": " << toHuman(soft);
+  const std::string lab_speed = "{v_ref: 0.3, no_progress_timeout: 20}";
+  const std::vector<std::string> starts = {"13.3", "13.4", "13.5", "13.6",
+                                           "13.7", "13.8", "13.9", "14.0"};
+  std::uint64_t without_slowdown = 0;
+  for (const char* speed : {"0.5", "0.7"}) {
+    for (const std::string& start : starts) {
+      const std::string sim = steppingIn(speed, start);
+      const RunSummary s = runCorridor(sim, lab_speed);
+      EXPECT_EQ(s.outcome, RunOutcome::kGoalReached) << speed << " " << start << ": " << toHuman(s);
+      EXPECT_EQ(s.collisions_moving, 0u) << speed << " " << start << ": " << toHuman(s);
+      if (std::string(speed) == "0.7" || start == "13.7") {
+        without_slowdown +=
+            runCorridor(sim + "avoidance: {beside_speed: 0}\n", lab_speed).collisions_moving;
+      }
+      if (std::string(speed) == "0.5") {
+        const RunSummary soft =
+            runCorridor(sim + "avoidance: {beside_speed: 0, stop_decel: 0}\n", lab_speed);
+        EXPECT_GT(soft.collisions_moving, 0u) << start << ": " << toHuman(soft);
+      }
+    }
   }
+  EXPECT_GT(without_slowdown, 0u);
 }
 
 TEST(StopZone, WithoutTheAvoidanceStepTheBoxIsDrivenInto) {

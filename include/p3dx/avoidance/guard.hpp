@@ -19,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -58,6 +59,20 @@ struct AvoidanceParams {
   /// stepped into the path from beside it. At most robot::kTransAccTop; at or below the robot's
   /// own deceleration (robot::kTransDecel): never harder than that.
   double stop_decel = 1.0;
+  /// The slowdown beside what the local layer holds (Nav2's slowdown polygon; docs/safety.md
+  /// "The slowdown beside"): someone standing beside the way may step in when the nose is already
+  /// close, and from full speed the next sonar reading comes too late for any braking. A cell the
+  /// layer holds ahead of the nose within `beside_ahead` of travel along the commanded arc, in the
+  /// swept path grown by `beside_width` each side, slows the robot as the stop zone slows for a
+  /// return in its path, by `beside_time` for its slow_time and with `beside_speed` for its creep:
+  /// v <= max(beside_speed, (travel - stop_distance) / beside_time) (0: beside_speed all the way),
+  /// v and omega scaled together. Not when the stop zone stops for something in the path before
+  /// the nose comes abreast of the cell. beside_speed 0: off. The layer, not the raw returns: a
+  /// wall or a door the map explains does not slow the robot.
+  double beside_speed = 0.15;  ///< m/s (0: off)
+  double beside_width = 0.7;   ///< m beyond each side of the swept path
+  double beside_ahead = 1.2;   ///< m of travel ahead of the nose looked at
+  double beside_time = 1.5;    ///< s
 };
 
 /// What the guard is doing.
@@ -86,7 +101,27 @@ struct GuardOutput {
   /// Braking at `stop_decel` (the command's decel): a hard stop (straight) or a hard slowdown
   /// (the slowdown's arc).
   bool hard_stop = false;
+  /// Slowed to `beside_speed` by what the layer holds beside the way (besideSpeedLimit).
+  bool beside_slow = false;
 };
+
+/// The slowdown beside what the layer holds: the speed (m/s, >= 0) a forward `command` may have
+/// with the layer's `cells` (their centres, robot frame) about. `travel` is the least travel along
+/// the command's arc before a cell ahead of the nose (x > footprint.front) enters the footprint
+/// grown by the stop zone's side_margin plus `beside_width` each side, within `beside_ahead`; the
+/// limit is then max(beside_speed, (travel - stop_distance) / beside_time) (beside_speed when
+/// beside_time is 0), unless the stop zone stops before the nose gets there for something in the
+/// path (`zone_travel`: the stop zone's travel to its returns; or a cell in the path with
+/// side_margin) within stop_distance + travel. Infinity when no cell is in reach, the slowdown is
+/// off (beside_speed 0) or the command is not forward. A cell beside the body (the nose past it)
+/// does not slow: someone stepping in there meets the robot's side. Pure, allocation-free.
+double besideSpeedLimit(const Eigen::Vector2d* cells, std::size_t count,
+                        const robot::VelocityCommand& command, const AvoidanceParams& params,
+                        double zone_travel = std::numeric_limits<double>::infinity());
+
+/// How far (m, from the axle) besideSpeedLimit looks: the cells it can see lie within this of
+/// the robot.
+double besideReach(const AvoidanceParams& params);
 
 /// The guard's tail check: a turn on the spot or on a tight arc (faster than 0.2 rad/s, radius
 /// under 0.5 m) of `command` at `pose` that brings a point of the footprint's rear half (the
@@ -184,6 +219,8 @@ class Guard {
   double cell_reach_ = 0.0;
   std::vector<Eigen::Vector2d> near_cells_;
   std::size_t n_cells_ = 0;
+  // The layer's cells within besideReach (robot frame, the last step).
+  std::vector<Eigen::Vector2d> beside_cells_;
   double held_since_ = -1.0;
   double last_now_ = -1.0;
   double waited_s_ = 0.0;
