@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -97,10 +98,10 @@ std::string absolute(const std::string& path) {
   return std::filesystem::absolute(path).lexically_normal().string();
 }
 
-// The --summary file's directory, created if missing and checked writable, so that a summary
-// that cannot be written is refused before the robot moves instead of failing the run at its
-// end. Empty when it can be written.
-std::string summaryPathProblem(const std::string& path) {
+// An output file's directory (--summary, --record), created if missing and checked writable, so
+// that a file that cannot be written is refused before the robot moves instead of failing the
+// run at its start or its end. Empty when it can be written.
+std::string outputPathProblem(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) return "is a directory";
@@ -202,9 +203,12 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  if (!summary_path.empty()) {
-    if (const std::string why = summaryPathProblem(summary_path); !why.empty()) {
-      std::cerr << "p3dxd: --summary " << summary_path << ": " << why << "\n";
+  for (const auto& [option, path] :
+       {std::pair<const char*, const std::string&>{"--summary", summary_path},
+        {"--record", record_path}}) {
+    if (path.empty()) continue;
+    if (const std::string why = outputPathProblem(path); !why.empty()) {
+      std::cerr << "p3dxd: " << option << " " << path << ": " << why << "\n";
       return kExitConfig;
     }
   }

@@ -167,16 +167,19 @@ TEST(P3dxdCli, AFastRunReachesTheGoalAndWritesItsSummary) {
 }
 
 // A --summary that cannot be written was found only after the whole run (a lab lap: 340 s, a
-// real robot driven), which then failed for it. It is refused before the robot is touched.
-TEST(P3dxdCli, ASummaryThatCannotBeWrittenIsRefusedBeforeTheRun) {
+// real robot driven), which then failed for it; a --record one at the start, with exit 1. Both
+// are refused before the robot is touched.
+TEST(P3dxdCli, AnOutputThatCannotBeWrittenIsRefusedBeforeTheRun) {
   const std::string file = testing::TempDir() + "/p3dxd_cli_not_a_dir";
   std::ofstream(file) << "a file, not a directory\n";
-  for (const std::string& summary : {file + "/s.json", file + "/sub/s.json", testing::TempDir()}) {
-    const Result r = run("--config " + writeConfig("summary_dir", "") + " --fast --summary " +
-                         summary + " --log-level off");
-    EXPECT_EQ(r.status, 2) << summary << ": " << r.out;
-    EXPECT_NE(r.out.find("p3dxd: --summary " + summary + ": "), std::string::npos) << r.out;
-    EXPECT_EQ(r.out.find("goal_reached"), std::string::npos) << "it drove first: " << r.out;
+  for (const std::string option : {"--summary", "--record"}) {
+    for (const std::string& path : {file + "/s.json", file + "/sub/s.json", testing::TempDir()}) {
+      const Result r = run("--config " + writeConfig("summary_dir", "") + " --fast " + option +
+                           " " + path + " --log-level off");
+      EXPECT_EQ(r.status, 2) << option << " " << path << ": " << r.out;
+      EXPECT_NE(r.out.find("p3dxd: " + option + " " + path + ": "), std::string::npos) << r.out;
+      EXPECT_EQ(r.out.find("goal_reached"), std::string::npos) << "it drove first: " << r.out;
+    }
   }
 }
 
