@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -634,15 +635,20 @@ TEST(ParticleFilter, ResetGlobalAndResetTo) {
   EXPECT_FALSE(odo.resetGlobal());
 }
 
+// validate(p) throws, naming each of `words`.
+void expectRefusedNaming(const McLParams& p, std::initializer_list<const char*> words) {
+  try {
+    validate(p);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    for (const char* w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << w;
+  }
+}
+
 TEST(ParticleFilter, ValidateNamesTheBadField) {
   McLParams p;
   p.num_particles = 0;
-  try {
-    validate(p);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("num_particles"), std::string::npos);
-  }
+  expectRefusedNaming(p, {"num_particles"});
   p = McLParams{};
   p.cone_rays = 12;
   EXPECT_THROW(validate(p), std::invalid_argument);
@@ -652,21 +658,10 @@ TEST(ParticleFilter, ValidateNamesTheBadField) {
   EXPECT_THROW(validate(p), std::invalid_argument);
   p = McLParams{};
   p.confidence.lost_weight = 0.9;
-  try {
-    validate(p);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("confidence"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("lost_weight"), std::string::npos);
-  }
+  expectRefusedNaming(p, {"confidence", "lost_weight"});
   p = McLParams{};
   p.path_check_delay = -0.1;
-  try {
-    validate(p);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("path_check_delay"), std::string::npos);
-  }
+  expectRefusedNaming(p, {"path_check_delay"});
   p = McLParams{};
   p.z_rand = 0.0;
   EXPECT_THROW(ParticleFilter(testing::corridor(4.0, 1.8), p, Pose2{}, 1), std::invalid_argument);
