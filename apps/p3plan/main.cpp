@@ -7,11 +7,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -160,7 +162,18 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", resolution, "m/px for a bare image without a YAML")
       ->check(positive)
       ->capture_default_str();
-  app.add_option("--render", render_path, "write a PNG of the plan");
+  // The renderer writes PNG whatever the name says: a plan.jpg that is a PNG fools viewers. A
+  // name without an extension (a device, a pipe) is taken.
+  const CLI::Validator png_name(
+      [](std::string& path) {
+        std::string ext = std::filesystem::path(path).extension().string();
+        for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        return ext.empty() || ext == ".png"
+                   ? std::string()
+                   : "'" + path + "' ends in " + ext + ", but a PNG is written";
+      },
+      "FILE.png");
+  app.add_option("--render", render_path, "write a PNG of the plan")->check(png_name);
   app.add_flag("--quiet,-q", quiet, "no diagnostics on stderr");
   app.add_flag("--timing", timing,
                "print the time of every stage on stderr (one 'p3plan: timing' line), also with "

@@ -86,6 +86,21 @@ TEST_F(P3planCli, PlansTheFifthFloorAndRenders) {
   EXPECT_GT(traj.size(), 100u);
 }
 
+// The render is always a PNG: another extension is a usage error, refused before any planning.
+TEST_F(P3planCli, ARenderNotNamedPngIsAUsageError) {
+  const std::string jpg = dir_ + "plan.jpg";
+  std::remove(jpg.c_str());
+  const CliRun r =
+      run(kMaps + "fifth_floor.yaml " + kMaps + "fifth_floor_mission.txt --render " + jpg);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("ends in .jpg, but a PNG is written"), std::string::npos) << r.err;
+  EXPECT_TRUE(readText(jpg).empty()) << "written anyway";
+  EXPECT_EQ(run(kMaps + "fifth_floor.yaml " + kMaps + "fifth_floor_mission.txt -q -o " + dir_ +
+                "t.csv --render " + dir_ + "PLAN.PNG")
+                .status,
+            0);
+}
+
 TEST_F(P3planCli, QuietAndOutputFile) {
   const std::string map = room("room");
   const std::string wps = file("wps.txt", "0.6 0.6\n4.4 2.4\n");
