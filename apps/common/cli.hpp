@@ -2,6 +2,8 @@
 // What every p3dx program does with its command line: --help and --version print to stdout and
 // exit 0; a usage error is one line on stderr, "PROGRAM: what is wrong", and exit 2.
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -13,6 +15,14 @@ namespace p3dx::apps {
 
 /// Exit status of a usage error.
 inline constexpr int kExitUsage = 2;
+
+/// True when @p text is one finite number and nothing else ("nan", "inf" and "1x" are not), its
+/// value then in @p value: what an option's validator checks before CLI11 converts the text.
+inline bool parseFiniteNumber(const std::string& text, double& value) {
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(value);
+}
 
 /// Adds --version ("PROGRAM VERSION") to @p app.
 inline void addVersion(CLI::App& app, const std::string& program) {

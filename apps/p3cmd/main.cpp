@@ -16,7 +16,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -49,11 +48,9 @@ int fail(const std::string& what) {
 // refuse them after the round trip.
 const CLI::Validator kFinite(
     [](std::string& text) {
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      return end != text.c_str() && *end == '\0' && std::isfinite(v)
-                 ? std::string()
-                 : "'" + text + "' is not a finite number";
+      double v = 0.0;
+      return p3dx::apps::parseFiniteNumber(text, v) ? std::string()
+                                                    : "'" + text + "' is not a finite number";
     },
     "FINITE");
 

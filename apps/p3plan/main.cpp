@@ -86,9 +86,8 @@ int fail(const std::string& message, int status = 1) {
 CLI::Validator numberIn(double lo, bool lo_inclusive, double hi) {
   return CLI::Validator(
       [lo, lo_inclusive, hi](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        const bool parsed = !text.empty() && end == text.c_str() + text.size() && std::isfinite(v);
+        double v = 0.0;
+        const bool parsed = p3dx::apps::parseFiniteNumber(text, v);
         if (parsed && (lo_inclusive ? v >= lo : v > lo) && v <= hi) return {};
         char msg[160];
         std::snprintf(msg, sizeof msg, "must be a number in %s%g, %g], got '%s'",

@@ -30,13 +30,15 @@ constexpr double kHardStopGain = 0.05;
 // distance: someone stepping in comes 0.05 m nearer each cycle at 0.5 m/s.
 constexpr double kHardSlowHold = 0.2;
 
-// World points (`count` of them, in place) into the robot frame at `pose`.
-void toRobotFrame(const geometry::Pose2& pose, Eigen::Vector2d* points, std::size_t count) {
+// World points `from` (`count` of them) into the robot frame at `pose`, written to `to` (which
+// may be `from`).
+void toRobotFrame(const geometry::Pose2& pose, const Eigen::Vector2d* from, std::size_t count,
+                  Eigen::Vector2d* to) {
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
   for (std::size_t i = 0; i < count; ++i) {
-    const Eigen::Vector2d d = points[i] - Eigen::Vector2d(pose.x, pose.y);
-    points[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+    const Eigen::Vector2d d = from[i] - Eigen::Vector2d(pose.x, pose.y);
+    to[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
   }
 }
 
@@ -54,7 +56,8 @@ Guard::Guard(const AvoidanceParams& params, const map::ConfigSpace* map)
   const auto side = static_cast<std::size_t>(std::ceil(2.0 * cell_reach_ / res)) + 2;
   near_cells_.resize(side * side);
   if (params_.beside_speed > 0.0) {
-    const auto beside = static_cast<std::size_t>(std::ceil(2.0 * besideReach(params_) / res)) + 2;
+    beside_reach_ = besideReach(params_);
+    const auto beside = static_cast<std::size_t>(std::ceil(2.0 * beside_reach_ / res)) + 2;
     beside_cells_.resize(beside * beside);
   }
 }
@@ -199,20 +202,12 @@ bool turnStopped(const control::CollisionMonitorParams& monitor, const map::Conf
     const double left = std::abs(turn) * (n - k) / n;
     const double w = std::copysign(
         monitor.turn_lookahead > 0.0 ? std::min(rate, left / monitor.turn_lookahead) : rate, turn);
-    const double c = std::cos(pose.theta);
-    const double s = std::sin(pose.theta);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const Eigen::Vector2d d = points[i] - Eigen::Vector2d(pose.x, pose.y);
-      robot_points[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
-    }
+    toRobotFrame(pose, points.data(), points.size(), robot_points.data());
     if (control::turnSweepsPoint(robot_points.data(), robot_points.size(),
                                  w * monitor.turn_lookahead, control::kTurnSteps, monitor)) {
       return true;
     }
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const Eigen::Vector2d d = cells[i] - Eigen::Vector2d(pose.x, pose.y);
-      robot_cells[i] = {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
-    }
+    toRobotFrame(pose, cells.data(), cells.size(), robot_cells.data());
     if (turnSweepsCells(robot_cells.data(), robot_cells.size(), w * monitor.turn_lookahead,
                         monitor)) {
       return true;
@@ -304,14 +299,14 @@ GuardOutput Guard::step(const geometry::Pose2& pose, const robot::RobotState& st
   // in the robot frame.
   n_cells_ = layer_.cellsNear({pose.x, pose.y}, cell_reach_, now_s, near_cells_.data(),
                               near_cells_.size());
-  toRobotFrame(pose, near_cells_.data(), n_cells_);
+  toRobotFrame(pose, near_cells_.data(), n_cells_, near_cells_.data());
 
   // And those the slowdown beside them looks at (besideSpeedLimit), robot frame.
   std::size_t n_beside = 0;
   if (!beside_cells_.empty()) {
-    n_beside = layer_.cellsNear({pose.x, pose.y}, besideReach(params_), now_s, beside_cells_.data(),
+    n_beside = layer_.cellsNear({pose.x, pose.y}, beside_reach_, now_s, beside_cells_.data(),
                                 beside_cells_.size());
-    toRobotFrame(pose, beside_cells_.data(), n_beside);
+    toRobotFrame(pose, beside_cells_.data(), n_beside, beside_cells_.data());
   }
 
   // 4. Bumps: stop, back off if the rear is clear, mark, go on.

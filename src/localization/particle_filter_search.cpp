@@ -458,10 +458,7 @@ void ParticleFilter::checkPath(double now_s) {
   in.travel = travel_;
   in.window.assign(path_.begin() + static_cast<std::ptrdiff_t>(path_begin_), path_.end());
   in.poses.assign(path_poses_.begin(), path_poses_.end());
-  in.state.scores.assign(path_state_.scores.begin(), path_state_.scores.end());
-  in.state.pending = path_state_.pending;
-  in.state.wins = path_state_.wins;
-  in.state.last_search_travel = path_state_.last_search_travel;
+  in.state = path_state_;  // the scores into in.state's reserved capacity
   path_launch_epoch_ = belief_epoch_;
   if (params_.path_check_delay <= 0.0) {
     runPathCheck(path_in_, path_scratch_, path_out_);
@@ -493,10 +490,7 @@ void ParticleFilter::applyPathCheck() {
   // A belief given or found since the launch (a reset, a sweep): what the check decided was
   // about the old one.
   if (belief_epoch_ != path_launch_epoch_) return;
-  path_state_.scores.assign(out.state.scores.begin(), out.state.scores.end());
-  path_state_.pending = out.state.pending;
-  path_state_.wins = out.state.wins;
-  path_state_.last_search_travel = out.state.last_search_travel;
+  path_state_ = out.state;
   if (!out.relocalize) return;
   ++health_.path_relocalizations;
   Pose2 from = path_in_.belief;

@@ -219,7 +219,8 @@ class Guard {
   double cell_reach_ = 0.0;
   std::vector<Eigen::Vector2d> near_cells_;
   std::size_t n_cells_ = 0;
-  // The layer's cells within besideReach (robot frame, the last step).
+  // The layer's cells within beside_reach_ (besideReach; robot frame, the last step).
+  double beside_reach_ = 0.0;
   std::vector<Eigen::Vector2d> beside_cells_;
   double held_since_ = -1.0;
   double last_now_ = -1.0;
